@@ -1,0 +1,212 @@
+//! The joint reference: integrated along the kinematic model at a fine step under the setpoint the
+//! strategy level gives, each substep inverting the kinematics afresh so that the reference pose
+//! follows the commanded twist (a straight line for a constant V_A) instead of the chord of held
+//! joint rates. A new setpoint of the same kind is blended in linearly over one strategy period
+//! (a first-order hold), so the reference's acceleration stays bounded and the servos' lag
+//! compensation sees no impulses; a change of kind (a stop above all) takes effect at once.
+
+use nalgebra::Vector3;
+
+use super::inversion::{Inversion, decoupled_rates};
+use super::limits::{accel_limited, position_limit_scale, speed_limit_scale};
+use crate::robot::{ArmModel, Joints};
+
+/// The share of each joint's speed and acceleration limits the reference may use: the rest is
+/// the servos' room to correct the arm's lag without clipping at a limit (which would bend the
+/// path).
+pub const PLANNING_SPEED_FRACTION: f64 = 0.95;
+/// The share of each joint's acceleration limit the reference may use.
+pub const PLANNING_ACCEL_FRACTION: f64 = 0.8;
+
+/// A twist of R_A, both parts in R0: the linear velocity of one point of the end effector
+/// (m/s) and the angular velocity (rad/s).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Twist {
+    /// Linear velocity of the guided point, m/s.
+    pub linear: Vector3<f64>,
+    /// Angular velocity, rad/s.
+    pub angular: Vector3<f64>,
+}
+
+/// What the strategy level asks of the coordination level for its period.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Setpoint {
+    /// Hold the reference still.
+    Hold,
+    /// Move R_A by this twist, the linear part being that of the point `point_in_ra` (in R_A).
+    Twist {
+        /// The twist.
+        twist: Twist,
+        /// The guided point, in R_A, metres.
+        point_in_ra: Vector3<f64>,
+    },
+    /// Move the joints at these rates (joint-space motion), rad/s.
+    JointRates(Joints),
+}
+
+/// What the coordination level tells about its last advance.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CoordinationReport {
+    /// The damping of a 3×3 block was on (near a singularity).
+    pub damped: bool,
+    /// A joint (0-based) at its position limit held the motion back.
+    pub limited_by: Option<usize>,
+    /// The smallest speed scale applied to respect the joints' speed limits (1: none).
+    pub speed_scale: f64,
+}
+
+/// The coordination level's state: the joint reference and its rate.
+#[derive(Debug, Clone)]
+pub struct Coordination {
+    reference: Joints,
+    rate: Joints,
+    substep_secs: f64,
+    blend_secs: f64,
+    from: Setpoint,
+    to: Setpoint,
+    blended_secs: f64,
+    inversion: Inversion,
+    min: Joints,
+    max: Joints,
+    speed: Joints,
+    accel: Joints,
+}
+
+impl Coordination {
+    /// A coordination level starting at `q`, integrating at `substep_secs` and blending new
+    /// setpoints in over `blend_secs` (the strategy period).
+    #[must_use]
+    pub fn new(
+        model: &ArmModel,
+        q: Joints,
+        substep_secs: f64,
+        blend_secs: f64,
+        inversion: Inversion,
+    ) -> Self {
+        Self {
+            reference: q,
+            rate: Joints::zeros(),
+            substep_secs,
+            blend_secs,
+            from: Setpoint::Hold,
+            to: Setpoint::Hold,
+            blended_secs: 0.0,
+            inversion,
+            min: model.min_limits(),
+            max: model.max_limits(),
+            speed: model.speed_limits() * PLANNING_SPEED_FRACTION,
+            accel: model.servo.accel_rad_s2 * PLANNING_ACCEL_FRACTION,
+        }
+    }
+
+    /// Puts the reference at `q`, at rest (after a fault, or at start).
+    pub fn reset(&mut self, q: Joints) {
+        self.reference = q;
+        self.rate = Joints::zeros();
+        self.from = Setpoint::Hold;
+        self.to = Setpoint::Hold;
+    }
+
+    /// Takes the strategy level's new setpoint: blended in from the present one when both are
+    /// twists of the same point or both joint rates, else at once.
+    pub fn set_setpoint(&mut self, setpoint: Setpoint) {
+        let current = self.current();
+        let blends = match (&current, &setpoint) {
+            (Setpoint::Twist { point_in_ra: a, .. }, Setpoint::Twist { point_in_ra: b, .. }) => {
+                a == b
+            }
+            (Setpoint::JointRates(_), Setpoint::JointRates(_)) => true,
+            _ => false,
+        };
+        self.from = if blends { current } else { setpoint };
+        self.to = setpoint;
+        self.blended_secs = 0.0;
+    }
+
+    /// The setpoint in force now, part way through its blend.
+    fn current(&self) -> Setpoint {
+        let f = if self.blend_secs > 0.0 {
+            (self.blended_secs / self.blend_secs).min(1.0)
+        } else {
+            1.0
+        };
+        match (self.from, self.to) {
+            (
+                Setpoint::Twist {
+                    twist: a,
+                    point_in_ra,
+                },
+                Setpoint::Twist { twist: b, .. },
+            ) => Setpoint::Twist {
+                twist: Twist {
+                    linear: a.linear + (b.linear - a.linear) * f,
+                    angular: a.angular + (b.angular - a.angular) * f,
+                },
+                point_in_ra,
+            },
+            (Setpoint::JointRates(a), Setpoint::JointRates(b)) => {
+                Setpoint::JointRates(a + (b - a) * f)
+            }
+            (_, to) => to,
+        }
+    }
+
+    /// The joint reference, radians.
+    #[must_use]
+    pub fn reference(&self) -> Joints {
+        self.reference
+    }
+
+    /// The joint reference's rate, rad/s.
+    #[must_use]
+    pub fn rate(&self) -> Joints {
+        self.rate
+    }
+
+    /// Advances the reference by `dt_secs` under the setpoint in force.
+    pub fn advance(&mut self, model: &ArmModel, dt_secs: f64) -> CoordinationReport {
+        let steps = crate::control::periods::periods_in(dt_secs, self.substep_secs).max(1);
+        let h = dt_secs / steps as f64;
+        let mut report = CoordinationReport {
+            speed_scale: 1.0,
+            ..CoordinationReport::default()
+        };
+        for _ in 0..steps {
+            self.blended_secs += h;
+            let mut rate = match &self.current() {
+                Setpoint::Hold => Joints::zeros(),
+                Setpoint::JointRates(rates) => *rates,
+                Setpoint::Twist { twist, point_in_ra } => {
+                    let pose = model.forward(&self.reference);
+                    let a = pose.point_in_world(point_in_ra);
+                    let (rates, damped) =
+                        decoupled_rates(&pose, &a, &twist.linear, &twist.angular, &self.inversion);
+                    report.damped |= damped;
+                    rates
+                }
+            };
+            let speed_scale = speed_limit_scale(&rate, &self.speed);
+            report.speed_scale = report.speed_scale.min(speed_scale);
+            rate *= speed_scale;
+            rate = accel_limited(&self.rate, &rate, &self.accel, h);
+            let (limit_scale, joint) = position_limit_scale(
+                &self.reference,
+                &rate,
+                h,
+                (&self.min, &self.max),
+                &self.accel,
+            );
+            if joint.is_some() {
+                report.limited_by = joint;
+            }
+            rate *= limit_scale;
+            self.reference += rate * h;
+            // Rounding must not carry the reference a hair past a limit.
+            for i in 0..6 {
+                self.reference[i] = self.reference[i].clamp(self.min[i], self.max[i]);
+            }
+            self.rate = rate;
+        }
+        report
+    }
+}

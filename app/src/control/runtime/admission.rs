@@ -1,0 +1,50 @@
+//! Admission of a motion request: refuse, with the reason, what the arm cannot do before it
+//! starts: numbers that are not finite, speeds outside (0, 100] %, a pose with no solution within
+//! the joint limits (out of reach by how much, or which joint blocks), joint targets outside their
+//! limits.
+
+use super::{Motion, Refusal};
+use crate::robot::{ArmModel, IkSolver};
+
+/// Checks a motion before it starts.
+pub fn admit(model: &ArmModel, ik: Option<&IkSolver>, motion: &Motion) -> Result<(), Refusal> {
+    match motion {
+        Motion::Coincide(goal) => {
+            check_speed(goal.speed_fraction)?;
+            let finite = goal.target.coords.iter().all(|v| v.is_finite())
+                && goal.point_in_ra.iter().all(|v| v.is_finite())
+                && goal.rotation.coords.iter().all(|v| v.is_finite());
+            if !finite {
+                return Err(Refusal::Invalid("target"));
+            }
+            if let Some(ik) = ik {
+                let ra = ArmModel::ra_for_point(&goal.target, &goal.rotation, &goal.point_in_ra);
+                ik.solve(&ra).map_err(Refusal::Unreachable)?;
+            }
+            Ok(())
+        }
+        Motion::Joints(goal) => {
+            check_speed(goal.speed_fraction)?;
+            if !goal.q.iter().all(|v| v.is_finite()) {
+                return Err(Refusal::Invalid("joint target"));
+            }
+            match model.joint_outside_limits(&goal.q) {
+                None => Ok(()),
+                Some(i) => Err(Refusal::JointTarget {
+                    joint: i + 1,
+                    angle_deg: goal.q[i].to_degrees(),
+                    min_deg: model.joints[i].min_rad.to_degrees(),
+                    max_deg: model.joints[i].max_rad.to_degrees(),
+                }),
+            }
+        }
+    }
+}
+
+fn check_speed(fraction: f64) -> Result<(), Refusal> {
+    if fraction.is_finite() && fraction > 0.0 && fraction <= 1.0 {
+        Ok(())
+    } else {
+        Err(Refusal::Invalid("speed (must be 1–100 %)"))
+    }
+}

@@ -1,0 +1,198 @@
+//! What crosses the controller's message interface: requests in; snapshots, events and trace
+//! samples out. All are `Copy`: sending them allocates nothing.
+
+use nalgebra::{Point3, UnitQuaternion, Vector3};
+use thiserror::Error;
+
+use super::TimingStats;
+use crate::control::execution::HardwareError;
+pub use crate::control::strategy::Motion;
+use crate::robot::{IkError, Joints, Singularity, SingularityReport};
+
+/// A request to the controller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Request {
+    /// Start a motion, replacing the active one. `id` comes back in its events.
+    Motion {
+        /// The caller's number for this motion.
+        id: u64,
+        /// The motion.
+        motion: Motion,
+    },
+    /// Stop now: the active motion ends and the arm holds still.
+    Stop,
+    /// Clear a fault and take the arm's present position as the reference.
+    ResetFault,
+    /// In simulated time: run this many seconds, as fast as possible.
+    Advance {
+        /// Simulated seconds to run.
+        secs: f64,
+    },
+    /// End the worker.
+    Shutdown,
+}
+
+/// Which kind of motion is active.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MotionKind {
+    /// None: the arm holds still.
+    #[default]
+    Idle,
+    /// A coincidence.
+    Coincide,
+    /// A joint move.
+    Joints,
+}
+
+/// The state of the last motion asked for.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum MotionState {
+    /// No motion was asked for yet.
+    #[default]
+    None,
+    /// Under way.
+    Running,
+    /// Reached its goal.
+    Done,
+    /// Could not go on.
+    Blocked(BlockReason),
+    /// Refused at the start.
+    Refused(Refusal),
+    /// Ended by a stop or replaced by another motion.
+    Stopped,
+}
+
+/// Why a motion was refused.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+pub enum Refusal {
+    /// The goal pose has no solution within the joint limits.
+    #[error("unreachable: {0}")]
+    Unreachable(IkError),
+    /// A joint target lies outside the joint's limits.
+    #[error(
+        "joint {joint} target {angle_deg:.1}° is outside its limits {min_deg:.0}…{max_deg:.0}°"
+    )]
+    JointTarget {
+        /// Joint number, 1 to 6.
+        joint: usize,
+        /// The target, degrees.
+        angle_deg: f64,
+        /// Lower limit, degrees.
+        min_deg: f64,
+        /// Upper limit, degrees.
+        max_deg: f64,
+    },
+    /// A number of the request is not finite, or a speed is outside (0, 100] %.
+    #[error("invalid {0}")]
+    Invalid(&'static str),
+    /// The controller is in fault; reset it first.
+    #[error("the controller is in fault")]
+    Faulted,
+}
+
+/// Why a motion stopped short of its goal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Error)]
+pub enum BlockReason {
+    /// A joint reached its limit.
+    #[error("blocked at the limit of joint {0}")]
+    JointLimit(usize),
+    /// The arm is at a singularity and cannot make progress.
+    #[error("blocked at the {} singularity", .0.name())]
+    Singularity(Singularity),
+    /// No progress for a while, for no reason the controller can name.
+    #[error("no progress")]
+    NoProgress,
+}
+
+/// A condition that stops the arm until it is reset.
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+pub enum Fault {
+    /// The arm is not where the reference is.
+    #[error("following error of {error_deg:.2}° on joint {joint}")]
+    FollowingError {
+        /// Joint number, 1 to 6.
+        joint: usize,
+        /// The error, degrees.
+        error_deg: f64,
+    },
+    /// The hardware reported a failure.
+    #[error("hardware: {0}")]
+    Hardware(HardwareError),
+    /// The controller's code panicked; the arm was stopped.
+    #[error("the controller panicked; the arm was stopped")]
+    Panicked,
+    /// The worker is gone.
+    #[error("the controller worker stopped")]
+    WorkerGone,
+}
+
+/// Something that happened in the controller, in order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Event {
+    /// A motion started.
+    Started(u64),
+    /// A motion reached its goal.
+    Done(u64),
+    /// A motion was refused.
+    Refused(u64, Refusal),
+    /// A motion could not go on.
+    Blocked(u64, BlockReason),
+    /// A motion was stopped or replaced.
+    Stopped(u64),
+    /// A fault stopped the arm.
+    Faulted(Fault),
+}
+
+/// The controller's state, as published after every execution tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Snapshot {
+    /// Execution ticks since start.
+    pub tick: u64,
+    /// Controller time since start, seconds.
+    pub time_secs: f64,
+    /// Joint angles from the encoders, radians.
+    pub joints: Joints,
+    /// The coordination level's joint reference, radians.
+    pub joints_reference: Joints,
+    /// The reference's joint rates, rad/s.
+    pub joint_rates: Joints,
+    /// The wrist point P, R0, metres.
+    pub wrist: Point3<f64>,
+    /// The active OT point (the last motion's guided point), R0, metres.
+    pub tool: Point3<f64>,
+    /// The active OT point in R_A, metres.
+    pub tool_in_ra: Vector3<f64>,
+    /// The attitude of R_A in R0.
+    pub rotation: UnitQuaternion<f64>,
+    /// Speed of the active OT point, m/s (from the encoders, over one strategy period).
+    pub tool_speed_m_s: f64,
+    /// The active motion's kind and number.
+    pub motion: MotionKind,
+    /// The caller's number of the last motion.
+    pub motion_id: u64,
+    /// What became of the last motion.
+    pub motion_state: MotionState,
+    /// Distances to the singularities (measured pose).
+    pub singularity: SingularityReport,
+    /// The inversion was damped during the last strategy period.
+    pub damped: bool,
+    /// A joint at its limit held the last strategy period's motion back (1 to 6).
+    pub limited_by: Option<usize>,
+    /// The fault that stopped the arm, if any.
+    pub fault: Option<Fault>,
+    /// Loop timing.
+    pub timing: TimingStats,
+}
+
+/// One row of the trajectory trace, at every strategy tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TraceSample {
+    /// Controller time, seconds.
+    pub time_secs: f64,
+    /// Joint angles from the encoders, radians.
+    pub joints: Joints,
+    /// The active OT point, R0, metres.
+    pub tool: Point3<f64>,
+    /// The attitude of R_A.
+    pub rotation: UnitQuaternion<f64>,
+}

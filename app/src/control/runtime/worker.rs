@@ -1,0 +1,221 @@
+//! The controller in a named worker thread. Requests arrive through a bounded channel and are
+//! taken at the start of a tick; the latest snapshot leaves through a triple buffer (no lock, no
+//! allocation); events and trace samples through bounded channels that drop rather than block.
+//! In real time the loop is fixed-rate (sleep to the next deadline, lateness measured); in
+//! simulated time it runs as fast as possible for the time it was asked to advance. A panic in
+//! the controller stops the drives and is published as a fault; the thread then only answers.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::mpsc::{Receiver, SyncSender, TryRecvError, TrySendError, sync_channel};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use super::{
+    Controller, ControllerPort, Event, Fault, PortError, Request, Snapshot, TimingStats,
+    TraceSample,
+};
+use crate::control::execution::JointHardware;
+use crate::control::periods::periods_in;
+
+/// How the worker's time runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Clock {
+    /// A fixed-rate loop on the wall clock.
+    RealTime,
+    /// As fast as possible, only for the time requested with [`Request::Advance`].
+    Simulated,
+}
+
+/// Capacity of the request queue.
+const REQUEST_CAPACITY: usize = 256;
+/// Capacity of the event queue.
+const EVENT_CAPACITY: usize = 1024;
+
+/// The handle to a controller running in its own thread.
+pub struct ControllerThread {
+    requests: SyncSender<Request>,
+    snapshots: triple_buffer::Output<Snapshot>,
+    events: Receiver<Event>,
+    trace: Receiver<TraceSample>,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl ControllerThread {
+    /// Starts `controller` in a thread named `teleassist-controller`; `trace_capacity` trace
+    /// samples are kept until read (0: none).
+    ///
+    /// # Errors
+    /// The operating system's error when the thread cannot be spawned.
+    pub fn spawn<H: JointHardware + 'static>(
+        controller: Controller<H>,
+        clock: Clock,
+        trace_capacity: usize,
+    ) -> std::io::Result<Self> {
+        let (requests, request_rx) = sync_channel(REQUEST_CAPACITY);
+        let (event_tx, events) = sync_channel(EVENT_CAPACITY);
+        let (trace_tx, trace) = sync_channel(trace_capacity);
+        let (input, snapshots) = triple_buffer::triple_buffer(&controller.snapshot());
+        let worker = Worker {
+            controller,
+            input,
+            requests: request_rx,
+            events: event_tx,
+            trace: trace_tx,
+        };
+        let thread = std::thread::Builder::new()
+            .name("teleassist-controller".to_owned())
+            .spawn(move || worker.run(clock))?;
+        Ok(Self {
+            requests,
+            snapshots,
+            events,
+            trace,
+            thread: Some(thread),
+        })
+    }
+
+    /// The trace samples recorded since the last call.
+    pub fn drain_trace(&mut self) -> Vec<TraceSample> {
+        self.trace.try_iter().collect()
+    }
+
+    /// Asks the worker to end and waits for it.
+    pub fn shutdown(mut self) {
+        self.stop_thread();
+    }
+
+    fn stop_thread(&mut self) {
+        let _ = self.requests.send(Request::Shutdown);
+        if let Some(thread) = self.thread.take() {
+            let _ = thread.join();
+        }
+    }
+}
+
+impl Drop for ControllerThread {
+    fn drop(&mut self) {
+        self.stop_thread();
+    }
+}
+
+impl ControllerPort for ControllerThread {
+    fn send(&mut self, request: Request) -> Result<(), PortError> {
+        self.requests.try_send(request).map_err(|e| match e {
+            TrySendError::Full(_) => PortError::Full,
+            TrySendError::Disconnected(_) => PortError::Disconnected,
+        })
+    }
+
+    fn latest(&mut self) -> Snapshot {
+        let mut snapshot = *self.snapshots.read();
+        let finished = self.thread.as_ref().is_none_or(JoinHandle::is_finished);
+        if finished && snapshot.fault.is_none() {
+            snapshot.fault = Some(Fault::WorkerGone);
+        }
+        snapshot
+    }
+
+    fn poll_event(&mut self) -> Option<Event> {
+        self.events.try_recv().ok()
+    }
+}
+
+struct Worker<H: JointHardware> {
+    controller: Controller<H>,
+    input: triple_buffer::Input<Snapshot>,
+    requests: Receiver<Request>,
+    events: SyncSender<Event>,
+    trace: SyncSender<TraceSample>,
+}
+
+impl<H: JointHardware> Worker<H> {
+    fn run(mut self, clock: Clock) {
+        let period = Duration::from_secs_f64(self.controller.config().execution_period_secs);
+        let mut timing = TimingStats::new(period.as_secs_f64());
+        let mut credit: u64 = 0;
+        let start = Instant::now();
+        let mut deadline = start;
+        loop {
+            // Requests: in simulated time with nothing to run, wait for one.
+            let mut next = if clock == Clock::Simulated && credit == 0 {
+                self.requests.recv().map_err(|_| TryRecvError::Disconnected)
+            } else {
+                self.requests.try_recv()
+            };
+            loop {
+                match next {
+                    Ok(Request::Shutdown) | Err(TryRecvError::Disconnected) => return,
+                    Ok(Request::Advance { secs }) => {
+                        credit += periods_in(secs, period.as_secs_f64());
+                    }
+                    Ok(request) => {
+                        if self.guarded(|c| c.handle(&request)).is_err() {
+                            return self.after_panic();
+                        }
+                    }
+                    Err(TryRecvError::Empty) => break,
+                }
+                next = self.requests.try_recv();
+            }
+            if clock == Clock::Simulated && credit == 0 {
+                self.publish(timing);
+                continue;
+            }
+            let woke = Instant::now();
+            let lateness = woke.saturating_duration_since(deadline);
+            let Ok(sample) = self.guarded(Controller::tick) else {
+                return self.after_panic();
+            };
+            if clock == Clock::RealTime {
+                timing.record(lateness, woke.elapsed());
+            }
+            if let Some(sample) = sample {
+                let _ = self.trace.try_send(sample);
+            }
+            self.publish(timing);
+            match clock {
+                Clock::Simulated => credit -= 1,
+                Clock::RealTime => {
+                    deadline += period;
+                    let now = Instant::now();
+                    if deadline > now {
+                        std::thread::sleep(deadline - now);
+                    } else if now - deadline > period * 10 {
+                        // Far behind (the machine was suspended, say): start afresh, not in a burst.
+                        deadline = now;
+                    }
+                }
+            }
+        }
+    }
+
+    fn guarded<T>(&mut self, f: impl FnOnce(&mut Controller<H>) -> T) -> Result<T, ()> {
+        catch_unwind(AssertUnwindSafe(|| f(&mut self.controller))).map_err(|_| ())
+    }
+
+    fn publish(&mut self, timing: TimingStats) {
+        self.controller.set_timing(timing);
+        for event in self.controller.drain_events() {
+            let _ = self.events.try_send(event);
+        }
+        self.input.write(self.controller.snapshot());
+    }
+
+    /// After a panic the controller's state is suspect: stop the drives, publish the fault, and
+    /// answer nothing but shutdown.
+    fn after_panic(mut self) {
+        let stopped = catch_unwind(AssertUnwindSafe(|| self.controller.fault(Fault::Panicked)));
+        let mut snapshot = self.controller.snapshot();
+        snapshot.fault = Some(Fault::Panicked);
+        if stopped.is_err() {
+            snapshot.motion = super::MotionKind::Idle;
+        }
+        self.input.write(snapshot);
+        let _ = self.events.try_send(Event::Faulted(Fault::Panicked));
+        while let Ok(request) = self.requests.recv() {
+            if request == Request::Shutdown {
+                return;
+            }
+        }
+    }
+}
