@@ -1,0 +1,126 @@
+//! The command line: `teleassist kin fk|ik` (kinematics as JSON) and `teleassist robot urdf`.
+//! [`run`] takes the arguments and the output streams, so that the tests drive it in-process.
+
+mod kin;
+mod pose_json;
+
+use std::ffi::OsString;
+use std::io::Write;
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+use crate::robot::data::RobotData;
+use crate::robot::{ArmModel, urdf};
+
+pub use pose_json::PoseJson;
+
+/// teleassist: assisted teleoperation of a six-axis manipulator (RV80, proxy geometry).
+#[derive(Debug, Parser)]
+#[command(name = "teleassist", version, about, long_about = None)]
+struct Cli {
+    /// The arm: a robot data file (.toml, like assets/rv80.toml) or a URDF (.urdf). Default: the
+    /// shipped RV80.
+    #[arg(long, global = true, value_name = "FILE")]
+    robot: Option<PathBuf>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Kinematics of the arm, as JSON on stdout (millimetres and degrees).
+    Kin {
+        #[command(subcommand)]
+        which: kin::Kin,
+    },
+    /// The arm model itself.
+    Robot {
+        #[command(subcommand)]
+        which: RobotCommand,
+    },
+}
+
+#[derive(Debug, Subcommand)]
+enum RobotCommand {
+    /// Print the URDF generated from the robot data (this is how assets/rv80.urdf is made).
+    Urdf,
+}
+
+/// Exit code of a usage error (bad arguments).
+pub const USAGE_ERROR: u8 = 2;
+/// Exit code of a failure (unreachable target, unreadable file, a failing script).
+pub const FAILURE: u8 = 1;
+
+/// Runs the command line with `args` (the program name first); returns the exit code.
+pub fn run(
+    args: impl IntoIterator<Item = OsString>,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> u8 {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { USAGE_ERROR } else { 0 };
+            let text = e.render().to_string();
+            let _ = if e.use_stderr() {
+                write!(err, "{text}")
+            } else {
+                write!(out, "{text}")
+            };
+            return code;
+        }
+    };
+    match execute(&cli, out) {
+        Ok(code) => code,
+        Err(failure) => {
+            let _ = writeln!(err, "teleassist: {failure:#}");
+            failure
+                .downcast_ref::<UsageError>()
+                .map_or(FAILURE, |_| USAGE_ERROR)
+        }
+    }
+}
+
+/// A mistake in the arguments found after parsing (e.g. an unreadable robot file).
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+struct UsageError(String);
+
+fn execute(cli: &Cli, out: &mut dyn Write) -> anyhow::Result<u8> {
+    let model = load_model(cli.robot.as_ref())?;
+    match &cli.command {
+        Command::Kin { which } => kin::run(which, &model, out),
+        Command::Robot {
+            which: RobotCommand::Urdf,
+        } => {
+            write!(out, "{}", urdf::to_urdf(&model))?;
+            Ok(0)
+        }
+    }
+}
+
+fn load_model(path: Option<&PathBuf>) -> anyhow::Result<ArmModel> {
+    let shipped = ArmModel::rv80()?;
+    let Some(path) = path else { return Ok(shipped) };
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| UsageError(format!("cannot read {}: {e}", path.display())))?;
+    let is_urdf = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
+    let model = if is_urdf {
+        urdf::from_urdf(&text, &shipped)
+    } else {
+        RobotData::parse(&text).and_then(|d| d.to_model())
+    };
+    model.map_err(|e| UsageError(format!("{}: {e}", path.display())).into())
+}
+
+/// Parses a finite number (clap's own f64 parser takes "nan" and "inf").
+fn finite(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err(format!("{text} is not a finite number")),
+        Err(_) => Err(format!("{text} is not a number")),
+    }
+}
