@@ -1,0 +1,61 @@
+//! Shared helpers of the integration tests: the shipped arm, a simulated controller, geometry.
+#![allow(clippy::missing_panics_doc, clippy::expect_used)] // test helpers: a failure is a test failure
+
+use nalgebra::{Point3, UnitQuaternion, Vector3};
+use teleassist::control::execution::SimulatedArm;
+use teleassist::control::runtime::{Controller, ControllerConfig, SteppedController};
+use teleassist::control::strategy::CoincideGoal;
+use teleassist::robot::{ArmModel, Joints};
+
+/// The shipped RV80.
+#[must_use]
+pub fn rv80() -> ArmModel {
+    ArmModel::rv80().expect("the shipped robot data loads")
+}
+
+/// A controller over a simulated arm at rest at `q`, in simulated time, recording its trace.
+#[must_use]
+pub fn simulated(model: &ArmModel, q: Joints) -> SteppedController<SimulatedArm> {
+    let arm = SimulatedArm::new(model, q);
+    let controller = Controller::new(model.clone(), ControllerConfig::default(), arm)
+        .expect("the default configuration runs");
+    SteppedController::new(controller, true)
+}
+
+/// A coincidence of the gripper centre with `target` at attitude `rotation`.
+#[must_use]
+pub fn coincide(
+    model: &ArmModel,
+    target: Point3<f64>,
+    rotation: UnitQuaternion<f64>,
+    speed: f64,
+) -> CoincideGoal {
+    CoincideGoal {
+        point_in_ra: model.gripper_centre_in_ra,
+        target,
+        rotation,
+        speed_fraction: speed,
+    }
+}
+
+/// Distance of `p` from the segment `a`–`b`.
+#[must_use]
+pub fn distance_to_segment(p: &Point3<f64>, a: &Point3<f64>, b: &Point3<f64>) -> f64 {
+    let ab: Vector3<f64> = b - a;
+    let t = ((p - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
+    (p - (a + ab * t)).norm()
+}
+
+/// Distance of `p` from the infinite line through `a` along `dir`.
+#[must_use]
+pub fn distance_to_line(p: &Point3<f64>, a: &Point3<f64>, dir: &Vector3<f64>) -> f64 {
+    let d = dir.normalize();
+    let v = p - a;
+    (v - d * d.dot(&v)).norm()
+}
+
+/// The angle between two attitudes, degrees.
+#[must_use]
+pub fn angle_between_deg(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
+    a.angle_to(b).to_degrees()
+}
