@@ -30,19 +30,10 @@ fn coincidence_is_straight_and_converges() {
         let rotation = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 30f64.to_radians())
             * start_rotation;
         let goal = coincide(&model, target, rotation, speed);
-        ctl.send(Request::Motion {
-            id: 1,
-            motion: Motion::Coincide(goal),
-        })
-        .unwrap();
+        ctl.send(Request::Motion { id: 1, motion: Motion::Coincide(goal) }).unwrap();
         let done = ctl.run_until(10.0, |s| s.motion_state == MotionState::Done);
         let end = ctl.latest();
-        assert!(
-            done,
-            "not done after 10 s at V {}: {:?}",
-            speed * 100.0,
-            end.motion_state
-        );
+        assert!(done, "not done after 10 s at V {}: {:?}", speed * 100.0, end.motion_state);
         let deviation = ctl
             .trace()
             .iter()
@@ -63,19 +54,9 @@ fn coincidence_is_straight_and_converges() {
             angle_between_deg(&end.rotation, &rotation)
         );
         assert!((end.tool - target).norm() < 1e-4, "final position error");
-        assert!(
-            angle_between_deg(&end.rotation, &rotation) < 0.05,
-            "final attitude error"
-        );
-        assert!(
-            deviation < 1e-3,
-            "path left the straight line by {:.3} mm",
-            deviation * 1e3
-        );
-        assert!(
-            peak_speed <= 1.5 * speed * 1.02,
-            "speed limit: {peak_speed}"
-        );
+        assert!(angle_between_deg(&end.rotation, &rotation) < 0.05, "final attitude error");
+        assert!(deviation < 1e-3, "path left the straight line by {:.3} mm", deviation * 1e3);
+        assert!(peak_speed <= 1.5 * speed * 1.02, "speed limit: {peak_speed}");
     }
 }
 
@@ -87,15 +68,8 @@ fn joint_move_arrives_on_every_joint_together() {
     target[0] = 40f64.to_radians();
     target[1] = 10f64.to_radians();
     target[3] = -60f64.to_radians();
-    let goal = JointGoal {
-        q: target,
-        speed_fraction: 0.5,
-    };
-    ctl.send(Request::Motion {
-        id: 7,
-        motion: Motion::Joints(goal),
-    })
-    .unwrap();
+    let goal = JointGoal { q: target, speed_fraction: 0.5 };
+    ctl.send(Request::Motion { id: 7, motion: Motion::Joints(goal) }).unwrap();
     let mut halfway = [f64::NAN; 6];
     let start = model.home;
     let done = ctl.run_until(20.0, |s| {
@@ -104,11 +78,7 @@ fn joint_move_arrives_on_every_joint_together() {
         if halfway[0].is_nan() && progress >= 0.5 {
             for i in 0..6 {
                 let span = target[i] - start[i];
-                halfway[i] = if span.abs() > 1e-9 {
-                    (s.joints[i] - start[i]) / span
-                } else {
-                    0.5
-                };
+                halfway[i] = if span.abs() > 1e-9 { (s.joints[i] - start[i]) / span } else { 0.5 };
             }
         }
         s.motion_state == MotionState::Done
@@ -116,10 +86,7 @@ fn joint_move_arrives_on_every_joint_together() {
     assert!(done);
     assert!((ctl.latest().joints - target).amax() < 0.01f64.to_radians());
     for f in halfway {
-        assert!(
-            (f - 0.5).abs() < 0.05,
-            "joints not synchronised: {halfway:?}"
-        );
+        assert!((f - 0.5).abs() < 0.05, "joints not synchronised: {halfway:?}");
     }
     assert_eq!(ctl.poll_event(), Some(Event::Started(7)));
     assert_eq!(ctl.poll_event(), Some(Event::Done(7)));
@@ -131,11 +98,7 @@ fn unreachable_target_is_refused_with_the_distance() {
     let mut ctl = simulated(&model, model.home);
     let rotation = ctl.latest().rotation;
     let goal = coincide(&model, Point3::new(3.5, 0.0, 1.0), rotation, 0.5);
-    ctl.send(Request::Motion {
-        id: 3,
-        motion: Motion::Coincide(goal),
-    })
-    .unwrap();
+    ctl.send(Request::Motion { id: 3, motion: Motion::Coincide(goal) }).unwrap();
     match ctl.poll_event() {
         Some(Event::Refused(3, Refusal::Unreachable(IkError::OutOfReach { by_mm }))) => {
             assert!(by_mm > 1000.0 && by_mm < 2000.0, "{by_mm}");
@@ -143,10 +106,7 @@ fn unreachable_target_is_refused_with_the_distance() {
         other => panic!("{other:?}"),
     }
     let snapshot = done_within(&mut ctl, 0.5);
-    assert!(
-        (snapshot.joints - model.home).amax() < 1e-4,
-        "a refused motion moved the arm"
-    );
+    assert!((snapshot.joints - model.home).amax() < 1e-4, "a refused motion moved the arm");
 }
 
 #[test]
@@ -157,17 +117,9 @@ fn joint_target_beyond_a_limit_is_refused_naming_the_joint() {
     q[2] = 80f64.to_radians();
     ctl.send(Request::Motion {
         id: 4,
-        motion: Motion::Joints(JointGoal {
-            q,
-            speed_fraction: 0.2,
-        }),
+        motion: Motion::Joints(JointGoal { q, speed_fraction: 0.2 }),
     })
     .unwrap();
-    let Some(Event::Refused(4, refusal)) = ctl.poll_event() else {
-        panic!("not refused")
-    };
-    assert_eq!(
-        refusal.to_string(),
-        "joint 3 target 80.0° is outside its limits -60…65°"
-    );
+    let Some(Event::Refused(4, refusal)) = ctl.poll_event() else { panic!("not refused") };
+    assert_eq!(refusal.to_string(), "joint 3 target 80.0° is outside its limits -60…65°");
 }

@@ -17,10 +17,10 @@ use teleassist_tests::{coincide, rv80, simulated};
 fn drive(
     model: &ArmModel,
     ctl: &mut SteppedController<SimulatedArm>,
-    motion: Motion,
+    motion: &Motion,
     max_secs: f64,
 ) -> (MotionState, bool) {
-    ctl.send(Request::Motion { id: 1, motion }).unwrap();
+    ctl.send(Request::Motion { id: 1, motion: *motion }).unwrap();
     let (min, max, speed) = (model.min_limits(), model.max_limits(), model.speed_limits());
     let mut told = false;
     for _ in 0..teleassist::control::periods::periods_in(max_secs, 0.005) {
@@ -29,21 +29,9 @@ fn drive(
         let arm = ctl.controller().hardware();
         let (q, v) = (arm.true_position(), arm.true_velocity());
         for i in 0..6 {
-            assert!(
-                q[i] >= min[i] && q[i] <= max[i],
-                "joint {} left its limits: {q}",
-                i + 1
-            );
-            assert!(
-                v[i].abs() <= speed[i] * (1.0 + 1e-9),
-                "joint {} too fast: {v}",
-                i + 1
-            );
-            assert!(
-                s.joint_rates[i].abs() <= speed[i],
-                "joint {} commanded too fast",
-                i + 1
-            );
+            assert!(q[i] >= min[i] && q[i] <= max[i], "joint {} left its limits: {q}", i + 1);
+            assert!(v[i].abs() <= speed[i] * (1.0 + 1e-9), "joint {} too fast: {v}", i + 1);
+            assert!(s.joint_rates[i].abs() <= speed[i], "joint {} commanded too fast", i + 1);
         }
         told |= s.damped || s.singularity.near.is_some();
         assert_eq!(s.fault, None);
@@ -68,11 +56,8 @@ fn through_the_wrist_singularity() {
     let mut ctl = start_at(&model, q_from);
     let centre = target * Point3::from(model.gripper_centre_in_ra);
     let goal = coincide(&model, centre, target.rotation, 1.0);
-    let (state, told) = drive(&model, &mut ctl, Motion::Coincide(goal), 20.0);
-    assert!(
-        matches!(state, MotionState::Done | MotionState::Blocked(_)),
-        "{state:?}"
-    );
+    let (state, told) = drive(&model, &mut ctl, &Motion::Coincide(goal), 20.0);
+    assert!(matches!(state, MotionState::Done | MotionState::Blocked(_)), "{state:?}");
     assert!(told, "the operator was not told of the wrist singularity");
     // And a turn demanding the lost direction right at the singularity.
     let q_at = Joints::from([0.0, 0.2, 0.1, 0.0, 0.5f64.to_radians(), 0.0]);
@@ -80,16 +65,9 @@ fn through_the_wrist_singularity() {
     let here = model.world_from_ra(&q_at);
     let turned = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.6) * here.rotation;
     let centre = here * Point3::from(model.gripper_centre_in_ra);
-    let (state, _) = drive(
-        &model,
-        &mut ctl,
-        Motion::Coincide(coincide(&model, centre, turned, 1.0)),
-        20.0,
-    );
-    assert!(
-        matches!(state, MotionState::Done | MotionState::Blocked(_)),
-        "{state:?}"
-    );
+    let (state, _) =
+        drive(&model, &mut ctl, &Motion::Coincide(coincide(&model, centre, turned, 1.0)), 20.0);
+    assert!(matches!(state, MotionState::Done | MotionState::Blocked(_)), "{state:?}");
 }
 
 #[test]
@@ -97,30 +75,15 @@ fn through_the_shoulder_singularity() {
     let model = rv80();
     let forward = UnitQuaternion::from_euler_angles(0.0, std::f64::consts::FRAC_PI_2, 0.0);
     let pose = |x: f64| Isometry3::from_parts(Translation3::new(x, 0.01, 1.9), forward);
-    let start = model
-        .inverse(&pose(0.4))
-        .unwrap()
-        .nearest_to(&model.home)
-        .unwrap()
-        .q;
+    let start = model.inverse(&pose(0.4)).unwrap().nearest_to(&model.home).unwrap().q;
     let mut ctl = start_at(&model, start);
     // A straight line for P that passes 10 mm from axis 1.
     let end = pose(-0.3);
     let centre = end * Point3::from(model.gripper_centre_in_ra);
-    let (state, told) = drive(
-        &model,
-        &mut ctl,
-        Motion::Coincide(coincide(&model, centre, forward, 1.0)),
-        30.0,
-    );
-    assert!(
-        matches!(state, MotionState::Done | MotionState::Blocked(_)),
-        "{state:?}"
-    );
-    assert!(
-        told,
-        "the operator was not told of the shoulder singularity"
-    );
+    let (state, told) =
+        drive(&model, &mut ctl, &Motion::Coincide(coincide(&model, centre, forward, 1.0)), 30.0);
+    assert!(matches!(state, MotionState::Done | MotionState::Blocked(_)), "{state:?}");
+    assert!(told, "the operator was not told of the shoulder singularity");
 }
 
 #[test]
@@ -131,11 +94,8 @@ fn toward_the_stretched_elbow() {
     let mut ctl = start_at(&model, model.home);
     let down = ctl.latest().rotation;
     let goal = coincide(&model, Point3::new(1.8, 0.0, 1.1), down, 1.0);
-    let (state, _) = drive(&model, &mut ctl, Motion::Coincide(goal), 30.0);
-    assert!(
-        matches!(state, MotionState::Done | MotionState::Blocked(_)),
-        "{state:?}"
-    );
+    let (state, _) = drive(&model, &mut ctl, &Motion::Coincide(goal), 30.0);
+    assert!(matches!(state, MotionState::Done | MotionState::Blocked(_)), "{state:?}");
     let s = ctl.latest();
     println!("elbow: {state:?}, margin {:.1}°", s.singularity.elbow_deg);
 }
@@ -152,20 +112,12 @@ fn a_straight_path_into_a_joint_limit_is_blocked_naming_the_joint() {
     let turned =
         here.rotation * UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 30f64.to_radians());
     let centre = here * Point3::from(model.gripper_centre_in_ra);
-    let (state, _) = drive(
-        &model,
-        &mut ctl,
-        Motion::Coincide(coincide(&model, centre, turned, 0.5)),
-        20.0,
-    );
+    let (state, _) =
+        drive(&model, &mut ctl, &Motion::Coincide(coincide(&model, centre, turned, 0.5)), 20.0);
     assert_eq!(state, MotionState::Blocked(BlockReason::JointLimit(6)));
     assert_eq!(state.to_string_reason(), "blocked at the limit of joint 6");
     let q6 = ctl.controller().hardware().true_position()[5];
-    assert!(
-        q6 <= model.joints[5].max_rad && q6 > 359f64.to_radians(),
-        "{}",
-        q6.to_degrees()
-    );
+    assert!(q6 <= model.joints[5].max_rad && q6 > 359f64.to_radians(), "{}", q6.to_degrees());
 }
 
 trait Reason {
@@ -200,11 +152,7 @@ fn a_fault_refuses_motions_until_reset() {
             if self.reads == 50 {
                 self.down = true;
             }
-            if self.down {
-                Err(HardwareError::Disconnected)
-            } else {
-                self.arm.read()
-            }
+            if self.down { Err(HardwareError::Disconnected) } else { self.arm.read() }
         }
         fn write(&mut self, command: &JointCommand) -> Result<(), HardwareError> {
             self.arm.write(command)
@@ -215,35 +163,21 @@ fn a_fault_refuses_motions_until_reset() {
     }
 
     let model = rv80();
-    let hardware = Flaky {
-        arm: SimulatedArm::new(&model, model.home),
-        reads: 0,
-        down: false,
-    };
+    let hardware = Flaky { arm: SimulatedArm::new(&model, model.home), reads: 0, down: false };
     let controller = Controller::new(model.clone(), ControllerConfig::default(), hardware).unwrap();
     let mut ctl = SteppedController::new(controller, false);
     let target = ctl.latest().tool + Vector3::new(0.0, 0.2, 0.0);
     let goal = coincide(&model, target, ctl.latest().rotation, 0.5);
-    ctl.send(Request::Motion {
-        id: 1,
-        motion: Motion::Coincide(goal),
-    })
-    .unwrap();
+    ctl.send(Request::Motion { id: 1, motion: Motion::Coincide(goal) }).unwrap();
     ctl.advance(1.0);
     let s = ctl.latest();
     assert_eq!(s.fault, Some(Fault::Hardware(HardwareError::Disconnected)));
     assert_eq!(s.motion_state, MotionState::Stopped);
     let events: Vec<Event> = std::iter::from_fn(|| ctl.poll_event()).collect();
     assert!(
-        events.contains(&Event::Faulted(Fault::Hardware(
-            HardwareError::Disconnected
-        ))),
+        events.contains(&Event::Faulted(Fault::Hardware(HardwareError::Disconnected))),
         "{events:?}"
     );
-    ctl.send(Request::Motion {
-        id: 2,
-        motion: Motion::Coincide(goal),
-    })
-    .unwrap();
+    ctl.send(Request::Motion { id: 2, motion: Motion::Coincide(goal) }).unwrap();
     assert_eq!(ctl.poll_event(), Some(Event::Refused(2, Refusal::Faulted)));
 }

@@ -48,24 +48,12 @@ fn dh_row(theta: f64, d: f64, a: f64, alpha: f64) -> M4 {
 
 /// Frames 0..6 of the DH chain; frame 4 is at P, frame 6 is the flange.
 fn reference_frames(q_deg: &[f64; 6]) -> Vec<M4> {
-    let mut t: M4 = [
-        [1.0, 0.0, 0.0, 0.0],
-        [0.0, 1.0, 0.0, 0.0],
-        [0.0, 0.0, 1.0, 0.0],
-        [0.0, 0.0, 0.0, 1.0],
-    ];
+    let mut t: M4 =
+        [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]];
     let mut frames = vec![t];
     for (row, q) in DH.iter().zip(q_deg) {
         let [d, a, alpha, offset] = *row;
-        t = mul(
-            &t,
-            &dh_row(
-                (q + offset).to_radians(),
-                d / 1000.0,
-                a / 1000.0,
-                alpha.to_radians(),
-            ),
-        );
+        t = mul(&t, &dh_row((q + offset).to_radians(), d / 1000.0, a / 1000.0, alpha.to_radians()));
         frames.push(t);
     }
     frames
@@ -87,10 +75,7 @@ fn check_against_reference(model: &ArmModel, q: &Joints) {
     for k in 0..3 {
         assert!((p[k] - frames[4][k][3]).abs() < 1e-9, "P at {q_deg:?}");
         for c in 0..4 {
-            assert!(
-                (flange[(k, c)] - frames[6][k][c]).abs() < 1e-9,
-                "flange at {q_deg:?}"
-            );
+            assert!((flange[(k, c)] - frames[6][k][c]).abs() < 1e-9, "flange at {q_deg:?}");
         }
     }
 }
@@ -99,11 +84,7 @@ fn check_against_reference(model: &ArmModel, q: &Joints) {
 fn forward_kinematics_matches_the_dh_table_of_robot_md() {
     let model = rv80();
     let home = model.forward(&model.home);
-    assert_relative_eq!(
-        home.wrist(),
-        Point3::new(1.080, 0.0, 1.720),
-        epsilon = 1e-12
-    );
+    assert_relative_eq!(home.wrist(), Point3::new(1.080, 0.0, 1.720), epsilon = 1e-12);
     let centre = home.point_in_world(&model.gripper_centre_in_ra);
     assert_relative_eq!(centre, Point3::new(1.080, 0.0, 1.460), epsilon = 1e-12);
     // Tool pointing down at home: R_A = TA01 (Z along −Z of R0, X along X of R0).
@@ -130,9 +111,7 @@ fn every_ik_solution_lands_on_the_target_and_the_source_is_among_them() {
     for _ in 0..1000 {
         let q = random_q(&model, &mut rng);
         let target = model.world_from_ra(&q);
-        let found = model
-            .inverse(&target)
-            .unwrap_or_else(|e| panic!("{q:?}: {e}"));
+        let found = model.inverse(&target).unwrap_or_else(|e| panic!("{q:?}: {e}"));
         for s in found.as_slice() {
             let back = model.world_from_ra(&s.q);
             assert!((back.translation.vector - target.translation.vector).norm() < 1e-9);
@@ -213,10 +192,7 @@ fn decoupled_inversion_equals_a_full_six_by_six_solve_away_from_singularity() {
         if damped {
             continue;
         }
-        assert!(
-            (rates - full).amax() < 1e-9 * (1.0 + full.amax()),
-            "{rates} vs {full}"
-        );
+        assert!((rates - full).amax() < 1e-9 * (1.0 + full.amax()), "{rates} vs {full}");
         checked += 1;
     }
 }

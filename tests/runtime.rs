@@ -20,16 +20,8 @@ fn motion() -> Request {
     let home = model.forward(&model.home);
     let start = home.point_in_world(&model.gripper_centre_in_ra);
     let rotation = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.3) * home.rotation();
-    let goal = coincide(
-        &model,
-        start + Vector3::new(-0.2, 0.25, -0.1),
-        rotation,
-        0.8,
-    );
-    Request::Motion {
-        id: 1,
-        motion: Motion::Coincide(goal),
-    }
+    let goal = coincide(&model, start + Vector3::new(-0.2, 0.25, -0.1), rotation, 0.8);
+    Request::Motion { id: 1, motion: Motion::Coincide(goal) }
 }
 
 fn controller() -> Controller<SimulatedArm> {
@@ -51,11 +43,7 @@ fn real_time_and_simulated_time_give_identical_trajectories() {
     let timing = thread.latest().timing;
     let from_thread = thread.drain_trace();
     let from_steps = simulated.trace();
-    assert!(
-        from_thread.len() >= 60,
-        "only {} samples in 1.7 s",
-        from_thread.len()
-    );
+    assert!(from_thread.len() >= 60, "only {} samples in 1.7 s", from_thread.len());
     let n = from_thread.len().min(from_steps.len());
     assert!(n >= 60);
     for (a, b) in from_thread[..n].iter().zip(&from_steps[..n]) {
@@ -86,11 +74,7 @@ fn simulated_clock_in_the_worker_runs_only_when_asked() {
         std::thread::sleep(Duration::from_millis(5));
     }
     std::thread::sleep(Duration::from_millis(50));
-    assert_eq!(
-        thread.latest().tick,
-        100,
-        "0.5 s is 100 ticks of 5 ms, no more"
-    );
+    assert_eq!(thread.latest().tick, 100, "0.5 s is 100 ticks of 5 ms, no more");
     assert_eq!(thread.poll_event(), Some(Event::Started(1)));
 }
 
@@ -117,10 +101,7 @@ impl JointHardware for BuggyDriver {
 #[test]
 fn a_panic_in_the_controller_becomes_a_fault_not_a_hang() {
     let model = rv80();
-    let driver = BuggyDriver {
-        arm: SimulatedArm::new(&model, model.home),
-        reads: 0,
-    };
+    let driver = BuggyDriver { arm: SimulatedArm::new(&model, model.home), reads: 0 };
     let mut real = Controller::new(model, ControllerConfig::default(), driver).unwrap();
     real.handle(&motion());
     let mut thread = ControllerThread::spawn(real, Clock::RealTime, 0).unwrap();
@@ -131,10 +112,7 @@ fn a_panic_in_the_controller_becomes_a_fault_not_a_hang() {
     let snapshot = thread.latest();
     assert_eq!(snapshot.fault, Some(Fault::Panicked));
     let events: Vec<Event> = std::iter::from_fn(|| thread.poll_event()).collect();
-    assert!(
-        events.contains(&Event::Faulted(Fault::Panicked)),
-        "{events:?}"
-    );
+    assert!(events.contains(&Event::Faulted(Fault::Panicked)), "{events:?}");
     // The handle still answers, and the worker ends when asked.
     assert!(thread.send(Request::Stop).is_ok());
     thread.shutdown();

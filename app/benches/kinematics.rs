@@ -97,64 +97,34 @@ fn control(c: &mut Criterion) {
         rotation: UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.4) * pose.rotation(),
         speed_fraction: 0.5,
     };
-    let envelopes = [
-        Envelope {
-            max_speed: 0.75,
-            accel: 3.0,
-        },
-        Envelope {
-            max_speed: 1.0,
-            accel: 4.0,
-        },
-    ];
-    c.bench_function(
-        "strategy+coordination tick (law, ramp, one inversion)",
-        |b| {
-            let mut ramp = Ramp::default();
-            b.iter(|| {
-                let pose = model.forward(black_box(&q));
-                let t = coincidence_twist(&goal, &pose, 5.0);
-                let s = ramp.scale(
-                    [t.linear.norm(), t.angular.norm()],
-                    [0.4, 0.4],
-                    envelopes,
-                    5.0,
-                    0.02,
-                );
-                let a = pose.point_in_world(&goal.point_in_ra);
-                decoupled_rates(&pose, &a, &(t.linear * s), &(t.angular * s), &inversion)
-            });
-        },
-    );
+    let envelopes =
+        [Envelope { max_speed: 0.75, accel: 3.0 }, Envelope { max_speed: 1.0, accel: 4.0 }];
+    c.bench_function("strategy+coordination tick (law, ramp, one inversion)", |b| {
+        let mut ramp = Ramp::default();
+        b.iter(|| {
+            let pose = model.forward(black_box(&q));
+            let t = coincidence_twist(&goal, &pose, 5.0);
+            let s =
+                ramp.scale([t.linear.norm(), t.angular.norm()], [0.4, 0.4], envelopes, 5.0, 0.02);
+            let a = pose.point_in_world(&goal.point_in_ra);
+            decoupled_rates(&pose, &a, &(t.linear * s), &(t.angular * s), &inversion)
+        });
+    });
     // The same plus the reference integrated over the whole 20 ms strategy period at 1 ms.
-    c.bench_function(
-        "strategy period (tick + 20 ms reference at 1 ms substeps)",
-        |b| {
-            let mut coordination = Coordination::new(&model, q, 0.001, 0.02, inversion);
-            let mut ramp = Ramp::default();
-            b.iter(|| {
-                coordination.reset(q);
-                let pose = model.forward(&coordination.reference());
-                let t = coincidence_twist(&goal, &pose, 5.0);
-                let s = ramp.scale(
-                    [t.linear.norm(), t.angular.norm()],
-                    [0.4, 0.4],
-                    envelopes,
-                    5.0,
-                    0.02,
-                );
-                let twist = Twist {
-                    linear: t.linear * s,
-                    angular: t.angular * s,
-                };
-                coordination.set_setpoint(Setpoint::Twist {
-                    twist,
-                    point_in_ra: goal.point_in_ra,
-                });
-                coordination.advance(&model, 0.02)
-            });
-        },
-    );
+    c.bench_function("strategy period (tick + 20 ms reference at 1 ms substeps)", |b| {
+        let mut coordination = Coordination::new(&model, q, 0.001, 0.02, inversion);
+        let mut ramp = Ramp::default();
+        b.iter(|| {
+            coordination.reset(q);
+            let pose = model.forward(&coordination.reference());
+            let t = coincidence_twist(&goal, &pose, 5.0);
+            let s =
+                ramp.scale([t.linear.norm(), t.angular.norm()], [0.4, 0.4], envelopes, 5.0, 0.02);
+            let twist = Twist { linear: t.linear * s, angular: t.angular * s };
+            coordination.set_setpoint(Setpoint::Twist { twist, point_in_ra: goal.point_in_ra });
+            coordination.advance(&model, 0.02)
+        });
+    });
 }
 
 fn inverse_kinematics(c: &mut Criterion) {
@@ -162,14 +132,10 @@ fn inverse_kinematics(c: &mut Criterion) {
     let configurations = random_configurations(&model, TARGETS);
     // Inverse kinematics on the same targets: ours (every solution, closed form) against k's
     // Jacobian solver started from home (one solution, iterative).
-    let targets_ra: Vec<Isometry3<f64>> = configurations
-        .iter()
-        .map(|q| model.world_from_ra(q))
-        .collect();
-    let targets_link6: Vec<k::Isometry3<f64>> = configurations
-        .iter()
-        .map(|q| to_k(&model.forward(q).world_from_link[5]))
-        .collect();
+    let targets_ra: Vec<Isometry3<f64>> =
+        configurations.iter().map(|q| model.world_from_ra(q)).collect();
+    let targets_link6: Vec<k::Isometry3<f64>> =
+        configurations.iter().map(|q| to_k(&model.forward(q).world_from_link[5])).collect();
     let solver = IkSolver::new(&model).unwrap();
     let mut i = 0;
     c.bench_function("closed-form IK (all solutions)", |b| {

@@ -6,4 +6,5 @@ pub mod coordination;
 pub mod execution;
 pub mod periods;
 pub mod runtime;
+pub mod sticks;
 pub mod strategy;

@@ -52,17 +52,9 @@ impl Angles1 {
         if m[(2, 0)].abs() > 1.0 - 1e-12 {
             // Gimbal lock: only ψ − φ·sign(θ) is defined; put it all in ψ.
             let psi = (-m[(0, 1)]).atan2(m[(1, 1)]);
-            return Self {
-                psi,
-                theta,
-                phi: 0.0,
-            };
+            return Self { psi, theta, phi: 0.0 };
         }
-        Self {
-            psi: m[(1, 0)].atan2(m[(0, 0)]),
-            theta,
-            phi: m[(2, 1)].atan2(m[(2, 2)]),
-        }
+        Self { psi: m[(1, 0)].atan2(m[(0, 0)]), theta, phi: m[(2, 1)].atan2(m[(2, 2)]) }
     }
 
     /// Whether system 2 should be shown beside system 1.
@@ -89,17 +81,9 @@ impl Angles2 {
         let beta = m[(2, 1)].clamp(-1.0, 1.0).asin();
         if m[(2, 1)].abs() > 1.0 - 1e-12 {
             let alpha = m[(1, 0)].atan2(m[(0, 0)]);
-            return Self {
-                alpha,
-                beta,
-                gamma: 0.0,
-            };
+            return Self { alpha, beta, gamma: 0.0 };
         }
-        Self {
-            alpha: (-m[(0, 1)]).atan2(m[(1, 1)]),
-            beta,
-            gamma: (-m[(2, 0)]).atan2(m[(2, 2)]),
-        }
+        Self { alpha: (-m[(0, 1)]).atan2(m[(1, 1)]), beta, gamma: (-m[(2, 0)]).atan2(m[(2, 2)]) }
     }
 }
 
@@ -111,43 +95,21 @@ mod tests {
     #[test]
     fn both_systems_round_trip_away_from_their_singularities() {
         for (a, b, c) in [(0.3, -0.5, 2.0), (-2.9, 1.2, -0.1), (1.0, -1.5, 3.0)] {
-            let r = Angles1 {
-                psi: a,
-                theta: b,
-                phi: c,
-            }
-            .to_rotation();
+            let r = Angles1 { psi: a, theta: b, phi: c }.to_rotation();
             let back = Angles1::from_rotation(&r);
             assert_relative_eq!(back.to_rotation(), r, epsilon = 1e-12);
-            let r2 = Angles2 {
-                alpha: a,
-                beta: b,
-                gamma: c,
-            }
-            .to_rotation();
-            assert_relative_eq!(
-                Angles2::from_rotation(&r2).to_rotation(),
-                r2,
-                epsilon = 1e-12
-            );
+            let r2 = Angles2 { alpha: a, beta: b, gamma: c }.to_rotation();
+            assert_relative_eq!(Angles2::from_rotation(&r2).to_rotation(), r2, epsilon = 1e-12);
         }
     }
 
     #[test]
     fn system_1_at_gimbal_lock_keeps_the_rotation() {
-        let r = Angles1 {
-            psi: 0.4,
-            theta: std::f64::consts::FRAC_PI_2,
-            phi: -0.3,
-        }
-        .to_rotation();
+        let r = Angles1 { psi: 0.4, theta: std::f64::consts::FRAC_PI_2, phi: -0.3 }.to_rotation();
         let back = Angles1::from_rotation(&r);
         assert_relative_eq!(back.to_rotation(), r, epsilon = 1e-9);
         let second = Angles2::from_rotation(&r);
-        assert!(
-            second.beta.abs() < 1.0,
-            "system 2 is regular there: {second:?}"
-        );
+        assert!(second.beta.abs() < 1.0, "system 2 is regular there: {second:?}");
         assert_relative_eq!(second.to_rotation(), r, epsilon = 1e-12);
     }
 

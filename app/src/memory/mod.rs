@@ -1,4 +1,18 @@
-//! The memory of space (paper, part 2): points and trihedra of R0 and of the end effector. For now
-//! the two angle systems in which trihedra are shown and entered.
+//! The memory of space (paper, part 2, I–II): four numbered tables of points and trihedra, of R0
+//! (MA, TA) and of the end effector (MP, TP), with their characteristic elements at start, the
+//! active OT point and the speed; the two angle systems in which trihedra are shown and entered;
+//! the file they are saved to.
+//!
+//! Points are kept in millimetres, as the operator enters and reads them (150 stays 150, and a
+//! save and load gives back the same bits); the controller gets metres. Trihedra are unit
+//! quaternions: exact whatever system displays them.
 
 pub mod angles;
+mod error;
+pub mod file;
+mod space;
+mod table;
+
+pub use error::MemoryError;
+pub use space::{SpaceMemory, TableKind};
+pub use table::{MAX_ELEMENTS, Table};

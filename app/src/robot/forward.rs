@@ -70,12 +70,7 @@ impl ArmModel {
         let wrist = frame * self.wrist_in_link6;
         let world_from_ra =
             Isometry3::from_parts(Translation3::from(wrist.coords), world_from_flange.rotation);
-        ArmPose {
-            world_from_link,
-            world_from_flange,
-            world_from_ra,
-            axes,
-        }
+        ArmPose { world_from_link, world_from_flange, world_from_ra, axes }
     }
 
     /// The pose of R_A in R0.

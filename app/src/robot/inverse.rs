@@ -81,10 +81,7 @@ impl IkSolutions {
     }
 
     fn push(&mut self, q: Joints) {
-        let duplicate = self
-            .as_slice()
-            .iter()
-            .any(|s| (s.q - q).amax() < SAME_SOLUTION);
+        let duplicate = self.as_slice().iter().any(|s| (s.q - q).amax() < SAME_SOLUTION);
         if !duplicate && self.len < self.items.len() {
             self.items[self.len] = IkSolution { q };
             self.len += 1;
@@ -160,10 +157,7 @@ impl IkSolver {
     pub fn solve(&self, world_from_ra: &Isometry3<f64>) -> Result<IkSolutions, IkError> {
         let target_p = Point3::from(world_from_ra.translation.vector);
         let r_target = world_from_ra.rotation;
-        let mut found = IkSolutions {
-            items: [IkSolution { q: Joints::zeros() }; 8],
-            len: 0,
-        };
+        let mut found = IkSolutions { items: [IkSolution { q: Joints::zeros() }; 8], len: 0 };
         let mut nearest_miss: Option<(f64, IkError)> = None;
         let arms = self.position_solutions(&target_p)?;
         for &(q1, q2, q3) in arms.as_slice() {
@@ -217,11 +211,7 @@ impl IkSolver {
             let reach = w.norm();
             let cos = (reach * reach - la * la - lb * lb) / (2.0 * la * lb);
             if !(-1.0..=1.0).contains(&cos) {
-                let excess = if cos > 1.0 {
-                    reach - (la + lb)
-                } else {
-                    (la - lb).abs() - reach
-                };
+                let excess = if cos > 1.0 { reach - (la + lb) } else { (la - lb).abs() - reach };
                 least_excess = least_excess.min(excess);
                 continue;
             }
@@ -237,9 +227,7 @@ impl IkSolver {
             }
         }
         if arms.len == 0 {
-            return Err(IkError::OutOfReach {
-                by_mm: least_excess * 1e3,
-            });
+            return Err(IkError::OutOfReach { by_mm: least_excess * 1e3 });
         }
         Ok(arms)
     }
@@ -342,20 +330,12 @@ fn rotate_2d(v: &Vector2<f64>, angle: f64) -> Vector2<f64> {
 /// Wraps an angle into (−π, π].
 fn wrap(angle: f64) -> f64 {
     let a = angle.rem_euclid(std::f64::consts::TAU);
-    if a > std::f64::consts::PI {
-        a - std::f64::consts::TAU
-    } else {
-        a
-    }
+    if a > std::f64::consts::PI { a - std::f64::consts::TAU } else { a }
 }
 
 /// Some unit vector perpendicular to `w`.
 fn perpendicular(w: &Unit<Vector3<f64>>) -> Vector3<f64> {
-    let helper = if w.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
+    let helper = if w.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
     w.cross(&helper).normalize()
 }
 

@@ -103,37 +103,16 @@ impl ArmModel {
     /// empty or inverted joint range or a non-positive speed, [`RobotError::NoWristPoint`] when
     /// axes 4, 5 and 6 do not meet.
     pub fn new(parts: ArmParts) -> Result<Self, RobotError> {
-        let ArmParts {
-            name,
-            joints,
-            link6_from_flange,
-            gripper_centre_in_ra,
-            home,
-            servo,
-            motion,
-        } = parts;
+        let ArmParts { name, joints, link6_from_flange, gripper_centre_in_ra, home, servo, motion } =
+            parts;
         let found = joints.len();
-        let joints: [Joint; 6] = joints
-            .try_into()
-            .map_err(|_| RobotError::JointCount { found })?;
+        let joints: [Joint; 6] = joints.try_into().map_err(|_| RobotError::JointCount { found })?;
         for joint in &joints {
-            check(
-                &format!("{} range", joint.name),
-                "positive",
-                joint.max_rad - joint.min_rad,
-            )?;
-            check(
-                &format!("{} speed", joint.name),
-                "positive",
-                joint.max_speed_rad_s,
-            )?;
+            check(&format!("{} range", joint.name), "positive", joint.max_rad - joint.min_rad)?;
+            check(&format!("{} speed", joint.name), "positive", joint.max_speed_rad_s)?;
         }
         check("servo lag", "positive", servo.lag_secs)?;
-        check(
-            "encoder resolution",
-            "positive",
-            servo.encoder_resolution_rad,
-        )?;
+        check("encoder resolution", "positive", servo.encoder_resolution_rad)?;
         for a in &servo.accel_rad_s2 {
             check("joint acceleration", "positive", *a)?;
         }
@@ -188,9 +167,8 @@ impl ArmModel {
     /// an axis passes farther than a micrometre from it.
     fn find_wrist_point(&self) -> Result<Point3<f64>, RobotError> {
         let pose = self.forward(&Joints::zeros());
-        let lines: Vec<(Point3<f64>, Vector3<f64>)> = (3..6)
-            .map(|i| (pose.joint_origin(i), pose.joint_axis(i)))
-            .collect();
+        let lines: Vec<(Point3<f64>, Vector3<f64>)> =
+            (3..6).map(|i| (pose.joint_origin(i), pose.joint_axis(i))).collect();
         // Minimise Σ |(I − u uᵀ)(x − p)|²: Σ (I − u uᵀ) x = Σ (I − u uᵀ) p.
         let mut a = nalgebra::Matrix3::zeros();
         let mut b = Vector3::zeros();
@@ -199,9 +177,7 @@ impl ArmModel {
             a += m;
             b += m * p.coords;
         }
-        let no_point = RobotError::NoWristPoint {
-            gap_mm: f64::INFINITY,
-        };
+        let no_point = RobotError::NoWristPoint { gap_mm: f64::INFINITY };
         let x = a.try_inverse().ok_or(no_point)? * b;
         let gap = lines
             .iter()
@@ -211,9 +187,7 @@ impl ArmModel {
             })
             .fold(0.0, f64::max);
         if gap > WRIST_TOLERANCE_M {
-            return Err(RobotError::NoWristPoint {
-                gap_mm: gap * 1000.0,
-            });
+            return Err(RobotError::NoWristPoint { gap_mm: gap * 1000.0 });
         }
         let world_from_link6 = pose.world_from_link[5];
         Ok(world_from_link6.inverse_transform_point(&Point3::from(x)))
@@ -224,11 +198,7 @@ fn check(what: &str, expected: &'static str, value: f64) -> Result<(), RobotErro
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(RobotError::BadValue {
-            what: what.to_owned(),
-            expected,
-            value,
-        })
+        Err(RobotError::BadValue { what: what.to_owned(), expected, value })
     }
 }
 

@@ -79,12 +79,7 @@ impl ArmPose {
             .filter(|(_, r)| *r < 1.0)
             .min_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(s, _)| *s);
-        SingularityReport {
-            shoulder_mm,
-            elbow_deg,
-            wrist_deg,
-            near,
-        }
+        SingularityReport { shoulder_mm, elbow_deg, wrist_deg, near }
     }
 }
 

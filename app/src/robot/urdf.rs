@@ -10,16 +10,8 @@ use super::model::{ArmParts, Joint, MotionLimits, ServoModel, isometry_xyz_rpy};
 use super::{ArmModel, Joints, RobotError};
 
 /// Names of the links the generated URDF uses, base to flange; the meshes carry the same names.
-pub const LINK_NAMES: [&str; 8] = [
-    "base_link",
-    "link_1",
-    "link_2",
-    "link_3",
-    "link_4",
-    "link_5",
-    "link_6",
-    "flange",
-];
+pub const LINK_NAMES: [&str; 8] =
+    ["base_link", "link_1", "link_2", "link_3", "link_4", "link_5", "link_6", "flange"];
 
 /// Writes the URDF of an arm model: a revolute joint per chain joint, then a fixed joint to the
 /// flange and one to the gripper centre (`tcp`).
@@ -42,13 +34,7 @@ pub fn to_urdf(model: &ArmModel) -> String {
         let _ = writeln!(out, "    <parent link=\"{}\"/>", LINK_NAMES[i]);
         let _ = writeln!(out, "    <child link=\"{}\"/>", LINK_NAMES[i + 1]);
         let a = joint.axis;
-        let _ = writeln!(
-            out,
-            "    <axis xyz=\"{} {} {}\"/>",
-            num(a.x),
-            num(a.y),
-            num(a.z)
-        );
+        let _ = writeln!(out, "    <axis xyz=\"{} {} {}\"/>", num(a.x), num(a.y), num(a.z));
         let _ = writeln!(
             out,
             "    <limit lower=\"{}\" upper=\"{}\" velocity=\"{}\" effort=\"0\"/>",
@@ -60,21 +46,14 @@ pub fn to_urdf(model: &ArmModel) -> String {
     }
     let _ = writeln!(out, "  <joint name=\"flange_joint\" type=\"fixed\">");
     write_origin(&mut out, &model.link6_from_flange);
-    let _ = writeln!(
-        out,
-        "    <parent link=\"link_6\"/>\n    <child link=\"flange\"/>\n  </joint>"
-    );
+    let _ =
+        writeln!(out, "    <parent link=\"link_6\"/>\n    <child link=\"flange\"/>\n  </joint>");
     // The gripper centre is given in R_A (origin P); in the flange frame it is shifted by −PF.
-    let p_in_flange = model
-        .link6_from_flange
-        .inverse_transform_point(&model.wrist_in_link6);
+    let p_in_flange = model.link6_from_flange.inverse_transform_point(&model.wrist_in_link6);
     let tcp = p_in_flange.coords + model.gripper_centre_in_ra;
     let _ = writeln!(out, "  <joint name=\"tcp_joint\" type=\"fixed\">");
     write_origin(&mut out, &Isometry3::translation(tcp.x, tcp.y, tcp.z));
-    let _ = writeln!(
-        out,
-        "    <parent link=\"flange\"/>\n    <child link=\"tcp\"/>\n  </joint>"
-    );
+    let _ = writeln!(out, "    <parent link=\"flange\"/>\n    <child link=\"tcp\"/>\n  </joint>");
     let _ = writeln!(out, "</robot>");
     out
 }
@@ -97,11 +76,7 @@ fn write_origin(out: &mut String, iso: &Isometry3<f64>) {
 /// A number with enough digits to round-trip to 1e-12, without "-0".
 fn num(v: f64) -> String {
     let rounded = (v * 1e12).round() / 1e12;
-    if rounded == 0.0 {
-        "0".to_owned()
-    } else {
-        format!("{rounded}")
-    }
+    if rounded == 0.0 { "0".to_owned() } else { format!("{rounded}") }
 }
 
 /// Loads an arm from URDF text: the chain of revolute joints from the root link, six of them;
@@ -124,20 +99,14 @@ pub fn from_urdf(text: &str, defaults: &ArmModel) -> Result<ArmModel, RobotError
         .filter(|name| !children.contains(name))
         .collect();
     let [root] = roots.as_slice() else {
-        return Err(chain_error(format!(
-            "expected one root link, found {}",
-            roots.len()
-        )));
+        return Err(chain_error(format!("expected one root link, found {}", roots.len())));
     };
     let mut link = (*root).to_owned();
     let mut joints = Vec::new();
     let mut flange = Isometry3::identity();
     loop {
-        let next: Vec<&urdf_rs::Joint> = robot
-            .joints
-            .iter()
-            .filter(|j| j.parent.link == link)
-            .collect();
+        let next: Vec<&urdf_rs::Joint> =
+            robot.joints.iter().filter(|j| j.parent.link == link).collect();
         let joint = match next.as_slice() {
             [] => break,
             [one] => *one,

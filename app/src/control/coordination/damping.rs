@@ -47,9 +47,7 @@ pub fn damped_solve(m: &Matrix3<f64>, b: &Vector3<f64>, damping: &Damping) -> (V
     let lambda_sq = damping.max_lambda.powi(2) * (1.0 - ratio * ratio);
     let mt = m.transpose();
     let normal = mt * m + Matrix3::identity() * lambda_sq.max(1e-12);
-    let x = normal
-        .try_inverse()
-        .map_or_else(Vector3::zeros, |inv| inv * (mt * b));
+    let x = normal.try_inverse().map_or_else(Vector3::zeros, |inv| inv * (mt * b));
     (x, true)
 }
 
@@ -71,10 +69,7 @@ mod tests {
     #[test]
     fn damped_solution_stays_bounded_at_a_singularity() {
         let singular = Matrix3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0);
-        let damping = Damping {
-            threshold: 0.1,
-            max_lambda: 0.1,
-        };
+        let damping = Damping { threshold: 0.1, max_lambda: 0.1 };
         let (x, damped) = damped_solve(&singular, &Vector3::new(1.0, 1.0, 1.0), &damping);
         assert!(damped);
         assert!(x.norm() < 2.0, "{x}");

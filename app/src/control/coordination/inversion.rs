@@ -20,14 +20,8 @@ pub struct Inversion {
 impl Default for Inversion {
     fn default() -> Self {
         Self {
-            arm: Damping {
-                threshold: 0.05,
-                max_lambda: 0.05,
-            },
-            wrist: Damping {
-                threshold: 0.10,
-                max_lambda: 0.10,
-            },
+            arm: Damping { threshold: 0.05, max_lambda: 0.05 },
+            wrist: Damping { threshold: 0.10, max_lambda: 0.10 },
         }
     }
 }
@@ -66,8 +60,5 @@ pub fn block_conditioning(pose: &ArmPose) -> (f64, f64) {
     let p = pose.wrist();
     let arm = Matrix3::from_fn(|r, c| pose.joint_axis(c).cross(&(p - pose.joint_origin(c)))[r]);
     let wrist = Matrix3::from_fn(|r, c| pose.joint_axis(c + 3)[r]);
-    (
-        smallest_singular_value(&arm),
-        smallest_singular_value(&wrist),
-    )
+    (smallest_singular_value(&arm), smallest_singular_value(&wrist))
 }

@@ -14,11 +14,7 @@ pub const SOFT_LIMIT_MARGIN_RAD: f64 = 0.003_490_658_503_988_659;
 /// The factor in (0, 1] that brings every |q̇ᵢ| within its limit.
 #[must_use]
 pub fn speed_limit_scale(rates: &Joints, limits: &Joints) -> f64 {
-    let worst = rates
-        .iter()
-        .zip(limits.iter())
-        .map(|(r, l)| r.abs() / l)
-        .fold(0.0, f64::max);
+    let worst = rates.iter().zip(limits.iter()).map(|(r, l)| r.abs() / l).fold(0.0, f64::max);
     if worst > 1.0 { 1.0 / worst } else { 1.0 }
 }
 
@@ -27,16 +23,8 @@ pub fn speed_limit_scale(rates: &Joints, limits: &Joints) -> f64 {
 #[must_use]
 pub fn accel_limited(previous: &Joints, wanted: &Joints, accel: &Joints, h: f64) -> Joints {
     let change = wanted - previous;
-    let worst = change
-        .iter()
-        .zip(accel.iter())
-        .map(|(c, a)| c.abs() / (a * h))
-        .fold(0.0, f64::max);
-    if worst > 1.0 {
-        previous + change / worst
-    } else {
-        *wanted
-    }
+    let worst = change.iter().zip(accel.iter()).map(|(c, a)| c.abs() / (a * h)).fold(0.0, f64::max);
+    if worst > 1.0 { previous + change / worst } else { *wanted }
 }
 
 /// The factor in [0, 1] that keeps the reference braking toward, and stopping at, the soft
@@ -88,10 +76,7 @@ mod tests {
         let previous = Joints::zeros();
         let wanted = Joints::from([2.0, 1.0, 0.0, 0.0, 0.0, 0.0]);
         let got = accel_limited(&previous, &wanted, &Joints::repeat(10.0), 0.01);
-        assert!(
-            (got[0] - 0.1).abs() < 1e-12 && (got[1] - 0.05).abs() < 1e-12,
-            "{got}"
-        );
+        assert!((got[0] - 0.1).abs() < 1e-12 && (got[1] - 0.05).abs() < 1e-12, "{got}");
     }
 
     #[test]
@@ -103,19 +88,10 @@ mod tests {
         q[3] = 0.9;
         let (s, j) = position_limit_scale(&q, &rates, 0.001, (&min, &max), &accel);
         let room: f64 = 0.1 - SOFT_LIMIT_MARGIN_RAD;
-        assert!(
-            (s * 2.0 - (2.0 * 5.0 * room).sqrt()).abs() < 1e-9,
-            "braking curve: {s}"
-        );
+        assert!((s * 2.0 - (2.0 * 5.0 * room).sqrt()).abs() < 1e-9, "braking curve: {s}");
         assert_eq!(j, Some(3));
         q[3] = 1.0 - SOFT_LIMIT_MARGIN_RAD;
-        assert_eq!(
-            position_limit_scale(&q, &rates, 0.001, (&min, &max), &accel),
-            (0.0, Some(3))
-        );
-        assert_eq!(
-            position_limit_scale(&q, &(-rates), 0.001, (&min, &max), &accel),
-            (1.0, None)
-        );
+        assert_eq!(position_limit_scale(&q, &rates, 0.001, (&min, &max), &accel), (0.0, Some(3)));
+        assert_eq!(position_limit_scale(&q, &(-rates), 0.001, (&min, &max), &accel), (1.0, None));
     }
 }

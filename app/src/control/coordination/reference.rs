@@ -131,19 +131,15 @@ impl Coordination {
             1.0
         };
         match (self.from, self.to) {
-            (
+            (Setpoint::Twist { twist: a, point_in_ra }, Setpoint::Twist { twist: b, .. }) => {
                 Setpoint::Twist {
-                    twist: a,
+                    twist: Twist {
+                        linear: a.linear + (b.linear - a.linear) * f,
+                        angular: a.angular + (b.angular - a.angular) * f,
+                    },
                     point_in_ra,
-                },
-                Setpoint::Twist { twist: b, .. },
-            ) => Setpoint::Twist {
-                twist: Twist {
-                    linear: a.linear + (b.linear - a.linear) * f,
-                    angular: a.angular + (b.angular - a.angular) * f,
-                },
-                point_in_ra,
-            },
+                }
+            }
             (Setpoint::JointRates(a), Setpoint::JointRates(b)) => {
                 Setpoint::JointRates(a + (b - a) * f)
             }
@@ -167,10 +163,7 @@ impl Coordination {
     pub fn advance(&mut self, model: &ArmModel, dt_secs: f64) -> CoordinationReport {
         let steps = crate::control::periods::periods_in(dt_secs, self.substep_secs).max(1);
         let h = dt_secs / steps as f64;
-        let mut report = CoordinationReport {
-            speed_scale: 1.0,
-            ..CoordinationReport::default()
-        };
+        let mut report = CoordinationReport { speed_scale: 1.0, ..CoordinationReport::default() };
         for _ in 0..steps {
             self.blended_secs += h;
             let mut rate = match &self.current() {

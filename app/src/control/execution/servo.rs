@@ -63,9 +63,6 @@ impl JointServo {
             velocity[i] = velocity[i].clamp(-self.speed_limits[i], self.speed_limits[i]);
         }
         let worst = error.iamax();
-        ServoOutput {
-            command: JointCommand { velocity },
-            worst_error: (worst, error[worst].abs()),
-        }
+        ServoOutput { command: JointCommand { velocity }, worst_error: (worst, error[worst].abs()) }
     }
 }

@@ -60,10 +60,7 @@ impl JointHardware for SimulatedArm {
         if let Some(joint) = self.hard_stop {
             return Err(HardwareError::HardStop { joint });
         }
-        Ok(JointReading {
-            position: self.quantise(&self.position),
-            velocity: self.velocity,
-        })
+        Ok(JointReading { position: self.quantise(&self.position), velocity: self.velocity })
     }
 
     fn write(&mut self, command: &JointCommand) -> Result<(), HardwareError> {
@@ -120,11 +117,7 @@ mod tests {
         arm.write(&JointCommand { velocity }).unwrap();
         arm.elapse(0.02);
         let limit = 600f64.to_radians() * 0.02;
-        assert!(
-            (arm.true_velocity()[5] - limit).abs() < 1e-9,
-            "{}",
-            arm.true_velocity()[5]
-        );
+        assert!((arm.true_velocity()[5] - limit).abs() < 1e-9, "{}", arm.true_velocity()[5]);
     }
 
     #[test]

@@ -23,6 +23,19 @@ pub fn admit(model: &ArmModel, ik: Option<&IkSolver>, motion: &Motion) -> Result
             }
             Ok(())
         }
+        Motion::Sticks(g) => {
+            let mut dofs = g.translation.iter().chain(&g.rotation).flatten();
+            let ok = dofs.all(|d| {
+                d.direction.iter().all(|v| v.is_finite())
+                    && (d.direction.norm() - 1.0).abs() < 1e-6
+                    && d.input.stick < crate::control::sticks::STICKS
+                    && d.input.axis < 3
+            }) && g.full_speed_m_s.is_finite()
+                && g.full_speed_m_s >= 0.0
+                && g.full_turn_rad_s.is_finite()
+                && g.full_turn_rad_s >= 0.0;
+            if ok { Ok(()) } else { Err(Refusal::Invalid("stick coordination")) }
+        }
         Motion::Joints(goal) => {
             check_speed(goal.speed_fraction)?;
             if !goal.q.iter().all(|v| v.is_finite()) {

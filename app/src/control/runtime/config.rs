@@ -107,18 +107,9 @@ mod tests {
 
     #[test]
     fn periods_out_of_range_are_refused() {
-        let mut c = ControllerConfig {
-            strategy_period_secs: 0.060,
-            ..ControllerConfig::default()
-        };
-        assert!(matches!(
-            c.ticks_per_strategy(),
-            Err(ConfigError::StrategyPeriod(_))
-        ));
+        let mut c = ControllerConfig { strategy_period_secs: 0.060, ..ControllerConfig::default() };
+        assert!(matches!(c.ticks_per_strategy(), Err(ConfigError::StrategyPeriod(_))));
         c.strategy_period_secs = 0.022;
-        assert!(matches!(
-            c.ticks_per_strategy(),
-            Err(ConfigError::NotMultiple { .. })
-        ));
+        assert!(matches!(c.ticks_per_strategy(), Err(ConfigError::NotMultiple { .. })));
     }
 }

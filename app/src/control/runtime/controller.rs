@@ -13,7 +13,10 @@ use crate::control::coordination::{Coordination, CoordinationReport, Setpoint};
 use crate::control::execution::{
     FOLLOWING_ERROR_LIMIT_RAD, JointCommand, JointHardware, JointReading, JointServo,
 };
-use crate::control::strategy::{ArmState, Guidance, Ramp, StallWatch, Tolerances, guide};
+use crate::control::sticks::Sticks;
+use crate::control::strategy::{
+    ArmState, Guidance, Ramp, StallWatch, StickState, Tolerances, guide, guide_sticks,
+};
 use crate::robot::{ArmModel, IkSolver, Joints};
 
 /// Events a tick can hold before the runtime drains them.
@@ -25,6 +28,8 @@ struct Active {
     id: u64,
     motion: Motion,
     stall: StallWatch,
+    /// The stick law's memory, for `Motion::Sticks`.
+    sticks: Option<StickState>,
 }
 
 /// The three levels over one arm's hardware.
@@ -40,6 +45,7 @@ pub struct Controller<H: JointHardware> {
     active: Option<Active>,
     period_report: CoordinationReport,
     events: Vec<Event>,
+    sticks: Sticks,
     snapshot: Snapshot,
     previous_tool: Point3<f64>,
 }
@@ -55,10 +61,9 @@ impl<H: JointHardware> Controller<H> {
         mut hardware: H,
     ) -> Result<Self, ConfigError> {
         let ticks_per_strategy = config.ticks_per_strategy()?;
-        let reading = hardware.read().unwrap_or(JointReading {
-            position: model.home,
-            velocity: Joints::zeros(),
-        });
+        let reading = hardware
+            .read()
+            .unwrap_or(JointReading { position: model.home, velocity: Joints::zeros() });
         let coordination = Coordination::new(
             &model,
             reading.position,
@@ -101,6 +106,7 @@ impl<H: JointHardware> Controller<H> {
             active: None,
             period_report: CoordinationReport::default(),
             events: Vec::with_capacity(EVENT_CAPACITY),
+            sticks: Sticks::default(),
             snapshot,
             previous_tool: tool,
         })
@@ -143,8 +149,19 @@ impl<H: JointHardware> Controller<H> {
     /// Handles a request (`Advance` and `Shutdown` belong to the runtime and are ignored here).
     pub fn handle(&mut self, request: &Request) {
         match *request {
-            Request::Motion { id, motion } => self.start(id, motion),
-            Request::Stop => self.stop(),
+            Request::Motion { id, motion } => self.start(id, &motion),
+            Request::Stop => {
+                self.sticks.release_all();
+                self.stop();
+            }
+            Request::Stick { stick, sample } => {
+                self.sticks.record(stick, sample, self.snapshot.time_secs);
+            }
+            Request::SetTool { point_in_ra } => {
+                if point_in_ra.iter().all(|v| v.is_finite()) {
+                    self.snapshot.tool_in_ra = point_in_ra;
+                }
+            }
             Request::ResetFault => self.reset_fault(),
             Request::Advance { .. } | Request::Shutdown => {}
         }
@@ -156,29 +173,28 @@ impl<H: JointHardware> Controller<H> {
         }
     }
 
-    fn start(&mut self, id: u64, motion: Motion) {
+    fn start(&mut self, id: u64, motion: &Motion) {
         self.snapshot.motion_id = id;
         if self.snapshot.fault.is_some() {
             return self.refuse(id, super::Refusal::Faulted);
         }
-        if let Err(refusal) = admit(&self.model, self.ik.as_ref(), &motion) {
+        if let Err(refusal) = admit(&self.model, self.ik.as_ref(), motion) {
             return self.refuse(id, refusal);
         }
         if let Some(old) = self.active.take() {
             self.push(Event::Stopped(old.id));
         }
-        self.active = Some(Active {
-            id,
-            motion,
-            stall: StallWatch::new(self.snapshot.time_secs),
-        });
+        let sticks = match motion {
+            Motion::Sticks(g) => Some(g.start(&self.model.forward(&self.coordination.reference()))),
+            _ => None,
+        };
+        let stall = StallWatch::new(self.snapshot.time_secs);
+        self.active = Some(Active { id, motion: *motion, stall, sticks });
         self.snapshot.motion_state = MotionState::Running;
         self.snapshot.motion = match motion {
-            Motion::Coincide(goal) => {
-                self.snapshot.tool_in_ra = goal.point_in_ra;
-                MotionKind::Coincide
-            }
+            Motion::Coincide(_) => MotionKind::Coincide,
             Motion::Joints(_) => MotionKind::Joints,
+            Motion::Sticks(_) => MotionKind::Sticks,
         };
         self.push(Event::Started(id));
     }
@@ -217,9 +233,7 @@ impl<H: JointHardware> Controller<H> {
     /// Stops the drives and records a fault; the arm holds until [`Request::ResetFault`].
     pub fn fault(&mut self, fault: Fault) {
         // Best effort: a failed write leaves nothing better to do than to report.
-        let _ = self.hardware.write(&JointCommand {
-            velocity: Joints::zeros(),
-        });
+        let _ = self.hardware.write(&JointCommand { velocity: Joints::zeros() });
         if let Some(old) = self.active.take() {
             self.push(Event::Stopped(old.id));
             self.snapshot.motion_state = MotionState::Stopped;
@@ -256,9 +270,7 @@ impl<H: JointHardware> Controller<H> {
             }
             self.execution_tick(&reading, dt);
         } else {
-            let _ = self.hardware.write(&JointCommand {
-                velocity: Joints::zeros(),
-            });
+            let _ = self.hardware.write(&JointCommand { velocity: Joints::zeros() });
         }
         self.hardware.elapse(dt);
         self.advance_clock(dt);
@@ -286,10 +298,7 @@ impl<H: JointHardware> Controller<H> {
         let (joint, error) = out.worst_error;
         if error > FOLLOWING_ERROR_LIMIT_RAD {
             let error_deg = error.to_degrees();
-            return self.fault(Fault::FollowingError {
-                joint: joint + 1,
-                error_deg,
-            });
+            return self.fault(Fault::FollowingError { joint: joint + 1, error_deg });
         }
         if let Err(e) = self.hardware.write(&out.command) {
             return self.fault(Fault::Hardware(e));
@@ -334,24 +343,26 @@ impl<H: JointHardware> Controller<H> {
             q_measured: &reading.position,
             measured: &measured,
         };
-        let Guidance {
-            done,
-            error,
-            setpoint,
-        } = guide(
-            &active.motion,
-            &self.model,
-            &arm,
-            &mut self.ramp,
-            &tolerances,
-            period,
-        );
+        let Guidance { done, error, setpoint } = match (&active.motion, active.sticks.as_mut()) {
+            (Motion::Sticks(g), Some(state)) => guide_sticks(
+                g,
+                state,
+                &self.model,
+                &reference,
+                &self.snapshot.tool_in_ra,
+                &self.sticks.values(now),
+                &mut self.ramp,
+                &tolerances,
+                period,
+            ),
+            (motion, _) => guide(motion, &self.model, &arm, &mut self.ramp, &tolerances, period),
+        };
         if done {
             self.push(Event::Done(active.id));
             self.snapshot.motion_state = MotionState::Done;
             return self.end_motion();
         }
-        if active.stall.stalled(error, now) {
+        if active.sticks.is_none() && active.stall.stalled(error, now) {
             let reason = match (limited_by, self.snapshot.singularity.near) {
                 (Some(joint), _) => BlockReason::JointLimit(joint),
                 (None, Some(singularity)) => BlockReason::Singularity(singularity),

@@ -6,11 +6,14 @@ use thiserror::Error;
 
 use super::TimingStats;
 use crate::control::execution::HardwareError;
+use crate::control::sticks::StickSample;
 pub use crate::control::strategy::Motion;
 use crate::robot::{IkError, Joints, Singularity, SingularityReport};
 
 /// A request to the controller.
 #[derive(Debug, Clone, Copy, PartialEq)]
+// Copy, through a channel of preallocated slots: see `Motion`.
+#[allow(clippy::large_enum_variant)]
 pub enum Request {
     /// Start a motion, replacing the active one. `id` comes back in its events.
     Motion {
@@ -19,8 +22,20 @@ pub enum Request {
         /// The motion.
         motion: Motion,
     },
-    /// Stop now: the active motion ends and the arm holds still.
+    /// Stop now: the active motion ends, the sticks are released, the arm holds still.
     Stop,
+    /// A stick's deflection (stick 0-based), stamped on arrival.
+    Stick {
+        /// Stick, 0-based.
+        stick: usize,
+        /// Its deflection.
+        sample: StickSample,
+    },
+    /// The active OT point, in R_A, metres: the point the snapshot and the trace report.
+    SetTool {
+        /// The point.
+        point_in_ra: Vector3<f64>,
+    },
     /// Clear a fault and take the arm's present position as the reference.
     ResetFault,
     /// In simulated time: run this many seconds, as fast as possible.
@@ -42,6 +57,8 @@ pub enum MotionKind {
     Coincide,
     /// A joint move.
     Joints,
+    /// Stick coordinations.
+    Sticks,
 }
 
 /// The state of the last motion asked for.

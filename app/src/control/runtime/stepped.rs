@@ -19,11 +19,7 @@ impl<H: JointHardware> SteppedController<H> {
     /// Wraps a controller; `record_trace` keeps a trace sample of every strategy tick.
     #[must_use]
     pub fn new(controller: Controller<H>, record_trace: bool) -> Self {
-        Self {
-            controller,
-            events: VecDeque::new(),
-            trace: record_trace.then(Vec::new),
-        }
+        Self { controller, events: VecDeque::new(), trace: record_trace.then(Vec::new) }
     }
 
     /// The controller inside (for its model and its hardware's true state).

@@ -25,10 +25,7 @@ impl TimingStats {
     /// Statistics of a loop of this period, none measured yet.
     #[must_use]
     pub fn new(period_secs: f64) -> Self {
-        Self {
-            period_secs,
-            ..Self::default()
-        }
+        Self { period_secs, ..Self::default() }
     }
 
     /// Records one tick.

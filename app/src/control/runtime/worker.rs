@@ -55,23 +55,12 @@ impl ControllerThread {
         let (event_tx, events) = sync_channel(EVENT_CAPACITY);
         let (trace_tx, trace) = sync_channel(trace_capacity);
         let (input, snapshots) = triple_buffer::triple_buffer(&controller.snapshot());
-        let worker = Worker {
-            controller,
-            input,
-            requests: request_rx,
-            events: event_tx,
-            trace: trace_tx,
-        };
+        let worker =
+            Worker { controller, input, requests: request_rx, events: event_tx, trace: trace_tx };
         let thread = std::thread::Builder::new()
             .name("teleassist-controller".to_owned())
             .spawn(move || worker.run(clock))?;
-        Ok(Self {
-            requests,
-            snapshots,
-            events,
-            trace,
-            thread: Some(thread),
-        })
+        Ok(Self { requests, snapshots, events, trace, thread: Some(thread) })
     }
 
     /// The trace samples recorded since the last call.

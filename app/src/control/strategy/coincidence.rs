@@ -32,8 +32,5 @@ pub fn coincidence_errors(goal: &CoincideGoal, pose: &ArmPose) -> (Vector3<f64>,
 #[must_use]
 pub fn coincidence_twist(goal: &CoincideGoal, pose: &ArmPose, gain_per_s: f64) -> Twist {
     let (position, orientation) = coincidence_errors(goal, pose);
-    Twist {
-        linear: position * gain_per_s,
-        angular: orientation * gain_per_s,
-    }
+    Twist { linear: position * gain_per_s, angular: orientation * gain_per_s }
 }

@@ -8,9 +8,11 @@ mod guidance;
 mod joint_move;
 mod ramp;
 mod stall;
+mod sticks;
 
 pub use coincidence::{CoincideGoal, coincidence_errors, coincidence_twist};
-pub use guidance::{ArmState, Guidance, Motion, Tolerances, guide};
+pub use guidance::{ArmState, Guidance, Motion, Tolerances, guide, guide_sticks};
 pub use joint_move::{JointGoal, joint_rates};
 pub use ramp::{Envelope, Ramp};
 pub use stall::StallWatch;
+pub use sticks::{Dof, DofMode, StickGuidance, StickInput, StickState};

@@ -61,11 +61,7 @@ impl Ramp {
 #[must_use]
 pub fn braking_speed(d: f64, accel: f64, k: f64) -> f64 {
     let linear_zone = accel / (k * k);
-    if d <= linear_zone {
-        k * d
-    } else {
-        (2.0 * accel * (d - linear_zone / 2.0)).sqrt()
-    }
+    if d <= linear_zone { k * d } else { (2.0 * accel * (d - linear_zone / 2.0)).sqrt() }
 }
 
 #[cfg(test)]
@@ -85,10 +81,7 @@ mod tests {
         assert!((k * k * d0 - a).abs() < 1e-12);
     }
 
-    const ENV: Envelope = Envelope {
-        max_speed: 1.0,
-        accel: 2.0,
-    };
+    const ENV: Envelope = Envelope { max_speed: 1.0, accel: 2.0 };
 
     #[test]
     fn ramps_up_then_saturates() {

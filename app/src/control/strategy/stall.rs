@@ -18,10 +18,7 @@ impl StallWatch {
     /// Starts watching at time `now_secs`.
     #[must_use]
     pub fn new(now_secs: f64) -> Self {
-        Self {
-            best: f64::INFINITY,
-            since_secs: now_secs,
-        }
+        Self { best: f64::INFINITY, since_secs: now_secs }
     }
 
     /// Records the error at `now_secs`; true when the motion has stalled.

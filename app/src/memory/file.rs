@@ -1,0 +1,370 @@
+//! The memory of space on disk: a readable JSON file with a format name and a version. Saving is
+//! atomic (a temporary file beside the target, fsync, rename, fsync of the folder): a crash
+//! mid-save leaves the old file whole. Loading checks everything before anything is replaced: a
+//! damaged, truncated or foreign file is refused with the reason and, where it has one, the line.
+
+use std::fs::{self, File};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use super::{MAX_ELEMENTS, SpaceMemory, Table, TableKind};
+
+/// The `format` field of a memory file.
+pub const FORMAT: &str = "teleassist-memory";
+/// The version this build writes and reads.
+pub const VERSION: u32 = 1;
+
+/// Why a memory file could not be written or read; the memory in use is unchanged.
+#[derive(Debug, Error)]
+pub enum FileError {
+    /// The file system refused.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The system's error.
+        source: std::io::Error,
+    },
+    /// The file is not a memory file this build can read.
+    #[error("{}line {line}: {reason}", path_prefix(.path.as_ref()))]
+    Invalid {
+        /// The file, if it came from one.
+        path: Option<PathBuf>,
+        /// The line (1-based) at fault, 0 when it has none.
+        line: usize,
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+fn path_prefix(path: Option<&PathBuf>) -> String {
+    path.as_ref().map(|p| format!("{}: ", p.display())).unwrap_or_default()
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileForm {
+    format: String,
+    version: u32,
+    active_tool: usize,
+    speed_percent: f64,
+    ma: Vec<PointForm>,
+    ta: Vec<TrihedronForm>,
+    mp: Vec<PointForm>,
+    tp: Vec<TrihedronForm>,
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PointForm {
+    n: usize,
+    mm: [f64; 3],
+}
+
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TrihedronForm {
+    n: usize,
+    quaternion_wxyz: [f64; 4],
+}
+
+/// The memory as the text of its file.
+#[must_use]
+pub fn to_json(memory: &SpaceMemory) -> String {
+    let points = |t: &Table<Vector3<f64>>| {
+        t.iter().map(|(n, p)| PointForm { n, mm: [p.x, p.y, p.z] }).collect()
+    };
+    let trihedra = |t: &Table<UnitQuaternion<f64>>| {
+        t.iter().map(|(n, q)| TrihedronForm { n, quaternion_wxyz: [q.w, q.i, q.j, q.k] }).collect()
+    };
+    let form = FileForm {
+        format: FORMAT.to_owned(),
+        version: VERSION,
+        active_tool: memory.active_tool,
+        speed_percent: memory.speed_percent,
+        ma: points(&memory.ma),
+        ta: trihedra(&memory.ta),
+        mp: points(&memory.mp),
+        tp: trihedra(&memory.tp),
+    };
+    // Serialising plain numbers and strings cannot fail.
+    let mut text = serde_json::to_string_pretty(&form).unwrap_or_default();
+    text.push('\n');
+    text
+}
+
+/// Reads the text of a memory file.
+///
+/// # Errors
+/// [`FileError::Invalid`] with the line at fault.
+pub fn from_json(text: &str, path: Option<&Path>) -> Result<SpaceMemory, FileError> {
+    let invalid = |line: usize, reason: String| FileError::Invalid {
+        path: path.map(Path::to_path_buf),
+        line,
+        reason,
+    };
+    // First the envelope, so that a foreign file is named as such, not by its first odd field.
+    let value: serde_json::Value =
+        serde_json::from_str(text).map_err(|e| invalid(e.line(), json_reason(&e)))?;
+    let format = value.get("format").and_then(serde_json::Value::as_str);
+    if format != Some(FORMAT) {
+        let line = line_of(text, "\"format\"").unwrap_or(1);
+        return Err(invalid(
+            line,
+            format!("not a teleassist memory file (format should be \"{FORMAT}\")"),
+        ));
+    }
+    let version = value.get("version").and_then(serde_json::Value::as_u64);
+    if version != Some(u64::from(VERSION)) {
+        let line = line_of(text, "\"version\"").unwrap_or(1);
+        return Err(invalid(
+            line,
+            format!("version {version:?} is not {VERSION}, the version this build reads"),
+        ));
+    }
+    let form: FileForm =
+        serde_json::from_str(text).map_err(|e| invalid(e.line(), json_reason(&e)))?;
+    let mut memory = SpaceMemory::empty();
+    let at = |table: TableKind, n: usize| line_of_element(text, table, n);
+    load_points(&mut memory.ma, &form.ma, &at)?;
+    load_trihedra(&mut memory.ta, &form.ta, &at)?;
+    load_points(&mut memory.mp, &form.mp, &at)?;
+    load_trihedra(&mut memory.tp, &form.tp, &at)?;
+    let fixed = [
+        (memory.ma.get(0).is_ok_and(|p| p.norm() == 0.0), TableKind::Ma, "the origin O"),
+        (memory.ta.get(0).is_ok_and(|q| q.angle() == 0.0), TableKind::Ta, "the axes of R0"),
+        (memory.mp.get(0).is_ok_and(|p| p.norm() == 0.0), TableKind::Mp, "the wrist point P"),
+        (memory.tp.get(0).is_ok_and(|q| q.angle() == 0.0), TableKind::Tp, "the axes of R_A"),
+    ];
+    for (ok, table, what) in fixed {
+        if !ok {
+            return Err(invalid(at(table, 0), format!("{table}00 must be {what}")));
+        }
+    }
+    if memory.mp.get(form.active_tool).is_err() {
+        return Err(invalid(
+            line_of(text, "\"active_tool\"").unwrap_or(0),
+            format!("active tool MP{:02} does not exist", form.active_tool),
+        ));
+    }
+    if !(form.speed_percent.is_finite() && form.speed_percent > 0.0 && form.speed_percent <= 100.0)
+    {
+        return Err(invalid(
+            line_of(text, "\"speed_percent\"").unwrap_or(0),
+            "speed_percent must be in (0, 100]".to_owned(),
+        ));
+    }
+    memory.active_tool = form.active_tool;
+    memory.speed_percent = form.speed_percent;
+    Ok(memory)
+}
+
+type LineOf<'a> = dyn Fn(TableKind, usize) -> usize + 'a;
+
+fn check_number(
+    table: TableKind,
+    n: usize,
+    seen: &[bool],
+    at: &LineOf<'_>,
+    path: Option<&Path>,
+) -> Result<(), FileError> {
+    let reason = if n >= MAX_ELEMENTS {
+        format!("{table}{n:02}: numbers go up to {}", MAX_ELEMENTS - 1)
+    } else if seen[n] {
+        format!("{table}{n:02} appears twice")
+    } else {
+        return Ok(());
+    };
+    Err(FileError::Invalid { path: path.map(Path::to_path_buf), line: at(table, n), reason })
+}
+
+fn load_points(
+    table: &mut Table<Vector3<f64>>,
+    items: &[PointForm],
+    at: &LineOf<'_>,
+) -> Result<(), FileError> {
+    let mut seen = vec![false; MAX_ELEMENTS];
+    let kind = table.kind();
+    for item in items {
+        check_number(kind, item.n, &seen, at, None)?;
+        if !item.mm.iter().all(|v| v.is_finite()) {
+            return Err(FileError::Invalid {
+                path: None,
+                line: at(kind, item.n),
+                reason: format!("{kind}{:02}: coordinates must be finite", item.n),
+            });
+        }
+        seen[item.n] = true;
+        let [x, y, z] = item.mm;
+        let _ = table.insert_at(item.n, Vector3::new(x, y, z));
+    }
+    Ok(())
+}
+
+fn load_trihedra(
+    table: &mut Table<UnitQuaternion<f64>>,
+    items: &[TrihedronForm],
+    at: &LineOf<'_>,
+) -> Result<(), FileError> {
+    let mut seen = vec![false; MAX_ELEMENTS];
+    let kind = table.kind();
+    for item in items {
+        check_number(kind, item.n, &seen, at, None)?;
+        let [w, x, y, z] = item.quaternion_wxyz;
+        let q = Quaternion::new(w, x, y, z);
+        if !(q.coords.iter().all(|v| v.is_finite()) && (q.norm() - 1.0).abs() < 1e-6) {
+            return Err(FileError::Invalid {
+                path: None,
+                line: at(kind, item.n),
+                reason: format!("{kind}{:02}: quaternion_wxyz must be a unit quaternion", item.n),
+            });
+        }
+        seen[item.n] = true;
+        // A file written by this build holds unit quaternions to the last bit; keep them so.
+        let unit = if (q.norm() - 1.0).abs() <= f64::EPSILON {
+            UnitQuaternion::new_unchecked(q)
+        } else {
+            UnitQuaternion::from_quaternion(q)
+        };
+        let _ = table.insert_at(item.n, unit);
+    }
+    Ok(())
+}
+
+fn json_reason(e: &serde_json::Error) -> String {
+    match e.classify() {
+        serde_json::error::Category::Eof => format!("the file ends too soon (truncated?): {e}"),
+        _ => e.to_string(),
+    }
+}
+
+/// The line (1-based) of the first occurrence of `needle`.
+fn line_of(text: &str, needle: &str) -> Option<usize> {
+    text.find(needle).map(|i| text[..i].lines().count().max(1))
+}
+
+/// The line of element `n` of `table` in a file as this build writes it.
+fn line_of_element(text: &str, table: TableKind, n: usize) -> usize {
+    let key = format!("\"{}\"", table.to_string().to_lowercase());
+    let Some(start) = text.find(&key) else { return 0 };
+    let needle = format!("\"n\": {n},");
+    text[start..].find(&needle).map_or(0, |i| text[..start + i].lines().count() + 1)
+}
+
+/// A memory file written beside its destination, not yet in place.
+#[derive(Debug)]
+pub struct Staged {
+    temporary: PathBuf,
+    destination: PathBuf,
+}
+
+impl Staged {
+    /// Writes the text to a temporary file in the destination's folder and syncs it to disk.
+    ///
+    /// # Errors
+    /// [`FileError::Io`].
+    pub fn write(destination: &Path, text: &str) -> Result<Self, FileError> {
+        let io = |source| FileError::Io { path: destination.to_path_buf(), source };
+        let name =
+            destination.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let temporary = destination.with_file_name(format!(".{name}.{}.tmp", std::process::id()));
+        let mut file = File::create(&temporary).map_err(io)?;
+        file.write_all(text.as_bytes()).map_err(io)?;
+        file.sync_all().map_err(io)?;
+        Ok(Self { temporary, destination: destination.to_path_buf() })
+    }
+
+    /// Puts the file in place (rename, then sync of the folder).
+    ///
+    /// # Errors
+    /// [`FileError::Io`].
+    pub fn commit(self) -> Result<(), FileError> {
+        let io = |source| FileError::Io { path: self.destination.clone(), source };
+        fs::rename(&self.temporary, &self.destination).map_err(io)?;
+        if let Some(folder) = self.destination.parent().filter(|p| !p.as_os_str().is_empty()) {
+            // Syncing a folder is how the rename itself reaches the disk (POSIX); where the
+            // platform cannot open folders it has no such step.
+            if let Ok(dir) = File::open(folder) {
+                let _ = dir.sync_all();
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Saves the memory atomically.
+///
+/// # Errors
+/// [`FileError::Io`]; the file in place, if any, is then unchanged.
+pub fn save(memory: &SpaceMemory, path: &Path) -> Result<(), FileError> {
+    Staged::write(path, &to_json(memory))?.commit()
+}
+
+/// Loads a memory file.
+///
+/// # Errors
+/// [`FileError`] naming the reason and the line.
+pub fn load(path: &Path) -> Result<SpaceMemory, FileError> {
+    let text = fs::read_to_string(path)
+        .map_err(|source| FileError::Io { path: path.to_path_buf(), source })?;
+    from_json(&text, Some(path)).map_err(|e| match e {
+        FileError::Invalid { line, reason, .. } => {
+            FileError::Invalid { path: Some(path.to_path_buf()), line, reason }
+        }
+        io @ FileError::Io { .. } => io,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> SpaceMemory {
+        let mut m = SpaceMemory::new(Vector3::new(0.0, 0.0, 260.0));
+        m.ma.add(Vector3::new(1200.5, -300.25, 0.1)).unwrap();
+        m.ta.add(UnitQuaternion::from_euler_angles(0.1, 1.4, -2.0)).unwrap();
+        m.mp.add(Vector3::new(0.0, 35.0, 180.0)).unwrap();
+        m.speed_percent = 35.0;
+        m
+    }
+
+    #[test]
+    fn text_round_trip_is_exact() {
+        let m = sample();
+        let back = from_json(&to_json(&m), None).unwrap();
+        assert_eq!(back, m);
+    }
+
+    #[test]
+    fn truncated_and_foreign_files_are_refused_with_a_line() {
+        let text = to_json(&sample());
+        let truncated = &text[..text.len() / 2];
+        let err = from_json(truncated, None).unwrap_err().to_string();
+        assert!(err.contains("line") && err.contains("truncated"), "{err}");
+        let foreign = text.replace(FORMAT, "something-else");
+        let err = from_json(&foreign, None).unwrap_err().to_string();
+        assert!(err.starts_with("line 2: not a teleassist memory file"), "{err}");
+        let err = from_json("{\"a\": 1}", None).unwrap_err().to_string();
+        assert!(err.contains("not a teleassist memory file"), "{err}");
+    }
+
+    #[test]
+    fn duplicate_and_unnormalised_elements_are_refused_naming_them() {
+        let text = to_json(&sample());
+        let dup = text.replacen("\"n\": 1,", "\"n\": 0,", 1);
+        let err = from_json(&dup, None).unwrap_err().to_string();
+        assert!(err.contains("MA00 appears twice"), "{err}");
+        let bad_q = text.replacen(
+            "\"quaternion_wxyz\": [\n        1.0,",
+            "\"quaternion_wxyz\": [\n        3.0,",
+            1,
+        );
+        assert_ne!(bad_q, text);
+        let err = from_json(&bad_q, None).unwrap_err().to_string();
+        assert!(err.contains("TA00: quaternion_wxyz must be a unit quaternion"), "{err}");
+    }
+}
