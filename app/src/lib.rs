@@ -4,5 +4,6 @@
 
 pub mod cli;
 pub mod control;
+pub mod interpreter;
 pub mod memory;
 pub mod robot;

@@ -1,0 +1,180 @@
+//! The commands of the language as the parser gives them to the evaluator: references and
+//! numbers checked for form, with the spot of each word an error might point at.
+
+use super::error::Spot;
+use crate::memory::TableKind;
+
+/// A reference to an element, with where it was written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Ref {
+    /// Which table.
+    pub table: TableKind,
+    /// Its number.
+    pub number: usize,
+    /// Where it stands in the line.
+    pub spot: Spot,
+}
+
+/// X, Y or Z of a frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Axis {
+    /// X.
+    X,
+    /// Y.
+    Y,
+    /// Z.
+    Z,
+}
+
+impl Axis {
+    /// 0, 1 or 2.
+    #[must_use]
+    pub fn index(self) -> usize {
+        match self {
+            Self::X => 0,
+            Self::Y => 1,
+            Self::Z => 2,
+        }
+    }
+
+    /// "X", "Y" or "Z".
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        ["X", "Y", "Z"][self.index()]
+    }
+}
+
+/// A direction: axis X, Y or Z of a trihedron of TA or TP (`X A 02`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Direction {
+    /// Which axis.
+    pub axis: Axis,
+    /// The trihedron (TA or TP).
+    pub trihedron: Ref,
+}
+
+/// How a coordination is driven.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    /// Stick deflection → speed.
+    V,
+    /// Stick travel → position over the reachable range.
+    P,
+    /// Automatic relative move.
+    A,
+}
+
+/// How a new point is defined.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PointDef {
+    /// By coordinates, mm; `None` when left out (the console asks `COORDONNEE ?`).
+    Coordinates(Option<[f64; 3]>),
+    /// By teaching: the present position of an OT point (AB) or an absolute point in R_A (PI).
+    Teach(Ref),
+    /// An existing point shifted along X, Y or Z of its table's frame, mm.
+    Shift(Ref, Axis, f64),
+}
+
+/// How a new trihedron is defined.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TrihedronDef {
+    /// By ψ θ φ (system 1), degrees.
+    Angles1([f64; 3]),
+    /// By α β γ (system 2), degrees.
+    Angles2([f64; 3]),
+    /// By teaching (the present attitude carrying a TP, or a TA seen from R_A).
+    Teach(Ref),
+    /// An existing trihedron turned about its own X, Y or Z, degrees.
+    Turn(Ref, Axis, f64),
+}
+
+/// A motion command's common options.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Options {
+    /// `V uu`: the speed, percent.
+    pub speed: Option<(f64, Spot)>,
+    /// `SUR s` (and a second stick for MANUEL), 1-based.
+    pub sticks: Vec<(usize, Spot)>,
+}
+
+/// One command line. The fields are the command's arguments, as the variant's line shows them.
+#[derive(Debug, Clone, PartialEq)]
+#[allow(missing_docs)]
+pub enum Command {
+    /// `EDITAB {PT|TR} {AB|PI}`.
+    Editab { points: bool, absolute: bool },
+    /// `SUPTAB {M|T} {A|P} ij`.
+    Suptab(Ref),
+    /// `DEFIPT {AB|PI} …`.
+    Defipt { absolute: bool, def: PointDef },
+    /// `DEFITR {AB|PI} …`.
+    Defitr { absolute: bool, def: TrihedronDef },
+    /// `MODIPT {X|Y|Z} {A|P} ij ±uvw`.
+    Modipt { target: Ref, axis: Axis, amount: f64 },
+    /// `MODITR {X|Y|Z} {A|P} ij ±uvw`.
+    Moditr { target: Ref, axis: Axis, amount: f64 },
+    /// `COINCI [MP ij MA kl] [TP mm TA op] [V uu]`.
+    Coinci { points: Option<(Ref, Ref)>, trihedra: Option<(Ref, Ref)>, options: Options },
+    /// `TRADRO [MA ij] d {V|P|A} [±] [tuvw]`.
+    Tradro {
+        through: Option<Ref>,
+        direction: Direction,
+        mode: Mode,
+        sign: f64,
+        amount: Option<f64>,
+        options: Options,
+    },
+    /// `ROTAXE [MP ij] d {V|P|A} [±] [tuvw]`.
+    Rotaxe {
+        centre: Option<Ref>,
+        direction: Direction,
+        mode: Mode,
+        sign: f64,
+        amount: Option<f64>,
+        options: Options,
+    },
+    /// `TRAPLA [MA ij] d1 d2 {V|P|A} [u v]`.
+    Trapla {
+        through: Option<Ref>,
+        first: Direction,
+        second: Direction,
+        mode: Mode,
+        amounts: Option<[f64; 2]>,
+        options: Options,
+    },
+    /// `ORIENT [MP ij] {V|P|A} [ψ θ]`.
+    Orient { centre: Option<Ref>, mode: Mode, amounts: Option<[f64; 2]>, options: Options },
+    /// `MANUEL {A|P}`.
+    Manuel { absolute: bool, options: Options },
+    /// `ARTIC q1 … q6 [V uu]`, degrees.
+    Artic { q: [f64; 6], options: Options },
+    /// `STOP`.
+    Stop,
+    /// `ETAT`.
+    Etat,
+    /// `SAUVE file`.
+    Sauve(String),
+    /// `CHARGE file`.
+    Charge(String),
+    /// `MANCHE s x [y [z]] [T secs]`: stick 1-based, deflections in −1…1.
+    Manche { stick: usize, axes: [f64; 3], secs: Option<f64> },
+    /// `ATTEND secs`.
+    Attend(f64),
+    /// `HELP [command]`.
+    Help(Option<String>),
+}
+
+impl Command {
+    /// Whether the command is one of the motion commands whose end a script waits for.
+    #[must_use]
+    pub fn is_automatic(&self) -> bool {
+        match self {
+            Self::Coinci { .. } | Self::Artic { .. } => true,
+            Self::Tradro { mode, .. }
+            | Self::Rotaxe { mode, .. }
+            | Self::Trapla { mode, .. }
+            | Self::Orient { mode, .. } => *mode == Mode::A,
+            _ => false,
+        }
+    }
+}

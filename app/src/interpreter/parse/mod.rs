@@ -1,0 +1,64 @@
+//! The parser: a command line's words into a [`Command`], one module per command family. It
+//! checks the form (keywords, numbers, references) and nothing of the memory or the arm.
+
+mod cursor;
+mod memory;
+mod motion;
+mod session;
+mod sticks;
+
+pub use cursor::Cursor;
+
+use super::ast::Command;
+use super::error::InterpretError;
+use super::lexer::tokenize;
+
+/// Every command word, for HELP, completion and the error for an unknown one.
+pub const COMMANDS: [&str; 21] = [
+    "EDITAB", "SUPTAB", "DEFIPT", "DEFITR", "MODIPT", "MODITR", "COINCI", "TRADRO", "ROTAXE",
+    "TRAPLA", "ORIENT", "MANUEL", "ARTIC", "STOP", "ETAT", "SAUVE", "CHARGE", "MANCHE", "ATTEND",
+    "HELP", "AIDE",
+];
+
+/// Parses one line; `Ok(None)` for a blank or comment line.
+///
+/// # Errors
+/// [`InterpretError`] naming the command, the word and its column.
+pub fn parse_line(line: &str) -> Result<Option<Command>, InterpretError> {
+    let tokens = tokenize(line);
+    if tokens.is_empty() {
+        return Ok(None);
+    }
+    let mut cursor = Cursor::new(line, &tokens);
+    let (word, spot) = cursor.word("a command")?;
+    cursor.command.clone_from(&word);
+    let command = match word.as_str() {
+        "EDITAB" => memory::editab(&mut cursor)?,
+        "SUPTAB" => memory::suptab(&mut cursor)?,
+        "DEFIPT" => memory::defipt(&mut cursor)?,
+        "DEFITR" => memory::defitr(&mut cursor)?,
+        "MODIPT" => memory::modify(&mut cursor, true)?,
+        "MODITR" => memory::modify(&mut cursor, false)?,
+        "COINCI" => motion::coinci(&mut cursor)?,
+        "ARTIC" => motion::artic(&mut cursor)?,
+        "STOP" => Command::Stop,
+        "TRADRO" => sticks::tradro(&mut cursor)?,
+        "ROTAXE" => sticks::rotaxe(&mut cursor)?,
+        "TRAPLA" => sticks::trapla(&mut cursor)?,
+        "ORIENT" => sticks::orient(&mut cursor)?,
+        "MANUEL" => sticks::manuel(&mut cursor)?,
+        "ETAT" => Command::Etat,
+        "SAUVE" => Command::Sauve(cursor.rest("a file name")?),
+        "CHARGE" => Command::Charge(cursor.rest("a file name")?),
+        "MANCHE" => session::manche(&mut cursor)?,
+        "ATTEND" => session::attend(&mut cursor)?,
+        "HELP" | "AIDE" => session::help(&mut cursor)?,
+        _ => {
+            let mut e = spot.error(&word, "unknown command (HELP lists them)");
+            e.command.clone_from(&word);
+            return Err(e);
+        }
+    };
+    cursor.finish()?;
+    Ok(Some(command))
+}

@@ -1,0 +1,406 @@
+//! TRADRO, ROTAXE, TRAPLA, ORIENT and MANUEL: in mode A a relative move (a straight coincidence),
+//! in modes V and P stick commands joined to the coordinations in force.
+
+use nalgebra::{Point3, UnitQuaternion, Vector3};
+
+use super::Session;
+use super::coordinations::{Group, StickCommand};
+use super::motion_ops::RelativeMove;
+use super::reach::{line_range, turn_range};
+use super::report::{fixed, mm3};
+use crate::control::runtime::{ControllerPort, Event, Motion, Request};
+use crate::control::strategy::{Dof, DofMode, StickInput};
+use crate::interpreter::ast::{Command, Direction, Mode, Options, Ref};
+use crate::interpreter::error::{InterpretError, Spot};
+use crate::memory::TableKind;
+use crate::robot::{ArmPose, Joints};
+
+type Answer = Result<Vec<String>, InterpretError>;
+
+const AXIS_NAMES: [&str; 3] = ["x", "y", "z"];
+const DEG_PER_RAD: f64 = 180.0 / std::f64::consts::PI;
+
+/// The point of the line through `origin` along `d` nearest to `p`.
+fn project_on_line(p: &Point3<f64>, origin: &Point3<f64>, d: &Vector3<f64>) -> Point3<f64> {
+    origin + d * d.dot(&(p - origin))
+}
+
+/// The point of the plane through `origin` spanned by `d1`, `d2` nearest to `p`.
+fn project_on_plane(
+    p: &Point3<f64>,
+    origin: &Point3<f64>,
+    d1: &Vector3<f64>,
+    d2: &Vector3<f64>,
+) -> Point3<f64> {
+    let n = d1.cross(d2).normalize();
+    p - n * n.dot(&(p - origin))
+}
+
+fn direction_name(d: &Direction, sign: f64) -> String {
+    let minus = if sign < 0.0 { "−" } else { "" };
+    format!("{minus}{} {}{:02}", d.axis.name(), d.trihedron.table, d.trihedron.number)
+}
+
+/// The stick a command reads (0-based): its `SUR s` (the `which`-th), else `default`.
+fn stick(options: &Options, which: usize, default: usize) -> usize {
+    options.sticks.get(which).map_or(default, |(s, _)| s - 1)
+}
+
+fn dof(
+    direction: Vector3<f64>,
+    tool_frame: bool,
+    stick: usize,
+    axis: usize,
+    range: Option<(f64, f64)>,
+) -> Dof {
+    let mode = range.map_or(DofMode::Velocity, |(below, above)| DofMode::Position { below, above });
+    Dof {
+        direction: direction.normalize(),
+        tool_frame,
+        input: StickInput { stick, axis },
+        sign: 1.0,
+        mode,
+    }
+}
+
+/// ` (V) on stick 1 x` or ` (P over -300.0 … 410.0 mm) on stick 2 x, 2 y`.
+fn mode_text(
+    range: Option<(f64, f64)>,
+    unit: &str,
+    scale: f64,
+    stick: usize,
+    axes: &[usize],
+) -> String {
+    let sticks: Vec<String> =
+        axes.iter().map(|a| format!("{} {}", stick + 1, AXIS_NAMES[*a])).collect();
+    let drive = match range {
+        Some((below, above)) => {
+            format!("P over {} … {} {unit}", fixed(below * scale, 1), fixed(above * scale, 1))
+        }
+        None => "V".to_owned(),
+    };
+    format!(" ({drive}) on stick {}", sticks.join(", "))
+}
+
+/// Where the arm is when a coordination starts.
+struct Here {
+    pose: ArmPose,
+    q: Joints,
+    tool: Vector3<f64>,
+    point: Point3<f64>,
+    attitude: UnitQuaternion<f64>,
+}
+
+impl<P: ControllerPort> Session<P> {
+    pub(super) fn coordination(&mut self, command: Command) -> Answer {
+        let q = self.port.latest().joints;
+        let pose = self.model.forward(&q);
+        let tool = self.tool_m();
+        let here =
+            Here { q, tool, point: pose.point_in_world(&tool), attitude: pose.rotation(), pose };
+        match command {
+            Command::Tradro { through, direction, mode, sign, amount, options } => {
+                self.tradro(&here, through.as_ref(), &direction, mode, sign, amount, &options)
+            }
+            Command::Rotaxe { centre, direction, mode, sign, amount, options } => {
+                self.rotaxe(&here, centre.as_ref(), &direction, mode, sign, amount, &options)
+            }
+            Command::Trapla { through, first, second, mode, amounts, options } => {
+                self.trapla(&here, through.as_ref(), [&first, &second], mode, amounts, &options)
+            }
+            Command::Orient { centre, mode, amounts, options } => {
+                self.orient(&here, centre.as_ref(), mode, amounts, &options)
+            }
+            Command::Manuel { absolute, options } => self.manuel(&here, absolute, &options),
+            _ => Ok(Vec::new()),
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)] // the command's own arguments
+    fn tradro(
+        &mut self,
+        h: &Here,
+        through: Option<&Ref>,
+        direction: &Direction,
+        mode: Mode,
+        sign: f64,
+        amount: Option<f64>,
+        options: &Options,
+    ) -> Answer {
+        let d = self.direction_in_world(direction, &h.pose, "TRADRO")? * sign;
+        let origin = through.map_or(Ok(h.point), |ma| self.absolute_point_m(ma, "TRADRO"))?;
+        let start = project_on_line(&h.point, &origin, &d);
+        let what = format!("along {}", direction_name(direction, sign));
+        if mode == Mode::A {
+            let t = amount.unwrap_or(0.0) / 1e3;
+            let what = format!("{what} by {} mm", fixed(t * 1e3, 2));
+            let mv = RelativeMove {
+                command: "TRADRO",
+                spot: &direction.trihedron.spot,
+                point_in_ra: h.tool,
+                target: start + d * t,
+                rotation: h.attitude,
+                what,
+            };
+            return self.relative_move(&mv, options);
+        }
+        let range = (mode == Mode::P)
+            .then(|| line_range(&self.model, &h.q, &h.tool, &start, &d, &h.attitude));
+        let s = stick(options, 0, 0);
+        let label = format!(
+            "TRADRO {what} through ({}) mm{}",
+            mm3(&(origin.coords * 1e3)),
+            mode_text(range, "mm", 1e3, s, &[0])
+        );
+        let command = StickCommand {
+            label,
+            group: Group::Position,
+            dofs: vec![dof(d, false, s, 0, range)],
+            origin: Some(origin),
+            centre_in_ra: None,
+        };
+        self.stick_command(command, options)
+    }
+
+    #[allow(clippy::too_many_arguments)] // the command's own arguments
+    fn rotaxe(
+        &mut self,
+        h: &Here,
+        centre: Option<&Ref>,
+        direction: &Direction,
+        mode: Mode,
+        sign: f64,
+        amount: Option<f64>,
+        options: &Options,
+    ) -> Answer {
+        let centre_mp =
+            centre.map(|r| r.number).or(self.last_centre).unwrap_or(self.memory.active_tool);
+        let spot = centre.map_or_else(|| direction.trihedron.spot.clone(), |r| r.spot.clone());
+        let c_ra =
+            self.ot_point_m(&Ref { table: TableKind::Mp, number: centre_mp, spot }, "ROTAXE")?;
+        let c_world = h.pose.point_in_world(&c_ra);
+        let axis = self.direction_in_world(direction, &h.pose, "ROTAXE")? * sign;
+        let what = format!("about {} through MP{centre_mp:02}", direction_name(direction, sign));
+        if mode == Mode::A {
+            let angle = amount.unwrap_or(0.0);
+            if angle > 180.0 {
+                return Err(direction
+                    .trihedron
+                    .spot
+                    .error("ROTAXE", "a turn in mode A is at most 180°; chain two"));
+            }
+            let what = format!("{what} by {}°", fixed(angle, 2));
+            let rotation = Self::turn(&axis, angle) * h.attitude;
+            let mv = RelativeMove {
+                command: "ROTAXE",
+                spot: &direction.trihedron.spot,
+                point_in_ra: c_ra,
+                target: c_world,
+                rotation,
+                what,
+            };
+            let out = self.relative_move(&mv, options)?;
+            self.last_centre = Some(centre_mp);
+            return Ok(out);
+        }
+        let range = (mode == Mode::P)
+            .then(|| turn_range(&self.model, &h.q, &c_ra, &c_world, &axis, &h.attitude));
+        let s = stick(options, 0, 0);
+        let label = format!("ROTAXE {what}{}", mode_text(range, "°", DEG_PER_RAD, s, &[0]));
+        let command = StickCommand {
+            label,
+            group: Group::Orientation,
+            dofs: vec![dof(axis, false, s, 0, range)],
+            origin: None,
+            centre_in_ra: Some(c_ra),
+        };
+        let out = self.stick_command(command, options)?;
+        self.last_centre = Some(centre_mp);
+        Ok(out)
+    }
+
+    fn trapla(
+        &mut self,
+        h: &Here,
+        through: Option<&Ref>,
+        directions: [&Direction; 2],
+        mode: Mode,
+        amounts: Option<[f64; 2]>,
+        options: &Options,
+    ) -> Answer {
+        let [first, second] = directions;
+        let d1 = self.direction_in_world(first, &h.pose, "TRAPLA")?;
+        let d2 = self.direction_in_world(second, &h.pose, "TRAPLA")?;
+        if d1.cross(&d2).norm() < 1e-6 {
+            return Err(second
+                .trihedron
+                .spot
+                .error("TRAPLA", "the two directions are parallel: they span no plane"));
+        }
+        let origin = through.map_or(Ok(h.point), |ma| self.absolute_point_m(ma, "TRAPLA"))?;
+        let start = project_on_plane(&h.point, &origin, &d1, &d2);
+        let what =
+            format!("in the plane {}, {}", direction_name(first, 1.0), direction_name(second, 1.0));
+        if mode == Mode::A {
+            let [u, v] = amounts.unwrap_or([0.0, 0.0]);
+            let what = format!("{what} by ({}, {}) mm", fixed(u, 2), fixed(v, 2));
+            let target = start + d1 * (u / 1e3) + d2 * (v / 1e3);
+            let mv = RelativeMove {
+                command: "TRAPLA",
+                spot: &first.trihedron.spot,
+                point_in_ra: h.tool,
+                target,
+                rotation: h.attitude,
+                what,
+            };
+            return self.relative_move(&mv, options);
+        }
+        let s = stick(options, 0, 0);
+        let r1 = (mode == Mode::P)
+            .then(|| line_range(&self.model, &h.q, &h.tool, &start, &d1, &h.attitude));
+        let r2 = (mode == Mode::P)
+            .then(|| line_range(&self.model, &h.q, &h.tool, &start, &d2, &h.attitude));
+        let label = format!(
+            "TRAPLA {what} through ({}) mm{}",
+            mm3(&(origin.coords * 1e3)),
+            mode_text(r1, "mm", 1e3, s, &[0, 1])
+        );
+        let dofs = vec![dof(d1, false, s, 0, r1), dof(d2, false, s, 1, r2)];
+        self.stick_command(
+            StickCommand {
+                label,
+                group: Group::Position,
+                dofs,
+                origin: Some(origin),
+                centre_in_ra: None,
+            },
+            options,
+        )
+    }
+
+    fn orient(
+        &mut self,
+        h: &Here,
+        centre: Option<&Ref>,
+        mode: Mode,
+        amounts: Option<[f64; 2]>,
+        options: &Options,
+    ) -> Answer {
+        let centre_mp = centre.map_or(self.memory.active_tool, |r| r.number);
+        let spot = centre.map_or(Spot { word: "ORIENT".into(), column: 1 }, |r| r.spot.clone());
+        let c_ra = self.ot_point_m(
+            &Ref { table: TableKind::Mp, number: centre_mp, spot: spot.clone() },
+            "ORIENT",
+        )?;
+        let c_world = h.pose.point_in_world(&c_ra);
+        let z = h.attitude * Vector3::z();
+        let vertical = Vector3::z();
+        // Elevation turns the pointing direction up toward Z of R0: about z × Z0.
+        let elevation_axis = match z.cross(&vertical) {
+            e if e.norm() > 1e-6 => e.normalize(),
+            _ => h.attitude * Vector3::x(),
+        };
+        let what = format!("pointing about MP{centre_mp:02}");
+        if mode == Mode::A {
+            let [psi, theta] = amounts.unwrap_or([0.0, 0.0]);
+            let what = format!("{what} by ψ {}°, θ {}°", fixed(psi, 2), fixed(theta, 2));
+            let rotation =
+                Self::turn(&vertical, psi) * Self::turn(&elevation_axis, theta) * h.attitude;
+            let mv = RelativeMove {
+                command: "ORIENT",
+                spot: &spot,
+                point_in_ra: c_ra,
+                target: c_world,
+                rotation,
+                what,
+            };
+            return self.relative_move(&mv, options);
+        }
+        let s = stick(options, 0, 0);
+        let r1 = (mode == Mode::P)
+            .then(|| turn_range(&self.model, &h.q, &c_ra, &c_world, &vertical, &h.attitude));
+        let r2 = (mode == Mode::P)
+            .then(|| turn_range(&self.model, &h.q, &c_ra, &c_world, &elevation_axis, &h.attitude));
+        let label = format!("ORIENT {what}{}", mode_text(r1, "°", DEG_PER_RAD, s, &[0, 1]));
+        let dofs = vec![dof(vertical, false, s, 0, r1), dof(elevation_axis, false, s, 1, r2)];
+        self.stick_command(
+            StickCommand {
+                label,
+                group: Group::Orientation,
+                dofs,
+                origin: None,
+                centre_in_ra: Some(c_ra),
+            },
+            options,
+        )
+    }
+
+    fn manuel(&mut self, h: &Here, absolute: bool, options: &Options) -> Answer {
+        let (ts, rs) = (stick(options, 0, 0), stick(options, 1, 1));
+        if ts == rs {
+            let spot = options
+                .sticks
+                .first()
+                .map_or(Spot { word: "SUR".into(), column: 1 }, |(_, s)| s.clone());
+            return Err(spot.error("MANUEL", "translation and rotation need two different sticks"));
+        }
+        let frame = if absolute { "R0" } else { "R_A" };
+        let axes = [Vector3::x(), Vector3::y(), Vector3::z()];
+        let translation =
+            axes.iter().enumerate().map(|(i, a)| dof(*a, !absolute, ts, i, None)).collect();
+        let rotation =
+            axes.iter().enumerate().map(|(i, a)| dof(*a, !absolute, rs, i, None)).collect();
+        let label = format!("MANUEL translation in {frame} on stick {}", ts + 1);
+        let mut out = self.stick_command(
+            StickCommand {
+                label,
+                group: Group::Position,
+                dofs: translation,
+                origin: Some(h.point),
+                centre_in_ra: None,
+            },
+            options,
+        )?;
+        let label = format!("MANUEL rotation in {frame} on stick {}", rs + 1);
+        out.extend(self.stick_command(
+            StickCommand {
+                label,
+                group: Group::Orientation,
+                dofs: rotation,
+                origin: None,
+                centre_in_ra: Some(h.tool),
+            },
+            options,
+        )?);
+        Ok(out)
+    }
+
+    /// Joins a stick command to the set and sends the controller the new guidance; a refused
+    /// guidance leaves the set as it was.
+    fn stick_command(&mut self, command: StickCommand, options: &Options) -> Answer {
+        let speed = self.speed(options);
+        let mut out = vec![command.label.clone()];
+        let before = self.coordinations.clone();
+        out.extend(self.coordinations.add(command));
+        let m = &self.model.motion;
+        let (full_speed, full_turn) =
+            (m.stick_speed_m_s * speed / 100.0, m.max_turn_rad_s * speed / 100.0);
+        let Some(guidance) = self.coordinations.guidance(self.tool_m(), full_speed, full_turn)
+        else {
+            return Ok(out);
+        };
+        let id = self.new_id();
+        let sent = self.port.send(Request::Motion { id, motion: Motion::Sticks(guidance) });
+        let refused = std::iter::from_fn(|| self.port.poll_event()).find_map(|e| match e {
+            Event::Refused(i, r) if i == id => Some(r.to_string()),
+            _ => None,
+        });
+        if let Some(reason) = sent.err().map(|e| e.to_string()).or(refused) {
+            self.coordinations = before;
+            let word = out[0].split(' ').next().unwrap_or_default().to_owned();
+            return Err(Spot { word: word.clone(), column: 1 }.error(&word, reason));
+        }
+        self.memory.speed_percent = speed;
+        Ok(out)
+    }
+}

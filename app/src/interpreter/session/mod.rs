@@ -1,0 +1,177 @@
+//! A session of the interpreter: the memory of space, the controller behind its port, and what
+//! the commands remember between them (the last point and trihedron pairs of COINCI, the last
+//! rotation centre, the stick coordinations in force, a pending `COORDONNEE ?`). Each line is
+//! parsed, then carried out; a failing line changes nothing.
+//!
+//! In a script ([`Waiting::Script`], simulated time) an automatic motion runs to its end before
+//! the next line, and one that cannot end fails after at most 60 s; in the console
+//! ([`Waiting::Console`]) motions run while the operator types.
+
+mod coordination_ops;
+mod coordinations;
+mod memory_ops;
+mod motion_ops;
+mod reach;
+mod report;
+mod session_ops;
+
+use nalgebra::Vector3;
+
+pub use coordinations::{CoordinationSet, Group, StickCommand};
+
+use super::ast::Command;
+use super::error::{InterpretError, Spot};
+use super::parse::parse_line;
+use crate::control::runtime::{ControllerPort, Request};
+use crate::memory::{MemoryError, SpaceMemory};
+use crate::robot::{ArmModel, ArmPose};
+
+/// How the session waits for motions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Waiting {
+    /// A script in simulated time: automatic motions run to their end, MANCHE and ATTEND run time.
+    Script,
+    /// The console: motions run on while the operator types.
+    Console,
+}
+
+/// The longest an automatic motion may take in a script, simulated seconds.
+pub const SCRIPT_MOTION_LIMIT_SECS: f64 = 60.0;
+
+/// A question the session asked and waits for the answer to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Pending {
+    /// `DEFIPT {AB|PI} CO` without coordinates: the next line holds x y z.
+    Coordinates { absolute: bool },
+}
+
+/// An interpreter session over a controller.
+pub struct Session<P: ControllerPort> {
+    model: ArmModel,
+    memory: SpaceMemory,
+    port: P,
+    waiting: Waiting,
+    last_points: Option<(usize, usize)>,
+    last_trihedra: Option<(usize, usize)>,
+    last_centre: Option<usize>,
+    coordinations: CoordinationSet,
+    next_id: u64,
+    pending: Option<Pending>,
+}
+
+impl<P: ControllerPort> Session<P> {
+    /// A session over `port` with `memory`; tells the controller the active OT point.
+    pub fn new(model: ArmModel, memory: SpaceMemory, port: P, waiting: Waiting) -> Self {
+        let mut session = Self {
+            model,
+            memory,
+            port,
+            waiting,
+            last_points: None,
+            last_trihedra: None,
+            last_centre: None,
+            coordinations: CoordinationSet::default(),
+            next_id: 1,
+            pending: None,
+        };
+        session.send_tool();
+        session
+    }
+
+    /// The memory of space.
+    #[must_use]
+    pub fn memory(&self) -> &SpaceMemory {
+        &self.memory
+    }
+
+    /// The arm model.
+    #[must_use]
+    pub fn model(&self) -> &ArmModel {
+        &self.model
+    }
+
+    /// The controller's port.
+    pub fn port(&mut self) -> &mut P {
+        &mut self.port
+    }
+
+    /// The stick coordinations in force.
+    #[must_use]
+    pub fn coordinations(&self) -> &CoordinationSet {
+        &self.coordinations
+    }
+
+    /// The question waiting for an answer (`COORDONNEE ?`), if any.
+    #[must_use]
+    pub fn prompt(&self) -> Option<&'static str> {
+        self.pending.map(|_| "COORDONNEE ?")
+    }
+
+    /// Carries out one line; returns the console's answers.
+    ///
+    /// # Errors
+    /// [`InterpretError`] naming the command, the word and its column; nothing has changed.
+    pub fn execute(&mut self, line: &str) -> Result<Vec<String>, InterpretError> {
+        if let Some(pending) = self.pending.take() {
+            return self.answer(pending, line);
+        }
+        match parse_line(line)? {
+            None => Ok(Vec::new()),
+            Some(command) => self.run(command),
+        }
+    }
+
+    fn run(&mut self, command: Command) -> Result<Vec<String>, InterpretError> {
+        match command {
+            Command::Editab { points, absolute } => Ok(self.editab(points, absolute)),
+            Command::Suptab(r) => self.suptab(&r),
+            Command::Defipt { absolute, def } => self.defipt(absolute, def),
+            Command::Defitr { absolute, def } => self.defitr(absolute, &def),
+            Command::Modipt { target, axis, amount } => self.modipt(&target, axis, amount),
+            Command::Moditr { target, axis, amount } => self.moditr(&target, axis, amount),
+            Command::Coinci { points, trihedra, options } => {
+                self.coinci(points.as_ref(), trihedra.as_ref(), &options)
+            }
+            Command::Artic { q, options } => self.artic(q, &options),
+            Command::Tradro { .. }
+            | Command::Rotaxe { .. }
+            | Command::Trapla { .. }
+            | Command::Orient { .. }
+            | Command::Manuel { .. } => self.coordination(command),
+            Command::Stop => Ok(self.stop()),
+            Command::Etat => Ok(self.etat()),
+            Command::Sauve(path) => self.sauve(&path),
+            Command::Charge(path) => self.charge(&path),
+            Command::Manche { stick, axes, secs } => self.manche(stick, axes, secs),
+            Command::Attend(secs) => self.attend(secs),
+            Command::Help(name) => Ok(session_ops::help(name.as_deref())),
+        }
+    }
+
+    /// The arm's present pose, from the encoders.
+    fn pose(&mut self) -> ArmPose {
+        let joints = self.port.latest().joints;
+        self.model.forward(&joints)
+    }
+
+    /// The active OT point in R_A, metres.
+    fn tool_m(&self) -> Vector3<f64> {
+        self.memory.active_tool_mm().unwrap_or(self.model.gripper_centre_in_ra * 1e3) / 1e3
+    }
+
+    fn send_tool(&mut self) {
+        let point_in_ra = self.tool_m();
+        let _ = self.port.send(Request::SetTool { point_in_ra });
+    }
+
+    fn new_id(&mut self) -> u64 {
+        let id = self.next_id;
+        self.next_id += 1;
+        id
+    }
+}
+
+/// An error about an element, at the spot where it was written.
+fn element_error(command: &str, spot: &Spot, e: &MemoryError) -> InterpretError {
+    spot.error(command, e.to_string())
+}

@@ -1,0 +1,59 @@
+//! How the console writes elements and the arm's state: millimetres with two decimals, degrees
+//! with three, both angle systems where system 1 nears its singularity.
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+use crate::memory::TableKind;
+use crate::memory::angles::{Angles1, Angles2};
+
+/// `MA05 = (1200.00, -300.00, 500.00) mm`.
+#[must_use]
+pub fn point_line(table: TableKind, n: usize, p: &Vector3<f64>) -> String {
+    format!("{table}{n:02} = ({}) mm", mm3(p))
+}
+
+/// Three coordinates in mm, two decimals.
+#[must_use]
+pub fn mm3(p: &Vector3<f64>) -> String {
+    format!("{}, {}, {}", fixed(p.x, 2), fixed(p.y, 2), fixed(p.z, 2))
+}
+
+/// A number with `decimals`, never "-0.00".
+#[must_use]
+pub fn fixed(v: f64, decimals: usize) -> String {
+    let s = format!("{v:.decimals$}");
+    if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+        s.trim_start_matches('-').to_owned()
+    } else {
+        s
+    }
+}
+
+/// An angle in degrees, three decimals, in (−180, 180].
+#[must_use]
+pub fn deg(v: f64) -> String {
+    let mut d = v.to_degrees();
+    if d <= -180.0 + 5e-4 {
+        d += 360.0;
+    }
+    fixed(d, 3)
+}
+
+/// The attitude in system 1, and system 2 as well when |θ| > 60° (or `both`).
+#[must_use]
+pub fn attitude(q: &UnitQuaternion<f64>, both: bool) -> String {
+    let a = Angles1::from_rotation(q);
+    let first = format!("ψθφ ({}, {}, {})°", deg(a.psi), deg(a.theta), deg(a.phi));
+    if both || a.needs_second_system() {
+        let b = Angles2::from_rotation(q);
+        format!("{first}  αβγ ({}, {}, {})°", deg(b.alpha), deg(b.beta), deg(b.gamma))
+    } else {
+        first
+    }
+}
+
+/// `TA02 = ψθφ (…)°` and, past 60°, system 2 on the same line.
+#[must_use]
+pub fn trihedron_lines(table: TableKind, n: usize, q: &UnitQuaternion<f64>) -> Vec<String> {
+    vec![format!("{table}{n:02} = {}", attitude(q, false))]
+}
