@@ -1,8 +1,10 @@
-//! The command line: `teleassist kin fk|ik` (kinematics as JSON) and `teleassist robot urdf`.
+//! The command line: `teleassist run` (a command script in simulated time), `teleassist kin
+//! fk|ik` (kinematics as JSON) and `teleassist robot urdf`.
 //! [`run`] takes the arguments and the output streams, so that the tests drive it in-process.
 
 mod kin;
 mod pose_json;
+mod run;
 
 use std::ffi::OsString;
 use std::io::Write;
@@ -34,6 +36,8 @@ enum Command {
         #[command(subcommand)]
         which: kin::Kin,
     },
+    /// Run a command script against the simulated arm, in simulated time.
+    Run(run::RunArgs),
     /// The arm model itself.
     Robot {
         #[command(subcommand)]
@@ -63,21 +67,15 @@ pub fn run(
         Err(e) => {
             let code = if e.use_stderr() { USAGE_ERROR } else { 0 };
             let text = e.render().to_string();
-            let _ = if e.use_stderr() {
-                write!(err, "{text}")
-            } else {
-                write!(out, "{text}")
-            };
+            let _ = if e.use_stderr() { write!(err, "{text}") } else { write!(out, "{text}") };
             return code;
         }
     };
-    match execute(&cli, out) {
+    match execute(&cli, out, err) {
         Ok(code) => code,
         Err(failure) => {
             let _ = writeln!(err, "teleassist: {failure:#}");
-            failure
-                .downcast_ref::<UsageError>()
-                .map_or(FAILURE, |_| USAGE_ERROR)
+            failure.downcast_ref::<UsageError>().map_or(FAILURE, |_| USAGE_ERROR)
         }
     }
 }
@@ -87,13 +85,12 @@ pub fn run(
 #[error("{0}")]
 struct UsageError(String);
 
-fn execute(cli: &Cli, out: &mut dyn Write) -> anyhow::Result<u8> {
+fn execute(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Result<u8> {
     let model = load_model(cli.robot.as_ref())?;
     match &cli.command {
+        Command::Run(args) => run::run(args, &model, out, err),
         Command::Kin { which } => kin::run(which, &model, out),
-        Command::Robot {
-            which: RobotCommand::Urdf,
-        } => {
+        Command::Robot { which: RobotCommand::Urdf } => {
             write!(out, "{}", urdf::to_urdf(&model))?;
             Ok(0)
         }
@@ -105,9 +102,7 @@ fn load_model(path: Option<&PathBuf>) -> anyhow::Result<ArmModel> {
     let Some(path) = path else { return Ok(shipped) };
     let text = std::fs::read_to_string(path)
         .map_err(|e| UsageError(format!("cannot read {}: {e}", path.display())))?;
-    let is_urdf = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
+    let is_urdf = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
     let model = if is_urdf {
         urdf::from_urdf(&text, &shipped)
     } else {

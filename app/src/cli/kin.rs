@@ -51,9 +51,8 @@ pub(super) fn run(kin: &Kin, model: &ArmModel, out: &mut dyn Write) -> anyhow::R
                     // One solution a line: a JSON list that reads and diffs well.
                     let mut lines = Vec::new();
                     for s in solutions.as_slice() {
-                        lines.push(serde_json::to_string(&PoseJson::new(
-                            model, &s.q, &tool, None,
-                        ))?);
+                        lines
+                            .push(serde_json::to_string(&PoseJson::new(model, &s.q, &tool, None))?);
                     }
                     writeln!(out, "[\n  {}\n]", lines.join(",\n  "))?;
                     Ok(0)

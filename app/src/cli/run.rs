@@ -1,0 +1,121 @@
+//! `teleassist run SCRIPT [--memory FILE] [--json] [--trace CSV]`: a command script against the
+//! simulated arm in simulated time. The console's answers go to stdout (to stderr with `--json`,
+//! whose final state is then alone on stdout); a failing line stops the script with its number on
+//! stderr and exit code 1; `--trace` writes every strategy tick as CSV.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use clap::Args;
+
+use super::PoseJson;
+use crate::control::execution::SimulatedArm;
+use crate::control::runtime::{
+    Controller, ControllerConfig, ControllerPort, SteppedController, TraceSample,
+};
+use crate::interpreter::{Session, Waiting};
+use crate::memory::angles::Angles1;
+use crate::memory::{SpaceMemory, file};
+use crate::robot::ArmModel;
+
+/// The header of `--trace`.
+pub const TRACE_HEADER: &str = "time_s,q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,q6_deg,tool_x_mm,tool_y_mm,tool_z_mm,psi_deg,theta_deg,phi_deg,qw,qx,qy,qz";
+
+#[derive(Debug, Args)]
+pub(super) struct RunArgs {
+    /// The command script: one command a line.
+    script: PathBuf,
+    /// Start from this memory of space instead of the characteristic elements alone.
+    #[arg(long, value_name = "FILE")]
+    memory: Option<PathBuf>,
+    /// Print the final state as JSON, alone on stdout (the answers go to stderr).
+    #[arg(long)]
+    json: bool,
+    /// Write time, joints, OT point and attitude at every strategy tick to this CSV file.
+    #[arg(long, value_name = "CSV")]
+    trace: Option<PathBuf>,
+}
+
+/// A failure of the script itself: its line, for the message.
+#[derive(Debug, thiserror::Error)]
+#[error("{script}:{line}: {message}")]
+struct ScriptError {
+    script: String,
+    line: usize,
+    message: String,
+}
+
+pub(super) fn run(
+    args: &RunArgs,
+    model: &ArmModel,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> anyhow::Result<u8> {
+    let text = std::fs::read_to_string(&args.script)
+        .map_err(|e| super::UsageError(format!("cannot read {}: {e}", args.script.display())))?;
+    let memory = match &args.memory {
+        Some(path) => file::load(path).map_err(|e| super::UsageError(format!("--memory: {e}")))?,
+        None => SpaceMemory::new(model.gripper_centre_in_ra * 1e3),
+    };
+    let arm = SimulatedArm::new(model, model.home);
+    let controller = Controller::new(model.clone(), ControllerConfig::default(), arm)?;
+    let stepped = SteppedController::new(controller, args.trace.is_some());
+    let mut session = Session::new(model.clone(), memory, stepped, Waiting::Script);
+    let answers: &mut dyn Write = if args.json { err } else { out };
+    let mut failure = None;
+    for (number, line) in text.lines().enumerate() {
+        if line.trim().is_empty() || line.trim_start().starts_with('#') {
+            continue;
+        }
+        writeln!(answers, "> {}", line.trim_end())?;
+        match session.execute(line) {
+            Ok(lines) => {
+                for l in lines {
+                    writeln!(answers, "{l}")?;
+                }
+            }
+            Err(e) => {
+                failure = Some(ScriptError {
+                    script: args.script.display().to_string(),
+                    line: number + 1,
+                    message: e.to_string(),
+                });
+                break;
+            }
+        }
+    }
+    if let Some(path) = &args.trace {
+        write_trace(path, session.port().trace())?;
+    }
+    if let Some(f) = failure {
+        return Err(f.into());
+    }
+    if args.json {
+        let s = session.port().latest();
+        let tool =
+            session.memory().active_tool_mm().unwrap_or(model.gripper_centre_in_ra * 1e3) / 1e3;
+        let json = PoseJson::new(model, &s.joints, &tool, Some(s.time_secs));
+        writeln!(out, "{}", serde_json::to_string(&json)?)?;
+    }
+    Ok(0)
+}
+
+fn write_trace(path: &Path, samples: &[TraceSample]) -> anyhow::Result<()> {
+    let mut text = String::with_capacity(samples.len() * 160);
+    text.push_str(TRACE_HEADER);
+    text.push('\n');
+    for s in samples {
+        let a = Angles1::from_rotation(&s.rotation);
+        let q = s.rotation.coords;
+        let mut row: Vec<String> = vec![format!("{:.3}", s.time_secs)];
+        row.extend(s.joints.iter().map(|v| format!("{:.6}", v.to_degrees())));
+        row.extend(s.tool.coords.iter().map(|v| format!("{:.4}", v * 1e3)));
+        row.extend([a.psi, a.theta, a.phi].iter().map(|v| format!("{:.6}", v.to_degrees())));
+        row.extend([q.w, q.x, q.y, q.z].iter().map(|v| format!("{v:.9}")));
+        text.push_str(&row.join(","));
+        text.push('\n');
+    }
+    std::fs::write(path, text)
+        .with_context(|| format!("cannot write the trace to {}", path.display()))
+}
