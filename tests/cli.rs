@@ -104,3 +104,108 @@ fn another_urdf_can_be_loaded_and_a_broken_one_is_refused() {
     assert!(err.contains("six revolute") || err.contains("6 revolute"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+fn assets(path: &str) -> String {
+    format!("{}/../assets/{path}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn script_file(name: &str, text: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("teleassist-run-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn the_pick_and_place_script_runs_green_and_ends_home() {
+    let script = assets("scripts/pick_and_place.txt");
+    let (code, out, err) = run(&["run", &script, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    // The answers went to stderr, the state alone to stdout.
+    assert!(err.contains("> COINCI MP 01 MA 02 TP 00 TA 02 V 60"), "{err}");
+    assert!(
+        err.contains("MP01 (OT)   (1499.99, 399.96, 700.04) mm"),
+        "the part was set down off its drop point:\n{err}"
+    );
+    let v: Value = serde_json::from_str(out.trim()).unwrap();
+    let joints = numbers(&v["joints_deg"]);
+    for (q, home) in joints.iter().zip([0.0, 0.0, 0.0, 0.0, 90.0, 0.0]) {
+        assert!((q - home).abs() < 0.02, "{joints:?}");
+    }
+    let tool = numbers(&v["tool_mm"]);
+    for (a, b) in tool.iter().zip([1080.0, 0.0, 1460.0]) {
+        assert!((a - b).abs() < 0.1, "{tool:?}");
+    }
+    assert!(v["time_s"].as_f64().unwrap() > 10.0);
+}
+
+#[test]
+fn a_failing_script_stops_at_its_line_with_exit_code_1() {
+    let script =
+        script_file("fails.txt", "DEFIPT AB CO 1 2 3\n# a comment\nCOINCI MP 01 MA 07\nETAT\n");
+    let (code, out, err) = run(&["run", script.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("fails.txt:3: COINCI: MA07 does not exist ('MA07' at column 14)"),
+        "{err}"
+    );
+    assert!(out.contains("MA01 = (1.00, 2.00, 3.00) mm") && !out.contains("> ETAT"), "{out}");
+    let (code, _, err) = run(&["run", "/no/such/script.txt"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("cannot read"), "{err}");
+}
+
+#[test]
+fn the_trace_has_the_spec_header_and_stick_modes_stay_under_250_mm_s() {
+    let script = script_file(
+        "sticks.txt",
+        "TRADRO X A 00 V V 100\nMANCHE 1 1 T 1.5\nMANCHE 1 -1 T 1\nTRAPLA Y A 00 Z A 00 V SUR 2\nMANCHE 2 1 -1 T 1\nMANUEL A SUR 3 4\nMANCHE 3 -1 1 1 T 1\n",
+    );
+    let trace = script.with_extension("csv");
+    let (code, _, err) =
+        run(&["run", script.to_str().unwrap(), "--trace", trace.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let csv = std::fs::read_to_string(&trace).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "time_s,q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,q6_deg,tool_x_mm,tool_y_mm,tool_z_mm,psi_deg,theta_deg,phi_deg,qw,qx,qy,qz"
+    );
+    let rows: Vec<Vec<f64>> =
+        lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    assert!(rows.len() > 200 && rows.iter().all(|r| r.len() == 17));
+    let peak = rows
+        .windows(2)
+        .map(|w| {
+            let d = ((w[1][7] - w[0][7]).powi(2)
+                + (w[1][8] - w[0][8]).powi(2)
+                + (w[1][9] - w[0][9]).powi(2))
+            .sqrt();
+            d / (w[1][0] - w[0][0])
+        })
+        .fold(0.0, f64::max);
+    println!("peak OT point speed from the trace: {peak:.1} mm/s");
+    assert!(peak <= 250.0 && peak > 200.0, "{peak}");
+}
+
+#[test]
+fn run_starts_from_a_memory_file_and_refuses_a_broken_one() {
+    let memory = script_file("start.json", "");
+    let mut m = teleassist::memory::SpaceMemory::new(nalgebra::Vector3::new(0.0, 0.0, 260.0));
+    m.ma.add(nalgebra::Vector3::new(1300.0, 100.0, 1000.0)).unwrap();
+    teleassist::memory::file::save(&m, &memory).unwrap();
+    let script = script_file("use.txt", "COINCI MP 01 MA 01 V 80\n");
+    let (code, out, err) =
+        run(&["run", script.to_str().unwrap(), "--memory", memory.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: Value = serde_json::from_str(out.trim()).unwrap();
+    let tool = numbers(&v["tool_mm"]);
+    assert!((tool[0] - 1300.0).abs() < 0.1 && (tool[2] - 1000.0).abs() < 0.1, "{tool:?}");
+    std::fs::write(&memory, "{\"format\": \"teleassist-memory\", \"version\": 1, \"ma\": [")
+        .unwrap();
+    let (code, _, err) =
+        run(&["run", script.to_str().unwrap(), "--memory", memory.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--memory") && err.contains("line 1"), "{err}");
+}

@@ -59,3 +59,36 @@ pub fn distance_to_line(p: &Point3<f64>, a: &Point3<f64>, dir: &Vector3<f64>) ->
 pub fn angle_between_deg(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
     a.angle_to(b).to_degrees()
 }
+
+/// A script session over the simulated arm at home, with the memory at start.
+#[must_use]
+pub fn script_session()
+-> teleassist::interpreter::Session<SteppedController<teleassist::control::execution::SimulatedArm>>
+{
+    let model = rv80();
+    let ctl = simulated(&model, model.home);
+    let memory = teleassist::memory::SpaceMemory::new(model.gripper_centre_in_ra * 1e3);
+    teleassist::interpreter::Session::new(
+        model,
+        memory,
+        ctl,
+        teleassist::interpreter::Waiting::Script,
+    )
+}
+
+/// Runs script lines, failing the test on the first error; returns the answers.
+pub fn run_lines(
+    session: &mut teleassist::interpreter::Session<
+        SteppedController<teleassist::control::execution::SimulatedArm>,
+    >,
+    lines: &[&str],
+) -> Vec<String> {
+    let mut out = Vec::new();
+    for line in lines {
+        match session.execute(line) {
+            Ok(answers) => out.extend(answers),
+            Err(e) => panic!("{line}: {e}"),
+        }
+    }
+    out
+}

@@ -146,16 +146,16 @@ pub enum Command {
     Orient { centre: Option<Ref>, mode: Mode, amounts: Option<[f64; 2]>, options: Options },
     /// `MANUEL {A|P}`.
     Manuel { absolute: bool, options: Options },
-    /// `ARTIC q1 … q6 [V uu]`, degrees.
-    Artic { q: [f64; 6], options: Options },
+    /// `ARTIC q1 … q6 [V uu]`, degrees, with where each angle was written.
+    Artic { q: [f64; 6], spots: Vec<Spot>, options: Options },
     /// `STOP`.
     Stop,
     /// `ETAT`.
     Etat,
     /// `SAUVE file`.
-    Sauve(String),
+    Sauve(String, Spot),
     /// `CHARGE file`.
-    Charge(String),
+    Charge(String, Spot),
     /// `MANCHE s x [y [z]] [T secs]`: stick 1-based, deflections in −1…1.
     Manche { stick: usize, axes: [f64; 3], secs: Option<f64> },
     /// `ATTEND secs`.

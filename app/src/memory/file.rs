@@ -225,7 +225,9 @@ fn load_trihedra(
         }
         seen[item.n] = true;
         // A file written by this build holds unit quaternions to the last bit; keep them so.
-        let unit = if (q.norm() - 1.0).abs() <= f64::EPSILON {
+        // Quaternions this program writes are unit to a few ulp: keep their bits; normalise only
+        // the hand-edited ones.
+        let unit = if (q.norm() - 1.0).abs() <= 1e-12 {
             UnitQuaternion::new_unchecked(q)
         } else {
             UnitQuaternion::from_quaternion(q)

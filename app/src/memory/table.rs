@@ -8,13 +8,20 @@ use super::TableKind;
 pub const MAX_ELEMENTS: usize = 10_000;
 
 /// A numbered table of elements.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Table<T> {
     kind: TableKind,
     slots: Vec<Option<T>>,
     /// No free slot below this index.
     lowest_free: usize,
     len: usize,
+}
+
+/// Two tables are equal when they hold the same elements under the same numbers.
+impl<T: PartialEq> PartialEq for Table<T> {
+    fn eq(&self, other: &Self) -> bool {
+        self.kind == other.kind && self.len == other.len && self.iter().eq(other.iter())
+    }
 }
 
 impl<T> Table<T> {

@@ -63,7 +63,7 @@ pub struct Guidance {
 
 /// The share of the stick speed cap the reference may use: the arm's servo transients overshoot
 /// the reference by a few percent, and the cap (ISO 10218-1's 250 mm/s) must hold for the arm.
-pub const STICK_CAP_MARGIN: f64 = 0.95;
+pub const STICK_CAP_MARGIN: f64 = 0.9;
 
 /// One strategy tick of the stick coordinations: never done; the whole twist is scaled so that
 /// the active OT point (`tool_in_ra`) stays within the stick speed cap.

@@ -30,6 +30,7 @@ pub fn parse_line(line: &str) -> Result<Option<Command>, InterpretError> {
         return Ok(None);
     }
     let mut cursor = Cursor::new(line, &tokens);
+    cursor.command = tokens[0].text.to_uppercase();
     let (word, spot) = cursor.word("a command")?;
     cursor.command.clone_from(&word);
     let command = match word.as_str() {
@@ -48,8 +49,14 @@ pub fn parse_line(line: &str) -> Result<Option<Command>, InterpretError> {
         "ORIENT" => sticks::orient(&mut cursor)?,
         "MANUEL" => sticks::manuel(&mut cursor)?,
         "ETAT" => Command::Etat,
-        "SAUVE" => Command::Sauve(cursor.rest("a file name")?),
-        "CHARGE" => Command::Charge(cursor.rest("a file name")?),
+        "SAUVE" => {
+            let spot = cursor.spot();
+            Command::Sauve(cursor.rest("a file name")?, spot)
+        }
+        "CHARGE" => {
+            let spot = cursor.spot();
+            Command::Charge(cursor.rest("a file name")?, spot)
+        }
         "MANCHE" => session::manche(&mut cursor)?,
         "ATTEND" => session::attend(&mut cursor)?,
         "HELP" | "AIDE" => session::help(&mut cursor)?,

@@ -35,9 +35,12 @@ pub fn coinci(c: &mut Cursor<'_>) -> Result<Command, InterpretError> {
 /// `ARTIC q1 q2 q3 q4 q5 q6 [V uu]`, degrees.
 pub fn artic(c: &mut Cursor<'_>) -> Result<Command, InterpretError> {
     let mut q = [0.0; 6];
+    let mut spots = Vec::with_capacity(6);
     for (i, v) in q.iter_mut().enumerate() {
-        *v = c.number(&format!("q{} (degrees)", i + 1))?.0;
+        let (value, spot) = c.number(&format!("q{} (degrees)", i + 1))?;
+        *v = value;
+        spots.push(spot);
     }
     let options = c.options(0)?;
-    Ok(Command::Artic { q, options })
+    Ok(Command::Artic { q, spots, options })
 }

@@ -23,6 +23,10 @@ fn unit_axis(axis: Axis) -> Unit<Vector3<f64>> {
     }
 }
 
+fn elements(n: usize) -> String {
+    if n == 1 { "1 element".to_owned() } else { format!("{n} elements") }
+}
+
 fn degrees(v: [f64; 3]) -> [f64; 3] {
     v.map(f64::to_radians)
 }
@@ -34,9 +38,9 @@ impl<P: ControllerPort> Session<P> {
             let table = self.memory.points(absolute);
             let frame = if absolute { "R0" } else { "R_A" };
             out.push(format!(
-                "{} — points of {frame}, mm ({} elements)",
+                "{} — points of {frame}, mm ({})",
                 table.kind(),
-                table.len()
+                elements(table.len())
             ));
             for (n, p) in table.iter() {
                 out.push(point_line(table.kind(), n, p));
@@ -45,9 +49,9 @@ impl<P: ControllerPort> Session<P> {
             let table = self.memory.trihedra(absolute);
             let frame = if absolute { "R0" } else { "R_A" };
             out.push(format!(
-                "{} — trihedra of {frame}, degrees ({} elements)",
+                "{} — trihedra of {frame}, degrees ({})",
                 table.kind(),
-                table.len()
+                elements(table.len())
             ));
             for (n, q) in table.iter() {
                 out.extend(trihedron_lines(table.kind(), n, q));

@@ -132,7 +132,7 @@ impl<P: ControllerPort> Session<P> {
             Command::Coinci { points, trihedra, options } => {
                 self.coinci(points.as_ref(), trihedra.as_ref(), &options)
             }
-            Command::Artic { q, options } => self.artic(q, &options),
+            Command::Artic { q, spots, options } => self.artic(q, &spots, &options),
             Command::Tradro { .. }
             | Command::Rotaxe { .. }
             | Command::Trapla { .. }
@@ -140,8 +140,8 @@ impl<P: ControllerPort> Session<P> {
             | Command::Manuel { .. } => self.coordination(command),
             Command::Stop => Ok(self.stop()),
             Command::Etat => Ok(self.etat()),
-            Command::Sauve(path) => self.sauve(&path),
-            Command::Charge(path) => self.charge(&path),
+            Command::Sauve(path, spot) => self.sauve(&path, &spot),
+            Command::Charge(path, spot) => self.charge(&path, &spot),
             Command::Manche { stick, axes, secs } => self.manche(stick, axes, secs),
             Command::Attend(secs) => self.attend(secs),
             Command::Help(name) => Ok(session_ops::help(name.as_deref())),

@@ -165,9 +165,10 @@ impl<P: ControllerPort> Session<P> {
     ) -> Answer {
         let pose = self.pose();
         let speed = self.speed(options);
+        // A refusal is about where the arm should go: point at the target.
         let spot = points
             .or(trihedra)
-            .map_or(Spot { word: "COINCI".into(), column: 1 }, |(a, _)| a.spot.clone());
+            .map_or(Spot { word: "COINCI".into(), column: 1 }, |(_, target)| target.spot.clone());
         let goal_points = self.point_goal(points, &pose)?;
         let (rotation, trihedron_text) = self.attitude_goal(trihedra, &pose)?;
         let goal = CoincideGoal {
@@ -196,9 +197,23 @@ impl<P: ControllerPort> Session<P> {
         )])
     }
 
-    pub(super) fn artic(&mut self, q_deg: [f64; 6], options: &Options) -> Answer {
+    pub(super) fn artic(&mut self, q_deg: [f64; 6], spots: &[Spot], options: &Options) -> Answer {
         let speed = self.speed(options);
         let q = Joints::from_fn(|i, _| q_deg[i].to_radians());
+        if let Some(i) = self.model.joint_outside_limits(&q) {
+            let j = &self.model.joints[i];
+            let message = format!(
+                "joint {} target {}° is outside its limits {}…{}°",
+                i + 1,
+                fixed(q_deg[i], 1),
+                fixed(j.min_rad.to_degrees(), 0),
+                fixed(j.max_rad.to_degrees(), 0)
+            );
+            return Err(spots
+                .get(i)
+                .map_or_else(|| Spot { word: "ARTIC".into(), column: 1 }, Clone::clone)
+                .error("ARTIC", message));
+        }
         let goal = JointGoal { q, speed_fraction: speed / 100.0 };
         let outcome = self.run_motion(
             &Motion::Joints(goal),

@@ -58,16 +58,15 @@ impl<P: ControllerPort> Session<P> {
         out
     }
 
-    pub(super) fn sauve(&mut self, path: &str) -> Answer {
+    pub(super) fn sauve(&mut self, path: &str, spot: &Spot) -> Answer {
         file::save(&self.memory, Path::new(path))
-            .map_err(|e| Spot { word: path.to_owned(), column: 7 }.error("SAUVE", e.to_string()))?;
+            .map_err(|e| spot.error("SAUVE", e.to_string()))?;
         Ok(vec![format!("memory saved to {path}")])
     }
 
-    pub(super) fn charge(&mut self, path: &str) -> Answer {
-        let memory = file::load(Path::new(path)).map_err(|e| {
-            Spot { word: path.to_owned(), column: 8 }.error("CHARGE", e.to_string())
-        })?;
+    pub(super) fn charge(&mut self, path: &str, spot: &Spot) -> Answer {
+        let memory =
+            file::load(Path::new(path)).map_err(|e| spot.error("CHARGE", e.to_string()))?;
         self.memory = memory;
         self.last_points = None;
         self.last_trihedra = None;

@@ -1,0 +1,115 @@
+//! The memory of space on disk and its trihedra: a save and load gives back the same tables to
+//! the bit; a truncated file is refused and changes nothing; a save interrupted between write and
+//! rename leaves the old file readable; a trihedron entered at θ = 89.9° or 90° reads back to the
+//! same rotation.
+#![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
+
+use nalgebra::{UnitQuaternion, Vector3};
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+use teleassist::memory::SpaceMemory;
+use teleassist::memory::angles::{Angles1, Angles2};
+use teleassist::memory::file::{self, Staged};
+use teleassist_tests::{run_lines, script_session};
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("teleassist-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn busy_memory() -> SpaceMemory {
+    let mut rng = StdRng::seed_from_u64(5);
+    let mut m = SpaceMemory::new(Vector3::new(0.0, 0.0, 260.0));
+    for _ in 0..500 {
+        m.ma.add(Vector3::new(
+            rng.random_range(-2000.0..2000.0),
+            rng.random_range(-2000.0..2000.0),
+            rng.random_range(0.0..2500.0),
+        ))
+        .unwrap();
+        m.mp.add(Vector3::new(
+            rng.random_range(-300.0..300.0),
+            rng.random_range(-300.0..300.0),
+            rng.random_range(0.0..500.0),
+        ))
+        .unwrap();
+        let angles =
+            (rng.random_range(-3.2..3.2), rng.random_range(-1.6..1.6), rng.random_range(-3.2..3.2));
+        m.ta.add(UnitQuaternion::from_euler_angles(angles.0, angles.1, angles.2)).unwrap();
+        m.tp.add(UnitQuaternion::from_euler_angles(angles.2, angles.0 / 2.0, angles.1)).unwrap();
+    }
+    m.ma.remove(17).unwrap();
+    m.tp.remove(3).unwrap();
+    m.active_tool = 4;
+    m.speed_percent = 37.5;
+    m
+}
+
+#[test]
+fn save_then_load_gives_back_identical_tables() {
+    let dir = temp_dir("roundtrip");
+    let path = dir.join("memory.json");
+    let m = busy_memory();
+    file::save(&m, &path).unwrap();
+    let back = file::load(&path).unwrap();
+    assert_eq!(back, m);
+    // Saving again gives the same bytes: nothing drifts through a round trip.
+    let first = std::fs::read(&path).unwrap();
+    file::save(&back, &path).unwrap();
+    assert_eq!(std::fs::read(&path).unwrap(), first);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_truncated_file_is_refused_and_the_memory_in_use_stays() {
+    let dir = temp_dir("truncated");
+    let path = dir.join("cut.json");
+    let text = file::to_json(&busy_memory());
+    std::fs::write(&path, &text[..text.len() * 2 / 3]).unwrap();
+    let mut s = script_session();
+    run_lines(&mut s, &["DEFIPT AB CO 10 20 30"]);
+    let before = s.memory().clone();
+    let err = s.execute(&format!("CHARGE {}", path.display())).unwrap_err().to_string();
+    assert!(err.contains("line") && err.contains("truncated"), "{err}");
+    assert_eq!(s.memory(), &before);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_save_interrupted_before_the_rename_leaves_the_old_file_readable() {
+    let dir = temp_dir("interrupted");
+    let path = dir.join("memory.json");
+    let old = SpaceMemory::new(Vector3::new(0.0, 0.0, 260.0));
+    file::save(&old, &path).unwrap();
+    // The new file is written and synced beside the old one, then the process "dies".
+    let staged = Staged::write(&path, &file::to_json(&busy_memory())).unwrap();
+    std::mem::forget(staged);
+    assert_eq!(file::load(&path).unwrap(), old);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_trihedron_at_89_9_and_at_90_degrees_reads_back_exactly() {
+    for theta in [89.9f64, 90.0, -90.0] {
+        let entered =
+            Angles1 { psi: 10f64.to_radians(), theta: theta.to_radians(), phi: 20f64.to_radians() }
+                .to_rotation();
+        // Read back in each system and entered again.
+        let first = Angles1::from_rotation(&entered).to_rotation();
+        let second = Angles2::from_rotation(&entered).to_rotation();
+        assert!(first.angle_to(&entered) < 1e-9, "system 1 at θ = {theta}");
+        assert!(second.angle_to(&entered) < 1e-9, "system 2 at θ = {theta}");
+        assert!(Angles1::from_rotation(&entered).needs_second_system());
+    }
+    // Through the interpreter: the two are stored as distinct, exact rotations.
+    let mut s = script_session();
+    run_lines(&mut s, &["DEFITR AB CO 10 89.9 20", "DEFITR AB CO 10 90 20"]);
+    let a = *s.memory().ta.get(2).unwrap();
+    let b = *s.memory().ta.get(3).unwrap();
+    let expect = |t: f64| {
+        Angles1 { psi: 10f64.to_radians(), theta: t.to_radians(), phi: 20f64.to_radians() }
+            .to_rotation()
+    };
+    assert!(a.angle_to(&expect(89.9)) < 1e-12 && b.angle_to(&expect(90.0)) < 1e-12);
+}
