@@ -97,6 +97,24 @@ pub struct Options {
     pub sticks: Vec<(usize, Spot)>,
 }
 
+/// A one-axis coordination (TRADRO, ROTAXE): an optional point, a direction, a mode, a sign and,
+/// in mode A, an amount.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axial {
+    /// TRADRO's `MA ij` (the line passes through it), ROTAXE's `MP ij` (the centre).
+    pub point: Option<Ref>,
+    /// The direction of the line or axis.
+    pub direction: Direction,
+    /// V, P or A.
+    pub mode: Mode,
+    /// +1 or −1.
+    pub sign: f64,
+    /// The amount of mode A (mm or degrees, positive).
+    pub amount: Option<f64>,
+    /// `V uu`, `SUR s`.
+    pub options: Options,
+}
+
 /// One command line. The fields are the command's arguments, as the variant's line shows them.
 #[derive(Debug, Clone, PartialEq)]
 #[allow(missing_docs)]
@@ -115,24 +133,10 @@ pub enum Command {
     Moditr { target: Ref, axis: Axis, amount: f64 },
     /// `COINCI [MP ij MA kl] [TP mm TA op] [V uu]`.
     Coinci { points: Option<(Ref, Ref)>, trihedra: Option<(Ref, Ref)>, options: Options },
-    /// `TRADRO [MA ij] d {V|P|A} [±] [tuvw]`.
-    Tradro {
-        through: Option<Ref>,
-        direction: Direction,
-        mode: Mode,
-        sign: f64,
-        amount: Option<f64>,
-        options: Options,
-    },
-    /// `ROTAXE [MP ij] d {V|P|A} [±] [tuvw]`.
-    Rotaxe {
-        centre: Option<Ref>,
-        direction: Direction,
-        mode: Mode,
-        sign: f64,
-        amount: Option<f64>,
-        options: Options,
-    },
+    /// `TRADRO [MA ij] d {V|P|A} [±] [tuvw]`: the point is the line's.
+    Tradro(Axial),
+    /// `ROTAXE [MP ij] d {V|P|A} [±] [tuvw]`: the point is the centre.
+    Rotaxe(Axial),
     /// `TRAPLA [MA ij] d1 d2 {V|P|A} [u v]`.
     Trapla {
         through: Option<Ref>,
@@ -162,19 +166,4 @@ pub enum Command {
     Attend(f64),
     /// `HELP [command]`.
     Help(Option<String>),
-}
-
-impl Command {
-    /// Whether the command is one of the motion commands whose end a script waits for.
-    #[must_use]
-    pub fn is_automatic(&self) -> bool {
-        match self {
-            Self::Coinci { .. } | Self::Artic { .. } => true,
-            Self::Tradro { mode, .. }
-            | Self::Rotaxe { mode, .. }
-            | Self::Trapla { mode, .. }
-            | Self::Orient { mode, .. } => *mode == Mode::A,
-            _ => false,
-        }
-    }
 }

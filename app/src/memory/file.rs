@@ -130,10 +130,10 @@ pub fn from_json(text: &str, path: Option<&Path>) -> Result<SpaceMemory, FileErr
         serde_json::from_str(text).map_err(|e| invalid(e.line(), json_reason(&e)))?;
     let mut memory = SpaceMemory::empty();
     let at = |table: TableKind, n: usize| line_of_element(text, table, n);
-    load_points(&mut memory.ma, &form.ma, &at)?;
-    load_trihedra(&mut memory.ta, &form.ta, &at)?;
-    load_points(&mut memory.mp, &form.mp, &at)?;
-    load_trihedra(&mut memory.tp, &form.tp, &at)?;
+    load_table(&mut memory.ma, form.ma.iter().map(point), &at)?;
+    load_table(&mut memory.ta, form.ta.iter().map(trihedron), &at)?;
+    load_table(&mut memory.mp, form.mp.iter().map(point), &at)?;
+    load_table(&mut memory.tp, form.tp.iter().map(trihedron), &at)?;
     let fixed = [
         (memory.ma.get(0).is_ok_and(|p| p.norm() == 0.0), TableKind::Ma, "the origin O"),
         (memory.ta.get(0).is_ok_and(|q| q.angle() == 0.0), TableKind::Ta, "the axes of R0"),
@@ -165,76 +165,52 @@ pub fn from_json(text: &str, path: Option<&Path>) -> Result<SpaceMemory, FileErr
 
 type LineOf<'a> = dyn Fn(TableKind, usize) -> usize + 'a;
 
-fn check_number(
-    table: TableKind,
-    n: usize,
-    seen: &[bool],
+/// Fills `table` from a file's elements, each already checked by its own rule; refuses a number
+/// out of range or given twice. The errors carry the element's line.
+fn load_table<T>(
+    table: &mut Table<T>,
+    items: impl IntoIterator<Item = (usize, Result<T, &'static str>)>,
     at: &LineOf<'_>,
-    path: Option<&Path>,
 ) -> Result<(), FileError> {
-    let reason = if n >= MAX_ELEMENTS {
-        format!("{table}{n:02}: numbers go up to {}", MAX_ELEMENTS - 1)
-    } else if seen[n] {
-        format!("{table}{n:02} appears twice")
+    let mut seen = vec![false; MAX_ELEMENTS];
+    let kind = table.kind();
+    for (n, value) in items {
+        let invalid = |reason: String| FileError::Invalid { path: None, line: at(kind, n), reason };
+        if n >= MAX_ELEMENTS {
+            return Err(invalid(format!("{kind}{n:02}: numbers go up to {}", MAX_ELEMENTS - 1)));
+        }
+        if seen[n] {
+            return Err(invalid(format!("{kind}{n:02} appears twice")));
+        }
+        let value = value.map_err(|why| invalid(format!("{kind}{n:02}: {why}")))?;
+        seen[n] = true;
+        let _ = table.insert_at(n, value);
+    }
+    Ok(())
+}
+
+/// A point of the file: finite coordinates.
+fn point(item: &PointForm) -> (usize, Result<Vector3<f64>, &'static str>) {
+    let [x, y, z] = item.mm;
+    let ok = item.mm.iter().all(|v| v.is_finite());
+    (item.n, if ok { Ok(Vector3::new(x, y, z)) } else { Err("coordinates must be finite") })
+}
+
+/// A trihedron of the file: a unit quaternion.
+fn trihedron(item: &TrihedronForm) -> (usize, Result<UnitQuaternion<f64>, &'static str>) {
+    let [w, x, y, z] = item.quaternion_wxyz;
+    let q = Quaternion::new(w, x, y, z);
+    if !(q.coords.iter().all(|v| v.is_finite()) && (q.norm() - 1.0).abs() < 1e-6) {
+        return (item.n, Err("quaternion_wxyz must be a unit quaternion"));
+    }
+    // Quaternions this program writes are unit to a few ulp: keep their bits; normalise only
+    // the hand-edited ones.
+    let unit = if (q.norm() - 1.0).abs() <= 1e-12 {
+        UnitQuaternion::new_unchecked(q)
     } else {
-        return Ok(());
+        UnitQuaternion::from_quaternion(q)
     };
-    Err(FileError::Invalid { path: path.map(Path::to_path_buf), line: at(table, n), reason })
-}
-
-fn load_points(
-    table: &mut Table<Vector3<f64>>,
-    items: &[PointForm],
-    at: &LineOf<'_>,
-) -> Result<(), FileError> {
-    let mut seen = vec![false; MAX_ELEMENTS];
-    let kind = table.kind();
-    for item in items {
-        check_number(kind, item.n, &seen, at, None)?;
-        if !item.mm.iter().all(|v| v.is_finite()) {
-            return Err(FileError::Invalid {
-                path: None,
-                line: at(kind, item.n),
-                reason: format!("{kind}{:02}: coordinates must be finite", item.n),
-            });
-        }
-        seen[item.n] = true;
-        let [x, y, z] = item.mm;
-        let _ = table.insert_at(item.n, Vector3::new(x, y, z));
-    }
-    Ok(())
-}
-
-fn load_trihedra(
-    table: &mut Table<UnitQuaternion<f64>>,
-    items: &[TrihedronForm],
-    at: &LineOf<'_>,
-) -> Result<(), FileError> {
-    let mut seen = vec![false; MAX_ELEMENTS];
-    let kind = table.kind();
-    for item in items {
-        check_number(kind, item.n, &seen, at, None)?;
-        let [w, x, y, z] = item.quaternion_wxyz;
-        let q = Quaternion::new(w, x, y, z);
-        if !(q.coords.iter().all(|v| v.is_finite()) && (q.norm() - 1.0).abs() < 1e-6) {
-            return Err(FileError::Invalid {
-                path: None,
-                line: at(kind, item.n),
-                reason: format!("{kind}{:02}: quaternion_wxyz must be a unit quaternion", item.n),
-            });
-        }
-        seen[item.n] = true;
-        // A file written by this build holds unit quaternions to the last bit; keep them so.
-        // Quaternions this program writes are unit to a few ulp: keep their bits; normalise only
-        // the hand-edited ones.
-        let unit = if (q.norm() - 1.0).abs() <= 1e-12 {
-            UnitQuaternion::new_unchecked(q)
-        } else {
-            UnitQuaternion::from_quaternion(q)
-        };
-        let _ = table.insert_at(item.n, unit);
-    }
-    Ok(())
+    (item.n, Ok(unit))
 }
 
 fn json_reason(e: &serde_json::Error) -> String {

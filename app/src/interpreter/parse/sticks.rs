@@ -2,7 +2,7 @@
 //! MANUEL.
 
 use super::Cursor;
-use crate::interpreter::ast::{Command, Mode};
+use crate::interpreter::ast::{Axial, Command, Mode};
 use crate::interpreter::error::InterpretError;
 
 fn mode(c: &mut Cursor<'_>) -> Result<Mode, InterpretError> {
@@ -35,22 +35,24 @@ fn mode_sign_amount(
     Ok((mode, sign, None))
 }
 
+/// `[XX ij] {X|Y|Z} {A|P} kl {V|P|A} [±] [amount] [V uu] [SUR s]`, XX being `point_table`.
+fn axial(c: &mut Cursor<'_>, point_table: &str, unit: &str) -> Result<Axial, InterpretError> {
+    let point =
+        if c.peek_word() == Some(point_table) { Some(c.reference(&[point_table])?) } else { None };
+    let direction = c.direction()?;
+    let (mode, sign, amount) = mode_sign_amount(c, unit)?;
+    let options = c.options(usize::from(mode != Mode::A))?;
+    Ok(Axial { point, direction, mode, sign, amount, options })
+}
+
 /// `TRADRO [MA ij] {X|Y|Z} {A|P} kl {V|P|A} [±] [tuvw] [V uu] [SUR s]`.
 pub fn tradro(c: &mut Cursor<'_>) -> Result<Command, InterpretError> {
-    let through = if c.peek_word() == Some("MA") { Some(c.reference(&["MA"])?) } else { None };
-    let direction = c.direction()?;
-    let (mode, sign, amount) = mode_sign_amount(c, "mm")?;
-    let options = c.options(usize::from(mode != Mode::A))?;
-    Ok(Command::Tradro { through, direction, mode, sign, amount, options })
+    Ok(Command::Tradro(axial(c, "MA", "mm")?))
 }
 
 /// `ROTAXE [MP ij] {X|Y|Z} {A|P} kl {V|P|A} [±] [tuvw] [V uu] [SUR s]`.
 pub fn rotaxe(c: &mut Cursor<'_>) -> Result<Command, InterpretError> {
-    let centre = if c.peek_word() == Some("MP") { Some(c.reference(&["MP"])?) } else { None };
-    let direction = c.direction()?;
-    let (mode, sign, amount) = mode_sign_amount(c, "degrees")?;
-    let options = c.options(usize::from(mode != Mode::A))?;
-    Ok(Command::Rotaxe { centre, direction, mode, sign, amount, options })
+    Ok(Command::Rotaxe(axial(c, "MP", "degrees")?))
 }
 
 fn two_amounts(

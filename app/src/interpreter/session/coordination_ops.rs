@@ -10,7 +10,7 @@ use super::reach::{line_range, turn_range};
 use super::report::{fixed, mm3};
 use crate::control::runtime::{ControllerPort, Event, Motion, Request};
 use crate::control::strategy::{Dof, DofMode, StickInput};
-use crate::interpreter::ast::{Command, Direction, Mode, Options, Ref};
+use crate::interpreter::ast::{Axial, Command, Direction, Mode, Options, Ref};
 use crate::interpreter::error::{InterpretError, Spot};
 use crate::memory::TableKind;
 use crate::robot::{ArmPose, Joints};
@@ -99,12 +99,8 @@ impl<P: ControllerPort> Session<P> {
         let here =
             Here { q, tool, point: pose.point_in_world(&tool), attitude: pose.rotation(), pose };
         match command {
-            Command::Tradro { through, direction, mode, sign, amount, options } => {
-                self.tradro(&here, through.as_ref(), &direction, mode, sign, amount, &options)
-            }
-            Command::Rotaxe { centre, direction, mode, sign, amount, options } => {
-                self.rotaxe(&here, centre.as_ref(), &direction, mode, sign, amount, &options)
-            }
+            Command::Tradro(axial) => self.tradro(&here, &axial),
+            Command::Rotaxe(axial) => self.rotaxe(&here, &axial),
             Command::Trapla { through, first, second, mode, amounts, options } => {
                 self.trapla(&here, through.as_ref(), [&first, &second], mode, amounts, &options)
             }
@@ -116,17 +112,9 @@ impl<P: ControllerPort> Session<P> {
         }
     }
 
-    #[allow(clippy::too_many_arguments)] // the command's own arguments
-    fn tradro(
-        &mut self,
-        h: &Here,
-        through: Option<&Ref>,
-        direction: &Direction,
-        mode: Mode,
-        sign: f64,
-        amount: Option<f64>,
-        options: &Options,
-    ) -> Answer {
+    fn tradro(&mut self, h: &Here, axial: &Axial) -> Answer {
+        let Axial { point: through, direction, mode, sign, amount, options } = axial;
+        let (through, mode, sign, amount) = (through.as_ref(), *mode, *sign, *amount);
         let d = self.direction_in_world(direction, &h.pose, "TRADRO")? * sign;
         let origin = through.map_or(Ok(h.point), |ma| self.absolute_point_m(ma, "TRADRO"))?;
         let start = project_on_line(&h.point, &origin, &d);
@@ -162,17 +150,9 @@ impl<P: ControllerPort> Session<P> {
         self.stick_command(command, options)
     }
 
-    #[allow(clippy::too_many_arguments)] // the command's own arguments
-    fn rotaxe(
-        &mut self,
-        h: &Here,
-        centre: Option<&Ref>,
-        direction: &Direction,
-        mode: Mode,
-        sign: f64,
-        amount: Option<f64>,
-        options: &Options,
-    ) -> Answer {
+    fn rotaxe(&mut self, h: &Here, axial: &Axial) -> Answer {
+        let Axial { point: centre, direction, mode, sign, amount, options } = axial;
+        let (centre, mode, sign, amount) = (centre.as_ref(), *mode, *sign, *amount);
         let centre_mp =
             centre.map(|r| r.number).or(self.last_centre).unwrap_or(self.memory.active_tool);
         let spot = centre.map_or_else(|| direction.trihedron.spot.clone(), |r| r.spot.clone());

@@ -4,14 +4,14 @@
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 
-use super::report::{point_line, trihedron_lines};
+use super::report::{point_line, trihedron_line};
 use super::{Pending, Session, element_error};
 use crate::control::runtime::ControllerPort;
 use crate::interpreter::ast::{Axis, PointDef, Ref, TrihedronDef};
 use crate::interpreter::error::{InterpretError, Spot};
 use crate::interpreter::lexer::{TokenKind, tokenize};
-use crate::memory::TableKind;
 use crate::memory::angles::{Angles1, Angles2};
+use crate::memory::{Table, TableKind};
 
 type Answer = Result<Vec<String>, InterpretError>;
 
@@ -21,6 +21,17 @@ fn unit_axis(axis: Axis) -> Unit<Vector3<f64>> {
         Axis::Y => Vector3::y_axis(),
         Axis::Z => Vector3::z_axis(),
     }
+}
+
+/// A table as EDITAB lists it: a title line, then one line an element.
+fn listing<T>(
+    table: &Table<T>,
+    what: &str,
+    line: fn(TableKind, usize, &T) -> String,
+) -> Vec<String> {
+    let mut out = vec![format!("{} — {what} ({})", table.kind(), elements(table.len()))];
+    out.extend(table.iter().map(|(n, v)| line(table.kind(), n, v)));
+    out
 }
 
 fn elements(n: usize) -> String {
@@ -33,31 +44,16 @@ fn degrees(v: [f64; 3]) -> [f64; 3] {
 
 impl<P: ControllerPort> Session<P> {
     pub(super) fn editab(&self, points: bool, absolute: bool) -> Vec<String> {
-        let mut out = Vec::new();
+        let frame = if absolute { "R0" } else { "R_A" };
         if points {
-            let table = self.memory.points(absolute);
-            let frame = if absolute { "R0" } else { "R_A" };
-            out.push(format!(
-                "{} — points of {frame}, mm ({})",
-                table.kind(),
-                elements(table.len())
-            ));
-            for (n, p) in table.iter() {
-                out.push(point_line(table.kind(), n, p));
-            }
+            listing(self.memory.points(absolute), &format!("points of {frame}, mm"), point_line)
         } else {
-            let table = self.memory.trihedra(absolute);
-            let frame = if absolute { "R0" } else { "R_A" };
-            out.push(format!(
-                "{} — trihedra of {frame}, degrees ({})",
-                table.kind(),
-                elements(table.len())
-            ));
-            for (n, q) in table.iter() {
-                out.extend(trihedron_lines(table.kind(), n, q));
-            }
+            listing(
+                self.memory.trihedra(absolute),
+                &format!("trihedra of {frame}, degrees"),
+                trihedron_line,
+            )
         }
-        out
     }
 
     pub(super) fn suptab(&mut self, r: &Ref) -> Answer {
@@ -233,7 +229,7 @@ impl<P: ControllerPort> Session<P> {
         let n = table.add(rotation).map_err(|e| {
             Spot { word: "DEFITR".to_owned(), column: 1 }.error("DEFITR", e.to_string())
         })?;
-        Ok(trihedron_lines(kind, n, &rotation))
+        Ok(vec![trihedron_line(kind, n, &rotation)])
     }
 
     pub(super) fn modipt(&mut self, target: &Ref, axis: Axis, amount: f64) -> Answer {
@@ -257,6 +253,6 @@ impl<P: ControllerPort> Session<P> {
         table
             .modify(target.number, turned)
             .map_err(|e| element_error("MODITR", &target.spot, &e))?;
-        Ok(trihedron_lines(target.table, target.number, &turned))
+        Ok(vec![trihedron_line(target.table, target.number, &turned)])
     }
 }

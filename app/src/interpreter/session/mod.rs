@@ -133,8 +133,8 @@ impl<P: ControllerPort> Session<P> {
                 self.coinci(points.as_ref(), trihedra.as_ref(), &options)
             }
             Command::Artic { q, spots, options } => self.artic(q, &spots, &options),
-            Command::Tradro { .. }
-            | Command::Rotaxe { .. }
+            Command::Tradro(_)
+            | Command::Rotaxe(_)
             | Command::Trapla { .. }
             | Command::Orient { .. }
             | Command::Manuel { .. } => self.coordination(command),

@@ -54,6 +54,6 @@ pub fn attitude(q: &UnitQuaternion<f64>, both: bool) -> String {
 
 /// `TA02 = ψθφ (…)°` and, past 60°, system 2 on the same line.
 #[must_use]
-pub fn trihedron_lines(table: TableKind, n: usize, q: &UnitQuaternion<f64>) -> Vec<String> {
-    vec![format!("{table}{n:02} = {}", attitude(q, false))]
+pub fn trihedron_line(table: TableKind, n: usize, q: &UnitQuaternion<f64>) -> String {
+    format!("{table}{n:02} = {}", attitude(q, false))
 }
