@@ -10,6 +10,7 @@ use std::ffi::OsString;
 use std::io::Write;
 use std::path::PathBuf;
 
+use anyhow::Context as _;
 use clap::{Parser, Subcommand};
 
 use crate::robot::data::RobotData;
@@ -49,6 +50,13 @@ enum Command {
 enum RobotCommand {
     /// Print the URDF generated from the robot data (this is how assets/rv80.urdf is made).
     Urdf,
+    /// Write the link meshes generated from the robot data as OBJ files (this is how
+    /// assets/meshes/ is made).
+    Meshes {
+        /// The folder to write them to.
+        #[arg(default_value = "assets/meshes")]
+        folder: PathBuf,
+    },
 }
 
 /// Exit code of a usage error (bad arguments).
@@ -92,6 +100,15 @@ fn execute(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Resul
         Command::Kin { which } => kin::run(which, &model, out),
         Command::Robot { which: RobotCommand::Urdf } => {
             write!(out, "{}", urdf::to_urdf(&model))?;
+            Ok(0)
+        }
+        Command::Robot { which: RobotCommand::Meshes { folder } } => {
+            std::fs::create_dir_all(folder).with_context(|| format!("cannot create {}", folder.display()))?;
+            for (name, text) in crate::console::arm_meshes::generate_obj(&model) {
+                let path = folder.join(name);
+                std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
+                writeln!(out, "{}", path.display())?;
+            }
             Ok(0)
         }
     }

@@ -3,6 +3,7 @@
 //! ([`control`]) and the command line ([`cli`]).
 
 pub mod cli;
+pub mod console;
 pub mod control;
 pub mod interpreter;
 pub mod memory;

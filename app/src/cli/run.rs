@@ -1,7 +1,9 @@
-//! `teleassist run SCRIPT [--memory FILE] [--json] [--trace CSV]`: a command script against the
+//! `teleassist run SCRIPT [--memory FILE] [--json] [--trace CSV] [--snapshot PNG [--view V]
+//! [--size WxH]]`: a command script against the
 //! simulated arm in simulated time. The console's answers go to stdout (to stderr with `--json`,
 //! whose final state is then alone on stdout); a failing line stops the script with its number on
-//! stderr and exit code 1; `--trace` writes every strategy tick as CSV.
+//! stderr and exit code 1; `--trace` writes every strategy tick as CSV; `--snapshot` renders the
+//! 3D view at the end (also after a failing line, to show where the arm stopped).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -10,6 +12,9 @@ use anyhow::Context;
 use clap::Args;
 
 use super::PoseJson;
+use crate::console::arm_meshes;
+use crate::console::scene::ViewInputs;
+use crate::console::snapshot::{render_view, write_png};
 use crate::control::execution::SimulatedArm;
 use crate::control::runtime::{
     Controller, ControllerConfig, ControllerPort, SteppedController, TraceSample,
@@ -18,6 +23,7 @@ use crate::interpreter::{Session, Waiting};
 use crate::memory::angles::Angles1;
 use crate::memory::{SpaceMemory, file};
 use crate::robot::ArmModel;
+use teleassist_render::View;
 
 /// The header of `--trace`.
 pub const TRACE_HEADER: &str = "time_s,q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,q6_deg,tool_x_mm,tool_y_mm,tool_z_mm,psi_deg,theta_deg,phi_deg,qw,qx,qy,qz";
@@ -32,9 +38,29 @@ pub(super) struct RunArgs {
     /// Print the final state as JSON, alone on stdout (the answers go to stderr).
     #[arg(long)]
     json: bool,
-    /// Write time, joints, OT point and attitude at every strategy tick to this CSV file.
+        /// Write time, joints, OT point and attitude at every strategy tick to this CSV file.
     #[arg(long, value_name = "CSV")]
     trace: Option<PathBuf>,
+    /// Render the 3D view at the end of the script to this PNG file.
+    #[arg(long, value_name = "PNG")]
+    snapshot: Option<PathBuf>,
+    /// The snapshot's view: iso, front, side or top.
+    #[arg(long, default_value = "iso", value_parser = parse_view)]
+    view: View,
+    /// The snapshot's size, WIDTHxHEIGHT in pixels.
+    #[arg(long, default_value = "1280x720", value_parser = parse_size)]
+    size: (u32, u32),
+}
+
+fn parse_view(text: &str) -> Result<View, String> {
+    View::parse(text).ok_or_else(|| format!("{text} is not a view (iso, front, side or top)"))
+}
+
+fn parse_size(text: &str) -> Result<(u32, u32), String> {
+    let bad = || format!("{text} is not a size like 1280x720");
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(bad)?;
+    let (w, h): (u32, u32) = (w.parse().map_err(|_| bad())?, h.parse().map_err(|_| bad())?);
+    if (16..=8192).contains(&w) && (16..=8192).contains(&h) { Ok((w, h)) } else { Err(format!("{text}: each side must be 16 to 8192 pixels")) }
 }
 
 /// A failure of the script itself: its line, for the message.
@@ -60,7 +86,7 @@ pub(super) fn run(
     };
     let arm = SimulatedArm::new(model, model.home);
     let controller = Controller::new(model.clone(), ControllerConfig::default(), arm)?;
-    let stepped = SteppedController::new(controller, args.trace.is_some());
+    let stepped = SteppedController::new(controller, args.trace.is_some() || args.snapshot.is_some());
     let mut session = Session::new(model.clone(), memory, stepped, Waiting::Script);
     let answers: &mut dyn Write = if args.json { err } else { out };
     let mut failure = None;
@@ -88,6 +114,9 @@ pub(super) fn run(
     if let Some(path) = &args.trace {
         write_trace(path, session.port().trace())?;
     }
+        if let Some(path) = &args.snapshot {
+        snapshot(&mut session, model, args, path, answers)?;
+    }
     if let Some(f) = failure {
         return Err(f.into());
     }
@@ -99,6 +128,29 @@ pub(super) fn run(
         writeln!(out, "{}", serde_json::to_string(&json)?)?;
     }
     Ok(0)
+}
+
+fn snapshot(session: &mut Session<SteppedController<SimulatedArm>>, model: &ArmModel, args: &RunArgs, path: &Path, answers: &mut dyn Write) -> anyhow::Result<()> {
+    let meshes = arm_meshes::rv80_meshes()?;
+    let joints = session.port().latest().joints;
+    let trace: Vec<_> = session.port().trace().iter().map(|t| t.tool).collect();
+    let target = session.motion_target();
+    let inputs = ViewInputs {
+        model,
+        meshes: &meshes,
+        joints,
+        memory: session.memory(),
+        coordinations: session.coordinations(),
+        target,
+        trace: &trace,
+        hovered: None,
+        selected: None,
+    };
+    let (w, h) = args.size;
+    let (image, adapter) = render_view(&inputs, args.view, w, h)?;
+    write_png(path, &image)?;
+    writeln!(answers, "snapshot {} ({w}×{h}, {adapter})", path.display())?;
+    Ok(())
 }
 
 fn write_trace(path: &Path, samples: &[TraceSample]) -> anyhow::Result<()> {

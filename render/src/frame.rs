@@ -1,0 +1,216 @@
+//! One frame's geometry, built on the CPU from a [`Scene`]: the instances of every mesh (links,
+//! point spheres, trihedron arrows, tubes), the vertices of the lines and of the translucent
+//! patches, and the labels placed on screen. Kept apart from the GPU so that it can be measured
+//! and tested without a device.
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Mat4, Quat, Vec3};
+
+use crate::scene::{Colour, Emphasis, Scene};
+
+/// How many labels a frame draws at most (the nearest to the eye).
+pub const MAX_LABELS: usize = 600;
+
+/// A mesh instance as the vertex shader reads it.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct InstanceRaw {
+    /// World from mesh, column-major.
+    pub model: [[f32; 4]; 4],
+    /// Linear RGBA.
+    pub colour: Colour,
+    /// x: rim strength.
+    pub extra: [f32; 4],
+}
+
+/// A vertex of the flat pipelines.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct FlatVertex {
+    /// Position, metres.
+    pub position: [f32; 3],
+    /// Linear RGBA.
+    pub colour: Colour,
+}
+
+/// A label placed on screen.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlacedLabel {
+    /// The text.
+    pub text: String,
+    /// Its top-left corner, pixels.
+    pub x: f32,
+    /// Its top-left corner, pixels.
+    pub y: f32,
+    /// Its colour (sRGB bytes).
+    pub colour: [u8; 4],
+    /// The marker's distance from the eye (nearer labels win when there are too many).
+    pub depth: f32,
+    /// The index of the marker: points first, then trihedra.
+    pub marker: usize,
+}
+
+/// A frame's geometry.
+#[derive(Debug, Clone, Default)]
+pub struct Frame {
+    /// Instances of each scene mesh, by mesh index.
+    pub meshes: Vec<(usize, Vec<InstanceRaw>)>,
+    /// Point spheres (unit sphere instances).
+    pub spheres: Vec<InstanceRaw>,
+    /// Trihedron arrows (unit arrow instances).
+    pub arrows: Vec<InstanceRaw>,
+    /// Tubes (unit cylinder instances).
+    pub tubes: Vec<InstanceRaw>,
+    /// Line-list vertices.
+    pub lines: Vec<FlatVertex>,
+    /// Translucent triangles.
+    pub translucent: Vec<FlatVertex>,
+    /// Labels on screen.
+    pub labels: Vec<PlacedLabel>,
+}
+
+/// The colour and rim of an element for its emphasis.
+fn emphasised(colour: Colour, emphasis: Emphasis) -> (Colour, f32) {
+    match emphasis {
+        Emphasis::Normal => (colour, 0.0),
+        Emphasis::Hovered => {
+            let [r, g, b, a] = colour;
+            ([r + (1.0 - r) * 0.3, g + (1.0 - g) * 0.3, b + (1.0 - b) * 0.3, a], 1.2)
+        }
+        Emphasis::Selected => ([1.0, 0.82, 0.15, colour[3]], 1.6),
+    }
+}
+
+fn instance(model: Mat4, colour: Colour, emphasis: Emphasis) -> InstanceRaw {
+    let (colour, rim) = emphasised(colour, emphasis);
+    InstanceRaw { model: model.to_cols_array_2d(), colour, extra: [rim, 0.0, 0.0, 0.0] }
+}
+
+/// The transform of a unit +Z mesh stretched from `from` to `to`, of `radius`.
+fn along(from: Vec3, to: Vec3, radius: f32) -> Mat4 {
+    let d = to - from;
+    let length = d.length().max(1e-6);
+    let rotation = Quat::from_rotation_arc(Vec3::Z, d / length);
+    Mat4::from_scale_rotation_translation(Vec3::new(radius, radius, length), rotation, from)
+}
+
+/// R0's axes and the floor grid, 4 m square around the base.
+fn floor(frame: &mut Frame) {
+    // Linear values: the sRGB target brightens them (0.05 shows as about 25 %).
+    let minor = [0.045, 0.05, 0.06, 1.0];
+    let major = [0.11, 0.12, 0.14, 1.0];
+    for i in -8..=8 {
+        let c = if i % 4 == 0 { major } else { minor };
+        let v = i as f32 * 0.25;
+        for (a, b) in [(Vec3::new(v, -2.0, 0.0), Vec3::new(v, 2.0, 0.0)), (Vec3::new(-2.0, v, 0.0), Vec3::new(2.0, v, 0.0))] {
+            frame.lines.push(FlatVertex { position: a.to_array(), colour: c });
+            frame.lines.push(FlatVertex { position: b.to_array(), colour: c });
+        }
+    }
+    for (axis, colour) in [(Vec3::X, [0.9, 0.15, 0.12, 1.0]), (Vec3::Y, [0.2, 0.8, 0.2, 1.0]), (Vec3::Z, [0.2, 0.4, 1.0, 1.0])] {
+        // Long enough to stand out of a pedestal.
+        frame.tubes.push(instance(along(Vec3::ZERO, axis * 0.9, 0.009), colour, Emphasis::Normal));
+    }
+}
+
+/// The colours of a trihedron's X, Y and Z arrows.
+pub const AXIS_COLOURS: [Colour; 3] = [[0.92, 0.16, 0.12, 1.0], [0.16, 0.78, 0.2, 1.0], [0.2, 0.42, 1.0, 1.0]];
+
+impl Frame {
+    /// Builds the frame of `scene` seen in a `width` × `height` view.
+    #[must_use]
+    pub fn build(scene: &Scene, width: u32, height: u32) -> Self {
+        let mut frame = Self::default();
+        if scene.floor {
+            floor(&mut frame);
+        }
+        for inst in &scene.instances {
+            let raw = instance(inst.transform, inst.colour, inst.emphasis);
+            match frame.meshes.iter_mut().find(|(m, _)| *m == inst.mesh) {
+                Some((_, list)) => list.push(raw),
+                None => frame.meshes.push((inst.mesh, vec![raw])),
+            }
+        }
+        frame.spheres.reserve(scene.points.len());
+        for p in &scene.points {
+            let model = Mat4::from_scale_rotation_translation(Vec3::splat(p.radius), Quat::IDENTITY, p.position);
+            frame.spheres.push(instance(model, p.colour, p.emphasis));
+        }
+        frame.arrows.reserve(scene.trihedra.len() * 3);
+        for t in &scene.trihedra {
+            let to_axis = [Quat::from_rotation_y(std::f32::consts::FRAC_PI_2), Quat::from_rotation_x(-std::f32::consts::FRAC_PI_2), Quat::IDENTITY];
+            for (k, q) in to_axis.iter().enumerate() {
+                let model = Mat4::from_scale_rotation_translation(Vec3::splat(t.size), t.rotation * *q, t.position);
+                frame.arrows.push(instance(model, AXIS_COLOURS[k], t.emphasis));
+            }
+        }
+        for s in &scene.segments {
+            if s.radius > 0.0 {
+                frame.tubes.push(instance(along(s.from, s.to, s.radius), s.colour, Emphasis::Normal));
+            } else {
+                frame.lines.push(FlatVertex { position: s.from.to_array(), colour: s.colour });
+                frame.lines.push(FlatVertex { position: s.to.to_array(), colour: s.colour });
+            }
+        }
+        for w in scene.trace.windows(2) {
+            frame.lines.push(FlatVertex { position: w[0].to_array(), colour: scene.trace_colour });
+            frame.lines.push(FlatVertex { position: w[1].to_array(), colour: scene.trace_colour });
+        }
+        for p in &scene.planes {
+            let corners = [p.centre - p.u - p.v, p.centre + p.u - p.v, p.centre + p.u + p.v, p.centre - p.u + p.v];
+            for i in [0, 1, 2, 0, 2, 3] {
+                frame.translucent.push(FlatVertex { position: corners[i].to_array(), colour: p.colour });
+            }
+        }
+        frame.place_labels(scene, width, height);
+        frame
+    }
+
+    fn place_labels(&mut self, scene: &Scene, width: u32, height: u32) {
+        let eye = scene.camera.eye();
+        let labelled = scene
+            .points
+            .iter()
+            .map(|p| (p.label.as_ref(), p.position, p.emphasis))
+            .chain(scene.trihedra.iter().map(|t| (t.label.as_ref(), t.position, t.emphasis)));
+        for (marker, (label, position, emphasis)) in labelled.enumerate() {
+            let Some(text) = label else { continue };
+            let Some((x, y)) = scene.camera.project(position, width, height) else { continue };
+            if !(-50.0..width as f32 + 50.0).contains(&x) || !(-50.0..height as f32 + 50.0).contains(&y) {
+                continue;
+            }
+            let colour = match emphasis {
+                Emphasis::Normal => [235, 238, 245, 255],
+                Emphasis::Hovered => [255, 255, 255, 255],
+                Emphasis::Selected => [255, 210, 40, 255],
+            };
+            let nudge = 6.0;
+            self.labels.push(PlacedLabel { text: text.clone(), x: x + nudge, y: y - 20.0, colour, depth: (position - eye).length(), marker });
+        }
+        if self.labels.len() > MAX_LABELS {
+            self.labels.sort_by(|a, b| a.depth.total_cmp(&b.depth));
+            self.labels.truncate(MAX_LABELS);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{PointMarker, TrihedronMarker};
+
+    #[test]
+    fn markers_become_instances_and_labels() {
+        let mut scene = Scene::default();
+        scene.points.push(PointMarker { position: Vec3::new(1.0, 0.0, 0.5), radius: 0.02, colour: [1.0; 4], label: Some("MA01".into()), id: None, emphasis: Emphasis::Selected });
+        scene.trihedra.push(TrihedronMarker { position: Vec3::ZERO, rotation: Quat::IDENTITY, size: 0.2, label: None, id: None, emphasis: Emphasis::Normal });
+        let frame = Frame::build(&scene, 1280, 720);
+        assert_eq!(frame.spheres.len(), 1);
+        assert_eq!(frame.arrows.len(), 3);
+        assert_eq!(frame.labels.len(), 1);
+        assert_eq!(frame.labels[0].colour, [255, 210, 40, 255]);
+        // The X arrow points along X.
+        let x_tip = Mat4::from_cols_array_2d(&frame.arrows[0].model).transform_point3(Vec3::Z);
+        assert!((x_tip - Vec3::X * 0.2).length() < 1e-5);
+    }
+}

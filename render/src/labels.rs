@@ -1,0 +1,92 @@
+//! Labels as real text (glyphon over cosmic-text), with the font embedded so that every machine —
+//! headless, desktop, browser — draws the same glyphs.
+
+use std::sync::Arc;
+
+use glyphon::{
+    Attrs, Buffer, Cache, Color, Family, FontSystem, Metrics, Resolution, Shaping, SwashCache, TextArea, TextAtlas,
+    TextBounds, TextRenderer, Viewport,
+};
+
+use crate::frame::PlacedLabel;
+use crate::gpu::RenderError;
+
+/// The label font: DejaVu Sans Mono Bold (Bitstream Vera licence, `assets/fonts/`).
+const FONT: &[u8] = include_bytes!(concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/fonts/DejaVuSansMono-Bold.ttf"));
+/// Label size, pixels.
+pub const LABEL_SIZE_PX: f32 = 15.0;
+
+/// The text renderer and its glyph atlas.
+pub struct Labels {
+    fonts: FontSystem,
+    swash: SwashCache,
+    viewport: Viewport,
+    atlas: TextAtlas,
+    renderer: TextRenderer,
+    buffers: Vec<Buffer>,
+}
+
+impl Labels {
+    /// A label renderer for targets of `format`, `samples` per pixel, with a depth attachment of
+    /// `depth_format` (labels draw over everything).
+    #[must_use]
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, format: wgpu::TextureFormat, samples: u32, depth_format: wgpu::TextureFormat) -> Self {
+        let fonts = FontSystem::new_with_fonts([glyphon::fontdb::Source::Binary(Arc::new(FONT))]);
+        let cache = Cache::new(device);
+        let viewport = Viewport::new(device, &cache);
+        let mut atlas = TextAtlas::new(device, queue, &cache, format);
+        let depth = wgpu::DepthStencilState {
+            format: depth_format,
+            depth_write_enabled: Some(false),
+            depth_compare: Some(wgpu::CompareFunction::Always),
+            stencil: wgpu::StencilState::default(),
+            bias: wgpu::DepthBiasState::default(),
+        };
+        let multisample = wgpu::MultisampleState { count: samples, ..Default::default() };
+        let renderer = TextRenderer::new(&mut atlas, device, multisample, Some(depth));
+        Self { fonts, swash: SwashCache::new(), viewport, atlas, renderer, buffers: Vec::new() }
+    }
+
+    /// Shapes and uploads this frame's labels.
+    ///
+    /// # Errors
+    /// [`RenderError::Labels`] when the glyph atlas cannot take them.
+    pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, labels: &[PlacedLabel], width: u32, height: u32) -> Result<(), RenderError> {
+        self.viewport.update(queue, Resolution { width, height });
+        let metrics = Metrics::new(LABEL_SIZE_PX, LABEL_SIZE_PX * 1.2);
+        while self.buffers.len() < labels.len() {
+            self.buffers.push(Buffer::new(&mut self.fonts, metrics));
+        }
+        let attrs = Attrs::new().family(Family::Monospace);
+        for (buffer, label) in self.buffers.iter_mut().zip(labels) {
+            buffer.set_size(Some(200.0), Some(LABEL_SIZE_PX * 1.5));
+            buffer.set_text(&label.text, &attrs, Shaping::Basic, None);
+            buffer.shape_until_scroll(&mut self.fonts, false);
+        }
+        let areas = self.buffers.iter().zip(labels).map(|(buffer, label)| TextArea {
+            buffer,
+            left: label.x,
+            top: label.y,
+            scale: 1.0,
+            bounds: TextBounds { left: 0, top: 0, right: width as i32, bottom: height as i32 },
+            default_color: Color::rgba(label.colour[0], label.colour[1], label.colour[2], label.colour[3]),
+            custom_glyphs: &[],
+        });
+        self.renderer
+            .prepare(device, queue, &mut self.fonts, &mut self.atlas, &self.viewport, areas, &mut self.swash)
+            .map_err(|e| RenderError::Labels(e.to_string()))
+    }
+
+    /// Draws the prepared labels.
+    ///
+    /// # Errors
+    /// [`RenderError::Labels`].
+    pub fn render(&self, pass: &mut wgpu::RenderPass<'_>) -> Result<(), RenderError> {
+        self.renderer.render(&self.atlas, &self.viewport, pass).map_err(|e| RenderError::Labels(e.to_string()))
+    }
+
+    /// Frees glyphs no longer used.
+    pub fn trim(&mut self) {
+        self.atlas.trim();
+    }
+}

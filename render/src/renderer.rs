@@ -1,0 +1,277 @@
+//! The renderer: pipelines (lit instanced meshes, flat lines, translucent patches, labels),
+//! the meshes kept on the GPU, and one frame's upload and draw. It records into a render pass
+//! over attachments the caller gives (an offscreen image, or the console's texture).
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use bytemuck::{Pod, Zeroable};
+use wgpu::util::DeviceExt;
+
+use crate::frame::{FlatVertex, Frame, InstanceRaw};
+use crate::gpu::RenderError;
+use crate::labels::Labels;
+use crate::scene::{Mesh, Scene};
+
+/// The depth format of every target.
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct MeshVertex {
+    position: [f32; 3],
+    normal: [f32; 3],
+}
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct Globals {
+    view_proj: [[f32; 4]; 4],
+    eye: [f32; 4],
+}
+
+struct GpuMesh {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    count: u32,
+}
+
+impl GpuMesh {
+    fn new(device: &wgpu::Device, mesh: &Mesh) -> Self {
+        let vertices: Vec<MeshVertex> = mesh
+            .positions
+            .iter()
+            .zip(&mesh.normals)
+            .map(|(p, n)| MeshVertex { position: p.to_array(), normal: n.to_array() })
+            .collect();
+        let vertices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("mesh vertices"),
+            contents: bytemuck::cast_slice(&vertices),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        let indices = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("mesh indices"),
+            contents: bytemuck::cast_slice(&mesh.indices),
+            usage: wgpu::BufferUsages::INDEX,
+        });
+        Self { vertices, indices, count: mesh.indices.len() as u32 }
+    }
+}
+
+/// Which mesh a batch of instances draws.
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+enum MeshKey {
+    Scene(usize),
+    Sphere,
+    Arrow,
+    Tube,
+}
+
+struct Prepared {
+    batches: Vec<(MeshKey, wgpu::Buffer, u32)>,
+    lines: Option<(wgpu::Buffer, u32)>,
+    translucent: Option<(wgpu::Buffer, u32)>,
+    clear: wgpu::Color,
+}
+
+/// Draws scenes.
+pub struct Renderer {
+    globals: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    lit: wgpu::RenderPipeline,
+    lines: wgpu::RenderPipeline,
+    translucent: wgpu::RenderPipeline,
+    builtin: HashMap<MeshKey, GpuMesh>,
+    scene_meshes: HashMap<usize, (Arc<Mesh>, GpuMesh)>,
+    labels: Labels,
+    prepared: Option<Prepared>,
+    samples: u32,
+}
+
+fn pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    shader: &wgpu::ShaderModule,
+    buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+    (format, samples): (wgpu::TextureFormat, u32),
+    topology: wgpu::PrimitiveTopology,
+    blend: bool,
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("teleassist pipeline"),
+        layout: Some(layout),
+        vertex: wgpu::VertexState { module: shader, entry_point: Some("vs_main"), compilation_options: Default::default(), buffers },
+        primitive: wgpu::PrimitiveState {
+            topology,
+            cull_mode: if topology == wgpu::PrimitiveTopology::TriangleList && !blend { Some(wgpu::Face::Back) } else { None },
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(!blend),
+            depth_compare: Some(wgpu::CompareFunction::LessEqual),
+            stencil: wgpu::StencilState::default(),
+            bias: wgpu::DepthBiasState::default(),
+        }),
+        multisample: wgpu::MultisampleState { count: samples, ..Default::default() },
+        fragment: Some(wgpu::FragmentState {
+            module: shader,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format,
+                blend: Some(if blend { wgpu::BlendState::ALPHA_BLENDING } else { wgpu::BlendState::REPLACE }),
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
+}
+
+const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 6] =
+    wgpu::vertex_attr_array![2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4];
+const MESH_ATTRIBUTES: [wgpu::VertexAttribute; 2] = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+const FLAT_ATTRIBUTES: [wgpu::VertexAttribute; 2] = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4];
+
+impl Renderer {
+    /// A renderer for targets of `format` with `samples` per pixel (1 or 4).
+    #[must_use]
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, format: wgpu::TextureFormat, samples: u32) -> Self {
+        let globals = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("globals"),
+            size: std::mem::size_of::<Globals>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("globals"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
+                count: None,
+            }],
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("globals"),
+            layout: &bind_layout,
+            entries: &[wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() }],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("teleassist"),
+            bind_group_layouts: &[Some(&bind_layout)],
+            immediate_size: 0,
+        });
+        let mesh_shader = device.create_shader_module(wgpu::include_wgsl!("../shaders/mesh.wgsl"));
+        let flat_shader = device.create_shader_module(wgpu::include_wgsl!("../shaders/flat.wgsl"));
+        let mesh_buffers = [
+            Some(wgpu::VertexBufferLayout { array_stride: std::mem::size_of::<MeshVertex>() as u64, step_mode: wgpu::VertexStepMode::Vertex, attributes: &MESH_ATTRIBUTES }),
+            Some(wgpu::VertexBufferLayout { array_stride: std::mem::size_of::<InstanceRaw>() as u64, step_mode: wgpu::VertexStepMode::Instance, attributes: &INSTANCE_ATTRIBUTES }),
+        ];
+        let flat_buffers = [Some(wgpu::VertexBufferLayout { array_stride: std::mem::size_of::<FlatVertex>() as u64, step_mode: wgpu::VertexStepMode::Vertex, attributes: &FLAT_ATTRIBUTES })];
+        let target = (format, samples);
+        let lit = pipeline(device, &layout, &mesh_shader, &mesh_buffers, target, wgpu::PrimitiveTopology::TriangleList, false);
+        let lines = pipeline(device, &layout, &flat_shader, &flat_buffers, target, wgpu::PrimitiveTopology::LineList, false);
+        let translucent = pipeline(device, &layout, &flat_shader, &flat_buffers, target, wgpu::PrimitiveTopology::TriangleList, true);
+        let mut builtin = HashMap::new();
+        builtin.insert(MeshKey::Sphere, GpuMesh::new(device, &Mesh::sphere(12, 18)));
+        builtin.insert(MeshKey::Arrow, GpuMesh::new(device, &Mesh::arrow()));
+        builtin.insert(MeshKey::Tube, GpuMesh::new(device, &Mesh::frustum(12, 1.0)));
+        let labels = Labels::new(device, queue, format, samples, DEPTH_FORMAT);
+        Self { globals, bind_group, lit, lines, translucent, builtin, scene_meshes: HashMap::new(), labels, prepared: None, samples }
+    }
+
+    /// Samples per pixel the renderer was made for.
+    #[must_use]
+    pub fn samples(&self) -> u32 {
+        self.samples
+    }
+
+    /// Uploads a scene for a `width` × `height` target.
+    ///
+    /// # Errors
+    /// [`RenderError::Labels`] when the labels cannot be prepared.
+    pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene, width: u32, height: u32) -> Result<(), RenderError> {
+        let frame = Frame::build(scene, width, height);
+        let aspect = width as f32 / height.max(1) as f32;
+        let globals = Globals {
+            view_proj: scene.camera.view_projection(aspect).to_cols_array_2d(),
+            eye: scene.camera.eye().extend(1.0).to_array(),
+        };
+        queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
+        // Keep on the GPU the meshes this scene refers to, and only those.
+        let present: HashMap<usize, &Arc<Mesh>> = scene.meshes.iter().map(|m| (Arc::as_ptr(m) as usize, m)).collect();
+        self.scene_meshes.retain(|key, _| present.contains_key(key));
+        for (key, mesh) in &present {
+            self.scene_meshes.entry(*key).or_insert_with(|| (Arc::clone(mesh), GpuMesh::new(device, mesh)));
+        }
+        let instances = |label: &str, list: &[InstanceRaw]| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents: bytemuck::cast_slice(list), usage: wgpu::BufferUsages::VERTEX })
+        };
+        let mut batches = Vec::new();
+        for (mesh, list) in &frame.meshes {
+            if let Some(m) = scene.meshes.get(*mesh) {
+                batches.push((MeshKey::Scene(Arc::as_ptr(m) as usize), instances("instances", list), list.len() as u32));
+            }
+        }
+        for (key, list) in [(MeshKey::Sphere, &frame.spheres), (MeshKey::Arrow, &frame.arrows), (MeshKey::Tube, &frame.tubes)] {
+            if !list.is_empty() {
+                batches.push((key, instances("markers", list), list.len() as u32));
+            }
+        }
+        let flat = |list: &[FlatVertex]| {
+            (!list.is_empty()).then(|| {
+                let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("flat"), contents: bytemuck::cast_slice(list), usage: wgpu::BufferUsages::VERTEX });
+                (buffer, list.len() as u32)
+            })
+        };
+        let [r, g, b, a] = scene.background.map(f64::from);
+        self.prepared = Some(Prepared { batches, lines: flat(&frame.lines), translucent: flat(&frame.translucent), clear: wgpu::Color { r, g, b, a } });
+        self.labels.prepare(device, queue, &frame.labels, width, height)
+    }
+
+    /// The background colour of the prepared scene.
+    #[must_use]
+    pub fn clear_colour(&self) -> wgpu::Color {
+        self.prepared.as_ref().map_or(wgpu::Color::BLACK, |p| p.clear)
+    }
+
+    /// Draws the prepared scene into a pass whose attachments match the renderer's format,
+    /// samples and [`DEPTH_FORMAT`].
+    ///
+    /// # Errors
+    /// [`RenderError::Labels`].
+    pub fn paint(&self, pass: &mut wgpu::RenderPass<'_>) -> Result<(), RenderError> {
+        let Some(prepared) = &self.prepared else { return Ok(()) };
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_pipeline(&self.lit);
+        for (key, instances, count) in &prepared.batches {
+            let mesh = match key {
+                MeshKey::Scene(k) => self.scene_meshes.get(k).map(|(_, m)| m),
+                other => self.builtin.get(other),
+            };
+            let Some(mesh) = mesh else { continue };
+            pass.set_vertex_buffer(0, mesh.vertices.slice(..));
+            pass.set_vertex_buffer(1, instances.slice(..));
+            pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+            pass.draw_indexed(0..mesh.count, 0, 0..*count);
+        }
+        if let Some((buffer, count)) = &prepared.lines {
+            pass.set_pipeline(&self.lines);
+            pass.set_vertex_buffer(0, buffer.slice(..));
+            pass.draw(0..*count, 0..1);
+        }
+        if let Some((buffer, count)) = &prepared.translucent {
+            pass.set_pipeline(&self.translucent);
+            pass.set_vertex_buffer(0, buffer.slice(..));
+            pass.draw(0..*count, 0..1);
+        }
+        self.labels.render(pass)
+    }
+
+    /// Frees what the last frames no longer use (glyphs).
+    pub fn trim(&mut self) {
+        self.labels.trim();
+    }
+}
