@@ -209,3 +209,35 @@ fn run_starts_from_a_memory_file_and_refuses_a_broken_one() {
     assert_eq!(code, 2);
     assert!(err.contains("--memory") && err.contains("line 1"), "{err}");
 }
+
+#[test]
+fn run_writes_a_snapshot_of_the_view() {
+    let script = script_file("snap.txt", "DEFIPT AB CO 1300 0 800\nCOINCI MP 01 MA 01 V 80\n");
+    let png_path = script.with_extension("png");
+    let (code, _, err) = run(&[
+        "run",
+        script.to_str().unwrap(),
+        "--snapshot",
+        png_path.to_str().unwrap(),
+        "--view",
+        "front",
+        "--size",
+        "640x360",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let decoder =
+        png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&png_path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!((info.width, info.height), (640, 360));
+    // Not a blank image: the arm's orange is in it.
+    let orange =
+        buf.chunks_exact(4).filter(|p| p[0] > 180 && p[1] > 60 && p[1] < 170 && p[2] < 60).count();
+    // Seen from the front the arm reaches toward the eye: narrow, but some 1 500 pixels.
+    assert!(orange > 800, "only {orange} orange pixels");
+    let (code, _, err) =
+        run(&["run", script.to_str().unwrap(), "--snapshot", "x.png", "--view", "sideways"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("not a view"), "{err}");
+}

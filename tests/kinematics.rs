@@ -213,3 +213,15 @@ fn shipped_urdf_is_the_one_generated_from_the_data_file() {
         check_against_reference(&loaded, &q);
     }
 }
+
+#[test]
+fn shipped_link_meshes_are_the_ones_generated_from_the_data_file() {
+    let model = rv80();
+    for (name, text) in teleassist::console::arm_meshes::generate_obj(&model) {
+        let path = format!("{}/../assets/meshes/{name}", env!("CARGO_MANIFEST_DIR"));
+        let shipped = std::fs::read_to_string(&path).unwrap();
+        assert!(shipped == text, "{path} is stale: run `cargo run -- robot meshes`");
+    }
+    let meshes = teleassist::console::arm_meshes::rv80_meshes().unwrap();
+    assert!(meshes.iter().all(|m| m.indices.len() >= 36), "every link has a shape");
+}

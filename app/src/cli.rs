@@ -103,10 +103,12 @@ fn execute(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Resul
             Ok(0)
         }
         Command::Robot { which: RobotCommand::Meshes { folder } } => {
-            std::fs::create_dir_all(folder).with_context(|| format!("cannot create {}", folder.display()))?;
+            std::fs::create_dir_all(folder)
+                .with_context(|| format!("cannot create {}", folder.display()))?;
             for (name, text) in crate::console::arm_meshes::generate_obj(&model) {
                 let path = folder.join(name);
-                std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
+                std::fs::write(&path, text)
+                    .with_context(|| format!("cannot write {}", path.display()))?;
                 writeln!(out, "{}", path.display())?;
             }
             Ok(0)

@@ -4,6 +4,8 @@
 struct Globals {
     view_proj: mat4x4<f32>,
     eye: vec4<f32>,
+    right: vec4<f32>,
+    up: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> globals: Globals;

@@ -61,12 +61,18 @@ pub struct Camera {
 impl Default for Camera {
     fn default() -> Self {
         let (yaw, pitch) = View::Iso.angles();
-        Self { target: Vec3::new(0.6, 0.0, 0.9), yaw, pitch, distance: 4.8, fov_y: 40f32.to_radians() }
+        Self {
+            target: Vec3::new(0.6, 0.0, 0.9),
+            yaw,
+            pitch,
+            distance: 4.8,
+            fov_y: 40f32.to_radians(),
+        }
     }
 }
 
 /// Pitch is kept within ±this, radians, so that the up vector stays defined.
-const MAX_PITCH: f32 = 1.5620697;
+const MAX_PITCH: f32 = 1.562_069_7;
 
 impl Camera {
     /// The eye's position.
@@ -124,7 +130,7 @@ impl Camera {
 
     /// Frames a box, seen at this aspect ratio, keeping the view's direction.
     pub fn fit(&mut self, (lo, hi): (Vec3, Vec3), aspect: f32) {
-        self.target = (lo + hi) / 2.0;
+        self.target = lo.midpoint(hi);
         let radius = ((hi - lo).length() / 2.0).max(0.05);
         let vertical = self.fov_y / 2.0;
         let horizontal = (vertical.tan() * aspect.max(1e-3)).atan();
@@ -152,7 +158,8 @@ impl Camera {
             return None;
         }
         let ndc = clip.truncate() / clip.w;
-        Some(((ndc.x + 1.0) / 2.0 * w - 0.5, (1.0 - ndc.y) / 2.0 * h - 0.5))
+        // NDC −1…1 to pixel centres 0…size−1 (x right, y down).
+        Some((f32::midpoint(ndc.x, 1.0) * w - 0.5, f32::midpoint(1.0, -ndc.y) * h - 0.5))
     }
 }
 
@@ -174,7 +181,9 @@ mod tests {
     fn fit_frames_the_box() {
         let mut camera = Camera::default();
         camera.fit((Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 2.0)), 16.0 / 9.0);
-        for corner in [Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 2.0), Vec3::new(1.0, -1.0, 2.0)] {
+        for corner in
+            [Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 2.0), Vec3::new(1.0, -1.0, 2.0)]
+        {
             let (x, y) = camera.project(corner, 1280, 720).unwrap();
             assert!((0.0..1280.0).contains(&x) && (0.0..720.0).contains(&y), "{corner}: {x} {y}");
         }

@@ -23,6 +23,18 @@ pub struct InstanceRaw {
     pub extra: [f32; 4],
 }
 
+/// A point marker as the impostor shader reads it.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct SphereRaw {
+    /// Centre (xyz) and radius (w), metres.
+    pub centre_radius: [f32; 4],
+    /// Linear RGBA.
+    pub colour: Colour,
+    /// x: rim strength.
+    pub extra: [f32; 4],
+}
+
 /// A vertex of the flat pipelines.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
@@ -55,8 +67,8 @@ pub struct PlacedLabel {
 pub struct Frame {
     /// Instances of each scene mesh, by mesh index.
     pub meshes: Vec<(usize, Vec<InstanceRaw>)>,
-    /// Point spheres (unit sphere instances).
-    pub spheres: Vec<InstanceRaw>,
+    /// Point markers (sphere impostors).
+    pub spheres: Vec<SphereRaw>,
     /// Trihedron arrows (unit arrow instances).
     pub arrows: Vec<InstanceRaw>,
     /// Tubes (unit cylinder instances).
@@ -102,19 +114,27 @@ fn floor(frame: &mut Frame) {
     for i in -8..=8 {
         let c = if i % 4 == 0 { major } else { minor };
         let v = i as f32 * 0.25;
-        for (a, b) in [(Vec3::new(v, -2.0, 0.0), Vec3::new(v, 2.0, 0.0)), (Vec3::new(-2.0, v, 0.0), Vec3::new(2.0, v, 0.0))] {
+        for (a, b) in [
+            (Vec3::new(v, -2.0, 0.0), Vec3::new(v, 2.0, 0.0)),
+            (Vec3::new(-2.0, v, 0.0), Vec3::new(2.0, v, 0.0)),
+        ] {
             frame.lines.push(FlatVertex { position: a.to_array(), colour: c });
             frame.lines.push(FlatVertex { position: b.to_array(), colour: c });
         }
     }
-    for (axis, colour) in [(Vec3::X, [0.9, 0.15, 0.12, 1.0]), (Vec3::Y, [0.2, 0.8, 0.2, 1.0]), (Vec3::Z, [0.2, 0.4, 1.0, 1.0])] {
+    for (axis, colour) in [
+        (Vec3::X, [0.9, 0.15, 0.12, 1.0]),
+        (Vec3::Y, [0.2, 0.8, 0.2, 1.0]),
+        (Vec3::Z, [0.2, 0.4, 1.0, 1.0]),
+    ] {
         // Long enough to stand out of a pedestal.
         frame.tubes.push(instance(along(Vec3::ZERO, axis * 0.9, 0.009), colour, Emphasis::Normal));
     }
 }
 
 /// The colours of a trihedron's X, Y and Z arrows.
-pub const AXIS_COLOURS: [Colour; 3] = [[0.92, 0.16, 0.12, 1.0], [0.16, 0.78, 0.2, 1.0], [0.2, 0.42, 1.0, 1.0]];
+pub const AXIS_COLOURS: [Colour; 3] =
+    [[0.92, 0.16, 0.12, 1.0], [0.16, 0.78, 0.2, 1.0], [0.2, 0.42, 1.0, 1.0]];
 
 impl Frame {
     /// Builds the frame of `scene` seen in a `width` × `height` view.
@@ -133,20 +153,38 @@ impl Frame {
         }
         frame.spheres.reserve(scene.points.len());
         for p in &scene.points {
-            let model = Mat4::from_scale_rotation_translation(Vec3::splat(p.radius), Quat::IDENTITY, p.position);
-            frame.spheres.push(instance(model, p.colour, p.emphasis));
+            // A highlighted marker is drawn larger, so that it stands out of a crowd.
+            let radius = if p.emphasis == Emphasis::Normal { p.radius } else { p.radius * 1.4 };
+            let (colour, rim) = emphasised(p.colour, p.emphasis);
+            frame.spheres.push(SphereRaw {
+                centre_radius: p.position.extend(radius).to_array(),
+                colour,
+                extra: [rim, 0.0, 0.0, 0.0],
+            });
         }
         frame.arrows.reserve(scene.trihedra.len() * 3);
         for t in &scene.trihedra {
-            let to_axis = [Quat::from_rotation_y(std::f32::consts::FRAC_PI_2), Quat::from_rotation_x(-std::f32::consts::FRAC_PI_2), Quat::IDENTITY];
+            let to_axis = [
+                Quat::from_rotation_y(std::f32::consts::FRAC_PI_2),
+                Quat::from_rotation_x(-std::f32::consts::FRAC_PI_2),
+                Quat::IDENTITY,
+            ];
             for (k, q) in to_axis.iter().enumerate() {
-                let model = Mat4::from_scale_rotation_translation(Vec3::splat(t.size), t.rotation * *q, t.position);
+                let model = Mat4::from_scale_rotation_translation(
+                    Vec3::splat(t.size),
+                    t.rotation * *q,
+                    t.position,
+                );
                 frame.arrows.push(instance(model, AXIS_COLOURS[k], t.emphasis));
             }
         }
         for s in &scene.segments {
             if s.radius > 0.0 {
-                frame.tubes.push(instance(along(s.from, s.to, s.radius), s.colour, Emphasis::Normal));
+                frame.tubes.push(instance(
+                    along(s.from, s.to, s.radius),
+                    s.colour,
+                    Emphasis::Normal,
+                ));
             } else {
                 frame.lines.push(FlatVertex { position: s.from.to_array(), colour: s.colour });
                 frame.lines.push(FlatVertex { position: s.to.to_array(), colour: s.colour });
@@ -157,9 +195,16 @@ impl Frame {
             frame.lines.push(FlatVertex { position: w[1].to_array(), colour: scene.trace_colour });
         }
         for p in &scene.planes {
-            let corners = [p.centre - p.u - p.v, p.centre + p.u - p.v, p.centre + p.u + p.v, p.centre - p.u + p.v];
+            let corners = [
+                p.centre - p.u - p.v,
+                p.centre + p.u - p.v,
+                p.centre + p.u + p.v,
+                p.centre - p.u + p.v,
+            ];
             for i in [0, 1, 2, 0, 2, 3] {
-                frame.translucent.push(FlatVertex { position: corners[i].to_array(), colour: p.colour });
+                frame
+                    .translucent
+                    .push(FlatVertex { position: corners[i].to_array(), colour: p.colour });
             }
         }
         frame.place_labels(scene, width, height);
@@ -173,10 +218,13 @@ impl Frame {
             .iter()
             .map(|p| (p.label.as_ref(), p.position, p.emphasis))
             .chain(scene.trihedra.iter().map(|t| (t.label.as_ref(), t.position, t.emphasis)));
+        let mut candidates = Vec::new();
         for (marker, (label, position, emphasis)) in labelled.enumerate() {
             let Some(text) = label else { continue };
             let Some((x, y)) = scene.camera.project(position, width, height) else { continue };
-            if !(-50.0..width as f32 + 50.0).contains(&x) || !(-50.0..height as f32 + 50.0).contains(&y) {
+            if !(-50.0..width as f32 + 50.0).contains(&x)
+                || !(-50.0..height as f32 + 50.0).contains(&y)
+            {
                 continue;
             }
             let colour = match emphasis {
@@ -184,12 +232,74 @@ impl Frame {
                 Emphasis::Hovered => [255, 255, 255, 255],
                 Emphasis::Selected => [255, 210, 40, 255],
             };
-            let nudge = 6.0;
-            self.labels.push(PlacedLabel { text: text.clone(), x: x + nudge, y: y - 20.0, colour, depth: (position - eye).length(), marker });
+            // Whole pixels: glyphs sit on them, and a rounding difference of a fraction of a pixel must
+            // not change which labels win a place.
+            let label = PlacedLabel {
+                text: text.clone(),
+                x: (x + 6.0).round(),
+                y: (y - 20.0).round(),
+                colour,
+                depth: (position - eye).length(),
+                marker,
+            };
+            candidates.push((emphasis == Emphasis::Normal, label));
         }
-        if self.labels.len() > MAX_LABELS {
-            self.labels.sort_by(|a, b| a.depth.total_cmp(&b.depth));
-            self.labels.truncate(MAX_LABELS);
+        // Highlighted labels first, then the nearest; a label that would overlap one already
+        // placed is left out, so that every label drawn can be read.
+        candidates.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.depth.total_cmp(&b.1.depth)));
+        let mut occupied = LabelGrid::default();
+        for (_, label) in candidates {
+            if self.labels.len() >= MAX_LABELS {
+                break;
+            }
+            let rect = label_rect(&label);
+            if occupied.free(rect) {
+                occupied.insert(rect);
+                self.labels.push(label);
+            }
+        }
+    }
+}
+
+/// A label's screen rectangle [left, top, right, bottom], pixels.
+#[must_use]
+pub fn label_rect(label: &PlacedLabel) -> [f32; 4] {
+    let w = label.text.chars().count() as f32 * crate::labels::LABEL_SIZE_PX * 0.62;
+    // A little room around the glyphs, so that neighbouring labels never touch.
+    [
+        label.x - 2.0,
+        label.y + 1.0,
+        label.x + w + 4.0,
+        label.y + crate::labels::LABEL_SIZE_PX * 1.2 + 1.0,
+    ]
+}
+
+/// The rectangles of the labels placed so far, bucketed in 64-pixel cells.
+#[derive(Default)]
+struct LabelGrid {
+    cells: std::collections::HashMap<(i32, i32), Vec<[f32; 4]>>,
+}
+
+impl LabelGrid {
+    fn cells_of(rect: [f32; 4]) -> impl Iterator<Item = (i32, i32)> {
+        // Screen coordinates are within a few thousand pixels: the cell index fits an i32.
+        #[allow(clippy::cast_possible_truncation)]
+        let cell = |v: f32| (v / 64.0).floor().clamp(-1e6, 1e6) as i32;
+        let (x0, x1, y0, y1) = (cell(rect[0]), cell(rect[2]), cell(rect[1]), cell(rect[3]));
+        (x0..=x1).flat_map(move |x| (y0..=y1).map(move |y| (x, y)))
+    }
+
+    fn free(&self, r: [f32; 4]) -> bool {
+        Self::cells_of(r).all(|c| {
+            self.cells.get(&c).is_none_or(|list| {
+                list.iter().all(|o| r[2] < o[0] || o[2] < r[0] || r[3] < o[1] || o[3] < r[1])
+            })
+        })
+    }
+
+    fn insert(&mut self, r: [f32; 4]) {
+        for c in Self::cells_of(r) {
+            self.cells.entry(c).or_default().push(r);
         }
     }
 }
@@ -202,8 +312,22 @@ mod tests {
     #[test]
     fn markers_become_instances_and_labels() {
         let mut scene = Scene::default();
-        scene.points.push(PointMarker { position: Vec3::new(1.0, 0.0, 0.5), radius: 0.02, colour: [1.0; 4], label: Some("MA01".into()), id: None, emphasis: Emphasis::Selected });
-        scene.trihedra.push(TrihedronMarker { position: Vec3::ZERO, rotation: Quat::IDENTITY, size: 0.2, label: None, id: None, emphasis: Emphasis::Normal });
+        scene.points.push(PointMarker {
+            position: Vec3::new(1.0, 0.0, 0.5),
+            radius: 0.02,
+            colour: [1.0; 4],
+            label: Some("MA01".into()),
+            id: None,
+            emphasis: Emphasis::Selected,
+        });
+        scene.trihedra.push(TrihedronMarker {
+            position: Vec3::ZERO,
+            rotation: Quat::IDENTITY,
+            size: 0.2,
+            label: None,
+            id: None,
+            emphasis: Emphasis::Normal,
+        });
         let frame = Frame::build(&scene, 1280, 720);
         assert_eq!(frame.spheres.len(), 1);
         assert_eq!(frame.arrows.len(), 3);

@@ -8,7 +8,9 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum RenderError {
     /// No adapter: no GPU and no software renderer (install Mesa's `mesa-vulkan-drivers`).
-    #[error("no graphics adapter found ({0}); on a machine without a GPU install Mesa's software Vulkan (mesa-vulkan-drivers)")]
+    #[error(
+        "no graphics adapter found ({0}); on a machine without a GPU install Mesa's software Vulkan (mesa-vulkan-drivers)"
+    )]
     NoAdapter(String),
     /// The adapter refused a device.
     #[error("the graphics device could not be opened: {0}")]
@@ -51,7 +53,7 @@ impl Gpu {
     ///
     /// # Errors
     /// [`RenderError::NoAdapter`] or [`RenderError::Device`].
-        pub fn headless() -> Result<Self, RenderError> {
+    pub fn headless() -> Result<Self, RenderError> {
         Self::open(wgpu::InstanceDescriptor::new_without_display_handle_from_env())
     }
 
@@ -68,19 +70,28 @@ impl Gpu {
 
     fn open(descriptor: wgpu::InstanceDescriptor) -> Result<Self, RenderError> {
         let instance = wgpu::Instance::new(descriptor);
-        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions::default()))
-            .map_err(|e| RenderError::NoAdapter(e.to_string()))?;
+        let adapter =
+            pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions::default()))
+                .map_err(|e| RenderError::NoAdapter(e.to_string()))?;
         let limits = wgpu::Limits::downlevel_webgl2_defaults().using_resolution(adapter.limits());
-        let descriptor = wgpu::DeviceDescriptor { label: Some("teleassist"), required_limits: limits, ..Default::default() };
-        let (device, queue) =
-            pollster::block_on(adapter.request_device(&descriptor)).map_err(|e| RenderError::Device(e.to_string()))?;
-        let msaa = adapter.get_texture_format_features(OFFSCREEN_FORMAT).flags.sample_count_supported(4);
+        let descriptor = wgpu::DeviceDescriptor {
+            label: Some("teleassist"),
+            required_limits: limits,
+            ..Default::default()
+        };
+        let (device, queue) = pollster::block_on(adapter.request_device(&descriptor))
+            .map_err(|e| RenderError::Device(e.to_string()))?;
+        let msaa =
+            adapter.get_texture_format_features(OFFSCREEN_FORMAT).flags.sample_count_supported(4);
         Ok(Self { device, queue, adapter: adapter.get_info(), msaa })
     }
 
     /// A one-line description of the adapter.
     #[must_use]
     pub fn describe(&self) -> String {
-        format!("{} ({:?}, {:?})", self.adapter.name, self.adapter.backend, self.adapter.device_type)
+        format!(
+            "{} ({:?}, {:?})",
+            self.adapter.name, self.adapter.backend, self.adapter.device_type
+        )
     }
 }

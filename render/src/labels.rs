@@ -4,15 +4,16 @@
 use std::sync::Arc;
 
 use glyphon::{
-    Attrs, Buffer, Cache, Color, Family, FontSystem, Metrics, Resolution, Shaping, SwashCache, TextArea, TextAtlas,
-    TextBounds, TextRenderer, Viewport,
+    Attrs, Buffer, Cache, Color, Family, FontSystem, Metrics, Resolution, Shaping, SwashCache,
+    TextArea, TextAtlas, TextBounds, TextRenderer, Viewport,
 };
 
 use crate::frame::PlacedLabel;
 use crate::gpu::RenderError;
 
 /// The label font: DejaVu Sans Mono Bold (Bitstream Vera licence, `assets/fonts/`).
-const FONT: &[u8] = include_bytes!(concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/fonts/DejaVuSansMono-Bold.ttf"));
+const FONT: &[u8] =
+    include_bytes!(concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/fonts/DejaVuSansMono-Bold.ttf"));
 /// Label size, pixels.
 pub const LABEL_SIZE_PX: f32 = 15.0;
 
@@ -30,7 +31,13 @@ impl Labels {
     /// A label renderer for targets of `format`, `samples` per pixel, with a depth attachment of
     /// `depth_format` (labels draw over everything).
     #[must_use]
-    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, format: wgpu::TextureFormat, samples: u32, depth_format: wgpu::TextureFormat) -> Self {
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        format: wgpu::TextureFormat,
+        samples: u32,
+        depth_format: wgpu::TextureFormat,
+    ) -> Self {
         let fonts = FontSystem::new_with_fonts([glyphon::fontdb::Source::Binary(Arc::new(FONT))]);
         let cache = Cache::new(device);
         let viewport = Viewport::new(device, &cache);
@@ -51,7 +58,14 @@ impl Labels {
     ///
     /// # Errors
     /// [`RenderError::Labels`] when the glyph atlas cannot take them.
-    pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, labels: &[PlacedLabel], width: u32, height: u32) -> Result<(), RenderError> {
+    pub fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        labels: &[PlacedLabel],
+        width: u32,
+        height: u32,
+    ) -> Result<(), RenderError> {
         self.viewport.update(queue, Resolution { width, height });
         let metrics = Metrics::new(LABEL_SIZE_PX, LABEL_SIZE_PX * 1.2);
         while self.buffers.len() < labels.len() {
@@ -68,12 +82,30 @@ impl Labels {
             left: label.x,
             top: label.y,
             scale: 1.0,
-            bounds: TextBounds { left: 0, top: 0, right: width as i32, bottom: height as i32 },
-            default_color: Color::rgba(label.colour[0], label.colour[1], label.colour[2], label.colour[3]),
+            bounds: TextBounds {
+                left: 0,
+                top: 0,
+                right: i32::try_from(width).unwrap_or(i32::MAX),
+                bottom: i32::try_from(height).unwrap_or(i32::MAX),
+            },
+            default_color: Color::rgba(
+                label.colour[0],
+                label.colour[1],
+                label.colour[2],
+                label.colour[3],
+            ),
             custom_glyphs: &[],
         });
         self.renderer
-            .prepare(device, queue, &mut self.fonts, &mut self.atlas, &self.viewport, areas, &mut self.swash)
+            .prepare(
+                device,
+                queue,
+                &mut self.fonts,
+                &mut self.atlas,
+                &self.viewport,
+                areas,
+                &mut self.swash,
+            )
             .map_err(|e| RenderError::Labels(e.to_string()))
     }
 
@@ -82,7 +114,9 @@ impl Labels {
     /// # Errors
     /// [`RenderError::Labels`].
     pub fn render(&self, pass: &mut wgpu::RenderPass<'_>) -> Result<(), RenderError> {
-        self.renderer.render(&self.atlas, &self.viewport, pass).map_err(|e| RenderError::Labels(e.to_string()))
+        self.renderer
+            .render(&self.atlas, &self.viewport, pass)
+            .map_err(|e| RenderError::Labels(e.to_string()))
     }
 
     /// Frees glyphs no longer used.

@@ -14,9 +14,12 @@ pub mod renderer;
 pub mod scene;
 
 pub use camera::{Camera, View};
-pub use wgpu;
 pub use gpu::{Gpu, OFFSCREEN_FORMAT, RenderError};
 pub use offscreen::{Image, Offscreen, render_image};
 pub use picking::{Pick, PickIndex};
 pub use renderer::{DEPTH_FORMAT, Renderer};
-pub use scene::{Colour, Emphasis, Mesh, MeshInstance, PickId, PlanePatch, PointMarker, Scene, Segment, TrihedronMarker};
+pub use scene::{
+    Colour, Emphasis, Mesh, MeshInstance, PickId, PlanePatch, PointMarker, Scene, Segment,
+    TrihedronMarker,
+};
+pub use wgpu;

@@ -9,6 +9,13 @@ use thiserror::Error;
 
 use crate::scene::Mesh;
 
+/// A length as the GPU's `u32` count or index (meshes and instance lists are far below 2³²;
+/// a larger one saturates rather than wraps).
+#[must_use]
+pub fn gpu_count(len: usize) -> u32 {
+    u32::try_from(len).unwrap_or(u32::MAX)
+}
+
 /// Why an OBJ text could not be read.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
 #[error("OBJ line {line}: {reason}")]
@@ -34,25 +41,39 @@ impl Mesh {
             let err = |reason: &str| ObjError { line: i + 1, reason: reason.to_owned() };
             let mut words = line.split_whitespace();
             match words.next() {
-                Some("v") | Some("vn") => {
-                    let v: Vec<f32> = words.take(3).map(str::parse).collect::<Result<_, _>>().map_err(|_| err("bad number"))?;
+                Some("v" | "vn") => {
+                    let v: Vec<f32> = words
+                        .take(3)
+                        .map(str::parse)
+                        .collect::<Result<_, _>>()
+                        .map_err(|_| err("bad number"))?;
                     let [x, y, z] = v[..] else { return Err(err("three numbers expected")) };
-                    if line.starts_with("vn") { normals.push(Vec3::new(x, y, z)) } else { positions.push(Vec3::new(x, y, z)) }
+                    if line.starts_with("vn") {
+                        normals.push(Vec3::new(x, y, z));
+                    } else {
+                        positions.push(Vec3::new(x, y, z));
+                    }
                 }
                 Some("f") => {
                     let mut corners = Vec::new();
                     for word in words {
                         let mut parts = word.split('/');
-                        let index = |s: Option<&str>, len: usize| -> Result<Option<usize>, ObjError> {
-                            match s.filter(|s| !s.is_empty()) {
-                                None => Ok(None),
-                                Some(s) => {
-                                    let n: usize = s.parse().map_err(|_| err("bad index"))?;
-                                    if n == 0 || n > len { Err(err("index out of range")) } else { Ok(Some(n - 1)) }
+                        let index =
+                            |s: Option<&str>, len: usize| -> Result<Option<usize>, ObjError> {
+                                match s.filter(|s| !s.is_empty()) {
+                                    None => Ok(None),
+                                    Some(s) => {
+                                        let n: usize = s.parse().map_err(|_| err("bad index"))?;
+                                        if n == 0 || n > len {
+                                            Err(err("index out of range"))
+                                        } else {
+                                            Ok(Some(n - 1))
+                                        }
+                                    }
                                 }
-                            }
-                        };
-                        let v = index(parts.next(), positions.len())?.ok_or_else(|| err("vertex index expected"))?;
+                            };
+                        let v = index(parts.next(), positions.len())?
+                            .ok_or_else(|| err("vertex index expected"))?;
                         let _texture = parts.next();
                         let n = index(parts.next(), normals.len())?;
                         corners.push((v, n));
@@ -63,12 +84,12 @@ impl Mesh {
                     let flat = (positions[corners[1].0] - positions[corners[0].0])
                         .cross(positions[corners[2].0] - positions[corners[0].0])
                         .normalize_or_zero();
-                    let base = mesh.positions.len() as u32;
+                    let base = gpu_count(mesh.positions.len());
                     for (v, n) in &corners {
                         mesh.positions.push(positions[*v]);
                         mesh.normals.push(n.map_or(flat, |n| normals[n]));
                     }
-                    for k in 1..corners.len() as u32 - 1 {
+                    for k in 1..gpu_count(corners.len()) - 1 {
                         mesh.indices.extend([base, base + k, base + k + 1]);
                     }
                 }
@@ -93,16 +114,24 @@ impl Mesh {
             let _ = writeln!(out, "vn {} {} {}", r(n.x), r(n.y), r(n.z));
         }
         for t in self.indices.chunks_exact(3) {
-            let _ = writeln!(out, "f {a}//{a} {b}//{b} {c}//{c}", a = t[0] + 1, b = t[1] + 1, c = t[2] + 1);
+            let _ = writeln!(
+                out,
+                "f {a}//{a} {b}//{b} {c}//{c}",
+                a = t[0] + 1,
+                b = t[1] + 1,
+                c = t[2] + 1
+            );
         }
         out
     }
 
     /// Adds another mesh, transformed.
     pub fn append(&mut self, other: &Self, transform: Mat4) {
-        let base = self.positions.len() as u32;
+        let base = gpu_count(self.positions.len());
         self.positions.extend(other.positions.iter().map(|p| transform.transform_point3(*p)));
-        self.normals.extend(other.normals.iter().map(|n| transform.transform_vector3(*n).normalize_or_zero()));
+        self.normals.extend(
+            other.normals.iter().map(|n| transform.transform_vector3(*n).normalize_or_zero()),
+        );
         self.indices.extend(other.indices.iter().map(|i| base + i));
     }
 
@@ -138,7 +167,8 @@ impl Mesh {
             let theta = TAU * s as f32 / segments as f32;
             let (c, si) = (theta.cos(), theta.sin());
             let normal = Vec3::new(c, si, slope).normalize();
-            mesh.positions.extend([Vec3::new(c, si, 0.0), Vec3::new(c * top_radius, si * top_radius, 1.0)]);
+            mesh.positions
+                .extend([Vec3::new(c, si, 0.0), Vec3::new(c * top_radius, si * top_radius, 1.0)]);
             mesh.normals.extend([normal, normal]);
         }
         for s in 0..segments {
@@ -149,7 +179,7 @@ impl Mesh {
             if radius == 0.0 {
                 continue;
             }
-            let centre = mesh.positions.len() as u32;
+            let centre = gpu_count(mesh.positions.len());
             mesh.positions.push(Vec3::new(0.0, 0.0, z));
             mesh.normals.push(normal);
             for s in 0..=segments {
@@ -159,7 +189,11 @@ impl Mesh {
             }
             for s in 0..segments {
                 let (a, b) = (centre + 1 + s, centre + 2 + s);
-                if normal.z > 0.0 { mesh.indices.extend([centre, a, b]) } else { mesh.indices.extend([centre, b, a]) }
+                if normal.z > 0.0 {
+                    mesh.indices.extend([centre, a, b]);
+                } else {
+                    mesh.indices.extend([centre, b, a]);
+                }
             }
         }
         mesh
@@ -174,7 +208,7 @@ impl Mesh {
                 let n = axis * sign;
                 let u = if axis == Vec3::Z { Vec3::X } else { Vec3::Z.cross(axis) } * sign;
                 let v = n.cross(u);
-                let base = mesh.positions.len() as u32;
+                let base = gpu_count(mesh.positions.len());
                 for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
                     mesh.positions.push(n + u * a + v * b);
                     mesh.normals.push(n);
@@ -190,7 +224,10 @@ impl Mesh {
     pub fn arrow() -> Self {
         let mut mesh = Self::default();
         mesh.append(&Self::frustum(12, 1.0), Mat4::from_scale(Vec3::new(0.035, 0.035, 0.78)));
-        mesh.append(&Self::frustum(16, 0.0), Mat4::from_translation(Vec3::Z * 0.78) * Mat4::from_scale(Vec3::new(0.09, 0.09, 0.22)));
+        mesh.append(
+            &Self::frustum(16, 0.0),
+            Mat4::from_translation(Vec3::Z * 0.78) * Mat4::from_scale(Vec3::new(0.09, 0.09, 0.22)),
+        );
         mesh
     }
 }
@@ -209,7 +246,9 @@ mod tests {
             for k in 0..3 {
                 let (a, b) = (back.positions[t[k] as usize], cube.positions[u[k] as usize]);
                 assert!((a - b).length() < 1e-4);
-                assert!((back.normals[t[k] as usize] - cube.normals[u[k] as usize]).length() < 1e-4);
+                assert!(
+                    (back.normals[t[k] as usize] - cube.normals[u[k] as usize]).length() < 1e-4
+                );
             }
         }
     }
@@ -218,7 +257,11 @@ mod tests {
     fn faces_outward() {
         for mesh in [Mesh::cube(), Mesh::sphere(8, 12), Mesh::frustum(10, 0.5)] {
             for t in mesh.indices.chunks_exact(3) {
-                let (a, b, c) = (mesh.positions[t[0] as usize], mesh.positions[t[1] as usize], mesh.positions[t[2] as usize]);
+                let (a, b, c) = (
+                    mesh.positions[t[0] as usize],
+                    mesh.positions[t[1] as usize],
+                    mesh.positions[t[2] as usize],
+                );
                 let face = (b - a).cross(c - a);
                 if face.length() > 1e-6 {
                     assert!(face.dot(mesh.normals[t[0] as usize]) > 0.0, "a triangle winds inward");

@@ -37,7 +37,14 @@ pub struct Offscreen {
     row_bytes: u32,
 }
 
-fn texture(device: &wgpu::Device, width: u32, height: u32, samples: u32, format: wgpu::TextureFormat, usage: wgpu::TextureUsages) -> wgpu::Texture {
+fn texture(
+    device: &wgpu::Device,
+    width: u32,
+    height: u32,
+    samples: u32,
+    format: wgpu::TextureFormat,
+    usage: wgpu::TextureUsages,
+) -> wgpu::Texture {
     device.create_texture(&wgpu::TextureDescriptor {
         label: Some("offscreen"),
         size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
@@ -55,7 +62,12 @@ impl Offscreen {
     ///
     /// # Errors
     /// [`RenderError::Size`] for a zero size or one beyond the device's limits.
-    pub fn new(gpu: &Gpu, renderer: &Renderer, width: u32, height: u32) -> Result<Self, RenderError> {
+    pub fn new(
+        gpu: &Gpu,
+        renderer: &Renderer,
+        width: u32,
+        height: u32,
+    ) -> Result<Self, RenderError> {
         let max = gpu.device.limits().max_texture_dimension_2d;
         if width == 0 || height == 0 || width > max || height > max {
             return Err(RenderError::Size { width, height, max });
@@ -68,13 +80,19 @@ impl Offscreen {
             let msaa = texture(device, width, height, samples, OFFSCREEN_FORMAT, attach);
             let resolved = texture(device, width, height, 1, OFFSCREEN_FORMAT, copy);
             let view = resolved.create_view(&wgpu::TextureViewDescriptor::default());
-            (msaa.create_view(&wgpu::TextureViewDescriptor::default()), Some((resolved, view)), None)
+            (
+                msaa.create_view(&wgpu::TextureViewDescriptor::default()),
+                Some((resolved, view)),
+                None,
+            )
         } else {
             let t = texture(device, width, height, 1, OFFSCREEN_FORMAT, copy);
             (t.create_view(&wgpu::TextureViewDescriptor::default()), None, Some(t))
         };
-        let depth = texture(device, width, height, samples, DEPTH_FORMAT, attach).create_view(&wgpu::TextureViewDescriptor::default());
-        let row_bytes = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let depth = texture(device, width, height, samples, DEPTH_FORMAT, attach)
+            .create_view(&wgpu::TextureViewDescriptor::default());
+        let row_bytes = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("readback"),
             size: u64::from(row_bytes) * u64::from(height),
@@ -88,10 +106,16 @@ impl Offscreen {
     ///
     /// # Errors
     /// [`RenderError::Labels`] or [`RenderError::Readback`].
-    pub fn render(&self, gpu: &Gpu, renderer: &mut Renderer, scene: &Scene) -> Result<Image, RenderError> {
+    pub fn render(
+        &self,
+        gpu: &Gpu,
+        renderer: &mut Renderer,
+        scene: &Scene,
+    ) -> Result<Image, RenderError> {
         let (device, queue) = (&gpu.device, &gpu.queue);
         renderer.prepare(device, queue, scene, self.width, self.height)?;
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("offscreen") });
+        let mut encoder = device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("offscreen") });
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("scene"),
@@ -99,11 +123,17 @@ impl Offscreen {
                     view: &self.colour,
                     depth_slice: None,
                     resolve_target: self.resolve.as_ref().map(|(_, v)| v),
-                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(renderer.clear_colour()), store: wgpu::StoreOp::Store },
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(renderer.clear_colour()),
+                        store: wgpu::StoreOp::Store,
+                    },
                 })],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &self.depth,
-                    depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
                     stencil_ops: None,
                 }),
                 timestamp_writes: None,
@@ -112,12 +142,26 @@ impl Offscreen {
             });
             renderer.paint(&mut pass)?;
         }
-        let source = self.resolve.as_ref().map(|(t, _)| t).or(self.single.as_ref()).ok_or_else(|| RenderError::Readback("no target".into()))?;
+        let source = self
+            .resolve
+            .as_ref()
+            .map(|(t, _)| t)
+            .or(self.single.as_ref())
+            .ok_or_else(|| RenderError::Readback("no target".into()))?;
         encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo { texture: source, mip_level: 0, origin: wgpu::Origin3d::ZERO, aspect: wgpu::TextureAspect::All },
+            wgpu::TexelCopyTextureInfo {
+                texture: source,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
             wgpu::TexelCopyBufferInfo {
                 buffer: &self.readback,
-                layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(self.row_bytes), rows_per_image: Some(self.height) },
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(self.row_bytes),
+                    rows_per_image: Some(self.height),
+                },
             },
             wgpu::Extent3d { width: self.width, height: self.height, depth_or_array_layers: 1 },
         );
@@ -127,11 +171,16 @@ impl Offscreen {
         slice.map_async(wgpu::MapMode::Read, move |r| {
             let _ = tx.send(r);
         });
-        device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| RenderError::Readback(e.to_string()))?;
-        rx.recv().map_err(|e| RenderError::Readback(e.to_string()))?.map_err(|e| RenderError::Readback(e.to_string()))?;
+        device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        rx.recv()
+            .map_err(|e| RenderError::Readback(e.to_string()))?
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
         let mut rgba = Vec::with_capacity((self.width * self.height * 4) as usize);
         {
-            let data = slice.get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
+            let data =
+                slice.get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
             for row in data.chunks_exact(self.row_bytes as usize) {
                 rgba.extend_from_slice(&row[..(self.width * 4) as usize]);
             }
@@ -146,9 +195,14 @@ impl Offscreen {
 ///
 /// # Errors
 /// Any [`RenderError`].
-pub fn render_image(scene: &Scene, width: u32, height: u32) -> Result<(Image, String), RenderError> {
+pub fn render_image(
+    scene: &Scene,
+    width: u32,
+    height: u32,
+) -> Result<(Image, String), RenderError> {
     let gpu = Gpu::headless()?;
-    let mut renderer = Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT, if gpu.msaa { 4 } else { 1 });
+    let mut renderer =
+        Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT, if gpu.msaa { 4 } else { 1 });
     let target = Offscreen::new(&gpu, &renderer, width, height)?;
     let image = target.render(&gpu, &mut renderer, scene)?;
     Ok((image, gpu.describe()))

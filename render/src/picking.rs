@@ -12,7 +12,6 @@ use parry3d::query::{Ray, RayCast};
 use parry3d::shape::{Ball, Capsule, TriMesh};
 
 use crate::frame::Frame;
-use crate::labels::LABEL_SIZE_PX;
 use crate::scene::{PickId, Scene};
 
 /// What a pick found.
@@ -81,8 +80,16 @@ impl PickIndex {
             for axis in [Vec3::X, Vec3::Y, Vec3::Z] {
                 let tip = t.position + t.rotation * axis * t.size;
                 let radius = t.size * 0.07;
-                boxes.push(aabb_of([t.position - Vec3::splat(radius), tip + Vec3::splat(radius), t.position + Vec3::splat(radius), tip - Vec3::splat(radius)]));
-                leaves.push(Leaf { id, shape: Shape::Capsule(Capsule::new(t.position, tip, radius)) });
+                boxes.push(aabb_of([
+                    t.position - Vec3::splat(radius),
+                    tip + Vec3::splat(radius),
+                    t.position + Vec3::splat(radius),
+                    tip - Vec3::splat(radius),
+                ]));
+                leaves.push(Leaf {
+                    id,
+                    shape: Shape::Capsule(Capsule::new(t.position, tip, radius)),
+                });
             }
         }
         let mut meshes = HashMap::new();
@@ -91,29 +98,45 @@ impl PickIndex {
             if mesh.positions.is_empty() {
                 continue;
             }
-            if !meshes.contains_key(&inst.mesh) {
+            if let std::collections::hash_map::Entry::Vacant(slot) = meshes.entry(inst.mesh) {
                 let triangles = mesh.indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect();
-                if let Ok(tri) = TriMesh::new(mesh.positions.clone(), triangles) {
-                    meshes.insert(inst.mesh, tri);
-                } else {
-                    continue;
-                }
+                let Ok(tri) = TriMesh::new(mesh.positions.clone(), triangles) else { continue };
+                slot.insert(tri);
             }
             boxes.push(aabb_of(mesh.positions.iter().map(|p| inst.transform.transform_point3(*p))));
-            leaves.push(Leaf { id, shape: Shape::Mesh { mesh: inst.mesh, world_from_mesh: inst.transform, mesh_from_world: inst.transform.inverse() } });
+            leaves.push(Leaf {
+                id,
+                shape: Shape::Mesh {
+                    mesh: inst.mesh,
+                    world_from_mesh: inst.transform,
+                    mesh_from_world: inst.transform.inverse(),
+                },
+            });
         }
-        let ids: Vec<Option<PickId>> = scene.points.iter().map(|p| p.id).chain(scene.trihedra.iter().map(|t| t.id)).collect();
-        let anchors: Vec<Vec3> = scene.points.iter().map(|p| p.position).chain(scene.trihedra.iter().map(|t| t.position)).collect();
+        let ids: Vec<Option<PickId>> =
+            scene.points.iter().map(|p| p.id).chain(scene.trihedra.iter().map(|t| t.id)).collect();
+        let anchors: Vec<Vec3> = scene
+            .points
+            .iter()
+            .map(|p| p.position)
+            .chain(scene.trihedra.iter().map(|t| t.position))
+            .collect();
         let labels = Frame::build(scene, width, height)
             .labels
             .into_iter()
             .filter_map(|l| {
                 let id = ids.get(l.marker).copied().flatten()?;
-                let w = l.text.chars().count() as f32 * LABEL_SIZE_PX * 0.62;
-                Some(LabelBox { id, anchor: anchors[l.marker], rect: [l.x, l.y, l.x + w, l.y + LABEL_SIZE_PX * 1.2] })
+                Some(LabelBox { id, anchor: anchors[l.marker], rect: crate::frame::label_rect(&l) })
             })
             .collect();
-        Self { bvh: Bvh::from_leaves(BvhBuildStrategy::default(), &boxes), leaves, meshes, labels, camera: scene.camera, size: (width, height) }
+        Self {
+            bvh: Bvh::from_leaves(BvhBuildStrategy::default(), &boxes),
+            leaves,
+            meshes,
+            labels,
+            camera: scene.camera,
+            size: (width, height),
+        }
     }
 
     /// How many shapes are indexed.
@@ -131,12 +154,18 @@ impl PickIndex {
     /// The element under pixel (`x`, `y`), if any: a label first, else the nearest shape.
     #[must_use]
     pub fn pick(&self, x: f32, y: f32) -> Option<Pick> {
-        if let Some(label) = self.labels.iter().rev().find(|l| x >= l.rect[0] && x <= l.rect[2] && y >= l.rect[1] && y <= l.rect[3]) {
+        if let Some(label) = self
+            .labels
+            .iter()
+            .rev()
+            .find(|l| x >= l.rect[0] && x <= l.rect[2] && y >= l.rect[1] && y <= l.rect[3])
+        {
             return Some(Pick { id: label.id, point: label.anchor, distance: 0.0 });
         }
         let (origin, dir) = self.camera.ray(x, y, self.size.0, self.size.1);
         let ray = Ray::new(origin, dir);
-        let (leaf, toi) = self.bvh.cast_ray(&ray, f32::MAX, |i, best| self.cast(i as usize, &ray, best))?;
+        let (leaf, toi) =
+            self.bvh.cast_ray(&ray, f32::MAX, |i, best| self.cast(i as usize, &ray, best))?;
         Some(Pick { id: self.leaves[leaf as usize].id, point: origin + dir * toi, distance: toi })
     }
 
@@ -149,7 +178,10 @@ impl PickIndex {
             Shape::Capsule(c) => c.cast_local_ray(ray, max, true),
             Shape::Mesh { mesh, world_from_mesh, mesh_from_world } => {
                 let tri = self.meshes.get(mesh)?;
-                let local = Ray::new(mesh_from_world.transform_point3(ray.origin), mesh_from_world.transform_vector3(ray.dir));
+                let local = Ray::new(
+                    mesh_from_world.transform_point3(ray.origin),
+                    mesh_from_world.transform_vector3(ray.dir),
+                );
                 let t = tri.cast_local_ray(&local, f32::MAX, true)?;
                 // Back to a world distance (the transform may scale).
                 let hit = world_from_mesh.transform_point3(local.origin + local.dir * t);

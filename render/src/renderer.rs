@@ -8,9 +8,10 @@ use std::sync::Arc;
 use bytemuck::{Pod, Zeroable};
 use wgpu::util::DeviceExt;
 
-use crate::frame::{FlatVertex, Frame, InstanceRaw};
+use crate::frame::{FlatVertex, Frame, InstanceRaw, SphereRaw};
 use crate::gpu::RenderError;
 use crate::labels::Labels;
+use crate::mesh::gpu_count;
 use crate::scene::{Mesh, Scene};
 
 /// The depth format of every target.
@@ -28,6 +29,8 @@ struct MeshVertex {
 struct Globals {
     view_proj: [[f32; 4]; 4],
     eye: [f32; 4],
+    right: [f32; 4],
+    up: [f32; 4],
 }
 
 struct GpuMesh {
@@ -54,7 +57,7 @@ impl GpuMesh {
             contents: bytemuck::cast_slice(&mesh.indices),
             usage: wgpu::BufferUsages::INDEX,
         });
-        Self { vertices, indices, count: mesh.indices.len() as u32 }
+        Self { vertices, indices, count: gpu_count(mesh.indices.len()) }
     }
 }
 
@@ -62,13 +65,13 @@ impl GpuMesh {
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
 enum MeshKey {
     Scene(usize),
-    Sphere,
     Arrow,
     Tube,
 }
 
 struct Prepared {
     batches: Vec<(MeshKey, wgpu::Buffer, u32)>,
+    spheres: Option<(wgpu::Buffer, u32)>,
     lines: Option<(wgpu::Buffer, u32)>,
     translucent: Option<(wgpu::Buffer, u32)>,
     clear: wgpu::Color,
@@ -79,6 +82,7 @@ pub struct Renderer {
     globals: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     lit: wgpu::RenderPipeline,
+    spheres: wgpu::RenderPipeline,
     lines: wgpu::RenderPipeline,
     translucent: wgpu::RenderPipeline,
     builtin: HashMap<MeshKey, GpuMesh>,
@@ -100,10 +104,19 @@ fn pipeline(
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some("teleassist pipeline"),
         layout: Some(layout),
-        vertex: wgpu::VertexState { module: shader, entry_point: Some("vs_main"), compilation_options: Default::default(), buffers },
+        vertex: wgpu::VertexState {
+            module: shader,
+            entry_point: Some("vs_main"),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            buffers,
+        },
         primitive: wgpu::PrimitiveState {
             topology,
-            cull_mode: if topology == wgpu::PrimitiveTopology::TriangleList && !blend { Some(wgpu::Face::Back) } else { None },
+            cull_mode: if topology == wgpu::PrimitiveTopology::TriangleList && !blend {
+                Some(wgpu::Face::Back)
+            } else {
+                None
+            },
             ..Default::default()
         },
         depth_stencil: Some(wgpu::DepthStencilState {
@@ -117,10 +130,14 @@ fn pipeline(
         fragment: Some(wgpu::FragmentState {
             module: shader,
             entry_point: Some("fs_main"),
-            compilation_options: Default::default(),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
             targets: &[Some(wgpu::ColorTargetState {
                 format,
-                blend: Some(if blend { wgpu::BlendState::ALPHA_BLENDING } else { wgpu::BlendState::REPLACE }),
+                blend: Some(if blend {
+                    wgpu::BlendState::ALPHA_BLENDING
+                } else {
+                    wgpu::BlendState::REPLACE
+                }),
                 write_mask: wgpu::ColorWrites::ALL,
             })],
         }),
@@ -129,15 +146,103 @@ fn pipeline(
     })
 }
 
-const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 6] =
-    wgpu::vertex_attr_array![2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4];
-const MESH_ATTRIBUTES: [wgpu::VertexAttribute; 2] = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
-const FLAT_ATTRIBUTES: [wgpu::VertexAttribute; 2] = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4];
+const INSTANCE_ATTRIBUTES: [wgpu::VertexAttribute; 6] = wgpu::vertex_attr_array![2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4, 7 => Float32x4];
+const MESH_ATTRIBUTES: [wgpu::VertexAttribute; 2] =
+    wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+const SPHERE_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
+    wgpu::vertex_attr_array![0 => Float32x4, 1 => Float32x4, 2 => Float32x4];
+const FLAT_ATTRIBUTES: [wgpu::VertexAttribute; 2] =
+    wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4];
+
+/// The four pipelines of a frame.
+struct Pipelines {
+    lit: wgpu::RenderPipeline,
+    spheres: wgpu::RenderPipeline,
+    lines: wgpu::RenderPipeline,
+    translucent: wgpu::RenderPipeline,
+}
+
+impl Pipelines {
+    fn new(
+        device: &wgpu::Device,
+        layout: &wgpu::PipelineLayout,
+        target: (wgpu::TextureFormat, u32),
+    ) -> Self {
+        let mesh_shader = device.create_shader_module(wgpu::include_wgsl!("../shaders/mesh.wgsl"));
+        let flat_shader = device.create_shader_module(wgpu::include_wgsl!("../shaders/flat.wgsl"));
+        let sphere_shader =
+            device.create_shader_module(wgpu::include_wgsl!("../shaders/sphere.wgsl"));
+        let sphere_buffers = [Some(wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<SphereRaw>() as u64,
+            step_mode: wgpu::VertexStepMode::Instance,
+            attributes: &SPHERE_ATTRIBUTES,
+        })];
+        let mesh_buffers = [
+            Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<MeshVertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &MESH_ATTRIBUTES,
+            }),
+            Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<InstanceRaw>() as u64,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &INSTANCE_ATTRIBUTES,
+            }),
+        ];
+        let flat_buffers = [Some(wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<FlatVertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &FLAT_ATTRIBUTES,
+        })];
+        let lit = pipeline(
+            device,
+            layout,
+            &mesh_shader,
+            &mesh_buffers,
+            target,
+            wgpu::PrimitiveTopology::TriangleList,
+            false,
+        );
+        let lines = pipeline(
+            device,
+            layout,
+            &flat_shader,
+            &flat_buffers,
+            target,
+            wgpu::PrimitiveTopology::LineList,
+            false,
+        );
+        let spheres = pipeline(
+            device,
+            layout,
+            &sphere_shader,
+            &sphere_buffers,
+            target,
+            wgpu::PrimitiveTopology::TriangleList,
+            false,
+        );
+        let translucent = pipeline(
+            device,
+            layout,
+            &flat_shader,
+            &flat_buffers,
+            target,
+            wgpu::PrimitiveTopology::TriangleList,
+            true,
+        );
+        Self { lit, spheres, lines, translucent }
+    }
+}
 
 impl Renderer {
     /// A renderer for targets of `format` with `samples` per pixel (1 or 4).
     #[must_use]
-    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, format: wgpu::TextureFormat, samples: u32) -> Self {
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        format: wgpu::TextureFormat,
+        samples: u32,
+    ) -> Self {
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("globals"),
             size: std::mem::size_of::<Globals>() as u64,
@@ -149,7 +254,11 @@ impl Renderer {
             entries: &[wgpu::BindGroupLayoutEntry {
                 binding: 0,
                 visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
                 count: None,
             }],
         });
@@ -163,23 +272,25 @@ impl Renderer {
             bind_group_layouts: &[Some(&bind_layout)],
             immediate_size: 0,
         });
-        let mesh_shader = device.create_shader_module(wgpu::include_wgsl!("../shaders/mesh.wgsl"));
-        let flat_shader = device.create_shader_module(wgpu::include_wgsl!("../shaders/flat.wgsl"));
-        let mesh_buffers = [
-            Some(wgpu::VertexBufferLayout { array_stride: std::mem::size_of::<MeshVertex>() as u64, step_mode: wgpu::VertexStepMode::Vertex, attributes: &MESH_ATTRIBUTES }),
-            Some(wgpu::VertexBufferLayout { array_stride: std::mem::size_of::<InstanceRaw>() as u64, step_mode: wgpu::VertexStepMode::Instance, attributes: &INSTANCE_ATTRIBUTES }),
-        ];
-        let flat_buffers = [Some(wgpu::VertexBufferLayout { array_stride: std::mem::size_of::<FlatVertex>() as u64, step_mode: wgpu::VertexStepMode::Vertex, attributes: &FLAT_ATTRIBUTES })];
-        let target = (format, samples);
-        let lit = pipeline(device, &layout, &mesh_shader, &mesh_buffers, target, wgpu::PrimitiveTopology::TriangleList, false);
-        let lines = pipeline(device, &layout, &flat_shader, &flat_buffers, target, wgpu::PrimitiveTopology::LineList, false);
-        let translucent = pipeline(device, &layout, &flat_shader, &flat_buffers, target, wgpu::PrimitiveTopology::TriangleList, true);
+        let Pipelines { lit, spheres, lines, translucent } =
+            Pipelines::new(device, &layout, (format, samples));
         let mut builtin = HashMap::new();
-        builtin.insert(MeshKey::Sphere, GpuMesh::new(device, &Mesh::sphere(12, 18)));
         builtin.insert(MeshKey::Arrow, GpuMesh::new(device, &Mesh::arrow()));
         builtin.insert(MeshKey::Tube, GpuMesh::new(device, &Mesh::frustum(12, 1.0)));
         let labels = Labels::new(device, queue, format, samples, DEPTH_FORMAT);
-        Self { globals, bind_group, lit, lines, translucent, builtin, scene_meshes: HashMap::new(), labels, prepared: None, samples }
+        Self {
+            globals,
+            bind_group,
+            lit,
+            spheres,
+            lines,
+            translucent,
+            builtin,
+            scene_meshes: HashMap::new(),
+            labels,
+            prepared: None,
+            samples,
+        }
     }
 
     /// Samples per pixel the renderer was made for.
@@ -192,42 +303,81 @@ impl Renderer {
     ///
     /// # Errors
     /// [`RenderError::Labels`] when the labels cannot be prepared.
-    pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene, width: u32, height: u32) -> Result<(), RenderError> {
+    pub fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        scene: &Scene,
+        width: u32,
+        height: u32,
+    ) -> Result<(), RenderError> {
         let frame = Frame::build(scene, width, height);
         let aspect = width as f32 / height.max(1) as f32;
+        let view = scene.camera.view();
         let globals = Globals {
             view_proj: scene.camera.view_projection(aspect).to_cols_array_2d(),
             eye: scene.camera.eye().extend(1.0).to_array(),
+            right: [view.x_axis.x, view.y_axis.x, view.z_axis.x, 0.0],
+            up: [view.x_axis.y, view.y_axis.y, view.z_axis.y, 0.0],
         };
         queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
         // Keep on the GPU the meshes this scene refers to, and only those.
-        let present: HashMap<usize, &Arc<Mesh>> = scene.meshes.iter().map(|m| (Arc::as_ptr(m) as usize, m)).collect();
+        let present: HashMap<usize, &Arc<Mesh>> =
+            scene.meshes.iter().map(|m| (Arc::as_ptr(m) as usize, m)).collect();
         self.scene_meshes.retain(|key, _| present.contains_key(key));
         for (key, mesh) in &present {
-            self.scene_meshes.entry(*key).or_insert_with(|| (Arc::clone(mesh), GpuMesh::new(device, mesh)));
+            self.scene_meshes
+                .entry(*key)
+                .or_insert_with(|| (Arc::clone(mesh), GpuMesh::new(device, mesh)));
         }
         let instances = |label: &str, list: &[InstanceRaw]| {
-            device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents: bytemuck::cast_slice(list), usage: wgpu::BufferUsages::VERTEX })
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(label),
+                contents: bytemuck::cast_slice(list),
+                usage: wgpu::BufferUsages::VERTEX,
+            })
         };
         let mut batches = Vec::new();
         for (mesh, list) in &frame.meshes {
             if let Some(m) = scene.meshes.get(*mesh) {
-                batches.push((MeshKey::Scene(Arc::as_ptr(m) as usize), instances("instances", list), list.len() as u32));
+                batches.push((
+                    MeshKey::Scene(Arc::as_ptr(m) as usize),
+                    instances("instances", list),
+                    gpu_count(list.len()),
+                ));
             }
         }
-        for (key, list) in [(MeshKey::Sphere, &frame.spheres), (MeshKey::Arrow, &frame.arrows), (MeshKey::Tube, &frame.tubes)] {
+        for (key, list) in [(MeshKey::Arrow, &frame.arrows), (MeshKey::Tube, &frame.tubes)] {
             if !list.is_empty() {
-                batches.push((key, instances("markers", list), list.len() as u32));
+                batches.push((key, instances("markers", list), gpu_count(list.len())));
             }
         }
         let flat = |list: &[FlatVertex]| {
             (!list.is_empty()).then(|| {
-                let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("flat"), contents: bytemuck::cast_slice(list), usage: wgpu::BufferUsages::VERTEX });
-                (buffer, list.len() as u32)
+                let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("flat"),
+                    contents: bytemuck::cast_slice(list),
+                    usage: wgpu::BufferUsages::VERTEX,
+                });
+                (buffer, gpu_count(list.len()))
             })
         };
+        let spheres = (!frame.spheres.is_empty()).then(|| {
+            let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("spheres"),
+                contents: bytemuck::cast_slice(&frame.spheres),
+                usage: wgpu::BufferUsages::VERTEX,
+            });
+            (buffer, gpu_count(frame.spheres.len()))
+        });
         let [r, g, b, a] = scene.background.map(f64::from);
-        self.prepared = Some(Prepared { batches, lines: flat(&frame.lines), translucent: flat(&frame.translucent), clear: wgpu::Color { r, g, b, a } });
+        self.prepared = Some(Prepared {
+            batches,
+            spheres,
+            lines: flat(&frame.lines),
+            translucent: flat(&frame.translucent),
+            clear: wgpu::Color { r, g, b, a },
+        });
         self.labels.prepare(device, queue, &frame.labels, width, height)
     }
 
@@ -256,6 +406,11 @@ impl Renderer {
             pass.set_vertex_buffer(1, instances.slice(..));
             pass.set_index_buffer(mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
             pass.draw_indexed(0..mesh.count, 0, 0..*count);
+        }
+        if let Some((buffer, count)) = &prepared.spheres {
+            pass.set_pipeline(&self.spheres);
+            pass.set_vertex_buffer(0, buffer.slice(..));
+            pass.draw(0..6, 0..*count);
         }
         if let Some((buffer, count)) = &prepared.lines {
             pass.set_pipeline(&self.lines);

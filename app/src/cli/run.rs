@@ -38,7 +38,7 @@ pub(super) struct RunArgs {
     /// Print the final state as JSON, alone on stdout (the answers go to stderr).
     #[arg(long)]
     json: bool,
-        /// Write time, joints, OT point and attitude at every strategy tick to this CSV file.
+    /// Write time, joints, OT point and attitude at every strategy tick to this CSV file.
     #[arg(long, value_name = "CSV")]
     trace: Option<PathBuf>,
     /// Render the 3D view at the end of the script to this PNG file.
@@ -60,7 +60,11 @@ fn parse_size(text: &str) -> Result<(u32, u32), String> {
     let bad = || format!("{text} is not a size like 1280x720");
     let (w, h) = text.split_once(['x', 'X']).ok_or_else(bad)?;
     let (w, h): (u32, u32) = (w.parse().map_err(|_| bad())?, h.parse().map_err(|_| bad())?);
-    if (16..=8192).contains(&w) && (16..=8192).contains(&h) { Ok((w, h)) } else { Err(format!("{text}: each side must be 16 to 8192 pixels")) }
+    if (16..=8192).contains(&w) && (16..=8192).contains(&h) {
+        Ok((w, h))
+    } else {
+        Err(format!("{text}: each side must be 16 to 8192 pixels"))
+    }
 }
 
 /// A failure of the script itself: its line, for the message.
@@ -86,7 +90,8 @@ pub(super) fn run(
     };
     let arm = SimulatedArm::new(model, model.home);
     let controller = Controller::new(model.clone(), ControllerConfig::default(), arm)?;
-    let stepped = SteppedController::new(controller, args.trace.is_some() || args.snapshot.is_some());
+    let stepped =
+        SteppedController::new(controller, args.trace.is_some() || args.snapshot.is_some());
     let mut session = Session::new(model.clone(), memory, stepped, Waiting::Script);
     let answers: &mut dyn Write = if args.json { err } else { out };
     let mut failure = None;
@@ -114,7 +119,7 @@ pub(super) fn run(
     if let Some(path) = &args.trace {
         write_trace(path, session.port().trace())?;
     }
-        if let Some(path) = &args.snapshot {
+    if let Some(path) = &args.snapshot {
         snapshot(&mut session, model, args, path, answers)?;
     }
     if let Some(f) = failure {
@@ -130,7 +135,13 @@ pub(super) fn run(
     Ok(0)
 }
 
-fn snapshot(session: &mut Session<SteppedController<SimulatedArm>>, model: &ArmModel, args: &RunArgs, path: &Path, answers: &mut dyn Write) -> anyhow::Result<()> {
+fn snapshot(
+    session: &mut Session<SteppedController<SimulatedArm>>,
+    model: &ArmModel,
+    args: &RunArgs,
+    path: &Path,
+    answers: &mut dyn Write,
+) -> anyhow::Result<()> {
     let meshes = arm_meshes::rv80_meshes()?;
     let joints = session.port().latest().joints;
     let trace: Vec<_> = session.port().trace().iter().map(|t| t.tool).collect();

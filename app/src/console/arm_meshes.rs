@@ -9,6 +9,7 @@ use std::sync::Arc;
 use glam::{Mat4, Quat, Vec3};
 use teleassist_render::Mesh;
 
+use super::convert;
 use crate::robot::urdf::LINK_NAMES;
 use crate::robot::{ArmModel, Joints};
 
@@ -23,14 +24,6 @@ pub const RV80_MESHES: [&str; 7] = [
     include_str!("../../../assets/meshes/link_6.obj"),
 ];
 
-fn v(p: nalgebra::Point3<f64>) -> Vec3 {
-    Vec3::new(p.x as f32, p.y as f32, p.z as f32)
-}
-
-fn dir(d: nalgebra::Vector3<f64>) -> Vec3 {
-    Vec3::new(d.x as f32, d.y as f32, d.z as f32).normalize_or_zero()
-}
-
 /// A cylinder of `radius` from `a` to `b`.
 fn rod(mesh: &mut Mesh, a: Vec3, b: Vec3, radius: f32) {
     let d = b - a;
@@ -38,7 +31,10 @@ fn rod(mesh: &mut Mesh, a: Vec3, b: Vec3, radius: f32) {
         return;
     }
     let rotation = Quat::from_rotation_arc(Vec3::Z, d.normalize());
-    mesh.append(&Mesh::frustum(24, 1.0), Mat4::from_scale_rotation_translation(Vec3::new(radius, radius, d.length()), rotation, a));
+    mesh.append(
+        &Mesh::frustum(24, 1.0),
+        Mat4::from_scale_rotation_translation(Vec3::new(radius, radius, d.length()), rotation, a),
+    );
 }
 
 /// A box of half-sizes `half` centred at `centre`, turned so that its Z follows `z` and its X
@@ -60,12 +56,13 @@ fn housing(mesh: &mut Mesh, at: Vec3, axis: Vec3, radius: f32, width: f32) {
 #[must_use]
 pub fn generate(model: &ArmModel) -> [Mesh; 7] {
     let pose = model.forward(&Joints::zeros());
-    let o: Vec<Vec3> = (0..6).map(|i| v(pose.joint_origin(i))).collect();
-    let e: Vec<Vec3> = (0..6).map(|i| dir(pose.joint_axis(i))).collect();
-    let p = v(pose.wrist());
-    let tool_z = dir(pose.rotation() * nalgebra::Vector3::z());
-    let flange = v(nalgebra::Point3::from(pose.world_from_flange.translation.vector));
-    let centre = v(pose.point_in_world(&model.gripper_centre_in_ra));
+    let o: Vec<Vec3> = (0..6).map(|i| convert::point(&pose.joint_origin(i))).collect();
+    let e: Vec<Vec3> =
+        (0..6).map(|i| convert::vector(&pose.joint_axis(i)).normalize_or_zero()).collect();
+    let p = convert::point(&pose.wrist());
+    let tool_z = convert::vector(&(pose.rotation() * nalgebra::Vector3::z())).normalize_or_zero();
+    let flange = convert::vector(&pose.world_from_flange.translation.vector);
+    let centre = convert::point(&pose.point_in_world(&model.gripper_centre_in_ra));
     let mut world: [Mesh; 7] = Default::default();
     // Base: a pedestal up to just under the turret.
     let turret_foot = o[0] + e[0] * (o[1] - o[0]).dot(e[0]) * 0.55;
@@ -74,7 +71,13 @@ pub fn generate(model: &ArmModel) -> [Mesh; 7] {
     // Link 1: the turret, and the shoulder housing offset on it.
     let shoulder_height = o[0] + e[0] * (o[1] - o[0]).dot(e[0]);
     rod(&mut world[1], turret_foot, shoulder_height, 0.29);
-    block(&mut world[1], (shoulder_height + o[1]) / 2.0, Vec3::new(((o[1] - shoulder_height).length() / 2.0).max(0.12), 0.2, 0.18), e[0], o[1] - shoulder_height);
+    block(
+        &mut world[1],
+        (shoulder_height + o[1]) / 2.0,
+        Vec3::new(((o[1] - shoulder_height).length() / 2.0).max(0.12), 0.2, 0.18),
+        e[0],
+        o[1] - shoulder_height,
+    );
     housing(&mut world[1], o[1] - e[1] * 0.18, e[1], 0.2, 0.12);
     // Link 2: the upper arm, shoulder to elbow.
     housing(&mut world[2], o[1], e[1], 0.17, 0.26);
@@ -85,7 +88,8 @@ pub fn generate(model: &ArmModel) -> [Mesh; 7] {
     let foot = p + e[3] * (o[2] - p).dot(e[3]);
     let split = foot + (p - foot) * 0.55;
     let offset = foot - o[2];
-    let (z, half_len) = if offset.length() > 1e-3 { (offset, offset.length() / 2.0 + 0.1) } else { (e[3], 0.12) };
+    let (z, half_len) =
+        if offset.length() > 1e-3 { (offset, offset.length() / 2.0 + 0.1) } else { (e[3], 0.12) };
     block(&mut world[3], (o[2] + foot) / 2.0, Vec3::new(0.13, 0.13, half_len), z, e[2]);
     rod(&mut world[3], foot, split, 0.11);
     // Link 4: the wrist roll body up to the wrist.
@@ -100,22 +104,25 @@ pub fn generate(model: &ArmModel) -> [Mesh; 7] {
     block(&mut world[6], flange + tool_z * 0.06, Vec3::new(0.11, 0.035, 0.03), tool_z, side);
     for s in [-1.0f32, 1.0] {
         let base = flange + tool_z * 0.09 + side * (0.07 * s);
-        block(&mut world[6], (base + centre + side * (0.05 * s)) / 2.0, Vec3::new(0.012, 0.03, ((centre - base).dot(tool_z) / 2.0).max(0.01)), tool_z, side);
+        block(
+            &mut world[6],
+            (base + centre + side * (0.05 * s)) / 2.0,
+            Vec3::new(0.012, 0.03, ((centre - base).dot(tool_z) / 2.0).max(0.01)),
+            tool_z,
+            side,
+        );
     }
     // Into each link's frame.
     let mut out: [Mesh; 7] = Default::default();
     for (k, mesh) in world.iter().enumerate() {
-        let link_from_world = if k == 0 { Mat4::IDENTITY } else { mat4(&pose.world_from_link[k - 1]).inverse() };
+        let link_from_world = if k == 0 {
+            Mat4::IDENTITY
+        } else {
+            convert::transform(&pose.world_from_link[k - 1]).inverse()
+        };
         out[k].append(mesh, link_from_world);
     }
     out
-}
-
-/// An isometry as a glam matrix.
-#[must_use]
-pub fn mat4(iso: &nalgebra::Isometry3<f64>) -> Mat4 {
-    let m = iso.to_homogeneous();
-    Mat4::from_cols_array(&std::array::from_fn(|i| m[(i % 4, i / 4)] as f32))
 }
 
 /// The OBJ text of each generated mesh, with its file name.

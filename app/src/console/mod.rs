@@ -3,5 +3,6 @@
 //! memory and the coordinations ([`scene`]) — which the command line renders to PNG.
 
 pub mod arm_meshes;
+pub mod convert;
 pub mod scene;
 pub mod snapshot;

@@ -8,11 +8,14 @@
 
 use std::sync::Arc;
 
-use glam::{Quat, Vec3};
-use nalgebra::{Point3, UnitQuaternion, Vector3};
-use teleassist_render::{Camera, Colour, Emphasis, Mesh, MeshInstance, PickId, PlanePatch, PointMarker, Scene, Segment, TrihedronMarker, View};
+use glam::Vec3;
+use nalgebra::{Point3, UnitQuaternion};
+use teleassist_render::{
+    Camera, Colour, Emphasis, Mesh, MeshInstance, PickId, PlanePatch, PointMarker, Scene, Segment,
+    TrihedronMarker, View,
+};
 
-use super::arm_meshes::mat4;
+use super::convert::{self, mm, point as g, rotation as gq, vector as gv};
 use crate::interpreter::{CoordinationSet, Group};
 use crate::memory::{SpaceMemory, TableKind};
 use crate::robot::{ArmModel, Joints};
@@ -91,18 +94,6 @@ const TARGET: Colour = [0.3, 1.0, 0.55, 1.0];
 const POSITION_GROUP: Colour = [0.2, 0.95, 0.95, 1.0];
 const ORIENTATION_GROUP: Colour = [1.0, 0.35, 0.55, 1.0];
 
-fn g(p: &Point3<f64>) -> Vec3 {
-    Vec3::new(p.x as f32, p.y as f32, p.z as f32)
-}
-
-fn gv(v: &Vector3<f64>) -> Vec3 {
-    Vec3::new(v.x as f32, v.y as f32, v.z as f32)
-}
-
-fn gq(q: &UnitQuaternion<f64>) -> Quat {
-    Quat::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32).normalize()
-}
-
 impl ViewInputs<'_> {
     fn emphasis(&self, e: ViewElement) -> Emphasis {
         if self.selected == Some(e) {
@@ -120,38 +111,90 @@ impl ViewInputs<'_> {
         let mut scene = Scene { meshes: self.meshes.to_vec(), ..Scene::default() };
         let pose = self.model.forward(&self.joints);
         for k in 0..7 {
-            let transform = if k == 0 { glam::Mat4::IDENTITY } else { mat4(&pose.world_from_link[k - 1]) };
+            let transform = if k == 0 {
+                glam::Mat4::IDENTITY
+            } else {
+                convert::transform(&pose.world_from_link[k - 1])
+            };
             let colour = if matches!(k, 0 | 5 | 6) { DARK } else { ARM };
             let e = ViewElement::Link(k);
-            scene.instances.push(MeshInstance { mesh: k, transform, colour, id: Some(e.id()), emphasis: self.emphasis(e) });
+            scene.instances.push(MeshInstance {
+                mesh: k,
+                transform,
+                colour,
+                id: Some(e.id()),
+                emphasis: self.emphasis(e),
+            });
         }
         for (n, p) in self.memory.ma.iter() {
             let e = ViewElement::Point(TableKind::Ma, n);
-            let position = Vec3::new(p.x as f32, p.y as f32, p.z as f32) / 1000.0;
-            scene.points.push(PointMarker { position, radius: 0.022, colour: ABSOLUTE_POINT, label: Some(format!("MA{n:02}")), id: Some(e.id()), emphasis: self.emphasis(e) });
+            let position = mm(p);
+            scene.points.push(PointMarker {
+                position,
+                radius: 0.022,
+                colour: ABSOLUTE_POINT,
+                label: Some(format!("MA{n:02}")),
+                id: Some(e.id()),
+                emphasis: self.emphasis(e),
+            });
         }
         for (n, p) in self.memory.mp.iter() {
             let e = ViewElement::Point(TableKind::Mp, n);
             let active = n == self.memory.active_tool;
             let position = g(&pose.point_in_world(&(p / 1000.0)));
             let (radius, colour) = if active { (0.026, ACTIVE_TOOL) } else { (0.018, OT_POINT) };
-            scene.points.push(PointMarker { position, radius, colour, label: Some(format!("MP{n:02}")), id: Some(e.id()), emphasis: self.emphasis(e) });
+            scene.points.push(PointMarker {
+                position,
+                radius,
+                colour,
+                label: Some(format!("MP{n:02}")),
+                id: Some(e.id()),
+                emphasis: self.emphasis(e),
+            });
         }
         for (k, (n, q)) in self.memory.ta.iter().enumerate() {
             let e = ViewElement::Trihedron(TableKind::Ta, n);
             let position = Vec3::new(1.85, -1.3 + 0.36 * k as f32, 0.02);
-            scene.trihedra.push(TrihedronMarker { position, rotation: gq(q), size: 0.16, label: Some(format!("TA{n:02}")), id: Some(e.id()), emphasis: self.emphasis(e) });
+            scene.trihedra.push(TrihedronMarker {
+                position,
+                rotation: gq(q),
+                size: 0.16,
+                label: Some(format!("TA{n:02}")),
+                id: Some(e.id()),
+                emphasis: self.emphasis(e),
+            });
         }
         let tool = self.memory.active_tool_mm().unwrap_or_default() / 1000.0;
         let at_tool = g(&pose.point_in_world(&tool));
         for (n, q) in self.memory.tp.iter() {
             let e = ViewElement::Trihedron(TableKind::Tp, n);
             let rotation = gq(&(pose.rotation() * q));
-            scene.trihedra.push(TrihedronMarker { position: at_tool, rotation, size: 0.12, label: (n > 0).then(|| format!("TP{n:02}")), id: Some(e.id()), emphasis: self.emphasis(e) });
+            scene.trihedra.push(TrihedronMarker {
+                position: at_tool,
+                rotation,
+                size: 0.12,
+                label: (n > 0).then(|| format!("TP{n:02}")),
+                id: Some(e.id()),
+                emphasis: self.emphasis(e),
+            });
         }
         if let Some((point, rotation)) = &self.target {
-            scene.points.push(PointMarker { position: g(point), radius: 0.03, colour: TARGET, label: Some("target".into()), id: None, emphasis: Emphasis::Normal });
-            scene.trihedra.push(TrihedronMarker { position: g(point), rotation: gq(rotation), size: 0.14, label: None, id: None, emphasis: Emphasis::Normal });
+            scene.points.push(PointMarker {
+                position: g(point),
+                radius: 0.03,
+                colour: TARGET,
+                label: Some("target".into()),
+                id: None,
+                emphasis: Emphasis::Normal,
+            });
+            scene.trihedra.push(TrihedronMarker {
+                position: g(point),
+                rotation: gq(rotation),
+                size: 0.14,
+                label: None,
+                id: None,
+                emphasis: Emphasis::Normal,
+            });
         }
         self.coordination_geometry(&mut scene, &pose);
         scene.trace = self.trace.iter().map(g).collect();
@@ -159,7 +202,10 @@ impl ViewInputs<'_> {
         camera.set_view(view);
         if let Some((lo, hi)) = scene.bounds() {
             // Frame the arm and the memory, with the floor's near half in view.
-            camera.fit((lo.min(Vec3::new(-0.4, -0.7, 0.0)), hi.max(Vec3::new(1.4, 0.7, 1.8))), aspect * 1.15);
+            camera.fit(
+                (lo.min(Vec3::new(-0.4, -0.7, 0.0)), hi.max(Vec3::new(1.4, 0.7, 1.8))),
+                aspect * 1.15,
+            );
         }
         scene.camera = camera;
         scene
@@ -167,21 +213,38 @@ impl ViewInputs<'_> {
 
     fn coordination_geometry(&self, scene: &mut Scene, pose: &crate::robot::ArmPose) {
         for command in self.coordinations.commands() {
-            let world_dirs: Vec<Vec3> = command.dofs.iter().filter(|d| !d.tool_frame).map(|d| gv(&d.direction)).collect();
+            let world_dirs: Vec<Vec3> =
+                command.dofs.iter().filter(|d| !d.tool_frame).map(|d| gv(&d.direction)).collect();
             match command.group {
                 Group::Position => {
                     let Some(origin) = command.origin else { continue };
                     let o = g(&origin);
                     match world_dirs.as_slice() {
-                        [d] => scene.segments.push(Segment { from: o - *d * 1.5, to: o + *d * 1.5, colour: POSITION_GROUP, radius: 0.004 }),
-                        [a, b] => scene.planes.push(PlanePatch { centre: o, u: *a * 0.5, v: *b * 0.5, colour: [0.2, 0.95, 0.95, 0.22] }),
+                        [d] => scene.segments.push(Segment {
+                            from: o - *d * 1.5,
+                            to: o + *d * 1.5,
+                            colour: POSITION_GROUP,
+                            radius: 0.004,
+                        }),
+                        [a, b] => scene.planes.push(PlanePatch {
+                            centre: o,
+                            u: *a * 0.5,
+                            v: *b * 0.5,
+                            colour: [0.2, 0.95, 0.95, 0.22],
+                        }),
                         _ => {}
                     }
                 }
                 Group::Orientation => {
-                    let centre = command.centre_in_ra.map_or(Vec3::ZERO, |c| g(&pose.point_in_world(&c)));
+                    let centre =
+                        command.centre_in_ra.map_or(Vec3::ZERO, |c| g(&pose.point_in_world(&c)));
                     for d in &world_dirs {
-                        scene.segments.push(Segment { from: centre - *d * 0.6, to: centre + *d * 0.6, colour: ORIENTATION_GROUP, radius: 0.004 });
+                        scene.segments.push(Segment {
+                            from: centre - *d * 0.6,
+                            to: centre + *d * 0.6,
+                            colour: ORIENTATION_GROUP,
+                            radius: 0.004,
+                        });
                     }
                 }
             }
@@ -195,7 +258,11 @@ mod tests {
 
     #[test]
     fn pick_ids_round_trip() {
-        for e in [ViewElement::Point(TableKind::Ma, 3), ViewElement::Trihedron(TableKind::Tp, 9999), ViewElement::Link(6)] {
+        for e in [
+            ViewElement::Point(TableKind::Ma, 3),
+            ViewElement::Trihedron(TableKind::Tp, 9999),
+            ViewElement::Link(6),
+        ] {
             assert_eq!(ViewElement::from_id(e.id()), Some(e));
         }
     }

@@ -42,7 +42,12 @@ pub fn write_png(path: &Path, image: &Image) -> Result<(), SnapshotError> {
 ///
 /// # Errors
 /// [`SnapshotError::Render`].
-pub fn render_view(inputs: &ViewInputs<'_>, view: View, width: u32, height: u32) -> Result<(Image, String), SnapshotError> {
+pub fn render_view(
+    inputs: &ViewInputs<'_>,
+    view: View,
+    width: u32,
+    height: u32,
+) -> Result<(Image, String), SnapshotError> {
     let scene = inputs.scene(view, width as f32 / height.max(1) as f32);
     Ok(render_image(&scene, width, height)?)
 }

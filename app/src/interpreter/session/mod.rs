@@ -53,7 +53,7 @@ pub struct Session<P: ControllerPort> {
     waiting: Waiting,
     last_points: Option<(usize, usize)>,
     last_trihedra: Option<(usize, usize)>,
-        last_centre: Option<usize>,
+    last_centre: Option<usize>,
     /// The guided point's target and R_A's attitude of the last automatic motion.
     goal: Option<(nalgebra::Point3<f64>, nalgebra::UnitQuaternion<f64>)>,
     coordinations: CoordinationSet,
@@ -71,7 +71,7 @@ impl<P: ControllerPort> Session<P> {
             waiting,
             last_points: None,
             last_trihedra: None,
-                        last_centre: None,
+            last_centre: None,
             goal: None,
             coordinations: CoordinationSet::default(),
             next_id: 1,
@@ -104,11 +104,15 @@ impl<P: ControllerPort> Session<P> {
         &self.coordinations
     }
 
-        /// The target of the automatic motion under way (the guided point in R0, R_A's attitude),
+    /// The target of the automatic motion under way (the guided point in R0, R_A's attitude),
     /// if one is running.
-    pub fn motion_target(&mut self) -> Option<(nalgebra::Point3<f64>, nalgebra::UnitQuaternion<f64>)> {
-        let running = self.port.latest().motion_state == crate::control::runtime::MotionState::Running;
-        let coincidence = self.port.latest().motion == crate::control::runtime::MotionKind::Coincide;
+    pub fn motion_target(
+        &mut self,
+    ) -> Option<(nalgebra::Point3<f64>, nalgebra::UnitQuaternion<f64>)> {
+        let running =
+            self.port.latest().motion_state == crate::control::runtime::MotionState::Running;
+        let coincidence =
+            self.port.latest().motion == crate::control::runtime::MotionKind::Coincide;
         self.goal.filter(|_| running && coincidence)
     }
 

@@ -256,8 +256,10 @@ impl<P: ControllerPort> Session<P> {
         command: &str,
         spot: &Spot,
     ) -> Result<String, InterpretError> {
-                let id = self.new_id();
-        self.port.send(Request::Motion { id, motion: *motion }).map_err(|e| spot.error(command, e.to_string()))?;
+        let id = self.new_id();
+        self.port
+            .send(Request::Motion { id, motion: *motion })
+            .map_err(|e| spot.error(command, e.to_string()))?;
         if let Motion::Coincide(goal) = motion {
             self.goal = Some((goal.target, goal.rotation));
         }

@@ -1,0 +1,80 @@
+//! Benchmarks of the 3D view (`cargo bench -p teleassist --bench view`): the home scene drawn and
+//! read back at 1280×720, the 10 000-point scene, building a frame's geometry on the CPU, and one
+//! pick among 10 000 elements. The adapter is named in the output and in BENCHMARKS.md.
+#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)] // a benchmark: failures abort it
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use teleassist::console::arm_meshes::rv80_meshes;
+use teleassist::console::scene::ViewInputs;
+use teleassist::interpreter::CoordinationSet;
+use teleassist::memory::SpaceMemory;
+use teleassist::robot::ArmModel;
+use teleassist_render::frame::Frame;
+use teleassist_render::{Gpu, OFFSCREEN_FORMAT, Offscreen, PickIndex, Renderer, Scene, View};
+
+const W: u32 = 1280;
+const H: u32 = 720;
+
+fn scene(model: &ArmModel, memory: &SpaceMemory) -> Scene {
+    let meshes = rv80_meshes().unwrap();
+    let coordinations = CoordinationSet::default();
+    let inputs = ViewInputs {
+        model,
+        meshes: &meshes,
+        joints: model.home,
+        memory,
+        coordinations: &coordinations,
+        target: None,
+        trace: &[],
+        hovered: None,
+        selected: None,
+    };
+    inputs.scene(View::Iso, W as f32 / H as f32)
+}
+
+fn many_points(model: &ArmModel) -> SpaceMemory {
+    let mut memory = SpaceMemory::new(model.gripper_centre_in_ra * 1e3);
+    for i in 0..9_999 {
+        let (a, r) = (f64::from(i) * 0.137, 600.0 + f64::from(i % 50) * 22.0);
+        memory
+            .ma
+            .add(nalgebra::Vector3::new(r * a.cos(), r * a.sin(), 100.0 + f64::from(i % 37) * 45.0))
+            .unwrap();
+    }
+    memory
+}
+
+fn view(c: &mut Criterion) {
+    let model = ArmModel::rv80().unwrap();
+    let home = scene(&model, &SpaceMemory::new(model.gripper_centre_in_ra * 1e3));
+    let crowd = scene(&model, &many_points(&model));
+    let gpu = Gpu::headless().unwrap();
+    println!("adapter: {}", gpu.describe());
+    let mut renderer =
+        Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT, if gpu.msaa { 4 } else { 1 });
+    let target = Offscreen::new(&gpu, &renderer, W, H).unwrap();
+    let mut group = c.benchmark_group("render 1280x720");
+    group.sample_size(20);
+    group.bench_function("home scene, drawn and read back", |b| {
+        b.iter(|| target.render(&gpu, &mut renderer, &home).unwrap());
+    });
+    group.bench_function("10 000 points, drawn and read back", |b| {
+        b.iter(|| target.render(&gpu, &mut renderer, &crowd).unwrap());
+    });
+    group.finish();
+    c.bench_function("frame geometry on the CPU, 10 000 points", |b| {
+        b.iter(|| Frame::build(&crowd, W, H));
+    });
+    let index = PickIndex::build(&crowd, W, H);
+    println!("pick index: {} shapes", index.len());
+    let mut i = 0u32;
+    c.bench_function("one pick among 10 000 elements", |b| {
+        b.iter(|| {
+            i = (i + 37) % (W * H);
+            index.pick((i % W) as f32, (i / W) as f32)
+        });
+    });
+}
+
+criterion_group!(benches, view);
+criterion_main!(benches);

@@ -1,0 +1,90 @@
+//! Picking on the 3D view as drawn: a click where a labelled point is drawn returns that point,
+//! on empty floor nothing, between two overlapping markers the nearer one, on the arm its link.
+#![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
+
+use glam::Vec3;
+use teleassist::console::arm_meshes::rv80_meshes;
+use teleassist::console::scene::{ViewElement, ViewInputs};
+use teleassist::control::runtime::ControllerPort;
+use teleassist::memory::TableKind;
+use teleassist_render::{PickIndex, Scene, View};
+use teleassist_tests::{run_lines, script_session};
+
+const W: u32 = 1280;
+const H: u32 = 720;
+
+fn scene_after(lines: &[&str]) -> Scene {
+    let mut s = script_session();
+    run_lines(&mut s, lines);
+    let meshes = rv80_meshes().unwrap();
+    let joints = s.port().latest().joints;
+    let model = s.model().clone();
+    let inputs = ViewInputs {
+        model: &model,
+        meshes: &meshes,
+        joints,
+        memory: s.memory(),
+        coordinations: s.coordinations(),
+        target: None,
+        trace: &[],
+        hovered: None,
+        selected: None,
+    };
+    inputs.scene(View::Iso, W as f32 / H as f32)
+}
+
+fn pick(scene: &Scene, at: (f32, f32)) -> Option<ViewElement> {
+    PickIndex::build(scene, W, H).pick(at.0, at.1).and_then(|p| ViewElement::from_id(p.id))
+}
+
+#[test]
+fn a_click_on_a_drawn_point_or_its_label_returns_it() {
+    let scene = scene_after(&["DEFIPT AB CO 1400 -300 600", "DEFIPT AB CO 1300 350 800"]);
+    let p = scene.points.iter().find(|p| p.label.as_deref() == Some("MA01")).unwrap();
+    let at = scene.camera.project(p.position, W, H).unwrap();
+    assert_eq!(pick(&scene, at), Some(ViewElement::Point(TableKind::Ma, 1)));
+    // Its label, drawn just above and to the right of it.
+    assert_eq!(
+        pick(&scene, (at.0 + 14.0, at.1 - 12.0)),
+        Some(ViewElement::Point(TableKind::Ma, 1))
+    );
+}
+
+#[test]
+fn a_click_on_empty_floor_returns_nothing() {
+    let scene = scene_after(&[]);
+    // A floor point far from the arm and every marker, and not behind the arm from the eye.
+    let at = scene.camera.project(Vec3::new(-1.0, -1.5, 0.0), W, H).unwrap();
+    assert_eq!(pick(&scene, at), None);
+}
+
+#[test]
+fn between_two_overlapping_markers_the_nearer_wins() {
+    let scene = scene_after(&[]);
+    let eye = scene.camera.eye();
+    // Two points on one line of sight from the eye, 0.3 m apart.
+    let far = Vec3::new(1.2, 0.6, 0.4);
+    let near = far + (eye - far).normalize() * 0.3;
+    let (far_mm, near_mm) = (far * 1000.0, near * 1000.0);
+    let scene = scene_after(&[
+        &format!("DEFIPT AB CO {} {} {}", far_mm.x, far_mm.y, far_mm.z),
+        &format!("DEFIPT AB CO {} {} {}", near_mm.x, near_mm.y, near_mm.z),
+    ]);
+    let at = scene.camera.project(far, W, H).unwrap();
+    assert_eq!(
+        pick(&scene, at),
+        Some(ViewElement::Point(TableKind::Ma, 2)),
+        "the nearer point is MA02"
+    );
+}
+
+#[test]
+fn a_click_on_the_arm_returns_its_link() {
+    let scene = scene_after(&[]);
+    // The upper arm's middle: halfway between the shoulder and the elbow at home.
+    let at = scene.camera.project(Vec3::new(0.2, 0.0, 1.12), W, H).unwrap();
+    assert_eq!(pick(&scene, at), Some(ViewElement::Link(2)));
+    // The pedestal, away from MA00's label (labels are drawn, and picked, over everything).
+    let at = scene.camera.project(Vec3::new(0.0, -0.3, 0.2), W, H).unwrap();
+    assert_eq!(pick(&scene, at), Some(ViewElement::Link(0)));
+}

@@ -1,0 +1,159 @@
+//! Headless snapshots of the 3D view, compared with the references in `snapshots/` (see
+//! `snapshot_support.rs` for the tolerance and UPDATE_SNAPSHOTS). They run on Mesa's software
+//! Vulkan (lavapipe) and fail — never skip — when no adapter can be had.
+#![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
+
+mod snapshot_support;
+
+use teleassist::console::arm_meshes::rv80_meshes;
+use teleassist::console::scene::{ViewElement, ViewInputs};
+use teleassist::control::runtime::ControllerPort;
+use teleassist::memory::TableKind;
+use teleassist_render::{Gpu, Image, OFFSCREEN_FORMAT, Offscreen, Renderer, View, wgpu};
+use teleassist_tests::{run_lines, script_session};
+
+const W: u32 = 1280;
+const H: u32 = 720;
+
+/// Runs the lines, then draws the view.
+fn draw(
+    lines: &[&str],
+    view: View,
+    hovered: Option<ViewElement>,
+    selected: Option<ViewElement>,
+) -> Image {
+    let mut s = script_session();
+    run_lines(&mut s, lines);
+    let meshes = rv80_meshes().unwrap();
+    let joints = s.port().latest().joints;
+    let trace: Vec<_> = s.port().trace().iter().map(|t| t.tool).collect();
+    let model = s.model().clone();
+    let inputs = ViewInputs {
+        model: &model,
+        meshes: &meshes,
+        joints,
+        memory: s.memory(),
+        coordinations: s.coordinations(),
+        target: None,
+        trace: &trace,
+        hovered,
+        selected,
+    };
+    let scene = inputs.scene(view, W as f32 / H as f32);
+    let gpu = Gpu::headless_on(wgpu::Backends::VULKAN)
+        .expect("a Vulkan adapter (CI installs Mesa's lavapipe)");
+    let mut renderer =
+        Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT, if gpu.msaa { 4 } else { 1 });
+    let target = Offscreen::new(&gpu, &renderer, W, H).unwrap();
+    target.render(&gpu, &mut renderer, &scene).unwrap()
+}
+
+/// 50 points and 10 trihedra, some of them the gripper's, after a move.
+fn busy_memory() -> Vec<String> {
+    let mut lines = Vec::new();
+    for i in 0..40 {
+        let (x, y) = (900 + (i % 8) * 110, -520 + (i / 8) * 260);
+        lines.push(format!("DEFIPT AB CO {x} {y} {}", 300 + (i % 3) * 120));
+    }
+    for i in 0..8 {
+        lines.push(format!("DEFIPT PI CO {} {} {}", -80 + i * 25, 60, 150 + i * 20));
+    }
+    for i in 0..6 {
+        lines.push(format!("DEFITR AB CO {} {} {}", i * 30, i * 12 - 30, 180 - i * 20));
+    }
+    for i in 0..2 {
+        lines.push(format!("DEFITR PI CO {} 0 {}", 45 + i * 45, i * 30));
+    }
+    lines.push("DEFIPT AB CO 1350 250 900".into());
+    lines.push("COINCI MP 01 MA 41 TP 00 TA 03 V 80".into());
+    lines
+}
+
+#[test]
+fn home_pose_with_the_initial_memory() {
+    snapshot_support::check("home_iso", &draw(&[], View::Iso, None, None), snapshot_support::VIEW);
+}
+
+#[test]
+fn a_busy_memory_after_a_move_front_and_top() {
+    let lines = busy_memory();
+    let refs: Vec<&str> = lines.iter().map(String::as_str).collect();
+    snapshot_support::check(
+        "busy_front",
+        &draw(&refs, View::Front, None, None),
+        snapshot_support::VIEW,
+    );
+    snapshot_support::check(
+        "busy_top",
+        &draw(&refs, View::Top, None, None),
+        snapshot_support::VIEW,
+    );
+}
+
+#[test]
+fn a_selected_and_a_hovered_element() {
+    let lines =
+        ["DEFIPT AB CO 1400 -300 600", "DEFIPT AB CO 1300 350 800", "DEFITR AB CO 45 0 180"];
+    let image = draw(
+        &lines,
+        View::Iso,
+        Some(ViewElement::Point(TableKind::Ma, 2)),
+        Some(ViewElement::Point(TableKind::Ma, 1)),
+    );
+    snapshot_support::check("selected_hovered", &image, snapshot_support::VIEW);
+}
+
+#[test]
+fn an_active_tradro_line_and_rotaxe_axis() {
+    let lines = [
+        "DEFIPT AB CO 1250 -200 900",
+        "COINCI MP 01 MA 01 V 80",
+        "TRADRO Y A 00 V",
+        "MANCHE 1 0.6 T 1",
+        "ROTAXE Z A 00 V SUR 2",
+    ];
+    snapshot_support::check(
+        "tradro_rotaxe",
+        &draw(&lines, View::Iso, None, None),
+        snapshot_support::VIEW,
+    );
+}
+
+#[test]
+fn ten_thousand_points() {
+    let mut s = script_session();
+    let mut lines = Vec::new();
+    for i in 0..9_999 {
+        let (a, r) = (f64::from(i) * 0.137, 600.0 + f64::from(i % 50) * 22.0);
+        lines.push(format!(
+            "DEFIPT AB CO {:.1} {:.1} {:.1}",
+            r * a.cos(),
+            r * a.sin(),
+            100.0 + f64::from(i % 37) * 45.0
+        ));
+    }
+    let refs: Vec<&str> = lines.iter().map(String::as_str).collect();
+    run_lines(&mut s, &refs);
+    assert_eq!(s.memory().ma.len(), 10_000);
+    let meshes = rv80_meshes().unwrap();
+    let joints = s.port().latest().joints;
+    let model = s.model().clone();
+    let inputs = ViewInputs {
+        model: &model,
+        meshes: &meshes,
+        joints,
+        memory: s.memory(),
+        coordinations: s.coordinations(),
+        target: None,
+        trace: &[],
+        hovered: None,
+        selected: None,
+    };
+    let scene = inputs.scene(View::Iso, W as f32 / H as f32);
+    let gpu = Gpu::headless_on(wgpu::Backends::VULKAN).expect("a Vulkan adapter");
+    let mut renderer =
+        Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT, if gpu.msaa { 4 } else { 1 });
+    let image =
+        Offscreen::new(&gpu, &renderer, W, H).unwrap().render(&gpu, &mut renderer, &scene).unwrap();
+    snapshot_support::check("ten_thousand_points", &image, snapshot_support::VIEW);
+}
