@@ -58,6 +58,22 @@ fn view(c: &mut Criterion) {
     group.bench_function("home scene, drawn and read back", |b| {
         b.iter(|| target.render(&gpu, &mut renderer, &home).unwrap());
     });
+    // And 1 000 trihedra (3 000 arrows) among them.
+    let mut both = crowd.clone();
+    for i in 0..1000u16 {
+        let a = f32::from(i) * 0.29;
+        both.trihedra.push(teleassist_render::TrihedronMarker {
+            position: glam::Vec3::new(0.9 * a.cos(), 0.9 * a.sin(), 0.2 + f32::from(i % 20) * 0.08),
+            rotation: glam::Quat::from_rotation_z(a),
+            size: 0.08,
+            label: None,
+            id: None,
+            emphasis: teleassist_render::Emphasis::Normal,
+        });
+    }
+    group.bench_function("10 000 points and 1 000 trihedra, drawn and read back", |b| {
+        b.iter(|| target.render(&gpu, &mut renderer, &both).unwrap());
+    });
     group.bench_function("10 000 points, drawn and read back", |b| {
         b.iter(|| target.render(&gpu, &mut renderer, &crowd).unwrap());
     });

@@ -1,5 +1,8 @@
-//! TRADRO, ROTAXE, TRAPLA, ORIENT and MANUEL: in mode A a relative move (a straight coincidence),
-//! in modes V and P stick commands joined to the coordinations in force.
+//! TRADRO, ROTAXE, TRAPLA, ORIENT and MANUEL as the interpreter carries them out: it resolves
+//! their references (points, trihedra, centres) in the memory at the present pose, asks the
+//! strategy level for the coordination's geometry (one file each there), computes the reachable
+//! range of mode P, and runs mode A as a relative move or joins the stick command to the
+//! coordinations in force.
 
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
@@ -9,7 +12,11 @@ use super::motion_ops::RelativeMove;
 use super::reach::{line_range, turn_range};
 use super::report::{fixed, mm3};
 use crate::control::runtime::{ControllerPort, Event, Motion, Request};
-use crate::control::strategy::{Dof, DofMode, StickInput};
+use crate::control::strategy::{
+    Dof, StickInput, axis_dof, line_dof, line_target, manual_dofs, plane_dofs, plane_target,
+    pointing_axes, pointing_dofs, project_on_line, project_on_plane, repointed, spans_a_plane,
+    turned,
+};
 use crate::interpreter::ast::{Axial, Command, Direction, Mode, Options, Ref};
 use crate::interpreter::error::{InterpretError, Spot};
 use crate::memory::TableKind;
@@ -20,22 +27,6 @@ type Answer = Result<Vec<String>, InterpretError>;
 const AXIS_NAMES: [&str; 3] = ["x", "y", "z"];
 const DEG_PER_RAD: f64 = 180.0 / std::f64::consts::PI;
 
-/// The point of the line through `origin` along `d` nearest to `p`.
-fn project_on_line(p: &Point3<f64>, origin: &Point3<f64>, d: &Vector3<f64>) -> Point3<f64> {
-    origin + d * d.dot(&(p - origin))
-}
-
-/// The point of the plane through `origin` spanned by `d1`, `d2` nearest to `p`.
-fn project_on_plane(
-    p: &Point3<f64>,
-    origin: &Point3<f64>,
-    d1: &Vector3<f64>,
-    d2: &Vector3<f64>,
-) -> Point3<f64> {
-    let n = d1.cross(d2).normalize();
-    p - n * n.dot(&(p - origin))
-}
-
 fn direction_name(d: &Direction, sign: f64) -> String {
     let minus = if sign < 0.0 { "−" } else { "" };
     format!("{minus}{} {}{:02}", d.axis.name(), d.trihedron.table, d.trihedron.number)
@@ -44,23 +35,6 @@ fn direction_name(d: &Direction, sign: f64) -> String {
 /// The stick a command reads (0-based): its `SUR s` (the `which`-th), else `default`.
 fn stick(options: &Options, which: usize, default: usize) -> usize {
     options.sticks.get(which).map_or(default, |(s, _)| s - 1)
-}
-
-fn dof(
-    direction: Vector3<f64>,
-    tool_frame: bool,
-    stick: usize,
-    axis: usize,
-    range: Option<(f64, f64)>,
-) -> Dof {
-    let mode = range.map_or(DofMode::Velocity, |(below, above)| DofMode::Position { below, above });
-    Dof {
-        direction: direction.normalize(),
-        tool_frame,
-        input: StickInput { stick, axis },
-        sign: 1.0,
-        mode,
-    }
 }
 
 /// ` (V) on stick 1 x` or ` (P over -300.0 … 410.0 mm) on stick 2 x, 2 y`.
@@ -114,25 +88,26 @@ impl<P: ControllerPort> Session<P> {
 
     fn tradro(&mut self, h: &Here, axial: &Axial) -> Answer {
         let Axial { point: through, direction, mode, sign, amount, options } = axial;
-        let (through, mode, sign, amount) = (through.as_ref(), *mode, *sign, *amount);
-        let d = self.direction_in_world(direction, &h.pose, "TRADRO")? * sign;
-        let origin = through.map_or(Ok(h.point), |ma| self.absolute_point_m(ma, "TRADRO"))?;
+        let d = self.direction_in_world(direction, &h.pose, "TRADRO")? * *sign;
+        let origin =
+            through.as_ref().map_or(Ok(h.point), |ma| self.absolute_point_m(ma, "TRADRO"))?;
         let start = project_on_line(&h.point, &origin, &d);
-        let what = format!("along {}", direction_name(direction, sign));
-        if mode == Mode::A {
+        let what = format!("along {}", direction_name(direction, *sign));
+        if *mode == Mode::A {
             let t = amount.unwrap_or(0.0) / 1e3;
             let what = format!("{what} by {} mm", fixed(t * 1e3, 2));
+            let target = line_target(&start, &d, t);
             let mv = RelativeMove {
                 command: "TRADRO",
                 spot: &direction.trihedron.spot,
                 point_in_ra: h.tool,
-                target: start + d * t,
+                target,
                 rotation: h.attitude,
                 what,
             };
             return self.relative_move(&mv, options);
         }
-        let range = (mode == Mode::P)
+        let range = (*mode == Mode::P)
             .then(|| line_range(&self.model, &h.q, &h.tool, &start, &d, &h.attitude));
         let s = stick(options, 0, 0);
         let label = format!(
@@ -140,28 +115,34 @@ impl<P: ControllerPort> Session<P> {
             mm3(&(origin.coords * 1e3)),
             mode_text(range, "mm", 1e3, s, &[0])
         );
-        let command = StickCommand {
-            label,
-            group: Group::Position,
-            dofs: vec![dof(d, false, s, 0, range)],
-            origin: Some(origin),
-            centre_in_ra: None,
-        };
-        self.stick_command(command, options)
+        let dofs = vec![line_dof(&d, StickInput { stick: s, axis: 0 }, range)];
+        self.stick_command(
+            StickCommand {
+                label,
+                group: Group::Position,
+                dofs,
+                origin: Some(origin),
+                centre_in_ra: None,
+            },
+            options,
+        )
     }
 
     fn rotaxe(&mut self, h: &Here, axial: &Axial) -> Answer {
         let Axial { point: centre, direction, mode, sign, amount, options } = axial;
-        let (centre, mode, sign, amount) = (centre.as_ref(), *mode, *sign, *amount);
-        let centre_mp =
-            centre.map(|r| r.number).or(self.last_centre).unwrap_or(self.memory.active_tool);
-        let spot = centre.map_or_else(|| direction.trihedron.spot.clone(), |r| r.spot.clone());
+        let centre_mp = centre
+            .as_ref()
+            .map(|r| r.number)
+            .or(self.last_centre)
+            .unwrap_or(self.memory.active_tool);
+        let spot =
+            centre.as_ref().map_or_else(|| direction.trihedron.spot.clone(), |r| r.spot.clone());
         let c_ra =
             self.ot_point_m(&Ref { table: TableKind::Mp, number: centre_mp, spot }, "ROTAXE")?;
         let c_world = h.pose.point_in_world(&c_ra);
-        let axis = self.direction_in_world(direction, &h.pose, "ROTAXE")? * sign;
-        let what = format!("about {} through MP{centre_mp:02}", direction_name(direction, sign));
-        if mode == Mode::A {
+        let axis = self.direction_in_world(direction, &h.pose, "ROTAXE")? * *sign;
+        let what = format!("about {} through MP{centre_mp:02}", direction_name(direction, *sign));
+        let out = if *mode == Mode::A {
             let angle = amount.unwrap_or(0.0);
             if angle > 180.0 {
                 return Err(direction
@@ -170,7 +151,7 @@ impl<P: ControllerPort> Session<P> {
                     .error("ROTAXE", "a turn in mode A is at most 180°; chain two"));
             }
             let what = format!("{what} by {}°", fixed(angle, 2));
-            let rotation = Self::turn(&axis, angle) * h.attitude;
+            let rotation = turned(&h.attitude, &axis, angle.to_radians());
             let mv = RelativeMove {
                 command: "ROTAXE",
                 spot: &direction.trihedron.spot,
@@ -179,22 +160,24 @@ impl<P: ControllerPort> Session<P> {
                 rotation,
                 what,
             };
-            let out = self.relative_move(&mv, options)?;
-            self.last_centre = Some(centre_mp);
-            return Ok(out);
-        }
-        let range = (mode == Mode::P)
-            .then(|| turn_range(&self.model, &h.q, &c_ra, &c_world, &axis, &h.attitude));
-        let s = stick(options, 0, 0);
-        let label = format!("ROTAXE {what}{}", mode_text(range, "°", DEG_PER_RAD, s, &[0]));
-        let command = StickCommand {
-            label,
-            group: Group::Orientation,
-            dofs: vec![dof(axis, false, s, 0, range)],
-            origin: None,
-            centre_in_ra: Some(c_ra),
+            self.relative_move(&mv, options)?
+        } else {
+            let range = (*mode == Mode::P)
+                .then(|| turn_range(&self.model, &h.q, &c_ra, &c_world, &axis, &h.attitude));
+            let s = stick(options, 0, 0);
+            let label = format!("ROTAXE {what}{}", mode_text(range, "°", DEG_PER_RAD, s, &[0]));
+            let dofs = vec![axis_dof(&axis, StickInput { stick: s, axis: 0 }, range)];
+            self.stick_command(
+                StickCommand {
+                    label,
+                    group: Group::Orientation,
+                    dofs,
+                    origin: None,
+                    centre_in_ra: Some(c_ra),
+                },
+                options,
+            )?
         };
-        let out = self.stick_command(command, options)?;
         self.last_centre = Some(centre_mp);
         Ok(out)
     }
@@ -211,7 +194,7 @@ impl<P: ControllerPort> Session<P> {
         let [first, second] = directions;
         let d1 = self.direction_in_world(first, &h.pose, "TRAPLA")?;
         let d2 = self.direction_in_world(second, &h.pose, "TRAPLA")?;
-        if d1.cross(&d2).norm() < 1e-6 {
+        if !spans_a_plane(&d1, &d2) {
             return Err(second
                 .trihedron
                 .spot
@@ -224,7 +207,7 @@ impl<P: ControllerPort> Session<P> {
         if mode == Mode::A {
             let [u, v] = amounts.unwrap_or([0.0, 0.0]);
             let what = format!("{what} by ({}, {}) mm", fixed(u, 2), fixed(v, 2));
-            let target = start + d1 * (u / 1e3) + d2 * (v / 1e3);
+            let target = plane_target(&start, &d1, &d2, (u / 1e3, v / 1e3));
             let mv = RelativeMove {
                 command: "TRAPLA",
                 spot: &first.trihedron.spot,
@@ -236,16 +219,16 @@ impl<P: ControllerPort> Session<P> {
             return self.relative_move(&mv, options);
         }
         let s = stick(options, 0, 0);
-        let r1 = (mode == Mode::P)
-            .then(|| line_range(&self.model, &h.q, &h.tool, &start, &d1, &h.attitude));
-        let r2 = (mode == Mode::P)
-            .then(|| line_range(&self.model, &h.q, &h.tool, &start, &d2, &h.attitude));
+        let ranges = [d1, d2].map(|d| {
+            (mode == Mode::P)
+                .then(|| line_range(&self.model, &h.q, &h.tool, &start, &d, &h.attitude))
+        });
         let label = format!(
             "TRAPLA {what} through ({}) mm{}",
             mm3(&(origin.coords * 1e3)),
-            mode_text(r1, "mm", 1e3, s, &[0, 1])
+            mode_text(ranges[0], "mm", 1e3, s, &[0, 1])
         );
-        let dofs = vec![dof(d1, false, s, 0, r1), dof(d2, false, s, 1, r2)];
+        let dofs = plane_dofs(&d1, &d2, s, ranges).to_vec();
         self.stick_command(
             StickCommand {
                 label,
@@ -273,19 +256,11 @@ impl<P: ControllerPort> Session<P> {
             "ORIENT",
         )?;
         let c_world = h.pose.point_in_world(&c_ra);
-        let z = h.attitude * Vector3::z();
-        let vertical = Vector3::z();
-        // Elevation turns the pointing direction up toward Z of R0: about z × Z0.
-        let elevation_axis = match z.cross(&vertical) {
-            e if e.norm() > 1e-6 => e.normalize(),
-            _ => h.attitude * Vector3::x(),
-        };
         let what = format!("pointing about MP{centre_mp:02}");
         if mode == Mode::A {
             let [psi, theta] = amounts.unwrap_or([0.0, 0.0]);
             let what = format!("{what} by ψ {}°, θ {}°", fixed(psi, 2), fixed(theta, 2));
-            let rotation =
-                Self::turn(&vertical, psi) * Self::turn(&elevation_axis, theta) * h.attitude;
+            let rotation = repointed(&h.attitude, psi.to_radians(), theta.to_radians());
             let mv = RelativeMove {
                 command: "ORIENT",
                 spot: &spot,
@@ -297,12 +272,13 @@ impl<P: ControllerPort> Session<P> {
             return self.relative_move(&mv, options);
         }
         let s = stick(options, 0, 0);
-        let r1 = (mode == Mode::P)
-            .then(|| turn_range(&self.model, &h.q, &c_ra, &c_world, &vertical, &h.attitude));
-        let r2 = (mode == Mode::P)
-            .then(|| turn_range(&self.model, &h.q, &c_ra, &c_world, &elevation_axis, &h.attitude));
-        let label = format!("ORIENT {what}{}", mode_text(r1, "°", DEG_PER_RAD, s, &[0, 1]));
-        let dofs = vec![dof(vertical, false, s, 0, r1), dof(elevation_axis, false, s, 1, r2)];
+        let (azimuth, elevation) = pointing_axes(&h.attitude);
+        let ranges = [azimuth, elevation].map(|a| {
+            (mode == Mode::P)
+                .then(|| turn_range(&self.model, &h.q, &c_ra, &c_world, &a, &h.attitude))
+        });
+        let label = format!("ORIENT {what}{}", mode_text(ranges[0], "°", DEG_PER_RAD, s, &[0, 1]));
+        let dofs = pointing_dofs(&h.attitude, s, ranges).to_vec();
         self.stick_command(
             StickCommand {
                 label,
@@ -325,12 +301,8 @@ impl<P: ControllerPort> Session<P> {
             return Err(spot.error("MANUEL", "translation and rotation need two different sticks"));
         }
         let frame = if absolute { "R0" } else { "R_A" };
-        let axes = [Vector3::x(), Vector3::y(), Vector3::z()];
-        let translation =
-            axes.iter().enumerate().map(|(i, a)| dof(*a, !absolute, ts, i, None)).collect();
-        let rotation =
-            axes.iter().enumerate().map(|(i, a)| dof(*a, !absolute, rs, i, None)).collect();
         let label = format!("MANUEL translation in {frame} on stick {}", ts + 1);
+        let translation: Vec<Dof> = manual_dofs(ts, !absolute).to_vec();
         let mut out = self.stick_command(
             StickCommand {
                 label,
@@ -342,6 +314,7 @@ impl<P: ControllerPort> Session<P> {
             options,
         )?;
         let label = format!("MANUEL rotation in {frame} on stick {}", rs + 1);
+        let rotation: Vec<Dof> = manual_dofs(rs, !absolute).to_vec();
         out.extend(self.stick_command(
             StickCommand {
                 label,

@@ -2,7 +2,7 @@
 //! TRAPLA and ORIENT (each a straight coincidence computed at the command's start, so the OT
 //! directions are frozen in R0), STOP; and the waiting for a motion's end in a script.
 
-use nalgebra::{Point3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Point3, UnitQuaternion, Vector3};
 
 use super::report::fixed;
 use super::{SCRIPT_MOTION_LIMIT_SECS, Session, Waiting, element_error};
@@ -238,10 +238,6 @@ impl<P: ControllerPort> Session<P> {
         Ok(vec![format!("{} {}, V {}: {outcome}", mv.command, mv.what, fixed(speed, 0))])
     }
 
-    /// Rotation by `angle_deg` about the unit `axis`.
-    pub(super) fn turn(axis: &Vector3<f64>, angle_deg: f64) -> UnitQuaternion<f64> {
-        UnitQuaternion::from_axis_angle(&Unit::new_normalize(*axis), angle_deg.to_radians())
-    }
 
     pub(super) fn stop(&mut self) -> Vec<String> {
         let _ = self.port.send(Request::Stop);
