@@ -238,7 +238,6 @@ impl<P: ControllerPort> Session<P> {
         Ok(vec![format!("{} {}, V {}: {outcome}", mv.command, mv.what, fixed(speed, 0))])
     }
 
-
     pub(super) fn stop(&mut self) -> Vec<String> {
         let _ = self.port.send(Request::Stop);
         self.coordinations.clear();
