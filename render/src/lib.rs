@@ -15,7 +15,7 @@ pub mod scene;
 
 pub use camera::{Camera, View};
 pub use gpu::{Gpu, OFFSCREEN_FORMAT, RenderError};
-pub use offscreen::{Image, Offscreen, render_image};
+pub use offscreen::{Image, Offscreen, ViewTarget, render_image};
 pub use picking::{Pick, PickIndex};
 pub use renderer::{DEPTH_FORMAT, Renderer};
 pub use scene::{

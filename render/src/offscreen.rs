@@ -1,5 +1,5 @@
-//! Drawing to an image: a colour target (4× multisampled where the adapter allows, resolved),
-//! a depth target, and a copy into a mapped buffer read back as RGBA rows.
+//! Drawing a view: its target textures (colour, 4× multisampled where the adapter allows and
+//! resolved; depth) for a UI to show, and the offscreen image read back as RGBA rows.
 
 use crate::gpu::{Gpu, OFFSCREEN_FORMAT, RenderError};
 use crate::renderer::{DEPTH_FORMAT, Renderer};
@@ -25,18 +25,6 @@ impl Image {
     }
 }
 
-/// The targets of one image size.
-pub struct Offscreen {
-    width: u32,
-    height: u32,
-    colour: wgpu::TextureView,
-    resolve: Option<(wgpu::Texture, wgpu::TextureView)>,
-    single: Option<wgpu::Texture>,
-    depth: wgpu::TextureView,
-    readback: wgpu::Buffer,
-    row_bytes: u32,
-}
-
 fn texture(
     device: &wgpu::Device,
     width: u32,
@@ -46,7 +34,7 @@ fn texture(
     usage: wgpu::TextureUsages,
 ) -> wgpu::Texture {
     device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("offscreen"),
+        label: Some("view"),
         size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
         mip_level_count: 1,
         sample_count: samples,
@@ -55,6 +43,114 @@ fn texture(
         usage,
         view_formats: &[],
     })
+}
+
+/// The textures a view is drawn into: colour (multisampled when the renderer is, then resolved),
+/// depth, and the single-sampled result (which can be copied, or shown by a UI as a texture).
+pub struct ViewTarget {
+    width: u32,
+    height: u32,
+    colour: wgpu::TextureView,
+    resolved: wgpu::Texture,
+    resolved_view: wgpu::TextureView,
+    multisampled: bool,
+    depth: wgpu::TextureView,
+}
+
+impl ViewTarget {
+    /// Textures of `width` × `height` for `renderer` in `format`.
+    ///
+    /// # Errors
+    /// [`RenderError::Size`] for a zero size or one beyond the device's limits.
+    pub fn new(
+        device: &wgpu::Device,
+        renderer: &Renderer,
+        format: wgpu::TextureFormat,
+        width: u32,
+        height: u32,
+    ) -> Result<Self, RenderError> {
+        let max = device.limits().max_texture_dimension_2d;
+        if width == 0 || height == 0 || width > max || height > max {
+            return Err(RenderError::Size { width, height, max });
+        }
+        let samples = renderer.samples();
+        let attach = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let shown = attach | wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::TEXTURE_BINDING;
+        let resolved = texture(device, width, height, 1, format, shown);
+        let resolved_view = resolved.create_view(&wgpu::TextureViewDescriptor::default());
+        let (colour, multisampled) = if samples > 1 {
+            (
+                texture(device, width, height, samples, format, attach)
+                    .create_view(&wgpu::TextureViewDescriptor::default()),
+                true,
+            )
+        } else {
+            (resolved.create_view(&wgpu::TextureViewDescriptor::default()), false)
+        };
+        let depth = texture(device, width, height, samples, DEPTH_FORMAT, attach)
+            .create_view(&wgpu::TextureViewDescriptor::default());
+        Ok(Self { width, height, colour, resolved, resolved_view, multisampled, depth })
+    }
+
+    /// Width and height, pixels.
+    #[must_use]
+    pub fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    /// The result, to show or to copy.
+    #[must_use]
+    pub fn texture(&self) -> &wgpu::Texture {
+        &self.resolved
+    }
+
+    /// A view of the result (for a UI to sample).
+    #[must_use]
+    pub fn view(&self) -> &wgpu::TextureView {
+        &self.resolved_view
+    }
+
+    /// Records the draw of the scene `renderer` has prepared into `encoder`.
+    ///
+    /// # Errors
+    /// [`RenderError::Labels`].
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        renderer: &Renderer,
+    ) -> Result<(), RenderError> {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("scene"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &self.colour,
+                depth_slice: None,
+                resolve_target: self.multisampled.then_some(&self.resolved_view),
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(renderer.clear_colour()),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &self.depth,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        renderer.paint(&mut pass)
+    }
+}
+
+/// An offscreen target whose images are read back.
+pub struct Offscreen {
+    target: ViewTarget,
+    readback: wgpu::Buffer,
+    row_bytes: u32,
 }
 
 impl Offscreen {
@@ -68,38 +164,16 @@ impl Offscreen {
         width: u32,
         height: u32,
     ) -> Result<Self, RenderError> {
-        let max = gpu.device.limits().max_texture_dimension_2d;
-        if width == 0 || height == 0 || width > max || height > max {
-            return Err(RenderError::Size { width, height, max });
-        }
-        let device = &gpu.device;
-        let samples = renderer.samples();
-        let attach = wgpu::TextureUsages::RENDER_ATTACHMENT;
-        let copy = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
-        let (colour, resolve, single) = if samples > 1 {
-            let msaa = texture(device, width, height, samples, OFFSCREEN_FORMAT, attach);
-            let resolved = texture(device, width, height, 1, OFFSCREEN_FORMAT, copy);
-            let view = resolved.create_view(&wgpu::TextureViewDescriptor::default());
-            (
-                msaa.create_view(&wgpu::TextureViewDescriptor::default()),
-                Some((resolved, view)),
-                None,
-            )
-        } else {
-            let t = texture(device, width, height, 1, OFFSCREEN_FORMAT, copy);
-            (t.create_view(&wgpu::TextureViewDescriptor::default()), None, Some(t))
-        };
-        let depth = texture(device, width, height, samples, DEPTH_FORMAT, attach)
-            .create_view(&wgpu::TextureViewDescriptor::default());
+        let target = ViewTarget::new(&gpu.device, renderer, OFFSCREEN_FORMAT, width, height)?;
         let row_bytes = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
             * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+        let readback = gpu.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("readback"),
             size: u64::from(row_bytes) * u64::from(height),
             usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
             mapped_at_creation: false,
         });
-        Ok(Self { width, height, colour, resolve, single, depth, readback, row_bytes })
+        Ok(Self { target, readback, row_bytes })
     }
 
     /// Draws `scene` and reads the image back.
@@ -113,44 +187,14 @@ impl Offscreen {
         scene: &Scene,
     ) -> Result<Image, RenderError> {
         let (device, queue) = (&gpu.device, &gpu.queue);
-        renderer.prepare(device, queue, scene, self.width, self.height)?;
+        let (width, height) = self.target.size();
+        renderer.prepare(device, queue, scene, width, height)?;
         let mut encoder = device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("offscreen") });
-        {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("scene"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &self.colour,
-                    depth_slice: None,
-                    resolve_target: self.resolve.as_ref().map(|(_, v)| v),
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(renderer.clear_colour()),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                    view: &self.depth,
-                    depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
-                    }),
-                    stencil_ops: None,
-                }),
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            renderer.paint(&mut pass)?;
-        }
-        let source = self
-            .resolve
-            .as_ref()
-            .map(|(t, _)| t)
-            .or(self.single.as_ref())
-            .ok_or_else(|| RenderError::Readback("no target".into()))?;
+        self.target.record(&mut encoder, renderer)?;
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
-                texture: source,
+                texture: self.target.texture(),
                 mip_level: 0,
                 origin: wgpu::Origin3d::ZERO,
                 aspect: wgpu::TextureAspect::All,
@@ -160,10 +204,10 @@ impl Offscreen {
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
                     bytes_per_row: Some(self.row_bytes),
-                    rows_per_image: Some(self.height),
+                    rows_per_image: Some(height),
                 },
             },
-            wgpu::Extent3d { width: self.width, height: self.height, depth_or_array_layers: 1 },
+            wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
         );
         queue.submit(Some(encoder.finish()));
         let slice = self.readback.slice(..);
@@ -177,17 +221,17 @@ impl Offscreen {
         rx.recv()
             .map_err(|e| RenderError::Readback(e.to_string()))?
             .map_err(|e| RenderError::Readback(e.to_string()))?;
-        let mut rgba = Vec::with_capacity((self.width * self.height * 4) as usize);
+        let mut rgba = Vec::with_capacity((width * height * 4) as usize);
         {
             let data =
                 slice.get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
             for row in data.chunks_exact(self.row_bytes as usize) {
-                rgba.extend_from_slice(&row[..(self.width * 4) as usize]);
+                rgba.extend_from_slice(&row[..(width * 4) as usize]);
             }
         }
         self.readback.unmap();
         renderer.trim();
-        Ok(Image { width: self.width, height: self.height, rgba })
+        Ok(Image { width, height, rgba })
     }
 }
 

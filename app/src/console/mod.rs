@@ -1,8 +1,13 @@
-//! The operator console: what the operator sees of the arm and the memory of space. For now the
-//! 3D view's content — the link meshes ([`arm_meshes`]) and the scene filled from the arm, the
-//! memory and the coordinations ([`scene`]) — which the command line renders to PNG.
+//! The operator console: the workstation ([`workstation`]) with its panels — the 3D view
+//! (`view_ui`), the console (`console_ui`), the status (`status_ui`) — and the view's content:
+//! the link meshes ([`arm_meshes`]) and the scene filled from the arm, the memory and the
+//! coordinations ([`scene`]), which the command line also renders to PNG ([`snapshot`]).
 
 pub mod arm_meshes;
+mod console_ui;
 pub mod convert;
 pub mod scene;
 pub mod snapshot;
+mod status_ui;
+mod view_ui;
+pub mod workstation;

@@ -10,4 +10,5 @@ pub mod parse;
 mod session;
 
 pub use error::{InterpretError, Spot};
+pub use session::report;
 pub use session::{CoordinationSet, Group, Session, StickCommand, Waiting};

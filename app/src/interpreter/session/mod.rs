@@ -12,7 +12,7 @@ mod coordinations;
 mod memory_ops;
 mod motion_ops;
 mod reach;
-mod report;
+pub mod report;
 mod session_ops;
 
 use nalgebra::Vector3;

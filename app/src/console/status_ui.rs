@@ -1,0 +1,82 @@
+//! The status panel: the big STOP button, the joints with their limits as bars, the pose of the
+//! active OT point in both angle systems, the speed, the coordinations in force, singularity
+//! warnings, faults, and the controller loop's timing.
+
+use super::workstation::Workstation;
+use crate::interpreter::report::{attitude, deg, fixed, mm3};
+
+impl Workstation {
+    pub(super) fn status_ui(&mut self, ui: &mut egui::Ui) {
+        let stop = egui::Button::new(
+            egui::RichText::new("STOP  (Esc)").size(26.0).strong().color(egui::Color32::WHITE),
+        )
+        .fill(egui::Color32::from_rgb(200, 30, 30))
+        .min_size(egui::vec2(ui.available_width(), 56.0));
+        if ui.add(stop).clicked() {
+            self.stop();
+        }
+        let s = self.snapshot;
+        if let Some(fault) = s.fault {
+            ui.colored_label(egui::Color32::from_rgb(255, 90, 80), format!("FAULT: {fault}"));
+        }
+        if let Some(near) = s.singularity.near {
+            ui.colored_label(
+                egui::Color32::from_rgb(255, 200, 60),
+                format!("near the {} singularity", near.name()),
+            );
+        }
+        ui.separator();
+        ui.label(egui::RichText::new("Joints").strong());
+        for (i, joint) in self.model.joints.iter().enumerate() {
+            let q = s.joints[i];
+            // A bar's fill: 0…1, no precision to lose.
+            #[allow(clippy::cast_possible_truncation)]
+            let fraction =
+                ((q - joint.min_rad) / (joint.max_rad - joint.min_rad)).clamp(0.0, 1.0) as f32;
+            ui.horizontal(|ui| {
+                ui.monospace(format!("q{} {:>9}°", i + 1, deg(q)));
+                ui.add(egui::ProgressBar::new(fraction).desired_width(ui.available_width()).text(
+                    format!(
+                        "{}…{}°",
+                        fixed(joint.min_rad.to_degrees(), 0),
+                        fixed(joint.max_rad.to_degrees(), 0)
+                    ),
+                ));
+            });
+        }
+        ui.separator();
+        ui.label(egui::RichText::new("Pose").strong());
+        let memory = self.session.memory();
+        ui.monospace(format!("MP{:02} ({}) mm", memory.active_tool, mm3(&(s.tool.coords * 1e3))));
+        ui.monospace(format!("P    ({}) mm", mm3(&(s.wrist.coords * 1e3))));
+        ui.monospace(attitude(&s.rotation, true));
+        ui.monospace(format!(
+            "speed {} mm/s · V {} %",
+            fixed(s.tool_speed_m_s * 1e3, 0),
+            fixed(memory.speed_percent, 0)
+        ));
+        ui.separator();
+        ui.label(egui::RichText::new("Coordinations").strong());
+        let commands = self.session.coordinations().commands();
+        if commands.is_empty() {
+            ui.label(format!("{:?} motion, {:?}", s.motion, s.motion_state));
+        }
+        for c in commands {
+            ui.label(&c.label);
+        }
+        ui.separator();
+        let t = s.timing;
+        ui.label(egui::RichText::new("Controller").strong());
+        ui.monospace(format!("t {} s · {} ticks", fixed(s.time_secs, 1), t.ticks));
+        ui.monospace(format!(
+            "jitter {} µs mean, {} max",
+            fixed(t.mean_jitter_us, 0),
+            fixed(t.max_jitter_us, 0)
+        ));
+        ui.monospace(format!(
+            "tick {} µs mean · {} overruns",
+            fixed(t.mean_step_us, 1),
+            t.overruns
+        ));
+    }
+}
