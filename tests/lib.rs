@@ -92,3 +92,36 @@ pub fn run_lines(
     }
     out
 }
+
+/// The 3D view's scene of a session's arm and memory, seen from `view` in a `width` × `height`
+/// image, with these elements highlighted.
+#[must_use]
+pub fn view_scene(
+    session: &mut teleassist::interpreter::Session<
+        SteppedController<teleassist::control::execution::SimulatedArm>,
+    >,
+    view: teleassist_render::View,
+    (hovered, selected): (
+        Option<teleassist::console::scene::ViewElement>,
+        Option<teleassist::console::scene::ViewElement>,
+    ),
+    (width, height): (u32, u32),
+) -> teleassist_render::Scene {
+    use teleassist::control::runtime::ControllerPort as _;
+    let meshes = teleassist::console::arm_meshes::rv80_meshes().expect("the shipped meshes load");
+    let joints = session.port().latest().joints;
+    let trace: Vec<_> = session.port().trace().iter().map(|t| t.tool).collect();
+    let model = session.model().clone();
+    let inputs = teleassist::console::scene::ViewInputs {
+        model: &model,
+        meshes: &meshes,
+        joints,
+        memory: session.memory(),
+        coordinations: session.coordinations(),
+        target: None,
+        trace: &trace,
+        hovered,
+        selected,
+    };
+    inputs.scene(view, width as f32 / height as f32)
+}

@@ -3,12 +3,10 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
 
 use glam::Vec3;
-use teleassist::console::arm_meshes::rv80_meshes;
-use teleassist::console::scene::{ViewElement, ViewInputs};
-use teleassist::control::runtime::ControllerPort;
+use teleassist::console::scene::ViewElement;
 use teleassist::memory::TableKind;
 use teleassist_render::{PickIndex, Scene, View};
-use teleassist_tests::{run_lines, script_session};
+use teleassist_tests::{run_lines, script_session, view_scene};
 
 const W: u32 = 1280;
 const H: u32 = 720;
@@ -16,21 +14,7 @@ const H: u32 = 720;
 fn scene_after(lines: &[&str]) -> Scene {
     let mut s = script_session();
     run_lines(&mut s, lines);
-    let meshes = rv80_meshes().unwrap();
-    let joints = s.port().latest().joints;
-    let model = s.model().clone();
-    let inputs = ViewInputs {
-        model: &model,
-        meshes: &meshes,
-        joints,
-        memory: s.memory(),
-        coordinations: s.coordinations(),
-        target: None,
-        trace: &[],
-        hovered: None,
-        selected: None,
-    };
-    inputs.scene(View::Iso, W as f32 / H as f32)
+    view_scene(&mut s, View::Iso, (None, None), (W, H))
 }
 
 fn pick(scene: &Scene, at: (f32, f32)) -> Option<ViewElement> {

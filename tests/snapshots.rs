@@ -5,15 +5,23 @@
 
 mod snapshot_support;
 
-use teleassist::console::arm_meshes::rv80_meshes;
-use teleassist::console::scene::{ViewElement, ViewInputs};
-use teleassist::control::runtime::ControllerPort;
+use teleassist::console::scene::ViewElement;
 use teleassist::memory::TableKind;
 use teleassist_render::{Gpu, Image, OFFSCREEN_FORMAT, Offscreen, Renderer, View, wgpu};
-use teleassist_tests::{run_lines, script_session};
+use teleassist_tests::{run_lines, script_session, view_scene};
 
 const W: u32 = 1280;
 const H: u32 = 720;
+
+/// Draws a scene on lavapipe.
+fn render(scene: &teleassist_render::Scene) -> Image {
+    let gpu = Gpu::headless_on(wgpu::Backends::VULKAN)
+        .expect("a Vulkan adapter (CI installs Mesa's lavapipe)");
+    let mut renderer =
+        Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT, if gpu.msaa { 4 } else { 1 });
+    let target = Offscreen::new(&gpu, &renderer, W, H).unwrap();
+    target.render(&gpu, &mut renderer, scene).unwrap()
+}
 
 /// Runs the lines, then draws the view.
 fn draw(
@@ -24,28 +32,7 @@ fn draw(
 ) -> Image {
     let mut s = script_session();
     run_lines(&mut s, lines);
-    let meshes = rv80_meshes().unwrap();
-    let joints = s.port().latest().joints;
-    let trace: Vec<_> = s.port().trace().iter().map(|t| t.tool).collect();
-    let model = s.model().clone();
-    let inputs = ViewInputs {
-        model: &model,
-        meshes: &meshes,
-        joints,
-        memory: s.memory(),
-        coordinations: s.coordinations(),
-        target: None,
-        trace: &trace,
-        hovered,
-        selected,
-    };
-    let scene = inputs.scene(view, W as f32 / H as f32);
-    let gpu = Gpu::headless_on(wgpu::Backends::VULKAN)
-        .expect("a Vulkan adapter (CI installs Mesa's lavapipe)");
-    let mut renderer =
-        Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT, if gpu.msaa { 4 } else { 1 });
-    let target = Offscreen::new(&gpu, &renderer, W, H).unwrap();
-    target.render(&gpu, &mut renderer, &scene).unwrap()
+    render(&view_scene(&mut s, view, (hovered, selected), (W, H)))
 }
 
 /// 50 points and 10 trihedra, some of them the gripper's, after a move.
@@ -135,25 +122,6 @@ fn ten_thousand_points() {
     let refs: Vec<&str> = lines.iter().map(String::as_str).collect();
     run_lines(&mut s, &refs);
     assert_eq!(s.memory().ma.len(), 10_000);
-    let meshes = rv80_meshes().unwrap();
-    let joints = s.port().latest().joints;
-    let model = s.model().clone();
-    let inputs = ViewInputs {
-        model: &model,
-        meshes: &meshes,
-        joints,
-        memory: s.memory(),
-        coordinations: s.coordinations(),
-        target: None,
-        trace: &[],
-        hovered: None,
-        selected: None,
-    };
-    let scene = inputs.scene(View::Iso, W as f32 / H as f32);
-    let gpu = Gpu::headless_on(wgpu::Backends::VULKAN).expect("a Vulkan adapter");
-    let mut renderer =
-        Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT, if gpu.msaa { 4 } else { 1 });
-    let image =
-        Offscreen::new(&gpu, &renderer, W, H).unwrap().render(&gpu, &mut renderer, &scene).unwrap();
+    let image = render(&view_scene(&mut s, View::Iso, (None, None), (W, H)));
     snapshot_support::check("ten_thousand_points", &image, snapshot_support::VIEW);
 }

@@ -10,6 +10,7 @@ pub mod labels;
 pub mod mesh;
 pub mod offscreen;
 pub mod picking;
+mod pipelines;
 pub mod renderer;
 pub mod scene;
 
