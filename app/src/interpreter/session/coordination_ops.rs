@@ -86,6 +86,20 @@ impl<P: ControllerPort> Session<P> {
         }
     }
 
+    /// Mode A of a translation: the active OT point to `target`, the attitude held.
+    fn translate_to(
+        &mut self,
+        h: &Here,
+        (command, spot): (&str, &Spot),
+        target: Point3<f64>,
+        what: String,
+        options: &Options,
+    ) -> Answer {
+        let mv =
+            RelativeMove { command, spot, point_in_ra: h.tool, target, rotation: h.attitude, what };
+        self.relative_move(&mv, options)
+    }
+
     fn tradro(&mut self, h: &Here, axial: &Axial) -> Answer {
         let Axial { point: through, direction, mode, sign, amount, options } = axial;
         let d = self.direction_in_world(direction, &h.pose, "TRADRO")? * *sign;
@@ -96,16 +110,13 @@ impl<P: ControllerPort> Session<P> {
         if *mode == Mode::A {
             let t = amount.unwrap_or(0.0) / 1e3;
             let what = format!("{what} by {} mm", fixed(t * 1e3, 2));
-            let target = line_target(&start, &d, t);
-            let mv = RelativeMove {
-                command: "TRADRO",
-                spot: &direction.trihedron.spot,
-                point_in_ra: h.tool,
-                target,
-                rotation: h.attitude,
+            return self.translate_to(
+                h,
+                ("TRADRO", &direction.trihedron.spot),
+                line_target(&start, &d, t),
                 what,
-            };
-            return self.relative_move(&mv, options);
+                options,
+            );
         }
         let range = (*mode == Mode::P)
             .then(|| line_range(&self.model, &h.q, &h.tool, &start, &d, &h.attitude));
@@ -208,15 +219,7 @@ impl<P: ControllerPort> Session<P> {
             let [u, v] = amounts.unwrap_or([0.0, 0.0]);
             let what = format!("{what} by ({}, {}) mm", fixed(u, 2), fixed(v, 2));
             let target = plane_target(&start, &d1, &d2, (u / 1e3, v / 1e3));
-            let mv = RelativeMove {
-                command: "TRAPLA",
-                spot: &first.trihedron.spot,
-                point_in_ra: h.tool,
-                target,
-                rotation: h.attitude,
-                what,
-            };
-            return self.relative_move(&mv, options);
+            return self.translate_to(h, ("TRAPLA", &first.trihedron.spot), target, what, options);
         }
         let s = stick(options, 0, 0);
         let ranges = [d1, d2].map(|d| {
