@@ -15,10 +15,14 @@ const H: u32 = 720;
 
 /// Draws a scene on lavapipe.
 fn render(scene: &teleassist_render::Scene) -> Image {
+    render_as(scene, OFFSCREEN_FORMAT)
+}
+
+/// Draws a scene on lavapipe into a target of `format`.
+fn render_as(scene: &teleassist_render::Scene, format: wgpu::TextureFormat) -> Image {
     let gpu = Gpu::headless_on(wgpu::Backends::VULKAN)
         .expect("a Vulkan adapter (CI installs Mesa's lavapipe)");
-    let mut renderer =
-        Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT, if gpu.msaa { 4 } else { 1 });
+    let mut renderer = Renderer::new(&gpu.device, &gpu.queue, format, if gpu.msaa { 4 } else { 1 });
     let target = Offscreen::new(&gpu, &renderer, W, H).unwrap();
     target.render(&gpu, &mut renderer, scene).unwrap()
 }
@@ -124,4 +128,26 @@ fn ten_thousand_points() {
     assert_eq!(s.memory().ma.len(), 10_000);
     let image = render(&view_scene(&mut s, View::Iso, (None, None), (W, H)));
     snapshot_support::check("ten_thousand_points", &image, snapshot_support::VIEW);
+}
+
+#[test]
+fn a_non_srgb_target_gets_the_same_colours_encoded_by_the_shaders() {
+    // The workstation's view texture is Rgba8Unorm (egui reads texture values as sRGB-coded)
+    // and so is a WebGL2 canvas: the shaders, the clear colour and the labels encode sRGB there.
+    let mut s = script_session();
+    let scene = view_scene(&mut s, View::Iso, (None, None), (W, H));
+    let srgb = render_as(&scene, wgpu::TextureFormat::Rgba8UnormSrgb);
+    let unorm = render_as(&scene, wgpu::TextureFormat::Rgba8Unorm);
+    // Blending and MSAA resolve run on coded values there, so edges differ a little.
+    let far = srgb
+        .rgba
+        .chunks_exact(4)
+        .zip(unorm.rgba.chunks_exact(4))
+        .filter(|(a, b)| a.iter().zip(b.iter()).any(|(x, y)| x.abs_diff(*y) > 6))
+        .count();
+    let total = (W * H) as usize;
+    assert!(far * 100 < total, "{far} of {total} pixels differ by more than 6 levels");
+    let mean =
+        |img: &Image| img.rgba.iter().map(|&v| f64::from(v)).sum::<f64>() / img.rgba.len() as f64;
+    assert!((mean(&srgb) - mean(&unorm)).abs() < 1.0, "{} vs {}", mean(&srgb), mean(&unorm));
 }

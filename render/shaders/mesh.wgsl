@@ -6,9 +6,23 @@ struct Globals {
     eye: vec4<f32>,
     right: vec4<f32>,
     up: vec4<f32>,
+    // x: 1 when the shader encodes sRGB
+    output: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> globals: Globals;
+
+// The target's colour encoding: a non-sRGB target (the egui view texture, WebGL2 canvases) gets
+// sRGB-encoded values from the shader, since the hardware will not encode them.
+fn encode(c: vec4<f32>) -> vec4<f32> {
+    if (globals.output.x < 0.5) {
+        return c;
+    }
+    let rgb = max(c.rgb, vec3<f32>(0.0));
+    let low = rgb * 12.92;
+    let high = 1.055 * pow(rgb, vec3<f32>(1.0 / 2.4)) - 0.055;
+    return vec4<f32>(select(high, low, rgb <= vec3<f32>(0.0031308)), c.a);
+}
 
 struct VertexIn {
     @location(0) position: vec3<f32>,
@@ -57,5 +71,5 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let specular = pow(max(dot(n, half_v), 0.0), 40.0) * 0.25;
     let rim = pow(1.0 - max(dot(n, to_eye), 0.0), 2.0) * in.rim;
     let lit = in.colour.rgb * (0.28 + diffuse) + vec3<f32>(specular) + vec3<f32>(1.0, 0.95, 0.6) * rim;
-    return vec4<f32>(lit, in.colour.a);
+    return encode(vec4<f32>(lit, in.colour.a));
 }

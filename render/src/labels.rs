@@ -4,8 +4,8 @@
 use std::sync::Arc;
 
 use glyphon::{
-    Attrs, Buffer, Cache, Color, Family, FontSystem, Metrics, Resolution, Shaping, SwashCache,
-    TextArea, TextAtlas, TextBounds, TextRenderer, Viewport,
+    Attrs, Buffer, Cache, Color, ColorMode, Family, FontSystem, Metrics, Resolution, Shaping,
+    SwashCache, TextArea, TextAtlas, TextBounds, TextRenderer, Viewport,
 };
 
 use crate::frame::PlacedLabel;
@@ -41,7 +41,9 @@ impl Labels {
         let fonts = FontSystem::new_with_fonts([glyphon::fontdb::Source::Binary(Arc::new(FONT))]);
         let cache = Cache::new(device);
         let viewport = Viewport::new(device, &cache);
-        let mut atlas = TextAtlas::new(device, queue, &cache, format);
+        // Web mode keeps the colours sRGB-coded, as a non-sRGB target wants them.
+        let mode = if format.is_srgb() { ColorMode::Accurate } else { ColorMode::Web };
+        let mut atlas = TextAtlas::with_color_mode(device, queue, &cache, format, mode);
         let depth = wgpu::DepthStencilState {
             format: depth_format,
             depth_write_enabled: Some(false),

@@ -164,7 +164,7 @@ impl Offscreen {
         width: u32,
         height: u32,
     ) -> Result<Self, RenderError> {
-        let target = ViewTarget::new(&gpu.device, renderer, OFFSCREEN_FORMAT, width, height)?;
+        let target = ViewTarget::new(&gpu.device, renderer, renderer.format(), width, height)?;
         let row_bytes = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
             * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let readback = gpu.device.create_buffer(&wgpu::BufferDescriptor {

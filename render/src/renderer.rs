@@ -32,6 +32,8 @@ struct Globals {
     eye: [f32; 4],
     right: [f32; 4],
     up: [f32; 4],
+    /// x: 1 when the shaders encode sRGB (the target's format does not).
+    output: [f32; 4],
 }
 
 struct GpuMesh {
@@ -91,6 +93,8 @@ pub struct Renderer {
     labels: Labels,
     prepared: Option<Prepared>,
     samples: u32,
+    format: wgpu::TextureFormat,
+    encode_srgb: bool,
 }
 
 impl Renderer {
@@ -149,7 +153,15 @@ impl Renderer {
             labels,
             prepared: None,
             samples,
+            format,
+            encode_srgb: !format.is_srgb(),
         }
+    }
+
+    /// The colour format the renderer draws into.
+    #[must_use]
+    pub fn format(&self) -> wgpu::TextureFormat {
+        self.format
     }
 
     /// Samples per pixel the renderer was made for.
@@ -178,6 +190,7 @@ impl Renderer {
             eye: scene.camera.eye().extend(1.0).to_array(),
             right: [view.x_axis.x, view.y_axis.x, view.z_axis.x, 0.0],
             up: [view.x_axis.y, view.y_axis.y, view.z_axis.y, 0.0],
+            output: [f32::from(u8::from(self.encode_srgb)), 0.0, 0.0, 0.0],
         };
         queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&globals));
         // Keep on the GPU the meshes this scene refers to, and only those.
@@ -229,7 +242,9 @@ impl Renderer {
             });
             (buffer, gpu_count(frame.spheres.len()))
         });
-        let [r, g, b, a] = scene.background.map(f64::from);
+        let encode = |c: f32| if self.encode_srgb { srgb_encode(c) } else { c };
+        let [r, g, b] = [0, 1, 2].map(|i| f64::from(encode(scene.background[i])));
+        let a = f64::from(scene.background[3]);
         self.prepared = Some(Prepared {
             batches,
             spheres,
@@ -288,4 +303,10 @@ impl Renderer {
     pub fn trim(&mut self) {
         self.labels.trim();
     }
+}
+
+/// The sRGB encoding of a linear value (what an sRGB target does in hardware).
+fn srgb_encode(c: f32) -> f32 {
+    let c = c.max(0.0);
+    if c <= 0.003_130_8 { c * 12.92 } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
 }

@@ -12,8 +12,9 @@ use super::workstation::Workstation;
 use crate::interpreter::report::{attitude, mm3};
 use crate::memory::TableKind;
 
-/// The colour format of the view's texture.
-const VIEW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// The colour format of the view's texture: egui reads texture values as sRGB-coded, so the
+/// texture holds them coded (the renderer encodes in its shaders for a non-sRGB format).
+const VIEW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
 /// The renderer and the view's textures, kept among egui-wgpu's callback resources.
 struct ViewResources {
