@@ -2,7 +2,9 @@
 #![allow(clippy::missing_panics_doc, clippy::expect_used)] // test helpers: a failure is a test failure
 
 use nalgebra::{Point3, UnitQuaternion, Vector3};
-use teleassist::control::execution::SimulatedArm;
+use teleassist::control::execution::{
+    HardwareError, JointCommand, JointHardware, JointReading, SimulatedArm,
+};
 use teleassist::control::runtime::{Controller, ControllerConfig, SteppedController};
 use teleassist::control::strategy::CoincideGoal;
 use teleassist::robot::{ArmModel, Joints};
@@ -124,4 +126,33 @@ pub fn view_scene(
         selected,
     };
     inputs.scene(view, width as f32 / height as f32)
+}
+
+/// A driver with a bug: the simulated arm, but its `panic_at`-th reading panics.
+pub struct BuggyDriver {
+    arm: SimulatedArm,
+    reads: u32,
+    panic_at: u32,
+}
+
+impl BuggyDriver {
+    /// The arm at home, panicking on reading `panic_at`.
+    #[must_use]
+    pub fn new(model: &ArmModel, panic_at: u32) -> Self {
+        Self { arm: SimulatedArm::new(model, model.home), reads: 0, panic_at }
+    }
+}
+
+impl JointHardware for BuggyDriver {
+    fn read(&mut self) -> Result<JointReading, HardwareError> {
+        self.reads += 1;
+        assert!(self.reads != self.panic_at, "driver bug");
+        self.arm.read()
+    }
+    fn write(&mut self, command: &JointCommand) -> Result<(), HardwareError> {
+        self.arm.write(command)
+    }
+    fn elapse(&mut self, dt: f64) {
+        self.arm.elapse(dt);
+    }
 }

@@ -113,3 +113,37 @@ fn a_trihedron_at_89_9_and_at_90_degrees_reads_back_exactly() {
     };
     assert!(a.angle_to(&expect(89.9)) < 1e-12 && b.angle_to(&expect(90.0)) < 1e-12);
 }
+
+#[test]
+fn the_shipped_demonstration_memory_is_what_its_script_makes() {
+    use teleassist::console::scripts::{SCRIPTS, demo_memory};
+    let script = SCRIPTS.iter().find(|s| s.name == "demo_cell.txt").unwrap();
+    // Every line but the SAUVE that writes the shipped file.
+    let lines: Vec<&str> =
+        script.text.lines().filter(|l| !l.trim_start().starts_with("SAUVE")).collect();
+    let mut s = script_session();
+    run_lines(&mut s, &lines);
+    let shipped = demo_memory().expect("assets/demo_cell.json loads");
+    assert_eq!(
+        s.memory(),
+        &shipped,
+        "assets/demo_cell.json is stale: run `teleassist run assets/scripts/demo_cell.txt`"
+    );
+    assert_eq!(shipped.ma.len(), 9);
+    assert_eq!(shipped.ta.len(), 4);
+}
+
+#[test]
+fn every_shipped_script_runs_on_the_memory_it_says_it_needs() {
+    use teleassist::console::scripts::{SCRIPTS, demo_memory};
+    for script in &SCRIPTS {
+        let mut s = script_session();
+        if script.name == "demo_pick.txt" {
+            s.replace_memory(demo_memory().unwrap());
+        }
+        let lines: Vec<&str> =
+            script.text.lines().filter(|l| !l.trim_start().starts_with("SAUVE")).collect();
+        run_lines(&mut s, &lines);
+        assert!(!script.summary().is_empty(), "{} says what it does", script.name);
+    }
+}

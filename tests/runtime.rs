@@ -6,14 +6,12 @@
 use std::time::{Duration, Instant};
 
 use nalgebra::{UnitQuaternion, Vector3};
-use teleassist::control::execution::{
-    HardwareError, JointCommand, JointHardware, JointReading, SimulatedArm,
-};
+use teleassist::control::execution::SimulatedArm;
 use teleassist::control::runtime::{
     Clock, Controller, ControllerConfig, ControllerPort, ControllerThread, Event, Fault, Motion,
     Request, SteppedController,
 };
-use teleassist_tests::{coincide, rv80};
+use teleassist_tests::{BuggyDriver, coincide, rv80};
 
 fn motion() -> Request {
     let model = rv80();
@@ -78,30 +76,10 @@ fn simulated_clock_in_the_worker_runs_only_when_asked() {
     assert_eq!(thread.poll_event(), Some(Event::Started(1)));
 }
 
-/// A driver with a bug: it panics on its 40th reading.
-struct BuggyDriver {
-    arm: SimulatedArm,
-    reads: u32,
-}
-
-impl JointHardware for BuggyDriver {
-    fn read(&mut self) -> Result<JointReading, HardwareError> {
-        self.reads += 1;
-        assert!(self.reads != 40, "driver bug");
-        self.arm.read()
-    }
-    fn write(&mut self, command: &JointCommand) -> Result<(), HardwareError> {
-        self.arm.write(command)
-    }
-    fn elapse(&mut self, dt: f64) {
-        self.arm.elapse(dt);
-    }
-}
-
 #[test]
 fn a_panic_in_the_controller_becomes_a_fault_not_a_hang() {
     let model = rv80();
-    let driver = BuggyDriver { arm: SimulatedArm::new(&model, model.home), reads: 0 };
+    let driver = BuggyDriver::new(&model, 40);
     let mut real = Controller::new(model, ControllerConfig::default(), driver).unwrap();
     real.handle(&motion());
     let mut thread = ControllerThread::spawn(real, Clock::RealTime, 0).unwrap();

@@ -3,20 +3,45 @@
 //! running in its real-time worker thread.
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
 
+mod snapshot_support;
+
 use std::time::{Duration, Instant};
 
-use egui::accesskit::Role;
+use egui::accesskit::{Role, Toggled};
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
-use nalgebra::Point3;
+use egui_kittest::kittest::{NodeT, Queryable};
+use nalgebra::{Point3, Vector3};
+use teleassist::console::scene::ViewElement;
 use teleassist::console::workstation::Workstation;
-use teleassist::control::runtime::MotionState;
+use teleassist::control::runtime::{
+    Clock, Controller, ControllerConfig, ControllerThread, Fault, MotionState,
+};
+use teleassist::memory::{SpaceMemory, TableKind};
+use teleassist_tests::{BuggyDriver, rv80};
 
+const SIZE: egui::Vec2 = egui::vec2(1280.0, 800.0);
+
+/// The tests run one at a time: each has a controller in real time and a software rasteriser,
+/// and on two cores they would otherwise starve one another's clocks.
+fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
+    static ONE: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    ONE.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// The workstation as a first start opens it (the demonstration memory).
 fn harness() -> Harness<'static, Workstation> {
     Harness::builder()
-        .with_size(egui::vec2(1280.0, 800.0))
+        .with_size(SIZE)
         .wgpu()
         .build_eframe(|cc| Workstation::from_creation(cc).expect("the workstation starts"))
+}
+
+/// The workstation on the memory at start.
+fn fresh() -> Harness<'static, Workstation> {
+    Harness::builder().with_size(SIZE).wgpu().build_eframe(|_| {
+        let memory = SpaceMemory::new(rv80().gripper_centre_in_ra * 1e3);
+        Workstation::new(memory).expect("the workstation starts")
+    })
 }
 
 /// Steps frames for about `secs` of wall time: the controller runs in real time.
@@ -28,42 +53,69 @@ fn wait(h: &mut Harness<'_, Workstation>, secs: f64) {
     }
 }
 
-/// Types a command into the command line and presses Enter.
-fn type_command(h: &mut Harness<'_, Workstation>, line: &str) {
+/// Types into the command line.
+fn type_in(h: &mut Harness<'_, Workstation>, text: &str) {
     let input = h.get_by_role(Role::TextInput);
     input.focus();
-    input.type_text(line);
+    input.type_text(text);
     h.step();
+}
+
+/// Types a command into the command line and presses Enter.
+fn type_command(h: &mut Harness<'_, Workstation>, line: &str) {
+    type_in(h, line);
     h.key_press(egui::Key::Enter);
     h.step();
     h.step();
 }
 
+fn said(h: &Harness<'_, Workstation>, start: &str) -> bool {
+    h.state().console_lines().iter().any(|l| l.starts_with(start))
+}
+
 #[test]
-fn the_workstation_starts_and_draws_the_arm_in_its_view() {
+fn the_workstation_at_start_matches_its_snapshot() {
+    let _one = one_at_a_time();
     let mut h = harness();
-    wait(&mut h, 0.3);
+    h.step();
+    h.step();
     let _stop = h.get_by_label("STOP  (Esc)");
+    // The controller's clock and timing change from run to run: mask them.
+    let timing = h.get_by_label("Controller").rect();
+    h.mask(egui::Rect::from_min_max(timing.min, egui::pos2(SIZE.x, timing.min.y + 70.0)));
+    // So does the gamepad's line: no support, or none connected, as the machine has it.
+    h.mask(h.get_by_label_contains("gamepad").rect());
     let image = h.render().expect("the wgpu renderer draws the window");
     let orange =
         image.pixels().filter(|p| p[0] > 180 && p[1] > 60 && p[1] < 170 && p[2] < 60).count();
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../target");
-    let _ = image.save(dir.join("workstation_start.png"));
     assert!(orange > 3000, "the arm is not drawn in the 3D view ({orange} orange pixels)");
+    let image = teleassist_render::Image {
+        width: image.width(),
+        height: image.height(),
+        rgba: image.into_raw(),
+    };
+    snapshot_support::check("workstation_start", &image, snapshot_support::VIEW);
+}
+
+#[test]
+fn a_first_start_opens_on_the_demonstration_cell() {
+    let _one = one_at_a_time();
+    let h = harness();
+    let memory = h.state().memory();
+    assert_eq!(memory.ma.len(), 9, "O, the part's two points, the drop's two, four corners");
+    assert_eq!(*memory.ma.get(1).unwrap(), Vector3::new(1500.0, -300.0, 700.0));
+    assert!(said(&h, "memory of space: the demonstration work cell"));
 }
 
 #[test]
 fn typing_a_coinci_moves_the_arm_there() {
-    let mut h = harness();
+    let _one = one_at_a_time();
+    let mut h = fresh();
     wait(&mut h, 0.2);
     type_command(&mut h, "DEFIPT AB CO 1300 200 1100");
-    type_command(&mut h, "COINCI MP 01 MA 01 V 80");
-    assert!(
-        h.state().console_lines().iter().any(|l| l.starts_with("COINCI MP01 → MA01")),
-        "{:?}",
-        h.state().console_lines()
-    );
-    wait(&mut h, 4.0);
+    type_command(&mut h, "COINCI MP 01 MA 01 V 50");
+    assert!(said(&h, "COINCI MP01 → MA01"), "{:?}", h.state().console_lines());
+    wait(&mut h, 5.0);
     let tool = h.state().snapshot().tool;
     assert!((tool - Point3::new(1.3, 0.2, 1.1)).norm() < 5e-4, "the arm is at {tool}");
     assert_eq!(h.state().snapshot().motion_state, MotionState::Done);
@@ -71,7 +123,8 @@ fn typing_a_coinci_moves_the_arm_there() {
 
 #[test]
 fn escape_halts_a_coinci_midway() {
-    let mut h = harness();
+    let _one = one_at_a_time();
+    let mut h = fresh();
     wait(&mut h, 0.2);
     type_command(&mut h, "DEFIPT AB CO 1200 -500 700");
     type_command(&mut h, "COINCI MP 01 MA 01 V 30");
@@ -83,4 +136,242 @@ fn escape_halts_a_coinci_midway() {
     assert_eq!(s.motion_state, MotionState::Stopped);
     assert!((s.tool - Point3::new(1.2, -0.5, 0.7)).norm() > 0.1, "it reached the target anyway");
     assert!(s.tool_speed_m_s < 0.005, "still moving at {} m/s", s.tool_speed_m_s);
+}
+
+#[test]
+fn clicking_where_ma01_is_drawn_selects_it_and_its_row() {
+    let _one = one_at_a_time();
+    let mut h = harness();
+    h.step();
+    h.step();
+    let at = h.state().screen_position((TableKind::Ma, 1)).expect("MA01 is in view");
+    h.hover_at(at);
+    h.step();
+    h.drag_at(at);
+    h.step();
+    h.drop_at(at);
+    h.step();
+    h.step();
+    assert_eq!(h.state().selected(), Some(ViewElement::Point(TableKind::Ma, 1)));
+    let toggled = |label: &str| h.get_by_label(label).accesskit_node().toggled();
+    assert_eq!(toggled("MA01"), Some(Toggled::True), "its row is highlighted");
+    assert_eq!(toggled("MA02"), Some(Toggled::False));
+}
+
+#[test]
+fn a_context_menu_coincidence_moves_the_arm() {
+    let _one = one_at_a_time();
+    let mut h = harness();
+    h.step();
+    h.step();
+    let at = h.state().screen_position((TableKind::Ma, 2)).expect("MA02 is in view");
+    h.hover_at(at);
+    h.step();
+    h.event(egui::Event::PointerButton {
+        pos: at,
+        button: egui::PointerButton::Secondary,
+        pressed: true,
+        modifiers: egui::Modifiers::NONE,
+    });
+    h.event(egui::Event::PointerButton {
+        pos: at,
+        button: egui::PointerButton::Secondary,
+        pressed: false,
+        modifiers: egui::Modifiers::NONE,
+    });
+    h.step();
+    h.step();
+    h.get_by_label("Coincide the active OT point with it").click();
+    h.step();
+    assert!(said(&h, "> COINCI MP 01 MA 02"), "{:?}", h.state().console_lines());
+    wait(&mut h, 6.0);
+    let tool = h.state().snapshot().tool;
+    assert!((tool - Point3::new(1.5, -0.3, 0.9)).norm() < 5e-4, "the arm is at {tool}");
+}
+
+#[test]
+fn dragging_a_virtual_stick_moves_along_the_tradro_line_and_release_stops() {
+    let _one = one_at_a_time();
+    let mut h = fresh();
+    wait(&mut h, 0.2);
+    type_command(&mut h, "TRADRO Y A 00 V");
+    h.step();
+    let start = h.state().snapshot().tool;
+    let pad = h.get_by_label("stick 1").rect();
+    assert!(
+        h.get_by_label_contains("x: TRADRO").rect().is_positive(),
+        "the stick shows what it drives"
+    );
+    // Hold the stick at 80 % right for a second.
+    h.drag_at(pad.center());
+    h.step();
+    let held = pad.center() + egui::vec2(pad.width() * 0.4, 0.0);
+    let end = Instant::now() + Duration::from_secs(1);
+    while Instant::now() < end {
+        h.hover_at(held);
+        h.step();
+        std::thread::sleep(Duration::from_millis(15));
+    }
+    let moving = *h.state().snapshot();
+    assert!(moving.tool_speed_m_s > 0.02, "the arm does not move: {} m/s", moving.tool_speed_m_s);
+    let travel = moving.tool - start;
+    assert!(travel.y > 0.02, "it went {travel} instead of along +Y");
+    assert!(travel.x.abs() < 5e-4 && travel.z.abs() < 5e-4, "off the line by {travel}");
+    h.drop_at(held);
+    h.step();
+    wait(&mut h, 0.2);
+    let s = *h.state().snapshot();
+    assert!(
+        s.tool_speed_m_s < 0.002,
+        "still moving at {} m/s 200 ms after release",
+        s.tool_speed_m_s
+    );
+}
+
+#[test]
+fn losing_the_focus_releases_the_sticks() {
+    let _one = one_at_a_time();
+    let mut h = fresh();
+    wait(&mut h, 0.2);
+    type_command(&mut h, "TRADRO Y A 00 V");
+    let pad = h.get_by_label("stick 1").rect();
+    h.drag_at(pad.center());
+    h.step();
+    let held = pad.center() + egui::vec2(pad.width() * 0.4, 0.0);
+    for _ in 0..30 {
+        h.hover_at(held);
+        h.step();
+        std::thread::sleep(Duration::from_millis(15));
+    }
+    assert!(h.state().snapshot().tool_speed_m_s > 0.02);
+    // The window loses the focus with the mouse button still held down.
+    h.input_mut().focused = false;
+    h.step();
+    wait(&mut h, 0.45);
+    let s = *h.state().snapshot();
+    assert!(s.tool_speed_m_s < 0.002, "still moving at {} m/s without the focus", s.tool_speed_m_s);
+}
+
+#[test]
+fn a_controller_fault_shows_in_the_status_panel_and_the_ui_stays_alive() {
+    let _one = one_at_a_time();
+    let mut h = Harness::builder().with_size(SIZE).wgpu().build_eframe(|_| {
+        let model = rv80();
+        let controller = Controller::new(
+            model.clone(),
+            ControllerConfig::default(),
+            BuggyDriver::new(&model, 60),
+        )
+        .unwrap();
+        let thread = ControllerThread::spawn(controller, Clock::RealTime, 0).unwrap();
+        Workstation::with_controller(SpaceMemory::new(model.gripper_centre_in_ra * 1e3), thread)
+            .unwrap()
+    });
+    let end = Instant::now() + Duration::from_secs(5);
+    while h.state().snapshot().fault.is_none() && Instant::now() < end {
+        wait(&mut h, 0.05);
+    }
+    wait(&mut h, 0.1);
+    assert_eq!(
+        h.state().snapshot().fault,
+        Some(Fault::Panicked),
+        "{:?}",
+        h.state().console_lines()
+    );
+    let status_x = h.get_by_label("STOP  (Esc)").rect().left();
+    assert!(
+        h.get_all_by_label_contains("FAULT: the controller panicked")
+            .any(|n| n.rect().left() >= status_x),
+        "the status panel shows the fault"
+    );
+    // The console still answers, and a motion is refused rather than hanging.
+    type_command(&mut h, "DEFIPT AB CO 1300 0 1000");
+    type_command(&mut h, "COINCI MP 01 MA 01");
+    wait(&mut h, 0.3);
+    assert!(said(&h, "MA01 = (1300.00, 0.00, 1000.00)"), "{:?}", h.state().console_lines());
+}
+
+#[test]
+fn tab_completes_and_an_error_underlines_the_word_at_fault() {
+    let _one = one_at_a_time();
+    let mut h = fresh();
+    h.step();
+    type_in(&mut h, "coi");
+    h.key_press(egui::Key::Tab);
+    h.step();
+    h.step();
+    assert_eq!(h.state().command_line(), "COINCI ");
+    type_in(&mut h, "MP ");
+    assert_eq!(h.state().command_line(), "COINCI MP ");
+    h.key_press(egui::Key::Tab);
+    h.step();
+    assert_eq!(h.state().command_line(), "COINCI MP 0");
+    assert!(said(&h, "00  01"), "the candidates are listed: {:?}", h.state().console_lines());
+    h.key_press(egui::Key::Enter);
+    h.step();
+    type_command(&mut h, "COINCI MP 01 MA 07");
+    assert!(said(&h, "COINCI: MA07 does not exist"), "{:?}", h.state().console_lines());
+    assert_eq!(h.state().underlined_words().last().map(String::as_str), Some("MA 07"));
+}
+
+#[test]
+fn coordonnee_is_asked_and_answered_in_place() {
+    let _one = one_at_a_time();
+    let mut h = fresh();
+    h.step();
+    type_command(&mut h, "DEFIPT AB CO");
+    // The console's answer, and the command line's prompt.
+    assert_eq!(h.get_all_by_label("COORDONNEE ?").count(), 2);
+    type_command(&mut h, "1400 -100 800");
+    assert_eq!(*h.state().memory().ma.get(1).unwrap(), Vector3::new(1400.0, -100.0, 800.0));
+    assert_eq!(h.get_all_by_label("COORDONNEE ?").count(), 1, "the prompt is gone");
+    assert!(said(&h, "MA01 = (1400.00, -100.00, 800.00)"), "{:?}", h.state().console_lines());
+}
+
+#[test]
+fn a_coordinate_edited_in_its_table_changes_the_memory_and_teach_stores_the_pose() {
+    let _one = one_at_a_time();
+    let mut h = harness();
+    h.step();
+    h.get_by_label("Teach MP01 here").click();
+    h.step();
+    let taught = *h.state().memory().ma.get(9).expect("MA09 taught");
+    assert!((taught - Vector3::new(1080.0, 0.0, 1460.0)).norm() < 0.5, "{taught}");
+    // MA01's x: its first cell. Drag it right by 20 points (1 mm a point).
+    let cells: Vec<egui::Rect> =
+        h.get_all_by_role(Role::SpinButton).map(|n| n.rect()).collect::<Vec<_>>();
+    let x_of_ma01 = cells[3];
+    h.drag_at(x_of_ma01.center());
+    h.step();
+    for dx in [5.0, 10.0, 15.0, 20.0] {
+        h.hover_at(x_of_ma01.center() + egui::vec2(dx, 0.0));
+        h.step();
+    }
+    h.drop_at(x_of_ma01.center() + egui::vec2(20.0, 0.0));
+    h.step();
+    let p = *h.state().memory().ma.get(1).unwrap();
+    assert!(p.x > 1505.0, "MA01 = {p}");
+    assert_eq!((p.y, p.z), (-300.0, 700.0), "only x was edited");
+    assert!(said(&h, "edited: MA01"), "{:?}", h.state().console_lines());
+}
+
+#[test]
+fn a_shipped_script_runs_from_the_menu_to_its_end() {
+    let _one = one_at_a_time();
+    let mut h = harness();
+    h.step();
+    h.get_by_label("Scripts").click();
+    h.step();
+    h.step();
+    h.get_by_label("demo_pick.txt").click();
+    h.step();
+    let end = Instant::now() + Duration::from_secs(40);
+    while h.state().script().is_some() && Instant::now() < end {
+        h.step();
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    assert!(said(&h, "script demo_pick.txt: finished"), "{:?}", h.state().console_lines());
+    assert!(said(&h, "COINCI MP01 → MA03"), "the part was set down");
+    let home = h.state().snapshot().joints[4];
+    assert!((home.to_degrees() - 90.0).abs() < 0.1, "back home: q5 = {}°", home.to_degrees());
 }

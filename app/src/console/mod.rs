@@ -4,10 +4,18 @@
 //! coordinations ([`scene`]), which the command line also renders to PNG ([`snapshot`]).
 
 pub mod arm_meshes;
+pub mod completion;
 mod console_ui;
 pub mod convert;
+pub mod gamepad;
+mod menu_ui;
 pub mod scene;
+pub mod script_run;
+pub mod scripts;
 pub mod snapshot;
 mod status_ui;
+pub mod stick_inputs;
+mod sticks_ui;
+mod tables_ui;
 mod view_ui;
 pub mod workstation;

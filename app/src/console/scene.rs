@@ -62,6 +62,17 @@ impl ViewElement {
     }
 }
 
+/// Frames the arm and the memory in `camera`, from where it looks, with the floor's near half in
+/// view.
+pub fn frame(camera: &mut Camera, scene: &Scene, aspect: f32) {
+    if let Some((lo, hi)) = scene.bounds() {
+        camera.fit(
+            (lo.min(Vec3::new(-0.4, -0.7, 0.0)), hi.max(Vec3::new(1.4, 0.7, 1.8))),
+            aspect * 1.15,
+        );
+    }
+}
+
 /// What the view shows.
 pub struct ViewInputs<'a> {
     /// The arm.
@@ -200,13 +211,7 @@ impl ViewInputs<'_> {
         scene.trace = self.trace.iter().map(g).collect();
         let mut camera = Camera::default();
         camera.set_view(view);
-        if let Some((lo, hi)) = scene.bounds() {
-            // Frame the arm and the memory, with the floor's near half in view.
-            camera.fit(
-                (lo.min(Vec3::new(-0.4, -0.7, 0.0)), hi.max(Vec3::new(1.4, 0.7, 1.8))),
-                aspect * 1.15,
-            );
-        }
+        frame(&mut camera, &scene, aspect);
         scene.camera = camera;
         scene
     }

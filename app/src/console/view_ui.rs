@@ -73,7 +73,20 @@ fn describe(w: &Workstation, e: ViewElement) -> String {
 }
 
 impl Workstation {
-    fn scene_for_view(&self, aspect: f32) -> Scene {
+    /// Where an absolute point is drawn in the window, points (for the tests and the tooltips).
+    #[must_use]
+    pub fn screen_position(&self, table_point: (TableKind, usize)) -> Option<egui::Pos2> {
+        let (TableKind::Ma, n) = table_point else { return None };
+        let p = self.session.memory().ma.get(n).ok()?;
+        let rect = self.view.rect;
+        let ppp = self.view.pixels_per_point;
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)] // a panel's pixels
+        let (w, h) = ((rect.width() * ppp).round() as u32, (rect.height() * ppp).round() as u32);
+        let (x, y) = self.view.camera.project(super::convert::mm(p), w, h)?;
+        Some(rect.min + egui::vec2(x, y) / ppp)
+    }
+
+    fn scene_for_view(&mut self, aspect: f32) -> Scene {
         let trace: Vec<_> = self.trace.iter().copied().collect();
         let inputs = ViewInputs {
             model: &self.model,
@@ -87,6 +100,9 @@ impl Workstation {
             selected: self.view.selected,
         };
         let mut scene = inputs.scene(View::Iso, aspect);
+        if std::mem::take(&mut self.view.fit_pending) {
+            super::scene::frame(&mut self.view.camera, &scene, aspect);
+        }
         scene.camera = self.view.camera;
         scene
     }
@@ -117,7 +133,11 @@ impl Workstation {
             for (key, view) in keys {
                 if ui.input(|i| i.key_pressed(key)) {
                     self.view.camera.set_view(view);
+                    self.view.fit_pending = true;
                 }
+            }
+            if ui.input(|i| i.key_pressed(egui::Key::F)) {
+                self.view.fit_pending = true;
             }
         }
     }
@@ -189,6 +209,8 @@ impl Workstation {
 
     pub(super) fn view_ui(&mut self, ui: &mut egui::Ui, frame: &eframe::Frame) {
         let rect = ui.available_rect_before_wrap();
+        self.view.rect = rect;
+        self.view.pixels_per_point = ui.ctx().pixels_per_point();
         let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
         self.camera_input(ui, &response);
         let ppp = ui.ctx().pixels_per_point();
@@ -208,7 +230,8 @@ impl Workstation {
         };
         self.view.hovered = response.hover_pos().and_then(picked);
         if response.clicked() {
-            self.view.selected = response.interact_pointer_pos().and_then(picked);
+            let element = response.interact_pointer_pos().and_then(picked);
+            self.select(element);
         }
         if response.double_clicked()
             && let Some(ViewElement::Point(t, n) | ViewElement::Trihedron(t, n)) =
@@ -219,8 +242,15 @@ impl Workstation {
         if let Some(e) = self.view.hovered {
             response.clone().on_hover_text(describe(self, e));
         }
-        if let Some(e) = self.view.hovered.or(self.view.selected) {
-            response.context_menu(|ui| self.context_menu(ui, e));
+        // The menu keeps the element it was opened on while the pointer is over the menu.
+        if response.secondary_clicked() {
+            self.view.context = self.view.hovered.or(self.view.selected);
+        }
+        if let Some(e) = self.view.context {
+            let menu = response.context_menu(|ui| self.context_menu(ui, e));
+            if menu.is_none() {
+                self.view.context = None;
+            }
         }
         let Some(render_state) = frame.wgpu_render_state() else {
             ui.put(rect, egui::Label::new("The 3D view needs the wgpu renderer."));

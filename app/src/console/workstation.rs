@@ -1,17 +1,26 @@
 //! The workstation: the eframe application that holds the interpreter's session over the
-//! controller in its real-time worker thread, and lays out the panels — the 3D view, the console,
-//! the status with its STOP button. The memory of space is kept by eframe's persistence between
-//! runs (and saved on quit); a first start opens on the memory at start.
+//! controller in its real-time worker thread, and lays out the panels — the menu bar, the 3D view,
+//! the tables, the console, the sticks, the status with its STOP button. The memory of space and
+//! the gamepad mapping are kept by eframe's persistence between runs (and saved on quit); a first
+//! start opens on the demonstration memory shipped in `assets/`.
 
 use std::collections::VecDeque;
+use std::path::PathBuf;
 use std::sync::Arc;
+use std::time::Instant;
 
 use nalgebra::Point3;
 use teleassist_render::{Camera, Mesh, View};
 
 use super::arm_meshes::rv80_meshes;
 use super::console_ui::ConsoleState;
+use super::menu_ui::PendingDialog;
 use super::scene::ViewElement;
+use super::script_run::{ScriptRun, ScriptStep};
+use super::scripts::demo_memory;
+use super::stick_inputs::PadMapping;
+use super::sticks_ui::SticksState;
+use super::tables_ui::TablesState;
 use crate::control::execution::SimulatedArm;
 use crate::control::runtime::{
     Clock, Controller, ControllerConfig, ControllerPort, ControllerThread, Event, Request, Snapshot,
@@ -22,6 +31,8 @@ use crate::robot::ArmModel;
 
 /// The storage key of the memory of space.
 const MEMORY_KEY: &str = "teleassist-memory";
+/// The storage key of the gamepad mapping.
+const MAPPING_KEY: &str = "teleassist-gamepad-mapping";
 /// How many positions of the OT point the trace keeps.
 const TRACE_LENGTH: usize = 3000;
 
@@ -33,8 +44,16 @@ pub struct ViewState {
     pub hovered: Option<ViewElement>,
     /// The element selected.
     pub selected: Option<ViewElement>,
+    /// The element a context menu was opened on.
+    pub context: Option<ViewElement>,
     /// The egui texture the view is shown through, once made.
     pub texture: Option<egui::TextureId>,
+    /// Where the view was drawn in the last frame, points.
+    pub rect: egui::Rect,
+    /// The window's pixels per point in the last frame.
+    pub pixels_per_point: f32,
+    /// Frame the arm and the memory in the next frame (at start, F, a standard view).
+    pub fit_pending: bool,
 }
 
 /// The workstation.
@@ -46,6 +65,12 @@ pub struct Workstation {
     pub(super) console: ConsoleState,
     pub(super) trace: VecDeque<Point3<f64>>,
     pub(super) snapshot: Snapshot,
+    pub(super) tables: TablesState,
+    pub(super) sticks: SticksState,
+    pub(super) script: Option<ScriptRun>,
+    /// The file the memory was last opened from or saved to.
+    pub(super) file: Option<PathBuf>,
+    pub(super) dialog: Option<PendingDialog>,
 }
 
 /// Why the workstation could not start.
@@ -66,12 +91,24 @@ impl Workstation {
     /// [`StartError`] when the robot data or the controller cannot be had.
     pub fn new(memory: SpaceMemory) -> Result<Self, StartError> {
         let model = ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))?;
-        let meshes = rv80_meshes().map_err(|e| StartError::Robot(e.to_string()))?;
         let arm = SimulatedArm::new(&model, model.home);
         let controller = Controller::new(model.clone(), ControllerConfig::default(), arm)
             .map_err(|e| StartError::Controller(e.to_string()))?;
         let thread = ControllerThread::spawn(controller, Clock::RealTime, 0)
             .map_err(|e| StartError::Controller(e.to_string()))?;
+        Self::with_controller(memory, thread)
+    }
+
+    /// A workstation with `memory` over a controller already running (another arm's driver).
+    ///
+    /// # Errors
+    /// [`StartError::Robot`] when the robot data or meshes cannot be had.
+    pub fn with_controller(
+        memory: SpaceMemory,
+        thread: ControllerThread,
+    ) -> Result<Self, StartError> {
+        let model = ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))?;
+        let meshes = rv80_meshes().map_err(|e| StartError::Robot(e.to_string()))?;
         let mut session = Session::new(model.clone(), memory, thread, Waiting::Console);
         let snapshot = session.port().latest();
         let mut camera = Camera::default();
@@ -80,10 +117,24 @@ impl Workstation {
             session,
             model,
             meshes,
-            view: ViewState { camera, hovered: None, selected: None, texture: None },
+            view: ViewState {
+                camera,
+                hovered: None,
+                selected: None,
+                context: None,
+                texture: None,
+                rect: egui::Rect::NOTHING,
+                pixels_per_point: 1.0,
+                fit_pending: true,
+            },
             console: ConsoleState::default(),
             trace: VecDeque::with_capacity(TRACE_LENGTH),
             snapshot,
+            tables: TablesState::default(),
+            sticks: SticksState::new(PadMapping::default()),
+            script: None,
+            file: None,
+            dialog: None,
         })
     }
 
@@ -93,14 +144,37 @@ impl Workstation {
     /// As [`Workstation::new`].
     pub fn from_creation(cc: &eframe::CreationContext<'_>) -> Result<Self, StartError> {
         let model = ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))?;
-        let fresh = || SpaceMemory::new(model.gripper_centre_in_ra * 1e3);
-        let memory = cc
-            .storage
-            .and_then(|s| s.get_string(MEMORY_KEY))
-            .and_then(|text| file::from_json(&text, None).ok())
-            .unwrap_or_else(fresh);
+        let stored = cc.storage.and_then(|s| s.get_string(MEMORY_KEY));
+        let (memory, origin) = match stored.as_deref().map(|text| file::from_json(text, None)) {
+            Some(Ok(m)) => (m, "the memory of the last session".to_owned()),
+            Some(Err(e)) => (
+                SpaceMemory::new(model.gripper_centre_in_ra * 1e3),
+                format!("the memory at start (the stored one is unreadable: {e})"),
+            ),
+            None => match demo_memory() {
+                Ok(m) => {
+                    (m, "the demonstration work cell (File > New for an empty memory)".to_owned())
+                }
+                Err(e) => (
+                    SpaceMemory::new(model.gripper_centre_in_ra * 1e3),
+                    format!("the memory at start (the demonstration memory is damaged: {e})"),
+                ),
+            },
+        };
         let mut w = Self::new(memory)?;
-        w.console.say("teleassist: RV80 (proxy geometry), controller running in real time. HELP lists the commands.".to_owned(), false);
+        if let Some(mapping) = cc
+            .storage
+            .and_then(|s| s.get_string(MAPPING_KEY))
+            .and_then(|text| serde_json::from_str(&text).ok())
+        {
+            w.sticks.mapping = mapping;
+        }
+        w.console.say(
+            "teleassist: RV80 (proxy geometry), controller running in real time. HELP lists the commands."
+                .to_owned(),
+            false,
+        );
+        w.console.say(format!("memory of space: {origin}"), false);
         Ok(w)
     }
 
@@ -109,13 +183,81 @@ impl Workstation {
         self.console.echo(line);
         match self.session.execute(line) {
             Ok(lines) => lines.into_iter().for_each(|l| self.console.say(l, false)),
-            Err(e) => self.console.say(e.to_string(), true),
+            Err(e) => self.console.fault(&e),
         }
     }
 
-    /// Stops every coordination at once.
+    /// Stops every coordination at once, and the script under way.
     pub fn stop(&mut self) {
+        if self.script.is_some() {
+            self.end_script("stopped by STOP");
+        }
         self.execute("STOP");
+    }
+
+    /// Starts running a script (replacing one under way).
+    pub fn start_script(&mut self, run: ScriptRun) {
+        self.console.say(format!("script {}: started", run.name()), false);
+        self.script = Some(run);
+    }
+
+    /// Ends the script under way, saying why.
+    pub(super) fn end_script(&mut self, why: &str) {
+        if let Some(run) = self.script.take() {
+            self.console.say(format!("script {}: {why}", run.name()), false);
+        }
+    }
+
+    /// The script under way, if any.
+    #[must_use]
+    pub fn script(&self) -> Option<&ScriptRun> {
+        self.script.as_ref()
+    }
+
+    /// Advances the script under way by what can be done this frame.
+    fn step_script(&mut self) {
+        let now = Instant::now();
+        for _ in 0..100 {
+            let Some(run) = self.script.as_mut() else { return };
+            match run.step(now, self.snapshot.motion_id, self.snapshot.motion_state) {
+                ScriptStep::Waiting => return,
+                ScriptStep::Finished => {
+                    self.end_script("finished");
+                    return;
+                }
+                ScriptStep::Failed(why) => {
+                    self.console.say(format!("script stopped at {why}"), true);
+                    self.end_script("stopped");
+                    return;
+                }
+                ScriptStep::Line(_, line) => {
+                    let before = self.session.last_motion_id();
+                    self.execute(&line);
+                    if self.console.last_was_error() {
+                        let n = self.script.as_ref().map_or(0, |r| r.progress().0);
+                        self.console.say(format!("script stopped at line {n}"), true);
+                        self.end_script("stopped");
+                        return;
+                    }
+                    let after = self.session.last_motion_id();
+                    if after != before
+                        && let Some(run) = self.script.as_mut()
+                    {
+                        run.started_motion(after, now);
+                        return;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Selects an element in the view and in its table.
+    pub fn select(&mut self, element: Option<ViewElement>) {
+        if let Some(ViewElement::Point(t, _) | ViewElement::Trihedron(t, _)) = element {
+            self.tables.tab = t;
+            self.tables.scroll_to_selected = true;
+        }
+        self.view.selected = element;
     }
 
     /// The latest state of the controller.
@@ -128,6 +270,18 @@ impl Workstation {
     #[must_use]
     pub fn memory(&self) -> &SpaceMemory {
         self.session.memory()
+    }
+
+    /// The words underlined as at fault in the console.
+    #[must_use]
+    pub fn underlined_words(&self) -> Vec<String> {
+        self.console.underlined().collect()
+    }
+
+    /// The command line as typed so far.
+    #[must_use]
+    pub fn command_line(&self) -> &str {
+        self.console.input()
     }
 
     /// The element selected in the view.
@@ -169,21 +323,35 @@ impl Workstation {
 impl eframe::App for Workstation {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.poll();
+        self.poll_dialog();
         if ui.input(|i| i.key_pressed(egui::Key::Escape)) {
             self.stop();
         }
-        egui::Panel::right("status").min_size(300.0).show(ui, |ui| self.status_ui(ui));
-        egui::Panel::bottom("console")
-            .min_size(200.0)
+        self.step_script();
+        egui::Panel::top("menu").show(ui, |ui| self.menu_ui(ui));
+        egui::Panel::right("status").min_size(290.0).show(ui, |ui| self.status_ui(ui));
+        egui::Panel::bottom("console").min_size(236.0).resizable(true).show(ui, |ui| {
+            egui::Panel::right("sticks")
+                .min_size(540.0)
+                .resizable(false)
+                .show(ui, |ui| self.sticks_ui(ui));
+            egui::CentralPanel::default().show(ui, |ui| self.console_ui(ui));
+        });
+        egui::Panel::left("tables")
+            .min_size(330.0)
             .resizable(true)
-            .show(ui, |ui| self.console_ui(ui));
+            .show(ui, |ui| self.tables_ui(ui));
         egui::CentralPanel::default().show(ui, |ui| self.view_ui(ui, frame));
+        self.send_sticks(ui.ctx());
         // The arm moves on its own: keep the frames coming.
         ui.ctx().request_repaint_after(std::time::Duration::from_millis(30));
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         storage.set_string(MEMORY_KEY, file::to_json(self.session.memory()));
+        if let Ok(text) = serde_json::to_string(&self.sticks.mapping) {
+            storage.set_string(MAPPING_KEY, text);
+        }
     }
 }
 

@@ -11,4 +11,6 @@ mod session;
 
 pub use error::{InterpretError, Spot};
 pub use session::report;
-pub use session::{CoordinationSet, Group, Session, StickCommand, Waiting};
+pub use session::{
+    CoordinationSet, Group, SCRIPT_MOTION_LIMIT_SECS, Session, StickCommand, Waiting,
+};

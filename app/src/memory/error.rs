@@ -29,6 +29,9 @@ pub enum MemoryError {
         /// Its capacity.
         max: usize,
     },
+    /// A point asked of a trihedron table, or a trihedron of a point table.
+    #[error("table {0} holds the other kind of element")]
+    WrongTable(TableKind),
     /// A coordinate or an angle is not a finite number.
     #[error("{0} is not a finite number")]
     NotFinite(&'static str),

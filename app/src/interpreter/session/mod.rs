@@ -14,6 +14,7 @@ mod motion_ops;
 mod reach;
 pub mod report;
 mod session_ops;
+mod table_edits;
 
 use nalgebra::Vector3;
 
@@ -114,6 +115,13 @@ impl<P: ControllerPort> Session<P> {
         let coincidence =
             self.port.latest().motion == crate::control::runtime::MotionKind::Coincide;
         self.goal.filter(|_| running && coincidence)
+    }
+
+    /// The number of the last motion sent to the controller (0 before the first): its events
+    /// and the snapshot's `motion_id` carry it.
+    #[must_use]
+    pub fn last_motion_id(&self) -> u64 {
+        self.next_id - 1
     }
 
     /// The question waiting for an answer (`COORDONNEE ?`), if any.

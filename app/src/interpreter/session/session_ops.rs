@@ -67,11 +67,7 @@ impl<P: ControllerPort> Session<P> {
     pub(super) fn charge(&mut self, path: &str, spot: &Spot) -> Answer {
         let memory =
             file::load(Path::new(path)).map_err(|e| spot.error("CHARGE", e.to_string()))?;
-        self.memory = memory;
-        self.last_points = None;
-        self.last_trihedra = None;
-        self.last_centre = None;
-        self.send_tool();
+        self.replace_memory(memory);
         let m = &self.memory;
         Ok(vec![format!(
             "memory loaded from {path}: {} MA, {} TA, {} MP, {} TP",

@@ -1,0 +1,66 @@
+//! Edits the console makes in the tables directly (a coordinate or an angle typed into a cell,
+//! a new memory): the same checks as the commands (element 00 stays as it is, the active OT point
+//! goes to the controller), answered by the line the console prints.
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+use super::Session;
+use super::report::{point_line, trihedron_line};
+use crate::control::runtime::ControllerPort;
+use crate::memory::{MemoryError, SpaceMemory, TableKind};
+
+impl<P: ControllerPort> Session<P> {
+    /// Sets point `n` of MA (`table` = Ma) or MP to `point_mm`.
+    ///
+    /// # Errors
+    /// [`MemoryError`] for element 00, a missing element or a trihedron table; nothing changes.
+    pub fn set_point(
+        &mut self,
+        table: TableKind,
+        n: usize,
+        point_mm: Vector3<f64>,
+    ) -> Result<String, MemoryError> {
+        let absolute = match table {
+            TableKind::Ma => true,
+            TableKind::Mp => false,
+            TableKind::Ta | TableKind::Tp => return Err(MemoryError::WrongTable(table)),
+        };
+        if !point_mm.iter().all(|v| v.is_finite()) {
+            return Err(MemoryError::NotFinite("a coordinate"));
+        }
+        self.memory.points_mut(absolute).modify(n, point_mm)?;
+        if !absolute && n == self.memory.active_tool {
+            self.send_tool();
+        }
+        Ok(point_line(table, n, &point_mm))
+    }
+
+    /// Sets trihedron `n` of TA (`table` = Ta) or TP to `q`.
+    ///
+    /// # Errors
+    /// [`MemoryError`] for element 00, a missing element or a point table; nothing changes.
+    pub fn set_trihedron(
+        &mut self,
+        table: TableKind,
+        n: usize,
+        q: UnitQuaternion<f64>,
+    ) -> Result<String, MemoryError> {
+        let absolute = match table {
+            TableKind::Ta => true,
+            TableKind::Tp => false,
+            TableKind::Ma | TableKind::Mp => return Err(MemoryError::WrongTable(table)),
+        };
+        self.memory.trihedra_mut(absolute).modify(n, q)?;
+        Ok(trihedron_line(table, n, &q))
+    }
+
+    /// Replaces the whole memory (New, Open, CHARGE): the remembered pairs of COINCI and the
+    /// rotation centre are forgotten, the active OT point goes to the controller.
+    pub fn replace_memory(&mut self, memory: SpaceMemory) {
+        self.memory = memory;
+        self.last_points = None;
+        self.last_trihedra = None;
+        self.last_centre = None;
+        self.send_tool();
+    }
+}
