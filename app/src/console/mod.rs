@@ -1,6 +1,8 @@
-//! The operator console: the workstation ([`workstation`]) with its panels — the 3D view
-//! (`view_ui`), the console (`console_ui`), the status (`status_ui`) — and the view's content:
-//! the link meshes ([`arm_meshes`]) and the scene filled from the arm, the memory and the
+//! The operator console: the workstation ([`workstation`]) with its panels — the menus
+//! (`menu_ui`), the 3D view (`view_ui`), the tables (`tables_ui`), the console (`console_ui`), the
+//! sticks (`sticks_ui`), the status (`status_ui`) — what they work with (completion, scripts, the
+//! stick sources, the gamepad, the pick index kept between frames), and the view's content: the
+//! link meshes ([`arm_meshes`]) and the scene filled from the arm, the memory and the
 //! coordinations ([`scene`]), which the command line also renders to PNG ([`snapshot`]).
 
 pub mod arm_meshes;
@@ -9,6 +11,8 @@ mod console_ui;
 pub mod convert;
 pub mod gamepad;
 mod menu_ui;
+mod pick_cache;
+
 pub mod scene;
 pub mod script_run;
 pub mod scripts;

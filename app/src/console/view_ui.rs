@@ -5,8 +5,9 @@
 //! puts its reference into the command line, a right click offers the obvious commands.
 
 use egui_wgpu::{CallbackResources, CallbackTrait, ScreenDescriptor};
-use teleassist_render::{PickIndex, Renderer, Scene, View, ViewTarget, wgpu};
+use teleassist_render::{Renderer, Scene, View, ViewTarget, wgpu};
 
+use super::pick_cache::PickInputs;
 use super::scene::{ViewElement, ViewInputs};
 use super::workstation::Workstation;
 use crate::interpreter::report::{attitude, mm3};
@@ -207,31 +208,36 @@ impl Workstation {
         }
     }
 
-    pub(super) fn view_ui(&mut self, ui: &mut egui::Ui, frame: &eframe::Frame) {
-        let rect = ui.available_rect_before_wrap();
-        self.view.rect = rect;
-        self.view.pixels_per_point = ui.ctx().pixels_per_point();
-        let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
-        self.camera_input(ui, &response);
-        let ppp = ui.ctx().pixels_per_point();
-        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-        // a panel's size in pixels
-        let size = (
-            (rect.width() * ppp).round().max(16.0) as u32,
-            (rect.height() * ppp).round().max(16.0) as u32,
-        );
-        let scene = self.scene_for_view(size.0 as f32 / size.1 as f32);
-        // Picking, in pixels of the view.
-        let picked = |pos: egui::Pos2| {
-            let local = (pos - rect.min) * ppp;
-            PickIndex::build(&scene, size.0, size.1)
-                .pick(local.x, local.y)
-                .and_then(|p| ViewElement::from_id(p.id))
+    /// Hover, click, double click and context menu on the view's elements, picked in pixels of
+    /// the view on an index kept while the scene stays the same.
+    fn pick_input(
+        &mut self,
+        response: &egui::Response,
+        (rect, ppp, size): (egui::Rect, f32, (u32, u32)),
+        scene: &Scene,
+    ) {
+        let hover = response.hover_pos();
+        let click = response.clicked().then(|| response.interact_pointer_pos()).flatten();
+        let (hovered, clicked) = if hover.is_some() || click.is_some() {
+            let inputs = PickInputs {
+                camera: &self.view.camera,
+                size,
+                joints: &self.snapshot.joints,
+                memory: self.session.memory(),
+                emphasis: (self.view.hovered, self.view.selected),
+            };
+            let index = self.pick_cache.index(&inputs, scene);
+            let at = |pos: egui::Pos2| {
+                let local = (pos - rect.min) * ppp;
+                index.pick(local.x, local.y).and_then(|p| ViewElement::from_id(p.id))
+            };
+            (hover.and_then(at), click.and_then(at))
+        } else {
+            (None, None)
         };
-        self.view.hovered = response.hover_pos().and_then(picked);
+        self.view.hovered = hovered;
         if response.clicked() {
-            let element = response.interact_pointer_pos().and_then(picked);
-            self.select(element);
+            self.select(clicked);
         }
         if response.double_clicked()
             && let Some(ViewElement::Point(t, n) | ViewElement::Trihedron(t, n)) =
@@ -252,8 +258,32 @@ impl Workstation {
                 self.view.context = None;
             }
         }
+    }
+
+    pub(super) fn view_ui(&mut self, ui: &mut egui::Ui, frame: &eframe::Frame) {
+        let rect = ui.available_rect_before_wrap();
+        self.view.rect = rect;
+        self.view.pixels_per_point = ui.ctx().pixels_per_point();
+        let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+        self.camera_input(ui, &response);
+        let ppp = ui.ctx().pixels_per_point();
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        // a panel's size in pixels
+        let size = (
+            (rect.width() * ppp).round().max(16.0) as u32,
+            (rect.height() * ppp).round().max(16.0) as u32,
+        );
+        let scene = self.scene_for_view(size.0 as f32 / size.1 as f32);
+        self.pick_input(&response, (rect, ppp, size), &scene);
         let Some(render_state) = frame.wgpu_render_state() else {
-            ui.put(rect, egui::Label::new("The 3D view needs the wgpu renderer."));
+            // Painted, not a widget: the view stays the one under the pointer.
+            ui.painter().text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "The 3D view needs the wgpu renderer.",
+                egui::TextStyle::Body.resolve(ui.style()),
+                ui.visuals().text_color(),
+            );
             return;
         };
         let device = &render_state.device;

@@ -15,6 +15,7 @@ use teleassist_render::{Camera, Mesh, View};
 use super::arm_meshes::rv80_meshes;
 use super::console_ui::ConsoleState;
 use super::menu_ui::PendingDialog;
+use super::pick_cache::PickCache;
 use super::scene::ViewElement;
 use super::script_run::{ScriptRun, ScriptStep};
 use super::scripts::demo_memory;
@@ -71,6 +72,7 @@ pub struct Workstation {
     /// The file the memory was last opened from or saved to.
     pub(super) file: Option<PathBuf>,
     pub(super) dialog: Option<PendingDialog>,
+    pub(super) pick_cache: PickCache,
 }
 
 /// Why the workstation could not start.
@@ -135,6 +137,7 @@ impl Workstation {
             script: None,
             file: None,
             dialog: None,
+            pick_cache: PickCache::default(),
         })
     }
 
@@ -282,6 +285,12 @@ impl Workstation {
     #[must_use]
     pub fn command_line(&self) -> &str {
         self.console.input()
+    }
+
+    /// The element under the mouse in the view.
+    #[must_use]
+    pub fn hovered(&self) -> Option<ViewElement> {
+        self.view.hovered
     }
 
     /// The element selected in the view.

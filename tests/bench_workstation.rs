@@ -1,0 +1,59 @@
+//! The workstation's UI frame on the CPU, with 10 000 points in memory: egui's layout of every
+//! panel (the tables draw only their visible rows), the view's scene built from the arm and the
+//! memory, and, with the pointer over the view, the pick index and a pick. The harness has no
+//! GPU renderer, so the software rasteriser is left out; the renderer's own CPU work (the frame
+//! geometry) is measured in `app/benches/view.rs`.
+#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)] // a benchmark
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use egui_kittest::Harness;
+use teleassist::console::workstation::Workstation;
+use teleassist::memory::SpaceMemory;
+
+fn many_points() -> SpaceMemory {
+    let model = teleassist_tests::rv80();
+    let mut memory = SpaceMemory::new(model.gripper_centre_in_ra * 1e3);
+    for i in 0..9_999 {
+        let (a, r) = (f64::from(i) * 0.137, 600.0 + f64::from(i % 50) * 22.0);
+        let p = nalgebra::Vector3::new(r * a.cos(), r * a.sin(), 100.0 + f64::from(i % 37) * 45.0);
+        memory.ma.add(p).unwrap();
+    }
+    memory
+}
+
+fn ui_frame(c: &mut Criterion) {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_eframe(|_| Workstation::new(many_points()).unwrap());
+    h.step();
+    h.step();
+    assert_eq!(h.state().memory().ma.len(), 10_000);
+    let mut group = c.benchmark_group("workstation UI frame, 10 000 points");
+    group.bench_function("idle", |b| b.iter(|| h.step()));
+    // Over the arm's upper arm in the default view, so that the pick finds something.
+    let over_view = egui::pos2(640.0, 200.0);
+    h.hover_at(over_view);
+    h.step();
+    h.step();
+    let at = h.state().screen_position((teleassist::memory::TableKind::Ma, 0));
+    assert!(h.state().hovered().is_some(), "the pointer is over an element ({at:?} is MA00)");
+    group.bench_function("pointer over the view, arm still (pick on the kept index)", |b| {
+        b.iter(|| {
+            h.hover_at(over_view);
+            h.step();
+        });
+    });
+    // The arm moving (a joint move under way): the index is built anew every frame.
+    h.state_mut().execute("ARTIC 160 0 0 0 90 0 V 5");
+    group.bench_function("pointer over the view, arm moving (index rebuilt, pick)", |b| {
+        b.iter(|| {
+            h.hover_at(over_view);
+            h.step();
+        });
+    });
+    h.state_mut().stop();
+    group.finish();
+}
+
+criterion_group!(benches, ui_frame);
+criterion_main!(benches);
