@@ -1,5 +1,8 @@
-//! Shared helpers of the integration tests: the shipped arm, a simulated controller, geometry.
+//! Shared helpers of the integration tests: the shipped arm, a simulated controller, geometry;
+//! and building and serving the browser version ([`web_build`]), for the tests and `cargo web`.
 #![allow(clippy::missing_panics_doc, clippy::expect_used)] // test helpers: a failure is a test failure
+
+pub mod web_build;
 
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 use teleassist::control::execution::{

@@ -264,8 +264,11 @@ fn a_controller_fault_shows_in_the_status_panel_and_the_ui_stays_alive() {
         )
         .unwrap();
         let thread = ControllerThread::spawn(controller, Clock::RealTime, 0).unwrap();
-        Workstation::with_controller(SpaceMemory::new(model.gripper_centre_in_ra * 1e3), thread)
-            .unwrap()
+        Workstation::with_controller(
+            SpaceMemory::new(model.gripper_centre_in_ra * 1e3),
+            Box::new(thread),
+        )
+        .unwrap()
     });
     let end = Instant::now() + Duration::from_secs(5);
     while h.state().snapshot().fault.is_none() && Instant::now() < end {

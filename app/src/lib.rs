@@ -1,6 +1,8 @@
 //! teleassist: assisted teleoperation of a six-axis manipulator, after Llibre & Chrétien (CERT,
 //! 1981). The arm model and its kinematics ([`robot`]), the paper's three control levels
-//! ([`control`]) and the command line ([`cli`]).
+//! ([`control`]), the memory of space ([`memory`]), the interpreter ([`interpreter`]), the
+//! workstation ([`console`]), the command line ([`cli`]) and, built for wasm32, the browser's
+//! entry points (`web`).
 
 pub mod cli;
 pub mod console;
@@ -8,3 +10,5 @@ pub mod control;
 pub mod interpreter;
 pub mod memory;
 pub mod robot;
+#[cfg(target_arch = "wasm32")]
+pub mod web;

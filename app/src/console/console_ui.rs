@@ -16,7 +16,7 @@ struct Line {
 }
 
 /// The console's text and history.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub struct ConsoleState {
     lines: Vec<Line>,
     input: String,
@@ -24,6 +24,24 @@ pub struct ConsoleState {
     recalled: Option<usize>,
     /// Put the cursor at the end of the line in the next frame.
     cursor_to_end: bool,
+    /// Where the command line was drawn.
+    pub line_rect: egui::Rect,
+    /// Whether it had the keyboard.
+    pub line_focused: bool,
+}
+
+impl Default for ConsoleState {
+    fn default() -> Self {
+        Self {
+            lines: Vec::new(),
+            input: String::new(),
+            history: Vec::new(),
+            recalled: None,
+            cursor_to_end: false,
+            line_rect: egui::Rect::NOTHING,
+            line_focused: false,
+        }
+    }
 }
 
 /// How many lines the console keeps.
@@ -171,6 +189,8 @@ impl Workstation {
                 .hint_text(hint)
                 .desired_width(f32::INFINITY);
             let response = ui.add(edit);
+            self.console.line_rect = response.rect;
+            self.console.line_focused = response.has_focus();
             if response.has_focus() {
                 if ui.input(|i| i.key_pressed(egui::Key::ArrowUp)) {
                     self.console.recall(true);

@@ -1,9 +1,12 @@
-//! The menu bar: File (New, New demo memory, Open…, Save, Save as…), Scripts (the shipped
-//! scripts, a script file…), View (the standard views, fit). Open and Save go through the
-//! interpreter's CHARGE and SAUVE, so the console says what was done and a damaged file changes
-//! nothing. The native file dialogs run on their own thread: the UI never waits for them.
+//! The menu bar: File (New, New demo memory, Open…, Save, Save as…; in the browser Download and
+//! Upload instead), Scripts (the shipped scripts, a script file…), View (the standard views,
+//! fit). On the desktop Open and Save go through the interpreter's CHARGE and SAUVE, so the
+//! console says what was done and a damaged file changes nothing; the native file dialogs run on
+//! their own thread (in the browser, the file picker is awaited in a task): the UI never waits.
 
+#[cfg(not(target_arch = "wasm32"))]
 use std::path::PathBuf;
+
 use std::sync::mpsc;
 
 use teleassist_render::View;
@@ -18,19 +21,31 @@ use crate::memory::SpaceMemory;
 pub enum DialogPurpose {
     /// Load a memory.
     Open,
-    /// Save the memory.
+    /// Save the memory (the browser downloads instead).
+    #[cfg(not(target_arch = "wasm32"))]
     SaveAs,
     /// Run a script file.
     Script,
 }
 
+/// What a file dialog answered.
+pub enum DialogAnswer {
+    /// A path on this machine (the desktop).
+    #[cfg(not(target_arch = "wasm32"))]
+    Path(PathBuf),
+    /// A file's name and text, uploaded (the browser).
+    #[cfg(target_arch = "wasm32")]
+    Text(String, String),
+}
+
 /// A file dialog under way on its thread.
 pub struct PendingDialog {
     purpose: DialogPurpose,
-    answer: mpsc::Receiver<Option<PathBuf>>,
+    answer: mpsc::Receiver<Option<DialogAnswer>>,
 }
 
 /// Opens a native file dialog on its own thread.
+#[cfg(not(target_arch = "wasm32"))]
 fn ask(purpose: DialogPurpose, current: Option<&PathBuf>) -> PendingDialog {
     let (tx, rx) = mpsc::channel();
     let start = current.and_then(|p| p.parent().map(PathBuf::from));
@@ -47,7 +62,28 @@ fn ask(purpose: DialogPurpose, current: Option<&PathBuf>) -> PendingDialog {
                 .save_file(),
             DialogPurpose::Script => dialog.add_filter("command script", &["txt"]).pick_file(),
         };
-        let _ = tx.send(path);
+        let _ = tx.send(path.map(DialogAnswer::Path));
+    });
+    PendingDialog { purpose, answer: rx }
+}
+
+/// Opens the browser's file picker; the answer is the file's text.
+#[cfg(target_arch = "wasm32")]
+fn upload(purpose: DialogPurpose) -> PendingDialog {
+    let (tx, rx) = mpsc::channel();
+    wasm_bindgen_futures::spawn_local(async move {
+        let (what, ext) = match purpose {
+            DialogPurpose::Script => ("command script", "txt"),
+            DialogPurpose::Open => ("memory of space", "json"),
+        };
+        let answer = match rfd::AsyncFileDialog::new().add_filter(what, &[ext]).pick_file().await {
+            Some(file) => {
+                let text = String::from_utf8_lossy(&file.read().await).into_owned();
+                Some(DialogAnswer::Text(file.file_name(), text))
+            }
+            None => None,
+        };
+        let _ = tx.send(answer);
     });
     PendingDialog { purpose, answer: rx }
 }
@@ -72,22 +108,7 @@ impl Workstation {
                         Err(e) => self.console.say(format!("demo memory: {e}"), true),
                     }
                 }
-                if ui.button("Open…").clicked() {
-                    self.dialog = Some(ask(DialogPurpose::Open, self.file.as_ref()));
-                }
-                let save = match &self.file {
-                    Some(p) => format!("Save ({})", p.display()),
-                    None => "Save".to_owned(),
-                };
-                if ui.button(save).clicked() {
-                    match self.file.clone() {
-                        Some(path) => self.execute(&format!("SAUVE {}", path.display())),
-                        None => self.dialog = Some(ask(DialogPurpose::SaveAs, None)),
-                    }
-                }
-                if ui.button("Save as…").clicked() {
-                    self.dialog = Some(ask(DialogPurpose::SaveAs, self.file.as_ref()));
-                }
+                self.file_items(ui);
             });
             ui.menu_button("Scripts", |ui| {
                 for script in &SCRIPTS {
@@ -97,7 +118,14 @@ impl Workstation {
                 }
                 ui.separator();
                 if ui.button("Script file…").clicked() {
-                    self.dialog = Some(ask(DialogPurpose::Script, None));
+                    #[cfg(not(target_arch = "wasm32"))]
+                    {
+                        self.dialog = Some(ask(DialogPurpose::Script, None));
+                    }
+                    #[cfg(target_arch = "wasm32")]
+                    {
+                        self.dialog = Some(upload(DialogPurpose::Script));
+                    }
                 }
             });
             ui.menu_button("View", |ui| {
@@ -127,6 +155,44 @@ impl Workstation {
         });
     }
 
+    /// Open and Save on the desktop.
+    #[cfg(not(target_arch = "wasm32"))]
+    fn file_items(&mut self, ui: &mut egui::Ui) {
+        if ui.button("Open…").clicked() {
+            self.dialog = Some(ask(DialogPurpose::Open, self.file.as_ref()));
+        }
+        let save = match &self.file {
+            Some(p) => format!("Save ({})", p.display()),
+            None => "Save".to_owned(),
+        };
+        if ui.button(save).clicked() {
+            match self.file.clone() {
+                Some(path) => self.execute(&format!("SAUVE {}", path.display())),
+                None => self.dialog = Some(ask(DialogPurpose::SaveAs, None)),
+            }
+        }
+        if ui.button("Save as…").clicked() {
+            self.dialog = Some(ask(DialogPurpose::SaveAs, self.file.as_ref()));
+        }
+    }
+
+    /// Download and Upload in the browser: the same file format as the desktop's.
+    #[cfg(target_arch = "wasm32")]
+    fn file_items(&mut self, ui: &mut egui::Ui) {
+        if ui.button("Download memory").on_hover_text("as teleassist-memory.json").clicked() {
+            let text = crate::memory::file::to_json(self.session.memory());
+            match super::web_files::download("teleassist-memory.json", &text) {
+                Ok(()) => {
+                    self.console.say("memory downloaded as teleassist-memory.json".into(), false);
+                }
+                Err(e) => self.console.say(format!("download: {e}"), true),
+            }
+        }
+        if ui.button("Upload memory…").clicked() {
+            self.dialog = Some(upload(DialogPurpose::Open));
+        }
+    }
+
     fn new_memory(&mut self, memory: SpaceMemory, what: &str) {
         self.session.replace_memory(memory);
         self.file = None;
@@ -145,7 +211,23 @@ impl Workstation {
         };
         let purpose = pending.purpose;
         self.dialog = None;
-        let Some(path) = answer else { return };
+        match answer {
+            None => {}
+            #[cfg(not(target_arch = "wasm32"))]
+            Some(DialogAnswer::Path(path)) => self.answer_path(purpose, path),
+            #[cfg(target_arch = "wasm32")]
+            Some(DialogAnswer::Text(name, text)) => match purpose {
+                DialogPurpose::Script => self.start_script(ScriptRun::new(&name, &text)),
+                DialogPurpose::Open => match crate::memory::file::from_json(&text, None) {
+                    Ok(memory) => self.new_memory(memory, &format!("uploaded {name}")),
+                    Err(e) => self.console.say(format!("{name}: {e}"), true),
+                },
+            },
+        }
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    fn answer_path(&mut self, purpose: DialogPurpose, path: PathBuf) {
         match purpose {
             DialogPurpose::Open => {
                 self.execute(&format!("CHARGE {}", path.display()));

@@ -22,4 +22,7 @@ pub mod stick_inputs;
 mod sticks_ui;
 mod tables_ui;
 mod view_ui;
+#[cfg(target_arch = "wasm32")]
+mod web_files;
+
 pub mod workstation;

@@ -4,7 +4,9 @@
 //! the script and says where; STOP ends it too. The UI never blocks: the runner advances a
 //! little each frame.
 
-use std::time::{Duration, Instant};
+use std::time::Duration;
+
+use web_time::Instant;
 
 use crate::control::runtime::MotionState;
 use crate::control::sticks::STICKS;

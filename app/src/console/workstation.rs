@@ -7,7 +7,8 @@
 use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::time::Instant;
+
+use web_time::Instant;
 
 use nalgebra::Point3;
 use teleassist_render::{Camera, Mesh, View};
@@ -59,7 +60,7 @@ pub struct ViewState {
 
 /// The workstation.
 pub struct Workstation {
-    pub(super) session: Session<ControllerThread>,
+    pub(super) session: Session<Box<dyn ControllerPort>>,
     pub(super) model: ArmModel,
     pub(super) meshes: [Arc<Mesh>; 7],
     pub(super) view: ViewState,
@@ -87,31 +88,26 @@ pub enum StartError {
 }
 
 impl Workstation {
-    /// A workstation with `memory`, its controller running in real time.
+    /// A workstation with `memory`, its controller (the simulated arm) in a real-time thread.
     ///
     /// # Errors
     /// [`StartError`] when the robot data or the controller cannot be had.
     pub fn new(memory: SpaceMemory) -> Result<Self, StartError> {
-        let model = ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))?;
-        let arm = SimulatedArm::new(&model, model.home);
-        let controller = Controller::new(model.clone(), ControllerConfig::default(), arm)
-            .map_err(|e| StartError::Controller(e.to_string()))?;
-        let thread = ControllerThread::spawn(controller, Clock::RealTime, 0)
-            .map_err(|e| StartError::Controller(e.to_string()))?;
-        Self::with_controller(memory, thread)
+        Self::with_controller(memory, simulated_arm_thread()?)
     }
 
-    /// A workstation with `memory` over a controller already running (another arm's driver).
+    /// A workstation with `memory` over a controller already running: a thread (another arm's
+    /// driver), or the browser's Web Worker.
     ///
     /// # Errors
     /// [`StartError::Robot`] when the robot data or meshes cannot be had.
     pub fn with_controller(
         memory: SpaceMemory,
-        thread: ControllerThread,
+        port: Box<dyn ControllerPort>,
     ) -> Result<Self, StartError> {
         let model = ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))?;
         let meshes = rv80_meshes().map_err(|e| StartError::Robot(e.to_string()))?;
-        let mut session = Session::new(model.clone(), memory, thread, Waiting::Console);
+        let mut session = Session::new(model.clone(), memory, port, Waiting::Console);
         let snapshot = session.port().latest();
         let mut camera = Camera::default();
         camera.set_view(View::Iso);
@@ -141,11 +137,24 @@ impl Workstation {
         })
     }
 
-    /// The workstation as eframe starts it: the memory from the last run, else the one at start.
+    /// The workstation as eframe starts it on the desktop, the simulated arm in a real-time
+    /// thread: see [`Workstation::open`].
     ///
     /// # Errors
     /// As [`Workstation::new`].
     pub fn from_creation(cc: &eframe::CreationContext<'_>) -> Result<Self, StartError> {
+        Self::open(cc, simulated_arm_thread()?)
+    }
+
+    /// The workstation as eframe starts it, over `port`: the memory of the last run, else the
+    /// demonstration cell; the gamepad mapping of the last run.
+    ///
+    /// # Errors
+    /// [`StartError::Robot`] when the robot data or meshes cannot be had.
+    pub fn open(
+        cc: &eframe::CreationContext<'_>,
+        port: Box<dyn ControllerPort>,
+    ) -> Result<Self, StartError> {
         let model = ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))?;
         let stored = cc.storage.and_then(|s| s.get_string(MEMORY_KEY));
         let (memory, origin) = match stored.as_deref().map(|text| file::from_json(text, None)) {
@@ -164,7 +173,7 @@ impl Workstation {
                 ),
             },
         };
-        let mut w = Self::new(memory)?;
+        let mut w = Self::with_controller(memory, port)?;
         if let Some(mapping) = cc
             .storage
             .and_then(|s| s.get_string(MAPPING_KEY))
@@ -172,9 +181,15 @@ impl Workstation {
         {
             w.sticks.mapping = mapping;
         }
+        let runs = if cfg!(target_arch = "wasm32") {
+            "in a Web Worker"
+        } else {
+            "in real time in its thread"
+        };
         w.console.say(
-            "teleassist: RV80 (proxy geometry), controller running in real time. HELP lists the commands."
-                .to_owned(),
+            format!(
+                "teleassist: RV80 (proxy geometry), the controller running {runs}. HELP lists the commands."
+            ),
             false,
         );
         w.console.say(format!("memory of space: {origin}"), false);
@@ -281,6 +296,18 @@ impl Workstation {
         self.console.underlined().collect()
     }
 
+    /// Where the command line was drawn in the last frame, points.
+    #[must_use]
+    pub fn command_line_rect(&self) -> egui::Rect {
+        self.console.line_rect
+    }
+
+    /// Whether the command line has the keyboard.
+    #[must_use]
+    pub fn command_line_focused(&self) -> bool {
+        self.console.line_focused
+    }
+
     /// The command line as typed so far.
     #[must_use]
     pub fn command_line(&self) -> &str {
@@ -329,6 +356,17 @@ impl Workstation {
     }
 }
 
+/// The simulated arm's controller in a real-time thread.
+fn simulated_arm_thread() -> Result<Box<dyn ControllerPort>, StartError> {
+    let model = ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))?;
+    let arm = SimulatedArm::new(&model, model.home);
+    let controller = Controller::new(model, ControllerConfig::default(), arm)
+        .map_err(|e| StartError::Controller(e.to_string()))?;
+    let thread = ControllerThread::spawn(controller, Clock::RealTime, 0)
+        .map_err(|e| StartError::Controller(e.to_string()))?;
+    Ok(Box::new(thread))
+}
+
 impl eframe::App for Workstation {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.poll();
@@ -352,8 +390,20 @@ impl eframe::App for Workstation {
             .show(ui, |ui| self.tables_ui(ui));
         egui::CentralPanel::default().show(ui, |ui| self.view_ui(ui, frame));
         self.send_sticks(ui.ctx());
+        #[cfg(target_arch = "wasm32")]
+        crate::web::publish(self, self.view.texture.is_some());
         // The arm moves on its own: keep the frames coming.
         ui.ctx().request_repaint_after(std::time::Duration::from_millis(30));
+    }
+
+    /// The browser keeps the memory in its local storage: save it often there, since a closing
+    /// tab gives no time to.
+    fn auto_save_interval(&self) -> std::time::Duration {
+        if cfg!(target_arch = "wasm32") {
+            std::time::Duration::from_secs(1)
+        } else {
+            std::time::Duration::from_secs(30)
+        }
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {

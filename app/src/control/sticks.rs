@@ -9,7 +9,7 @@ pub const STICKS: usize = 4;
 pub const RELEASE_AFTER_SECS: f64 = 0.2;
 
 /// The deflection of one stick, each axis in −1…1.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct StickSample {
     /// x, y, z, each in −1…1.
     pub axes: [f64; 3],

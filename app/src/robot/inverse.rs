@@ -21,8 +21,19 @@ const AXIS_TOLERANCE: f64 = 1e-9;
 /// Two solutions closer than this (radians, every joint) are the same solution.
 const SAME_SOLUTION: f64 = 1e-9;
 
+/// Why the closed-form solver does not apply to an arm.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Error, serde::Serialize, serde::Deserialize)]
+pub enum UnsupportedAxes {
+    /// Axes 2 and 3 are not parallel.
+    #[error("axes 2 and 3 are not parallel")]
+    NotParallel,
+    /// Axes 1 and 2 are not perpendicular.
+    #[error("axes 1 and 2 are not perpendicular")]
+    NotPerpendicular,
+}
+
 /// Why a pose has no inverse-kinematics solution within the joint limits.
-#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[derive(Debug, Clone, Copy, PartialEq, Error, serde::Serialize, serde::Deserialize)]
 pub enum IkError {
     /// The wrist point cannot be reached by the first three joints whatever their limits.
     #[error("out of reach by {by_mm:.1} mm")]
@@ -46,7 +57,7 @@ pub enum IkError {
     },
     /// The arm is not of the class the closed form covers.
     #[error("closed-form IK needs axes 2 and 3 parallel and perpendicular to axis 1 ({0})")]
-    Unsupported(&'static str),
+    Unsupported(UnsupportedAxes),
 }
 
 /// One inverse-kinematics solution.
@@ -123,10 +134,10 @@ impl IkSolver {
         let omega: [Unit<Vector3<f64>>; 6] =
             std::array::from_fn(|i| Unit::new_normalize(zero.joint_axis(i)));
         if omega[1].cross(&omega[2]).norm() > AXIS_TOLERANCE {
-            return Err(IkError::Unsupported("axes 2 and 3 are not parallel"));
+            return Err(IkError::Unsupported(UnsupportedAxes::NotParallel));
         }
         if omega[0].dot(&omega[1]).abs() > AXIS_TOLERANCE {
-            return Err(IkError::Unsupported("axes 1 and 2 are not perpendicular"));
+            return Err(IkError::Unsupported(UnsupportedAxes::NotPerpendicular));
         }
         let origin: [Point3<f64>; 3] = std::array::from_fn(|i| zero.joint_origin(i));
         let p0 = zero.wrist();

@@ -10,7 +10,7 @@ use nalgebra::Vector3;
 use super::ArmPose;
 
 /// Which singular family.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Singularity {
     /// P on axis 1.
@@ -34,7 +34,7 @@ impl Singularity {
 }
 
 /// Distances to the three singular families, and the nearest one within its warning threshold.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SingularityReport {
     /// Distance of P from axis 1, mm.
     pub shoulder_mm: f64,

@@ -23,7 +23,7 @@ pub struct JointCommand {
 }
 
 /// A failure of the hardware link or of a drive.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Error)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Error, serde::Serialize, serde::Deserialize)]
 pub enum HardwareError {
     /// A joint ran into its mechanical stop.
     #[error("joint {joint} hit its mechanical stop")]

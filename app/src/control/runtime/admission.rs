@@ -3,7 +3,7 @@
 //! the joint limits (out of reach by how much, or which joint blocks), joint targets outside their
 //! limits.
 
-use super::{Motion, Refusal};
+use super::{InvalidPart, Motion, Refusal};
 use crate::robot::{ArmModel, IkSolver};
 
 /// Checks a motion before it starts.
@@ -15,7 +15,7 @@ pub fn admit(model: &ArmModel, ik: Option<&IkSolver>, motion: &Motion) -> Result
                 && goal.point_in_ra.iter().all(|v| v.is_finite())
                 && goal.rotation.coords.iter().all(|v| v.is_finite());
             if !finite {
-                return Err(Refusal::Invalid("target"));
+                return Err(Refusal::Invalid(InvalidPart::Target));
             }
             if let Some(ik) = ik {
                 let ra = ArmModel::ra_for_point(&goal.target, &goal.rotation, &goal.point_in_ra);
@@ -34,12 +34,12 @@ pub fn admit(model: &ArmModel, ik: Option<&IkSolver>, motion: &Motion) -> Result
                 && g.full_speed_m_s >= 0.0
                 && g.full_turn_rad_s.is_finite()
                 && g.full_turn_rad_s >= 0.0;
-            if ok { Ok(()) } else { Err(Refusal::Invalid("stick coordination")) }
+            if ok { Ok(()) } else { Err(Refusal::Invalid(InvalidPart::StickCoordination)) }
         }
         Motion::Joints(goal) => {
             check_speed(goal.speed_fraction)?;
             if !goal.q.iter().all(|v| v.is_finite()) {
-                return Err(Refusal::Invalid("joint target"));
+                return Err(Refusal::Invalid(InvalidPart::JointTarget));
             }
             match model.joint_outside_limits(&goal.q) {
                 None => Ok(()),
@@ -58,6 +58,6 @@ fn check_speed(fraction: f64) -> Result<(), Refusal> {
     if fraction.is_finite() && fraction > 0.0 && fraction <= 1.0 {
         Ok(())
     } else {
-        Err(Refusal::Invalid("speed (must be 1–100 %)"))
+        Err(Refusal::Invalid(InvalidPart::Speed))
     }
 }

@@ -11,7 +11,7 @@ pub use crate::control::strategy::Motion;
 use crate::robot::{IkError, Joints, Singularity, SingularityReport};
 
 /// A request to the controller.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 // Copy, through a channel of preallocated slots: see `Motion`.
 #[allow(clippy::large_enum_variant)]
 pub enum Request {
@@ -48,7 +48,7 @@ pub enum Request {
 }
 
 /// Which kind of motion is active.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum MotionKind {
     /// None: the arm holds still.
     #[default]
@@ -62,7 +62,7 @@ pub enum MotionKind {
 }
 
 /// The state of the last motion asked for.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub enum MotionState {
     /// No motion was asked for yet.
     #[default]
@@ -80,7 +80,7 @@ pub enum MotionState {
 }
 
 /// Why a motion was refused.
-#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[derive(Debug, Clone, Copy, PartialEq, Error, serde::Serialize, serde::Deserialize)]
 pub enum Refusal {
     /// The goal pose has no solution within the joint limits.
     #[error("unreachable: {0}")]
@@ -101,14 +101,31 @@ pub enum Refusal {
     },
     /// A number of the request is not finite, or a speed is outside (0, 100] %.
     #[error("invalid {0}")]
-    Invalid(&'static str),
+    Invalid(InvalidPart),
     /// The controller is in fault; reset it first.
     #[error("the controller is in fault")]
     Faulted,
 }
 
+/// The part of a request that was not valid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Error, serde::Serialize, serde::Deserialize)]
+pub enum InvalidPart {
+    /// The goal of a coincidence.
+    #[error("target")]
+    Target,
+    /// A stick coordination's directions or ranges.
+    #[error("stick coordination")]
+    StickCoordination,
+    /// A joint move's target.
+    #[error("joint target")]
+    JointTarget,
+    /// The speed.
+    #[error("speed (must be 1–100 %)")]
+    Speed,
+}
+
 /// Why a motion stopped short of its goal.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Error)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Error, serde::Serialize, serde::Deserialize)]
 pub enum BlockReason {
     /// A joint reached its limit.
     #[error("blocked at the limit of joint {0}")]
@@ -122,7 +139,7 @@ pub enum BlockReason {
 }
 
 /// A condition that stops the arm until it is reset.
-#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[derive(Debug, Clone, Copy, PartialEq, Error, serde::Serialize, serde::Deserialize)]
 pub enum Fault {
     /// The arm is not where the reference is.
     #[error("following error of {error_deg:.2}° on joint {joint}")]
@@ -144,7 +161,7 @@ pub enum Fault {
 }
 
 /// Something that happened in the controller, in order.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Event {
     /// A motion started.
     Started(u64),
@@ -161,7 +178,7 @@ pub enum Event {
 }
 
 /// The controller's state, as published after every execution tick.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Snapshot {
     /// Execution ticks since start.
     pub tick: u64,

@@ -1,8 +1,9 @@
 //! The runtime: the three levels stepped together by [`Controller`], behind one message interface
 //! ([`ControllerPort`]: requests in, state snapshots and events out), run either in a named worker
 //! thread on a fixed-rate real-time loop ([`ControllerThread`]) or in simulated time, as fast as
-//! possible, in the caller's thread ([`SteppedController`]). Both run the same `tick`, so identical
-//! inputs give identical trajectories.
+//! possible, in the caller's thread ([`SteppedController`]), or in the browser in a dedicated Web
+//! Worker (`web_worker`, reached from the page through `WorkerPort`, with the messages of
+//! [`web_messages`]). All run the same `tick`, so identical inputs give identical trajectories.
 
 mod admission;
 mod config;
@@ -11,15 +12,22 @@ mod messages;
 mod port;
 mod stepped;
 mod timing;
+pub mod web_messages;
+#[cfg(target_arch = "wasm32")]
+mod web_port;
+#[cfg(target_arch = "wasm32")]
+pub mod web_worker;
 mod worker;
 
 pub use config::{ConfigError, ControllerConfig};
 pub use controller::Controller;
 pub use messages::{
-    BlockReason, Event, Fault, Motion, MotionKind, MotionState, Refusal, Request, Snapshot,
-    TraceSample,
+    BlockReason, Event, Fault, InvalidPart, Motion, MotionKind, MotionState, Refusal, Request,
+    Snapshot, TraceSample,
 };
 pub use port::{ControllerPort, PortError};
 pub use stepped::SteppedController;
 pub use timing::TimingStats;
+#[cfg(target_arch = "wasm32")]
+pub use web_port::{WorkerPort, WorkerWatch};
 pub use worker::{Clock, ControllerThread};

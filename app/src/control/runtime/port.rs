@@ -31,3 +31,19 @@ pub trait ControllerPort {
     /// The next event, if any; never blocks.
     fn poll_event(&mut self) -> Option<Event>;
 }
+
+/// The console holds its controller as a boxed port: a thread on the desktop, a Web Worker in
+/// the browser.
+impl ControllerPort for Box<dyn ControllerPort> {
+    fn send(&mut self, request: Request) -> Result<(), PortError> {
+        (**self).send(request)
+    }
+
+    fn latest(&mut self) -> Snapshot {
+        (**self).latest()
+    }
+
+    fn poll_event(&mut self) -> Option<Event> {
+        (**self).poll_event()
+    }
+}

@@ -3,7 +3,7 @@
 use std::time::Duration;
 
 /// Timing of the controller loop since start.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct TimingStats {
     /// Ticks measured.
     pub ticks: u64,

@@ -8,7 +8,7 @@ use crate::control::coordination::Twist;
 use crate::robot::ArmPose;
 
 /// Where the coincidence should bring the end effector.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CoincideGoal {
     /// The guided point of the end effector (an OT point), in R_A, metres.
     pub point_in_ra: Vector3<f64>,

@@ -11,7 +11,7 @@ use crate::control::sticks::STICKS;
 use crate::robot::{ArmModel, ArmPose, Joints};
 
 /// An automatic motion.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 // Motions are Copy and cross a channel of preallocated slots: boxing the large variant would
 // allocate on every request.
 #[allow(clippy::large_enum_variant)]
@@ -25,7 +25,7 @@ pub enum Motion {
 }
 
 /// When an automatic motion is done, and the gain of its proportional law.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Tolerances {
     /// Gain k of the proportional laws, 1/s.
     pub gain_per_s: f64,

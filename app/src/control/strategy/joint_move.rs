@@ -5,7 +5,7 @@
 use crate::robot::Joints;
 
 /// Where the joint move goes.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct JointGoal {
     /// Target joint angles, radians.
     pub q: Joints,

@@ -17,7 +17,7 @@ use crate::control::sticks::STICKS;
 use crate::robot::ArmPose;
 
 /// Which stick axis drives a degree of freedom.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct StickInput {
     /// Stick, 0-based.
     pub stick: usize,
@@ -26,7 +26,7 @@ pub struct StickInput {
 }
 
 /// How a stick's deflection maps to motion.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum DofMode {
     /// Deflection → speed along (or about) the direction.
     Velocity,
@@ -41,7 +41,7 @@ pub enum DofMode {
 }
 
 /// One degree of freedom: a direction (of translation, or an axis of rotation) and its stick.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Dof {
     /// Unit direction: in R0, or in R_A when `tool_frame`.
     pub direction: Vector3<f64>,
@@ -56,7 +56,7 @@ pub struct Dof {
 }
 
 /// The stick coordinations in force.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StickGuidance {
     /// The position group (up to three).
     pub translation: [Option<Dof>; 3],

@@ -1,0 +1,192 @@
+//! The page's side of the controller in a Web Worker: requests are posted to the worker as JSON,
+//! its state and events come back by message and wait here until the console asks. If the worker
+//! dies (an error, a trap in its wasm), the port says so: the snapshot carries
+//! [`Fault::WorkerGone`] and the arm, which lived in the worker, is stopped with it. A worker
+//! that stops answering for 2 s (terminated, or stuck) counts as dead too.
+
+use std::cell::RefCell;
+use std::collections::VecDeque;
+use std::rc::Rc;
+
+use wasm_bindgen::JsCast;
+use wasm_bindgen::closure::Closure;
+
+use super::web_messages::{self, FromWorker};
+use super::{ControllerPort, Event, Fault, PortError, Request, Snapshot};
+
+/// What the worker told the page.
+struct Inbox {
+    latest: Snapshot,
+    events: VecDeque<Event>,
+    scope: Option<String>,
+    dead: Option<String>,
+    /// When the last message came, ms on the page's clock.
+    heard_ms: f64,
+}
+
+/// A worker silent for longer than this is dead, ms (it reports every 5 ms).
+const SILENCE_MS: f64 = 2000.0;
+
+fn now_ms() -> f64 {
+    web_sys::window().and_then(|w| w.performance()).map_or(0.0, |p| p.now())
+}
+
+impl Inbox {
+    fn die(&mut self, why: String) {
+        if self.dead.is_none() {
+            self.dead = Some(why);
+            self.latest.fault = Some(Fault::WorkerGone);
+            self.events.push_back(Event::Faulted(Fault::WorkerGone));
+        }
+    }
+}
+
+/// The controller in a Web Worker, as the console sees it.
+pub struct WorkerPort {
+    worker: web_sys::Worker,
+    /// Requests sent before the worker said hello (it would not have heard them).
+    waiting: Vec<String>,
+    inbox: Rc<RefCell<Inbox>>,
+    _on_message: Closure<dyn FnMut(web_sys::MessageEvent)>,
+    _on_error: Closure<dyn FnMut(web_sys::Event)>,
+}
+
+impl WorkerPort {
+    /// Starts the module worker at `url` (it calls `worker_main`); `initial` stands for its state
+    /// until the first message.
+    ///
+    /// # Errors
+    /// The browser's error when the worker cannot be created.
+    pub fn start(url: &str, initial: Snapshot) -> Result<Self, wasm_bindgen::JsValue> {
+        let options = web_sys::WorkerOptions::new();
+        options.set_type(web_sys::WorkerType::Module);
+        options.set_name("teleassist-controller");
+        let worker = web_sys::Worker::new_with_options(url, &options)?;
+        let inbox = Rc::new(RefCell::new(Inbox {
+            latest: initial,
+            events: VecDeque::new(),
+            scope: None,
+            dead: None,
+            heard_ms: now_ms(),
+        }));
+        let on_message = {
+            let inbox = Rc::clone(&inbox);
+            Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |e: web_sys::MessageEvent| {
+                let Some(text) = e.data().as_string() else { return };
+                let mut inbox = inbox.borrow_mut();
+                if inbox.dead.is_some() {
+                    return;
+                }
+                inbox.heard_ms = now_ms();
+                match web_messages::decode(&text) {
+                    Ok(FromWorker::Hello { scope }) => inbox.scope = Some(scope),
+                    Ok(FromWorker::State { snapshot, events }) => {
+                        inbox.latest = snapshot;
+                        inbox.events.extend(events);
+                    }
+                    Err(err) => {
+                        web_sys::console::error_1(
+                            &format!("teleassist: from the worker: {err}").into(),
+                        );
+                    }
+                }
+            })
+        };
+        let on_error = {
+            let inbox = Rc::clone(&inbox);
+            Closure::<dyn FnMut(web_sys::Event)>::new(move |e: web_sys::Event| {
+                let why = e
+                    .dyn_ref::<web_sys::ErrorEvent>()
+                    .map_or_else(|| "the worker failed".to_owned(), web_sys::ErrorEvent::message);
+                inbox.borrow_mut().die(why);
+            })
+        };
+        worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+        worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
+        Ok(Self {
+            worker,
+            waiting: Vec::new(),
+            inbox,
+            _on_message: on_message,
+            _on_error: on_error,
+        })
+    }
+
+    /// A handle that reads how the worker is, kept by the page after the port goes to the
+    /// console.
+    #[must_use]
+    pub fn watch(&self) -> WorkerWatch {
+        WorkerWatch { inbox: Rc::clone(&self.inbox), worker: self.worker.clone() }
+    }
+}
+
+/// How the worker is, read from the page.
+pub struct WorkerWatch {
+    inbox: Rc<RefCell<Inbox>>,
+    worker: web_sys::Worker,
+}
+
+impl WorkerWatch {
+    /// The worker's global scope as it reported it (`DedicatedWorkerGlobalScope`), once it did.
+    #[must_use]
+    pub fn scope(&self) -> Option<String> {
+        self.inbox.borrow().scope.clone()
+    }
+
+    /// Why the worker died, if it did.
+    #[must_use]
+    pub fn death(&self) -> Option<String> {
+        self.inbox.borrow().dead.clone()
+    }
+
+    /// Ends the worker, as a crash would (for the test that the page notices).
+    pub fn terminate(&self) {
+        self.worker.terminate();
+    }
+}
+
+impl WorkerPort {
+    /// Sends what waited for the worker's hello.
+    fn flush(&mut self) -> Result<(), PortError> {
+        for text in std::mem::take(&mut self.waiting) {
+            self.worker.post_message(&text.into()).map_err(|_| PortError::Disconnected)?;
+        }
+        Ok(())
+    }
+}
+
+impl ControllerPort for WorkerPort {
+    fn send(&mut self, request: Request) -> Result<(), PortError> {
+        if self.inbox.borrow().dead.is_some() {
+            return Err(PortError::Disconnected);
+        }
+        let text = web_messages::encode_request(&request);
+        if self.inbox.borrow().scope.is_none() {
+            self.waiting.push(text);
+            return Ok(());
+        }
+        self.flush()?;
+        self.worker.post_message(&text.into()).map_err(|_| PortError::Disconnected)
+    }
+
+    fn latest(&mut self) -> Snapshot {
+        if self.inbox.borrow().scope.is_some() {
+            let _ = self.flush();
+        }
+        let mut inbox = self.inbox.borrow_mut();
+        if inbox.scope.is_some() && now_ms() - inbox.heard_ms > SILENCE_MS {
+            inbox.die(format!("no word from the worker for {} s", SILENCE_MS / 1e3));
+        }
+        inbox.latest
+    }
+
+    fn poll_event(&mut self) -> Option<Event> {
+        self.inbox.borrow_mut().events.pop_front()
+    }
+}
+
+impl Drop for WorkerPort {
+    fn drop(&mut self) {
+        self.worker.terminate();
+    }
+}

@@ -1,0 +1,138 @@
+//! The browser's entry points, exported to JavaScript: `start` runs the workstation in a canvas
+//! with its controller in a Web Worker, `worker_main` is what that worker runs (the same wasm
+//! module, loaded a second time), and `teleassist_status` reads the page's state for tests and
+//! for the curious (the worker's tick counter and scope, the arm, the memory, where the command
+//! line is). No `#[wasm_bindgen(start)]`: the worker must not start the app too.
+
+use std::cell::RefCell;
+
+use wasm_bindgen::prelude::wasm_bindgen;
+use wasm_bindgen::{JsCast, JsValue};
+
+use crate::console::workstation::Workstation;
+use crate::control::execution::SimulatedArm;
+use crate::control::runtime::{Controller, ControllerConfig, WorkerPort, web_worker};
+use crate::robot::ArmModel;
+
+/// What the page exposes of itself.
+#[derive(Debug, Default, serde::Serialize)]
+pub struct PageStatus {
+    /// Frames drawn.
+    pub frames: u64,
+    /// `performance.now()` at the first frame with the 3D view drawn, ms.
+    pub first_frame_ms: Option<f64>,
+    /// The controller's tick counter, as the worker last reported it.
+    pub ticks: u64,
+    /// The worker's global scope, as it reported it.
+    pub worker_scope: Option<String>,
+    /// Why the worker died, if it did.
+    pub worker_death: Option<String>,
+    /// The active OT point, R0, mm.
+    pub tool_mm: [f64; 3],
+    /// The last motion's state.
+    pub motion_state: String,
+    /// The controller's fault, if any.
+    pub fault: Option<String>,
+    /// How many points MA holds.
+    pub ma_count: usize,
+    /// The command line's rectangle, CSS pixels: x, y, width, height.
+    pub command_line: [f32; 4],
+    /// What the command line holds.
+    pub command_line_text: String,
+    /// Whether the command line has the keyboard.
+    pub command_line_focused: bool,
+    /// The console's last lines.
+    pub console_tail: Vec<String>,
+}
+
+thread_local! {
+    static STATUS: RefCell<PageStatus> = RefCell::new(PageStatus::default());
+    static WORKER: RefCell<Option<crate::control::runtime::WorkerWatch>> = const { RefCell::new(None) };
+}
+
+/// Records the workstation's state after a frame.
+pub fn publish(w: &Workstation, view_drawn: bool) {
+    let now = web_sys::window().and_then(|win| win.performance()).map(|p| p.now());
+    let (scope, death) = WORKER
+        .with(|watch| watch.borrow().as_ref().map_or((None, None), |w| (w.scope(), w.death())));
+    STATUS.with(|status| {
+        let mut s = status.borrow_mut();
+        s.frames += 1;
+        if view_drawn && s.first_frame_ms.is_none() {
+            s.first_frame_ms = now;
+        }
+        let snapshot = w.snapshot();
+        s.ticks = snapshot.tick;
+        s.worker_scope = scope;
+        s.worker_death = death;
+        s.tool_mm = (snapshot.tool.coords * 1e3).into();
+        s.motion_state = format!("{:?}", snapshot.motion_state);
+        s.fault = snapshot.fault.map(|f| f.to_string());
+        s.ma_count = w.memory().ma.len();
+        let r = w.command_line_rect();
+        s.command_line = [r.min.x, r.min.y, r.width(), r.height()];
+        w.command_line().clone_into(&mut s.command_line_text);
+        s.command_line_focused = w.command_line_focused();
+        let lines = w.console_lines();
+        s.console_tail = lines.iter().rev().take(8).rev().cloned().collect();
+    });
+}
+
+/// The page's state as JSON (see [`PageStatus`]).
+#[wasm_bindgen]
+#[must_use]
+pub fn teleassist_status() -> String {
+    STATUS.with(|s| serde_json::to_string(&*s.borrow()).unwrap_or_default())
+}
+
+/// Ends the controller's worker as a crash would: the page must notice (for the browser test).
+#[wasm_bindgen]
+pub fn teleassist_terminate_worker() {
+    WORKER.with(|w| {
+        if let Some(watch) = w.borrow().as_ref() {
+            watch.terminate();
+        }
+    });
+}
+
+/// What the controller's worker runs.
+///
+/// # Errors
+/// When not in a dedicated worker, or the controller cannot start.
+#[wasm_bindgen]
+pub fn worker_main() -> Result<(), JsValue> {
+    web_worker::run()
+}
+
+/// Runs the workstation in the canvas of id `canvas_id`, with the controller in the module
+/// worker at `worker_url`.
+///
+/// # Errors
+/// When the canvas, the worker or the renderer cannot be had.
+#[wasm_bindgen]
+pub async fn start(canvas_id: String, worker_url: String) -> Result<(), JsValue> {
+    let document = web_sys::window().and_then(|w| w.document()).ok_or("no document")?;
+    let canvas = document
+        .get_element_by_id(&canvas_id)
+        .ok_or_else(|| format!("no element #{canvas_id}"))?
+        .dyn_into::<web_sys::HtmlCanvasElement>()?;
+    // The state until the worker first reports: the arm at home, at rest.
+    let model = ArmModel::rv80().map_err(|e| e.to_string())?;
+    let arm = SimulatedArm::new(&model, model.home);
+    let initial = Controller::new(model, ControllerConfig::default(), arm)
+        .map_err(|e| e.to_string())?
+        .snapshot();
+    let port = WorkerPort::start(&worker_url, initial)?;
+    WORKER.with(|w| *w.borrow_mut() = Some(port.watch()));
+    let runner = eframe::WebRunner::new();
+    runner
+        .start(
+            canvas,
+            eframe::WebOptions::default(),
+            Box::new(move |cc| {
+                let w = Workstation::open(cc, Box::new(port))?;
+                Ok(Box::new(w) as Box<dyn eframe::App>)
+            }),
+        )
+        .await
+}
