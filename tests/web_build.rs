@@ -83,15 +83,37 @@ pub fn ensure_tools() -> Result<(), WebError> {
         )?;
     }
     let version = pinned_wasm_bindgen()?;
-    let have = output(Command::new("wasm-bindgen").arg("--version"));
+    let have = output(Command::new(wasm_bindgen()).arg("--version"));
     if have.is_none_or(|h| h.split_whitespace().nth(1) != Some(version.as_str())) {
         // Without --locked: one of the CLI's pinned dependencies is no longer on crates.io.
+        // Without its default features: they are the test runner's TLS, a long C build.
+        // --force: a copy cargo remembers installing may be gone.
         run(
             &format!("installing wasm-bindgen-cli {version} (a few minutes, once)"),
-            Command::new(cargo()).args(["install", "wasm-bindgen-cli", "--version", &version]),
+            Command::new(cargo()).args([
+                "install",
+                "wasm-bindgen-cli",
+                "--version",
+                &version,
+                "--no-default-features",
+                "--force",
+            ]),
         )?;
     }
     Ok(())
+}
+
+/// The wasm-bindgen CLI: on PATH, else where `cargo install` puts it.
+fn wasm_bindgen() -> PathBuf {
+    let on_path = Command::new("wasm-bindgen").arg("--version").output().is_ok();
+    let installed = std::env::var_os("CARGO_HOME")
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".cargo")))
+        .map(|home| home.join("bin/wasm-bindgen"));
+    match installed {
+        Some(path) if !on_path && path.exists() => path,
+        _ => PathBuf::from("wasm-bindgen"),
+    }
 }
 
 fn cargo() -> String {
@@ -139,7 +161,7 @@ pub fn build(out: &Path) -> Result<Built, WebError> {
     std::fs::create_dir_all(&pkg).map_err(io(&pkg))?;
     run(
         "generating the JavaScript bindings (wasm-bindgen)",
-        Command::new("wasm-bindgen")
+        Command::new(wasm_bindgen())
             .args(["--target", "web", "--no-typescript", "--out-dir"])
             .arg(&pkg)
             .arg(&wasm),

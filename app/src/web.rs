@@ -73,8 +73,7 @@ pub fn publish(w: &Workstation, view_drawn: bool) {
         s.command_line = [r.min.x, r.min.y, r.width(), r.height()];
         w.command_line().clone_into(&mut s.command_line_text);
         s.command_line_focused = w.command_line_focused();
-        let lines = w.console_lines();
-        s.console_tail = lines.iter().rev().take(8).rev().cloned().collect();
+        s.console_tail = w.console_tail(8);
     });
 }
 

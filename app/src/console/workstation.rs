@@ -290,6 +290,13 @@ impl Workstation {
         self.session.memory()
     }
 
+    /// The console's last `n` lines.
+    #[must_use]
+    pub fn console_tail(&self, n: usize) -> Vec<String> {
+        let lines: Vec<&str> = self.console.lines().collect();
+        lines[lines.len().saturating_sub(n)..].iter().map(|l| (*l).to_owned()).collect()
+    }
+
     /// The words underlined as at fault in the console.
     #[must_use]
     pub fn underlined_words(&self) -> Vec<String> {

@@ -2,7 +2,7 @@
 //! its state and events come back by message and wait here until the console asks. If the worker
 //! dies (an error, a trap in its wasm), the port says so: the snapshot carries
 //! [`Fault::WorkerGone`] and the arm, which lived in the worker, is stopped with it. A worker
-//! that stops answering for 2 s (terminated, or stuck) counts as dead too.
+//! that stops answering for 4 s (terminated, or stuck) counts as dead too.
 
 use std::cell::RefCell;
 use std::collections::VecDeque;
@@ -24,8 +24,9 @@ struct Inbox {
     heard_ms: f64,
 }
 
-/// A worker silent for longer than this is dead, ms (it reports every 5 ms).
-const SILENCE_MS: f64 = 2000.0;
+/// A worker silent for longer than this is dead, ms (it reports every 5 ms; the margin covers a
+/// page busy for a few seconds, whose messages wait meanwhile).
+const SILENCE_MS: f64 = 4000.0;
 
 fn now_ms() -> f64 {
     web_sys::window().and_then(|w| w.performance()).map_or(0.0, |p| p.now())
