@@ -74,16 +74,28 @@ pub(crate) struct Pipelines {
     pub(crate) translucent: wgpu::RenderPipeline,
 }
 
+/// The shader module of `shaders/NAME.wgsl`, with `shaders/globals.wgsl` put before it.
+macro_rules! shader {
+    ($name:literal) => {
+        wgpu::ShaderModuleDescriptor {
+            label: Some($name),
+            source: wgpu::ShaderSource::Wgsl(std::borrow::Cow::Borrowed(concat!(
+                include_str!("../shaders/globals.wgsl"),
+                include_str!(concat!("../shaders/", $name, ".wgsl"))
+            ))),
+        }
+    };
+}
+
 impl Pipelines {
     pub(crate) fn new(
         device: &wgpu::Device,
         layout: &wgpu::PipelineLayout,
         target: (wgpu::TextureFormat, u32),
     ) -> Self {
-        let mesh_shader = device.create_shader_module(wgpu::include_wgsl!("../shaders/mesh.wgsl"));
-        let flat_shader = device.create_shader_module(wgpu::include_wgsl!("../shaders/flat.wgsl"));
-        let sphere_shader =
-            device.create_shader_module(wgpu::include_wgsl!("../shaders/sphere.wgsl"));
+        let mesh_shader = device.create_shader_module(shader!("mesh"));
+        let flat_shader = device.create_shader_module(shader!("flat"));
+        let sphere_shader = device.create_shader_module(shader!("sphere"));
         let sphere_buffers = [Some(wgpu::VertexBufferLayout {
             array_stride: std::mem::size_of::<SphereRaw>() as u64,
             step_mode: wgpu::VertexStepMode::Instance,

@@ -15,6 +15,8 @@ mod pick_cache;
 
 pub mod scene;
 pub mod script_run;
+mod script_steps;
+
 pub mod scripts;
 pub mod snapshot;
 mod status_ui;
