@@ -337,7 +337,7 @@ fn the_workstation_runs_in_chromium_with_its_controller_in_a_worker() {
             .map(|(i, v)| (t[i].as_f64().unwrap() - v).powi(2))
             .sum::<f64>()
             .sqrt();
-        d < 1.0 && s["motion_state"] == "Done"
+        d < 1.0 && s["motion_state"] == "holding (the last motion reached its goal)"
     });
     assert!(moved["ticks"].as_u64() > s["ticks"].as_u64(), "the worker's ticks went on");
     std::thread::sleep(Duration::from_millis(500));

@@ -91,7 +91,10 @@ fn a_panic_in_the_controller_becomes_a_fault_not_a_hang() {
     assert_eq!(snapshot.fault, Some(Fault::Panicked));
     let events: Vec<Event> = std::iter::from_fn(|| thread.poll_event()).collect();
     assert!(events.contains(&Event::Faulted(Fault::Panicked)), "{events:?}");
-    // The handle still answers, and the worker ends when asked.
-    assert!(thread.send(Request::Stop).is_ok());
+    // The handle still answers, a dead controller confirms no stop, and the worker ends when
+    // asked.
+    let seq = thread.stop().unwrap();
+    std::thread::sleep(Duration::from_millis(50));
+    assert!(thread.latest().stop_seq < seq, "a controller that panicked took a stop");
     thread.shutdown();
 }

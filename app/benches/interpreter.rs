@@ -92,7 +92,7 @@ fn interpreter(c: &mut Criterion) {
         full_turn_rad_s: 1.0,
     };
     let tol = Tolerances { gain_per_s: 5.0, position_m: 1e-4, angle_rad: 1e-3, joint_rad: 1e-4 };
-    let sticks = [[0.7, 0.0, 0.0], [0.0; 3], [0.0; 3], [0.0; 3]];
+    let sticks = [Some([0.7, 0.0, 0.0]), Some([0.0; 3]), None, None];
     let inversion = Inversion::default();
     c.bench_function("TRADRO V strategy tick (stick law, cap, one inversion)", |b| {
         let mut state = guidance.start(&pose);

@@ -66,7 +66,7 @@ pub fn publish(w: &Workstation, view_drawn: bool) {
         s.worker_scope = scope;
         s.worker_death = death;
         s.tool_mm = (snapshot.tool.coords * 1e3).into();
-        s.motion_state = format!("{:?}", snapshot.motion_state);
+        s.motion_state = crate::interpreter::report::motion_words(snapshot);
         s.fault = snapshot.fault.map(|f| f.to_string());
         s.ma_count = w.memory().ma.len();
         let r = w.command_line_rect();
@@ -129,7 +129,15 @@ pub async fn start(canvas_id: String, worker_url: String) -> Result<(), JsValue>
             canvas,
             eframe::WebOptions::default(),
             Box::new(move |cc| {
-                let w = Workstation::open(cc, Box::new(port))?;
+                let mut w = Workstation::open(cc, Box::new(port))?;
+                // A worker that died is started afresh: its simulated arm starts at home.
+                w.set_restart(Box::new(move |_joints| {
+                    let port = WorkerPort::start(&worker_url, initial).map_err(|e| {
+                        e.as_string().unwrap_or_else(|| "the browser refused the worker".to_owned())
+                    })?;
+                    WORKER.with(|w| *w.borrow_mut() = Some(port.watch()));
+                    Ok(Box::new(port) as Box<dyn crate::control::runtime::ControllerPort>)
+                }));
                 Ok(Box::new(w) as Box<dyn eframe::App>)
             }),
         )

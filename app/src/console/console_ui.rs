@@ -58,6 +58,16 @@ impl ConsoleState {
         self.lines.push(Line { text, error, fault: None });
     }
 
+    /// Shows what the session says of the controller's events.
+    pub fn notice(&mut self, notice: crate::interpreter::Notice) {
+        use crate::interpreter::Notice;
+        match notice {
+            Notice::Say(text) => self.say(text, false),
+            Notice::Warn(text) => self.say(text, true),
+            Notice::Refused(e) => self.fault(&e),
+        }
+    }
+
     /// Echoes a command and remembers it.
     pub fn echo(&mut self, command: &str) {
         self.say(format!("{ECHO}{command}"), false);

@@ -10,6 +10,7 @@ pub mod completion;
 mod console_ui;
 pub mod convert;
 pub mod gamepad;
+pub mod memory_store;
 mod menu_ui;
 mod pick_cache;
 

@@ -1,23 +1,44 @@
-//! The status panel: the big STOP button, the joints with their limits as bars, the pose of the
+//! The status panel: the big STOP button and REPRISE beside it, what the arm is doing in words
+//! (a controller that died is shown as down, with a restart), the joints with their limits as bars, the pose of the
 //! active OT point in both angle systems, the speed, the coordinations in force, singularity
 //! warnings, faults, and the controller loop's timing.
 
 use super::workstation::Workstation;
-use crate::interpreter::report::{attitude, deg, fixed, mm3};
+use crate::control::runtime::Fault;
+use crate::interpreter::report::{attitude, deg, fixed, mm3, motion_words};
 
 impl Workstation {
     pub(super) fn status_ui(&mut self, ui: &mut egui::Ui) {
-        let stop = egui::Button::new(
-            egui::RichText::new("STOP  (Esc)").size(26.0).strong().color(egui::Color32::WHITE),
-        )
-        .fill(egui::Color32::from_rgb(200, 30, 30))
-        .min_size(egui::vec2(ui.available_width(), 56.0));
-        if ui.add(stop).clicked() {
-            self.stop();
-        }
         let s = self.snapshot;
-        if let Some(fault) = s.fault {
-            ui.colored_label(egui::Color32::from_rgb(255, 90, 80), format!("FAULT: {fault}"));
+        let down = matches!(s.fault, Some(Fault::Panicked | Fault::WorkerGone));
+        ui.horizontal(|ui| {
+            let resume_width = 96.0;
+            let stop = egui::Button::new(
+                egui::RichText::new("STOP  (Esc)").size(26.0).strong().color(egui::Color32::WHITE),
+            )
+            .fill(egui::Color32::from_rgb(200, 30, 30))
+            .min_size(egui::vec2(ui.available_width() - resume_width - 8.0, 56.0));
+            if ui.add(stop).clicked() {
+                self.stop();
+            }
+            let held = s.stopped || s.fault.is_some();
+            let resume = egui::Button::new(egui::RichText::new("REPRISE").size(16.0).strong())
+                .min_size(egui::vec2(resume_width, 56.0));
+            let resume = ui
+                .add_enabled(held && !down, resume)
+                .on_hover_text("Resume after a STOP or a fault (the REPRISE command)");
+            if resume.clicked() {
+                self.execute("REPRISE");
+            }
+        });
+        let words = motion_words(&s);
+        if s.fault.is_some() || s.stopped {
+            ui.colored_label(egui::Color32::from_rgb(255, 90, 80), &words);
+        } else {
+            ui.label(egui::RichText::new(&words).strong());
+        }
+        if down && ui.button("Restart the controller").clicked() {
+            self.restart_controller();
         }
         if let Some(near) = s.singularity.near {
             ui.colored_label(
@@ -59,7 +80,7 @@ impl Workstation {
         ui.label(egui::RichText::new("Coordinations").strong());
         let commands = self.session.coordinations().commands();
         if commands.is_empty() {
-            ui.label(format!("{:?} motion, {:?}", s.motion, s.motion_state));
+            ui.label("none");
         }
         for c in commands {
             ui.label(&c.label);

@@ -8,7 +8,7 @@
 use super::gamepad::Gamepad;
 use super::stick_inputs::{self, PadAxis, PadMapping, StickAxes};
 use super::workstation::Workstation;
-use crate::control::runtime::{ControllerPort, Request};
+use crate::control::runtime::ControllerPort;
 use crate::control::sticks::{STICKS, StickSample};
 
 /// What the sticks panel remembers.
@@ -242,7 +242,7 @@ impl Workstation {
         }
         for (stick, axes) in self.sticks.combined.iter().enumerate() {
             let sample = StickSample { axes: *axes };
-            let _ = self.session.port().send(Request::Stick { stick, sample });
+            let _ = self.session.port().stick(stick, sample);
         }
     }
 }

@@ -89,13 +89,14 @@ impl Workstation {
 
     fn scene_for_view(&mut self, aspect: f32) -> Scene {
         let trace: Vec<_> = self.trace.iter().copied().collect();
+        let target = self.session.motion_target();
         let inputs = ViewInputs {
             model: &self.model,
             meshes: &self.meshes,
             joints: self.snapshot.joints,
             memory: self.session.memory(),
             coordinations: self.session.coordinations(),
-            target: None,
+            target,
             trace: &trace,
             hovered: self.view.hovered,
             selected: self.view.selected,

@@ -13,6 +13,7 @@ use teleassist_render::{Camera, Mesh, View};
 
 use super::arm_meshes::rv80_meshes;
 use super::console_ui::ConsoleState;
+use super::memory_store::{self, MEMORY_KEY, Stored};
 use super::menu_ui::PendingDialog;
 use super::pick_cache::PickCache;
 use super::scene::ViewElement;
@@ -23,14 +24,12 @@ use super::sticks_ui::SticksState;
 use super::tables_ui::TablesState;
 use crate::control::execution::SimulatedArm;
 use crate::control::runtime::{
-    Clock, Controller, ControllerConfig, ControllerPort, ControllerThread, Event, Request, Snapshot,
+    Clock, Controller, ControllerConfig, ControllerPort, ControllerThread, Snapshot,
 };
 use crate::interpreter::{Session, Waiting};
-use crate::memory::{SpaceMemory, file};
-use crate::robot::ArmModel;
+use crate::memory::SpaceMemory;
+use crate::robot::{ArmModel, Joints};
 
-/// The storage key of the memory of space.
-const MEMORY_KEY: &str = "teleassist-memory";
 /// The storage key of the gamepad mapping.
 const MAPPING_KEY: &str = "teleassist-gamepad-mapping";
 /// How many positions of the OT point the trace keeps.
@@ -72,7 +71,16 @@ pub struct Workstation {
     pub(super) file: Option<PathBuf>,
     pub(super) dialog: Option<PendingDialog>,
     pub(super) pick_cache: PickCache,
+    /// A stored memory that could not be read at start, to keep aside before the first save.
+    pub(super) unreadable: Option<String>,
+    /// The autosave's last complaint, said once.
+    pub(super) autosave_error: Option<String>,
+    /// Starts a new controller when the one running died (the arm's last joints given).
+    pub(super) restart: Option<Restart>,
 }
+
+/// How the workstation starts a new controller after the one running died.
+pub type Restart = Box<dyn FnMut(&Joints) -> Result<Box<dyn ControllerPort>, String>>;
 
 /// Why the workstation could not start.
 #[derive(Debug, thiserror::Error)]
@@ -91,7 +99,11 @@ impl Workstation {
     /// # Errors
     /// [`StartError`] when the robot data or the controller cannot be had.
     pub fn new(memory: SpaceMemory) -> Result<Self, StartError> {
-        Self::with_controller(memory, simulated_arm_thread()?)
+        let model = ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))?;
+        let mut w = Self::with_controller(memory, simulated_arm_thread(model.home)?)?;
+        w.restart =
+            Some(Box::new(|q: &Joints| simulated_arm_thread(*q).map_err(|e| e.to_string())));
+        Ok(w)
     }
 
     /// A workstation with `memory` over a controller already running: a thread (another arm's
@@ -132,6 +144,9 @@ impl Workstation {
             file: None,
             dialog: None,
             pick_cache: PickCache::default(),
+            unreadable: None,
+            autosave_error: None,
+            restart: None,
         })
     }
 
@@ -141,7 +156,33 @@ impl Workstation {
     /// # Errors
     /// As [`Workstation::new`].
     pub fn from_creation(cc: &eframe::CreationContext<'_>) -> Result<Self, StartError> {
-        Self::open(cc, simulated_arm_thread()?)
+        let model = ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))?;
+        let mut w = Self::open(cc, simulated_arm_thread(model.home)?)?;
+        w.restart =
+            Some(Box::new(|q: &Joints| simulated_arm_thread(*q).map_err(|e| e.to_string())));
+        Ok(w)
+    }
+
+    /// Sets how a controller that died is restarted.
+    pub fn set_restart(&mut self, restart: Restart) {
+        self.restart = Some(restart);
+    }
+
+    /// Starts a new controller in place of the one that died.
+    pub fn restart_controller(&mut self) {
+        let joints = self.snapshot.joints;
+        let Some(restart) = self.restart.as_mut() else {
+            return self.console.say("no way to restart this controller".to_owned(), true);
+        };
+        match restart(&joints) {
+            Ok(port) => {
+                drop(self.session.replace_port(port));
+                self.snapshot = self.session.port().latest();
+                self.console
+                    .say("controller restarted; the arm holds where it was".to_owned(), false);
+            }
+            Err(e) => self.console.say(format!("the controller could not restart: {e}"), true),
+        }
     }
 
     /// The workstation as eframe starts it, over `port`: the memory of the last run, else the
@@ -154,14 +195,20 @@ impl Workstation {
         port: Box<dyn ControllerPort>,
     ) -> Result<Self, StartError> {
         let model = ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))?;
-        let stored = cc.storage.and_then(|s| s.get_string(MEMORY_KEY));
-        let (memory, origin) = match stored.as_deref().map(|text| file::from_json(text, None)) {
-            Some(Ok(m)) => (m, "the memory of the last session".to_owned()),
-            Some(Err(e)) => (
-                SpaceMemory::new(model.gripper_centre_in_ra * 1e3),
-                format!("the memory at start (the stored one is unreadable: {e})"),
-            ),
-            None => match demo_memory() {
+        let mut unreadable = None;
+        let (memory, origin) = match memory_store::read(cc.storage) {
+            Stored::Memory(m) => (m, "the memory of the last session".to_owned()),
+            Stored::Unreadable { text, why } => {
+                unreadable = Some(text);
+                (
+                    SpaceMemory::new(model.gripper_centre_in_ra * 1e3),
+                    format!(
+                        "the memory at start. The stored one is unreadable ({why}); it is kept \
+                         aside, not written over (its place is said at the first save)"
+                    ),
+                )
+            }
+            Stored::Nothing => match demo_memory() {
                 Ok(m) => {
                     (m, "the demonstration work cell (File > New for an empty memory)".to_owned())
                 }
@@ -172,6 +219,7 @@ impl Workstation {
             },
         };
         let mut w = Self::with_controller(memory, port)?;
+        w.unreadable = unreadable;
         if let Some(mapping) = cc
             .storage
             .and_then(|s| s.get_string(MAPPING_KEY))
@@ -200,6 +248,9 @@ impl Workstation {
         match self.session.execute(line) {
             Ok(lines) => lines.into_iter().for_each(|l| self.console.say(l, false)),
             Err(e) => self.console.fault(&e),
+        }
+        for notice in self.session.poll() {
+            self.console.notice(notice);
         }
     }
 
@@ -284,16 +335,8 @@ impl Workstation {
     /// Takes the controller's news: the latest state, the events, the trace.
     fn poll(&mut self) {
         self.snapshot = self.session.port().latest();
-        while let Some(event) = self.session.port().poll_event() {
-            match event {
-                Event::Done(id) => self.console.say(format!("motion {id} done"), false),
-                Event::Refused(id, r) => {
-                    self.console.say(format!("motion {id} refused: {r}"), true);
-                }
-                Event::Blocked(id, r) => self.console.say(format!("motion {id} {r}"), true),
-                Event::Faulted(f) => self.console.say(format!("FAULT: {f}"), true),
-                Event::Started(_) | Event::Stopped(_) => {}
-            }
+        for notice in self.session.poll() {
+            self.console.notice(notice);
         }
         let tool = self.snapshot.tool;
         if self.trace.back().is_none_or(|p| (p - tool).norm() > 1e-3) {
@@ -305,10 +348,10 @@ impl Workstation {
     }
 }
 
-/// The simulated arm's controller in a real-time thread.
-fn simulated_arm_thread() -> Result<Box<dyn ControllerPort>, StartError> {
+/// The simulated arm's controller in a real-time thread, the arm at rest at `q`.
+fn simulated_arm_thread(q: Joints) -> Result<Box<dyn ControllerPort>, StartError> {
     let model = ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))?;
-    let arm = SimulatedArm::new(&model, model.home);
+    let arm = SimulatedArm::new(&model, q);
     let controller = Controller::new(model, ControllerConfig::default(), arm)
         .map_err(|e| StartError::Controller(e.to_string()))?;
     let thread = ControllerThread::spawn(controller, Clock::RealTime, 0)
@@ -356,7 +399,25 @@ impl eframe::App for Workstation {
     }
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
-        storage.set_string(MEMORY_KEY, file::to_json(self.session.memory()));
+        if let Some(text) = self.unreadable.take() {
+            let at = memory_store::keep_aside(storage, &text);
+            self.console.say(format!("the unreadable stored memory is kept in {at}"), true);
+        }
+        match memory_store::checked_text(self.session.memory()) {
+            Ok(text) => {
+                storage.set_string(MEMORY_KEY, text);
+                self.autosave_error = None;
+            }
+            Err(why) => {
+                if self.autosave_error.as_deref() != Some(why.as_str()) {
+                    self.console.say(
+                        format!("autosave: the memory would not read back ({why}); the stored copy is kept as it was"),
+                        true,
+                    );
+                }
+                self.autosave_error = Some(why);
+            }
+        }
         if let Ok(text) = serde_json::to_string(&self.sticks.mapping) {
             storage.set_string(MAPPING_KEY, text);
         }
@@ -365,6 +426,6 @@ impl eframe::App for Workstation {
 
 impl Drop for Workstation {
     fn drop(&mut self) {
-        let _ = self.session.port().send(Request::Stop);
+        let _ = self.session.port().stop();
     }
 }

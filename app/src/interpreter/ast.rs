@@ -154,6 +154,8 @@ pub enum Command {
     Artic { q: [f64; 6], spots: Vec<Spot>, options: Options },
     /// `STOP`.
     Stop,
+    /// `REPRISE`: resume after a protective stop or a fault.
+    Reprise,
     /// `ETAT`.
     Etat,
     /// `SAUVE file`.

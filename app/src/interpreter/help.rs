@@ -56,7 +56,10 @@ DEFITR {AB|PI} {A|P} ij {X|Y|Z} ±uvw   new trihedron = trihedron ij turned by u
             "ARTIC q1 q2 q3 q4 q5 q6 [V uu]\n  Joint move (degrees), all joints arriving together, at uu % of the joints' speeds.\n  Example: ARTIC 0 0 0 0 90 0"
         }
         "STOP" => {
-            "STOP\n  Stop now: every coordination ends, the sticks are released, the arm holds still."
+            "STOP\n  Protective stop, now, whatever the console is doing (a COORDONNEE ? question is dropped): every\n  coordination ends, the sticks are released, the drives hold the arm still, and nothing moves until\n  REPRISE. The console says the arm is stopped once the controller confirms it."
+        }
+        "REPRISE" => {
+            "REPRISE\n  Resume after a STOP or a fault: clears the protective stop, and the fault once its cause is gone\n  (the controller says if it is not). The arm stays where it is until the next command moves it."
         }
         "ETAT" => {
             "ETAT\n  Print the joints, P and the active OT point in R0, the attitude in both angle systems, the active\n  coordinations with their sticks, the speed."
@@ -82,7 +85,7 @@ pub fn overview() -> String {
     let mut out = String::from("Commands (HELP name for one):\n");
     let groups: [(&str, &[&str]); 4] = [
         ("memory of space", &["EDITAB", "SUPTAB", "DEFIPT", "DEFITR", "MODIPT", "MODITR"]),
-        ("motion", &["COINCI", "ARTIC", "STOP"]),
+        ("motion", &["COINCI", "ARTIC", "STOP", "REPRISE"]),
         ("coordinations", &["TRADRO", "ROTAXE", "TRAPLA", "ORIENT", "MANUEL"]),
         ("session", &["ETAT", "SAUVE", "CHARGE", "MANCHE", "ATTEND", "HELP"]),
     ];

@@ -12,5 +12,5 @@ mod session;
 pub use error::{InterpretError, Spot};
 pub use session::report;
 pub use session::{
-    CoordinationSet, Group, SCRIPT_MOTION_LIMIT_SECS, Session, StickCommand, Waiting,
+    CoordinationSet, Group, Notice, SCRIPT_MOTION_LIMIT_SECS, Session, StickCommand, Waiting,
 };

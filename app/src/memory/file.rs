@@ -11,7 +11,7 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use super::{MAX_ELEMENTS, SpaceMemory, Table, TableKind};
+use super::{Element, MAX_ELEMENTS, SpaceMemory, Table, TableKind};
 
 /// The `format` field of a memory file.
 pub const FORMAT: &str = "teleassist-memory";
@@ -167,7 +167,7 @@ type LineOf<'a> = dyn Fn(TableKind, usize) -> usize + 'a;
 
 /// Fills `table` from a file's elements, each already checked by its own rule; refuses a number
 /// out of range or given twice. The errors carry the element's line.
-fn load_table<T>(
+fn load_table<T: Element>(
     table: &mut Table<T>,
     items: impl IntoIterator<Item = (usize, Result<T, &'static str>)>,
     at: &LineOf<'_>,
@@ -184,7 +184,7 @@ fn load_table<T>(
         }
         let value = value.map_err(|why| invalid(format!("{kind}{n:02}: {why}")))?;
         seen[n] = true;
-        let _ = table.insert_at(n, value);
+        table.insert_at(n, value).map_err(|e| invalid(format!("{kind}{n:02}: {e}")))?;
     }
     Ok(())
 }

@@ -15,4 +15,4 @@ mod table;
 
 pub use error::MemoryError;
 pub use space::{SpaceMemory, TableKind};
-pub use table::{MAX_ELEMENTS, Table};
+pub use table::{Element, MAX_ELEMENTS, Table};

@@ -1,8 +1,33 @@
 //! One numbered table: elements 00, 01, … (up to 10 000), each new one taking the lowest free
-//! number.
+//! number. Only finite elements get in: whatever writes a table (a command, a cell of the
+//! tables panel, a memory file) is refused with [`MemoryError::NotFinite`] otherwise.
+
+use nalgebra::{UnitQuaternion, Vector3};
 
 use super::MemoryError;
 use super::TableKind;
+
+/// What a table holds: a point (mm) or a trihedron, whose numbers must all be finite.
+pub trait Element {
+    /// What the element is, for the error ("a coordinate", "an attitude").
+    const WHAT: &'static str;
+    /// Whether every number of it is finite (and a trihedron a unit quaternion).
+    fn is_valid(&self) -> bool;
+}
+
+impl Element for Vector3<f64> {
+    const WHAT: &'static str = "a coordinate";
+    fn is_valid(&self) -> bool {
+        self.iter().all(|v| v.is_finite())
+    }
+}
+
+impl Element for UnitQuaternion<f64> {
+    const WHAT: &'static str = "an attitude";
+    fn is_valid(&self) -> bool {
+        self.coords.iter().all(|v| v.is_finite()) && (self.coords.norm() - 1.0).abs() < 1e-6
+    }
+}
 
 /// The most elements a table holds.
 pub const MAX_ELEMENTS: usize = 10_000;
@@ -52,7 +77,13 @@ impl<T> Table<T> {
     ///
     /// # Errors
     /// [`MemoryError::Full`].
-    pub fn add(&mut self, value: T) -> Result<usize, MemoryError> {
+    pub fn add(&mut self, value: T) -> Result<usize, MemoryError>
+    where
+        T: Element,
+    {
+        if !value.is_valid() {
+            return Err(MemoryError::NotFinite(T::WHAT));
+        }
         while self.lowest_free < self.slots.len() && self.slots[self.lowest_free].is_some() {
             self.lowest_free += 1;
         }
@@ -74,7 +105,13 @@ impl<T> Table<T> {
     ///
     /// # Errors
     /// [`MemoryError::Full`] for a number beyond the table's capacity.
-    pub fn insert_at(&mut self, n: usize, value: T) -> Result<(), MemoryError> {
+    pub fn insert_at(&mut self, n: usize, value: T) -> Result<(), MemoryError>
+    where
+        T: Element,
+    {
+        if !value.is_valid() {
+            return Err(MemoryError::NotFinite(T::WHAT));
+        }
         if n >= MAX_ELEMENTS {
             return Err(MemoryError::Full { table: self.kind, max: MAX_ELEMENTS });
         }
@@ -94,7 +131,13 @@ impl<T> Table<T> {
     ///
     /// # Errors
     /// [`MemoryError::Protected`] for 00, [`MemoryError::Missing`].
-    pub fn modify(&mut self, n: usize, value: T) -> Result<(), MemoryError> {
+    pub fn modify(&mut self, n: usize, value: T) -> Result<(), MemoryError>
+    where
+        T: Element,
+    {
+        if !value.is_valid() {
+            return Err(MemoryError::NotFinite(T::WHAT));
+        }
         if n == 0 {
             return Err(MemoryError::Protected { table: self.kind });
         }
@@ -143,6 +186,37 @@ impl<T> Table<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    impl Element for char {
+        const WHAT: &'static str = "a letter";
+        fn is_valid(&self) -> bool {
+            true
+        }
+    }
+
+    impl Element for usize {
+        const WHAT: &'static str = "a count";
+        fn is_valid(&self) -> bool {
+            true
+        }
+    }
+
+    #[test]
+    fn non_finite_elements_never_get_in() {
+        let mut t = Table::new(TableKind::Ma);
+        t.add(Vector3::zeros()).unwrap();
+        t.add(Vector3::new(1.0, 2.0, 3.0)).unwrap();
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let v = Vector3::new(1.0, bad, 3.0);
+            assert_eq!(t.add(v), Err(MemoryError::NotFinite("a coordinate")));
+            assert_eq!(t.modify(1, v), Err(MemoryError::NotFinite("a coordinate")));
+            assert_eq!(t.insert_at(5, v), Err(MemoryError::NotFinite("a coordinate")));
+        }
+        assert_eq!(t.len(), 2);
+        let mut r = Table::new(TableKind::Ta);
+        let q = UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(f64::NAN, 0.0, 0.0, 0.0));
+        assert_eq!(r.add(q), Err(MemoryError::NotFinite("an attitude")));
+    }
 
     #[test]
     fn new_elements_take_the_lowest_free_number() {

@@ -50,6 +50,14 @@ pub trait JointHardware: Send {
     /// [`HardwareError`] when the setpoints cannot be delivered.
     fn write(&mut self, command: &JointCommand) -> Result<(), HardwareError>;
 
+    /// Clears the drives' own fault (REPRISE), where its cause is gone.
+    ///
+    /// # Errors
+    /// [`HardwareError`] when the fault cannot be cleared.
+    fn clear_fault(&mut self) -> Result<(), HardwareError> {
+        Ok(())
+    }
+
     /// Lets `dt_secs` of the arm's time pass. A simulation integrates its dynamics here; a real
     /// arm's driver does nothing, its time passes by itself.
     fn elapse(&mut self, dt_secs: f64);

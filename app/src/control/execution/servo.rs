@@ -46,6 +46,12 @@ impl JointServo {
         self.previous_rate = Joints::zeros();
     }
 
+    /// Poisons the servo's memory with a NaN (the controller's tests of its own checks).
+    #[cfg(test)]
+    pub(crate) fn poison_for_tests(&mut self) {
+        self.previous_rate[2] = f64::NAN;
+    }
+
     /// One update: v = q̇_ref + τ·q̈_ref + k·(q_ref − q), clamped to each joint's speed limit.
     #[must_use]
     pub fn update(

@@ -68,6 +68,20 @@ impl JointHardware for SimulatedArm {
         Ok(())
     }
 
+    /// The mechanical stop's fault clears once the joint is back within its limits (the stop
+    /// left it at the limit, at rest).
+    fn clear_fault(&mut self) -> Result<(), HardwareError> {
+        if let Some(joint) = self.hard_stop {
+            let i = joint - 1;
+            if self.position[i] < self.min[i] || self.position[i] > self.max[i] {
+                return Err(HardwareError::HardStop { joint });
+            }
+        }
+        self.hard_stop = None;
+        self.command = Joints::zeros();
+        Ok(())
+    }
+
     fn elapse(&mut self, dt_secs: f64) {
         let steps = crate::control::periods::periods_in(dt_secs, SIM_STEP_SECS).max(1);
         let h = dt_secs / steps as f64;
@@ -141,5 +155,7 @@ mod tests {
         arm.elapse(3.0);
         assert!(arm.true_position()[2] <= model.joints[2].max_rad);
         assert_eq!(arm.read(), Err(HardwareError::HardStop { joint: 3 }));
+        assert_eq!(arm.clear_fault(), Ok(()));
+        assert!(arm.read().is_ok(), "cleared");
     }
 }

@@ -1,6 +1,9 @@
 //! The controller: one `tick` per execution period reads the encoders, runs the strategy level
 //! every strategy period, advances the coordination level's reference, runs the joint servos and
-//! writes the drives. The tick allocates nothing and takes no lock.
+//! writes the drives. The tick allocates nothing and takes no lock. The latched protective stop,
+//! REPRISE and the checks that no number inside is other than finite live in `latch`.
+
+mod latch;
 
 use nalgebra::Point3;
 
@@ -92,6 +95,9 @@ impl<H: JointHardware> Controller<H> {
             damped: false,
             limited_by: None,
             fault: None,
+            stopped: false,
+            stop_seq: 0,
+            stop_time_secs: 0.0,
             timing: TimingStats::new(config.execution_period_secs),
         };
         Ok(Self {
@@ -150,21 +156,20 @@ impl<H: JointHardware> Controller<H> {
     pub fn handle(&mut self, request: &Request) {
         match *request {
             Request::Motion { id, motion } => self.start(id, &motion),
-            Request::Stop => {
-                self.sticks.release_all();
-                self.stop();
-            }
-            Request::Stick { stick, sample } => {
-                self.sticks.record(stick, sample, self.snapshot.time_secs);
-            }
             Request::SetTool { point_in_ra } => {
                 if point_in_ra.iter().all(|v| v.is_finite()) {
                     self.snapshot.tool_in_ra = point_in_ra;
                 }
             }
-            Request::ResetFault => self.reset_fault(),
+            Request::Resume => self.resume(),
             Request::Advance { .. } | Request::Shutdown => {}
         }
+    }
+
+    /// Records a stick's sample, stamped with the controller's time (the runtime reads it from
+    /// the port's latest-value slot).
+    pub fn record_stick(&mut self, stick: usize, sample: crate::control::sticks::StickSample) {
+        self.sticks.record(stick, sample, self.snapshot.time_secs);
     }
 
     fn push(&mut self, event: Event) {
@@ -178,14 +183,26 @@ impl<H: JointHardware> Controller<H> {
         if self.snapshot.fault.is_some() {
             return self.refuse(id, super::Refusal::Faulted);
         }
+        if self.snapshot.stopped {
+            return self.refuse(id, super::Refusal::Stopped);
+        }
         if let Err(refusal) = admit(&self.model, self.ik.as_ref(), motion) {
             return self.refuse(id, refusal);
         }
-        if let Some(old) = self.active.take() {
+        let old = self.active.take();
+        if let Some(old) = old {
             self.push(Event::Stopped(old.id));
         }
         let sticks = match motion {
-            Motion::Sticks(g) => Some(g.start(&self.model.forward(&self.coordination.reference()))),
+            Motion::Sticks(g) => {
+                let pose = self.model.forward(&self.coordination.reference());
+                Some(match old {
+                    Some(Active { motion: Motion::Sticks(o), sticks: Some(state), .. }) => {
+                        g.start_after(&pose, &o, &state)
+                    }
+                    _ => g.start(&pose),
+                })
+            }
             _ => None,
         };
         let stall = StallWatch::new(self.snapshot.time_secs);
@@ -204,30 +221,11 @@ impl<H: JointHardware> Controller<H> {
         self.push(Event::Refused(id, refusal));
     }
 
-    fn stop(&mut self) {
-        if let Some(old) = self.active.take() {
-            self.push(Event::Stopped(old.id));
-            self.snapshot.motion_state = MotionState::Stopped;
-        }
-        self.end_motion();
-    }
-
     fn end_motion(&mut self) {
         self.active = None;
         self.coordination.set_setpoint(Setpoint::Hold);
         self.ramp.reset();
         self.snapshot.motion = MotionKind::Idle;
-    }
-
-    fn reset_fault(&mut self) {
-        if self.snapshot.fault.is_none() {
-            return;
-        }
-        if let Ok(reading) = self.hardware.read() {
-            self.coordination.reset(reading.position);
-            self.servo.reset();
-            self.snapshot.fault = None;
-        }
     }
 
     /// Stops the drives and records a fault; the arm holds until [`Request::ResetFault`].
@@ -249,9 +247,17 @@ impl<H: JointHardware> Controller<H> {
     pub fn tick(&mut self) -> Option<TraceSample> {
         let dt = self.config.execution_period_secs;
         let reading = match self.hardware.read() {
-            Ok(reading) => reading,
+            Ok(reading) if latch::finite_reading(&reading) => reading,
+            Ok(_) => {
+                self.non_finite(super::Level::Reading);
+                let _ = self.hardware.write(&JointCommand { velocity: Joints::zeros() });
+                self.hardware.elapse(dt);
+                self.advance_clock(dt);
+                return None;
+            }
             Err(error) => {
                 self.fault(Fault::Hardware(error));
+                self.hardware.elapse(dt);
                 self.advance_clock(dt);
                 return None;
             }
@@ -293,8 +299,14 @@ impl<H: JointHardware> Controller<H> {
         }
         let reference = self.coordination.reference();
         let rate = self.coordination.rate();
+        if !latch::finite(&reference) || !latch::finite(&rate) {
+            return self.non_finite(super::Level::Coordination);
+        }
         let mean_rate = (reference - present) / dt;
         let out = self.servo.update(&present, &mean_rate, reading, dt);
+        if !latch::finite(&out.command.velocity) {
+            return self.non_finite(super::Level::Execution);
+        }
         let (joint, error) = out.worst_error;
         if error > FOLLOWING_ERROR_LIMIT_RAD {
             let error_deg = error.to_degrees();
@@ -371,6 +383,9 @@ impl<H: JointHardware> Controller<H> {
             self.push(Event::Blocked(active.id, reason));
             self.snapshot.motion_state = MotionState::Blocked(reason);
             return self.end_motion();
+        }
+        if !latch::finite_setpoint(&setpoint) {
+            return self.non_finite(super::Level::Strategy);
         }
         self.active = Some(active);
         self.coordination.set_setpoint(setpoint);

@@ -1,12 +1,13 @@
-//! What crosses the controller's message interface: requests in; snapshots, events and trace
-//! samples out. All are `Copy`: sending them allocates nothing.
+//! What crosses the controller's message interface: requests in (through a queue); snapshots,
+//! events and trace samples out. STOP and the sticks do not travel as requests: STOP goes out of
+//! band and the sticks through a latest-value slot (see `port`), so that neither can wait behind
+//! the other or be dropped. All are `Copy`: sending them allocates nothing.
 
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 use thiserror::Error;
 
 use super::TimingStats;
 use crate::control::execution::HardwareError;
-use crate::control::sticks::StickSample;
 pub use crate::control::strategy::Motion;
 use crate::robot::{IkError, Joints, Singularity, SingularityReport};
 
@@ -22,22 +23,14 @@ pub enum Request {
         /// The motion.
         motion: Motion,
     },
-    /// Stop now: the active motion ends, the sticks are released, the arm holds still.
-    Stop,
-    /// A stick's deflection (stick 0-based), stamped on arrival.
-    Stick {
-        /// Stick, 0-based.
-        stick: usize,
-        /// Its deflection.
-        sample: StickSample,
-    },
     /// The active OT point, in R_A, metres: the point the snapshot and the trace report.
     SetTool {
         /// The point.
         point_in_ra: Vector3<f64>,
     },
-    /// Clear a fault and take the arm's present position as the reference.
-    ResetFault,
+    /// The operator's REPRISE: clear the latched protective stop and any fault whose cause is
+    /// gone, taking the arm's present position as the reference.
+    Resume,
     /// In simulated time: run this many seconds, as fast as possible.
     Advance {
         /// Simulated seconds to run.
@@ -102,9 +95,12 @@ pub enum Refusal {
     /// A number of the request is not finite, or a speed is outside (0, 100] %.
     #[error("invalid {0}")]
     Invalid(InvalidPart),
-    /// The controller is in fault; reset it first.
-    #[error("the controller is in fault")]
+    /// The controller is in fault; REPRISE first.
+    #[error("the controller is in fault (REPRISE clears it once its cause is gone)")]
     Faulted,
+    /// A protective stop is latched; REPRISE first.
+    #[error("the arm is held by a protective stop (REPRISE resumes)")]
+    Stopped,
 }
 
 /// The part of a request that was not valid.
@@ -158,6 +154,26 @@ pub enum Fault {
     /// The worker is gone.
     #[error("the controller worker stopped")]
     WorkerGone,
+    /// A number inside the controller was not finite; the arm was held.
+    #[error("a non-finite number in the {0}; the arm was held")]
+    NonFinite(Level),
+}
+
+/// Where inside the controller a non-finite number was found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Error, serde::Serialize, serde::Deserialize)]
+pub enum Level {
+    /// The encoders' reading.
+    #[error("encoder reading")]
+    Reading,
+    /// The strategy level's setpoint (a twist or joint rates).
+    #[error("strategy level's setpoint")]
+    Strategy,
+    /// The coordination level's joint reference.
+    #[error("coordination level's joint reference")]
+    Coordination,
+    /// The execution level's drive command.
+    #[error("execution level's drive command")]
+    Execution,
 }
 
 /// Something that happened in the controller, in order.
@@ -175,6 +191,12 @@ pub enum Event {
     Stopped(u64),
     /// A fault stopped the arm.
     Faulted(Fault),
+    /// The protective stop of this number (see `ControllerPort::stop`) is latched.
+    ProtectiveStop(u64),
+    /// REPRISE cleared the protective stop and the fault.
+    Resumed,
+    /// REPRISE could not clear the fault: its cause is still there.
+    ResumeRefused(Fault),
 }
 
 /// The controller's state, as published after every execution tick.
@@ -214,6 +236,12 @@ pub struct Snapshot {
     pub limited_by: Option<usize>,
     /// The fault that stopped the arm, if any.
     pub fault: Option<Fault>,
+    /// A protective stop is latched: the drives hold until REPRISE.
+    pub stopped: bool,
+    /// The number of the last protective stop asked for that the controller has taken (0: none).
+    pub stop_seq: u64,
+    /// Controller time when it took that stop, seconds.
+    pub stop_time_secs: f64,
     /// Loop timing.
     pub timing: TimingStats,
 }

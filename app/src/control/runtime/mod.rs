@@ -6,6 +6,7 @@
 //! [`web_messages`]). All run the same `tick`, so identical inputs give identical trajectories.
 
 mod admission;
+pub use admission::admit;
 mod config;
 mod controller;
 mod messages;
@@ -22,10 +23,10 @@ mod worker;
 pub use config::{ConfigError, ControllerConfig};
 pub use controller::Controller;
 pub use messages::{
-    BlockReason, Event, Fault, InvalidPart, Motion, MotionKind, MotionState, Refusal, Request,
-    Snapshot, TraceSample,
+    BlockReason, Event, Fault, InvalidPart, Level, Motion, MotionKind, MotionState, Refusal,
+    Request, Snapshot, TraceSample,
 };
-pub use port::{ControllerPort, PortError};
+pub use port::{ControllerPort, PortError, StickSlots, check_stick};
 pub use stepped::SteppedController;
 pub use timing::TimingStats;
 #[cfg(target_arch = "wasm32")]

@@ -4,22 +4,26 @@
 
 use std::collections::VecDeque;
 
+use super::port::check_stick;
 use super::{Controller, ControllerPort, Event, PortError, Request, Snapshot, TraceSample};
 use crate::control::execution::JointHardware;
 use crate::control::periods::periods_in;
+use crate::control::sticks::StickSample;
 
 /// A controller stepped by its caller.
 pub struct SteppedController<H: JointHardware> {
     controller: Controller<H>,
     events: VecDeque<Event>,
     trace: Option<Vec<TraceSample>>,
+    stops: u64,
 }
 
 impl<H: JointHardware> SteppedController<H> {
     /// Wraps a controller; `record_trace` keeps a trace sample of every strategy tick.
     #[must_use]
     pub fn new(controller: Controller<H>, record_trace: bool) -> Self {
-        Self { controller, events: VecDeque::new(), trace: record_trace.then(Vec::new) }
+        let stops = controller.snapshot().stop_seq;
+        Self { controller, events: VecDeque::new(), trace: record_trace.then(Vec::new), stops }
     }
 
     /// The controller inside (for its model and its hardware's true state).
@@ -70,6 +74,19 @@ impl<H: JointHardware> SteppedController<H> {
 }
 
 impl<H: JointHardware> ControllerPort for SteppedController<H> {
+    fn stop(&mut self) -> Result<u64, PortError> {
+        self.stops += 1;
+        self.controller.protective_stop(self.stops);
+        self.events.extend(self.controller.drain_events());
+        Ok(self.stops)
+    }
+
+    fn stick(&mut self, stick: usize, sample: StickSample) -> Result<(), PortError> {
+        check_stick(stick, &sample)?;
+        self.controller.record_stick(stick, sample);
+        Ok(())
+    }
+
     fn send(&mut self, request: Request) -> Result<(), PortError> {
         match request {
             Request::Advance { secs } => self.advance(secs),

@@ -1,9 +1,48 @@
-//! What crosses between the page and the controller's Web Worker: requests go in as JSON text,
-//! and the worker answers with [`FromWorker`] messages, also JSON (postMessage carries strings
-//! between the two copies of the same wasm module). Kept free of any browser API, so that the
-//! round trip is tested natively.
+//! What crosses between the page and the controller's Web Worker: [`ToWorker`] messages go in as
+//! JSON text (a stop, posted at once; the sticks' latest values, at most one message a frame; the
+//! queued requests), and the worker answers with [`FromWorker`] messages, also JSON (postMessage
+//! carries strings between the page and the worker). A message with a number that is not finite
+//! is refused on either side. Kept free of any browser API, so that the round trip is tested
+//! natively.
 
-use super::{Event, Request, Snapshot};
+use super::{Event, Request, Snapshot, StickSlots};
+
+/// A message from the page to the worker.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+// Made, serialised and dropped at once.
+#[allow(clippy::large_enum_variant)]
+pub enum ToWorker {
+    /// Take the protective stop of this number.
+    Stop {
+        /// The stop's number.
+        seq: u64,
+    },
+    /// The sticks' latest values.
+    Sticks(StickSlots),
+    /// A request, in order.
+    Request(Request),
+}
+
+/// Why a message was refused.
+#[derive(Debug, thiserror::Error)]
+pub enum MessageError {
+    /// Not JSON of the right shape.
+    #[error("{0}")]
+    Json(#[from] serde_json::Error),
+    /// A number in it is not finite.
+    #[error("a number in the message is not finite")]
+    NotFinite,
+}
+
+/// Whether every number of a snapshot is finite (what the page shows and the session reads).
+#[must_use]
+pub fn snapshot_is_finite(s: &Snapshot) -> bool {
+    let joints = s.joints.iter().chain(s.joints_reference.iter()).chain(s.joint_rates.iter());
+    let points = s.wrist.coords.iter().chain(s.tool.coords.iter()).chain(s.tool_in_ra.iter());
+    joints.chain(points).chain(s.rotation.coords.iter()).all(|v| v.is_finite())
+        && s.time_secs.is_finite()
+        && s.tool_speed_m_s.is_finite()
+}
 
 /// A message from the worker to the page.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -25,27 +64,40 @@ pub enum FromWorker {
     },
 }
 
-/// A request as the worker reads it.
+/// A message as the worker reads it (a motion's own numbers are checked by its admission).
 ///
 /// # Errors
-/// [`serde_json::Error`] for text that is not a request.
-pub fn decode_request(text: &str) -> Result<Request, serde_json::Error> {
-    serde_json::from_str(text)
+/// [`MessageError`] for text that is not a message, or stick values that are not finite.
+pub fn decode_request(text: &str) -> Result<ToWorker, MessageError> {
+    let message: ToWorker = serde_json::from_str(text)?;
+    if let ToWorker::Sticks(slots) = &message
+        && !slots.samples.iter().flat_map(|s| s.axes).all(f64::is_finite)
+    {
+        return Err(MessageError::NotFinite);
+    }
+    Ok(message)
 }
 
-/// A request as the page sends it.
+/// A message as the page sends it.
 #[must_use]
-pub fn encode_request(request: &Request) -> String {
-    // A Request holds only numbers and enums: serialising it cannot fail.
-    serde_json::to_string(request).unwrap_or_default()
+pub fn encode_request(message: &ToWorker) -> String {
+    // Numbers and enums only: serialising cannot fail.
+    serde_json::to_string(message).unwrap_or_default()
 }
 
 /// A worker message as the page reads it.
 ///
 /// # Errors
-/// [`serde_json::Error`] for text that is not a worker message.
-pub fn decode(text: &str) -> Result<FromWorker, serde_json::Error> {
-    serde_json::from_str(text)
+/// [`MessageError`] for text that is not a worker message, or a snapshot with a number that is
+/// not finite.
+pub fn decode(text: &str) -> Result<FromWorker, MessageError> {
+    let message: FromWorker = serde_json::from_str(text)?;
+    if let FromWorker::State { snapshot, .. } = &message
+        && !snapshot_is_finite(snapshot)
+    {
+        return Err(MessageError::NotFinite);
+    }
+    Ok(message)
 }
 
 /// A worker message as the worker sends it.
@@ -73,11 +125,14 @@ mod tests {
             rotation: UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3),
             speed_fraction: 0.5,
         };
+        let mut slots = StickSlots::default();
+        slots.write(2, StickSample { axes: [0.25, -1.0, 0.0] });
         let requests = [
-            Request::Stop,
-            Request::Stick { stick: 2, sample: StickSample { axes: [0.25, -1.0, 0.0] } },
-            Request::SetTool { point_in_ra: Vector3::new(0.0, 0.0, 0.26) },
-            Request::Motion { id: 7, motion: Motion::Coincide(goal) },
+            ToWorker::Stop { seq: 3 },
+            ToWorker::Sticks(slots),
+            ToWorker::Request(Request::SetTool { point_in_ra: Vector3::new(0.0, 0.0, 0.26) }),
+            ToWorker::Request(Request::Motion { id: 7, motion: Motion::Coincide(goal) }),
+            ToWorker::Request(Request::Resume),
         ];
         for r in requests {
             assert_eq!(decode_request(&encode_request(&r)).unwrap(), r);
@@ -91,5 +146,27 @@ mod tests {
         let m = FromWorker::State { snapshot, events: vec![Event::Done(3), Event::Started(4)] };
         assert_eq!(decode(&encode(&m)).unwrap(), m);
         assert!(decode("{\"nonsense\": 1}").is_err());
+    }
+
+    #[test]
+    fn non_finite_numbers_are_refused_on_both_sides() {
+        // JSON has no NaN: serde_json writes it as null, and a huge exponent overflows to
+        // infinity; neither may pass.
+        let mut slots = StickSlots::default();
+        slots.write(0, StickSample { axes: [0.5, 0.0, 0.0] });
+        let text = encode_request(&ToWorker::Sticks(slots));
+        assert!(decode_request(&text).is_ok());
+        assert!(decode_request(&text.replace("0.5", "1e400")).is_err());
+        assert!(decode_request(&text.replace("0.5", "null")).is_err());
+        let model = ArmModel::rv80().unwrap();
+        let arm = SimulatedArm::new(&model, model.home);
+        let controller = Controller::new(model, ControllerConfig::default(), arm).unwrap();
+        let mut snapshot = controller.snapshot();
+        snapshot.tool_speed_m_s = 0.125;
+        let text = encode(&FromWorker::State { snapshot, events: vec![] });
+        assert!(decode(&text).is_ok());
+        assert!(decode(&text.replace("0.125", "1e999")).is_err());
+        snapshot.joints[2] = f64::NAN;
+        assert!(decode(&encode(&FromWorker::State { snapshot, events: vec![] })).is_err());
     }
 }

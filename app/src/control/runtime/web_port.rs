@@ -2,7 +2,10 @@
 //! its state and events come back by message and wait here until the console asks. If the worker
 //! dies (an error, a trap in its wasm), the port says so: the snapshot carries
 //! [`Fault::WorkerGone`] and the arm, which lived in the worker, is stopped with it. A worker
-//! that stops answering for 4 s (terminated, or stuck) counts as dead too.
+//! that stops answering for 4 s (terminated, or stuck) counts as dead too. A stop is posted at
+//! once, ahead of whatever waits for the worker's hello; the sticks wait in a latest-value slot
+//! and go at most once a frame (when the console reads the state), so that they never fill the
+//! worker's queue ahead of a stop.
 
 use std::cell::RefCell;
 use std::collections::VecDeque;
@@ -11,8 +14,9 @@ use std::rc::Rc;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::closure::Closure;
 
-use super::web_messages::{self, FromWorker};
-use super::{ControllerPort, Event, Fault, PortError, Request, Snapshot};
+use super::web_messages::{self, FromWorker, ToWorker};
+use super::{ControllerPort, Event, Fault, PortError, Request, Snapshot, StickSlots, check_stick};
+use crate::control::sticks::StickSample;
 
 /// What the worker told the page.
 struct Inbox {
@@ -47,6 +51,11 @@ pub struct WorkerPort {
     worker: web_sys::Worker,
     /// Requests sent before the worker said hello (it would not have heard them).
     waiting: Vec<String>,
+    /// The sticks' latest values, and whether they changed since last posted.
+    sticks: StickSlots,
+    sticks_dirty: bool,
+    /// The last stop's number.
+    stops: u64,
     inbox: Rc<RefCell<Inbox>>,
     _on_message: Closure<dyn FnMut(web_sys::MessageEvent)>,
     _on_error: Closure<dyn FnMut(web_sys::Event)>,
@@ -87,7 +96,7 @@ impl WorkerPort {
                     }
                     Err(err) => {
                         web_sys::console::error_1(
-                            &format!("teleassist: from the worker: {err}").into(),
+                            &format!("teleassist: refused from the worker: {err}").into(),
                         );
                     }
                 }
@@ -107,6 +116,9 @@ impl WorkerPort {
         Ok(Self {
             worker,
             waiting: Vec::new(),
+            sticks: StickSlots::default(),
+            sticks_dirty: false,
+            stops: 0,
             inbox,
             _on_message: on_message,
             _on_error: on_error,
@@ -147,31 +159,72 @@ impl WorkerWatch {
 }
 
 impl WorkerPort {
-    /// Sends what waited for the worker's hello.
+    /// Sends what waited for the worker's hello, then the sticks if they changed.
     fn flush(&mut self) -> Result<(), PortError> {
         for text in std::mem::take(&mut self.waiting) {
-            self.worker.post_message(&text.into()).map_err(|_| PortError::Disconnected)?;
+            self.post(&text)?;
+        }
+        if self.sticks_dirty {
+            self.sticks_dirty = false;
+            self.post(&web_messages::encode_request(&ToWorker::Sticks(self.sticks)))?;
         }
         Ok(())
+    }
+
+    fn post(&self, text: &str) -> Result<(), PortError> {
+        self.worker.post_message(&text.into()).map_err(|_| PortError::Disconnected)
+    }
+
+    fn dead(&self) -> bool {
+        self.inbox.borrow().dead.is_some()
+    }
+
+    fn heard_hello(&self) -> bool {
+        self.inbox.borrow().scope.is_some()
     }
 }
 
 impl ControllerPort for WorkerPort {
-    fn send(&mut self, request: Request) -> Result<(), PortError> {
-        if self.inbox.borrow().dead.is_some() {
+    fn stop(&mut self) -> Result<u64, PortError> {
+        if self.dead() {
             return Err(PortError::Disconnected);
         }
-        let text = web_messages::encode_request(&request);
-        if self.inbox.borrow().scope.is_none() {
+        self.stops += 1;
+        let text = web_messages::encode_request(&ToWorker::Stop { seq: self.stops });
+        if self.heard_hello() {
+            self.post(&text)?;
+        } else {
+            // Ahead of every request that waits for the hello.
+            self.waiting.insert(0, text);
+        }
+        Ok(self.stops)
+    }
+
+    fn stick(&mut self, stick: usize, sample: StickSample) -> Result<(), PortError> {
+        check_stick(stick, &sample)?;
+        if self.dead() {
+            return Err(PortError::Disconnected);
+        }
+        self.sticks.write(stick, sample);
+        self.sticks_dirty = true;
+        Ok(())
+    }
+
+    fn send(&mut self, request: Request) -> Result<(), PortError> {
+        if self.dead() {
+            return Err(PortError::Disconnected);
+        }
+        let text = web_messages::encode_request(&ToWorker::Request(request));
+        if !self.heard_hello() {
             self.waiting.push(text);
             return Ok(());
         }
         self.flush()?;
-        self.worker.post_message(&text.into()).map_err(|_| PortError::Disconnected)
+        self.post(&text)
     }
 
     fn latest(&mut self) -> Snapshot {
-        if self.inbox.borrow().scope.is_some() {
+        if self.heard_hello() && !self.dead() {
             let _ = self.flush();
         }
         let mut inbox = self.inbox.borrow_mut();

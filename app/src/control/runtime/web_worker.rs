@@ -11,7 +11,7 @@ use std::time::Duration;
 use wasm_bindgen::closure::Closure;
 use wasm_bindgen::{JsCast, JsValue};
 
-use super::web_messages::{self, FromWorker};
+use super::web_messages::{self, FromWorker, ToWorker};
 use super::{Controller, ControllerConfig, TimingStats};
 use crate::control::execution::SimulatedArm;
 use crate::robot::ArmModel;
@@ -25,6 +25,8 @@ struct Loop {
     due_ms: f64,
     period_ms: f64,
     timing: TimingStats,
+    /// How many samples of each stick the worker has seen.
+    sticks_seen: [u64; crate::control::sticks::STICKS],
 }
 
 /// Starts the controller in this worker: answers the page's messages and ticks on a timer.
@@ -44,15 +46,27 @@ pub fn run() -> Result<(), JsValue> {
         due_ms: performance.now(),
         period_ms: period_secs * 1e3,
         timing: TimingStats::new(period_secs),
+        sticks_seen: [0; crate::control::sticks::STICKS],
     }));
 
     let on_message = {
         let state = Rc::clone(&state);
         Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |e: web_sys::MessageEvent| {
             let Some(text) = e.data().as_string() else { return };
+            let mut s = state.borrow_mut();
             match web_messages::decode_request(&text) {
-                Ok(request) => state.borrow_mut().controller.handle(&request),
-                Err(err) => web_sys::console::error_1(&format!("teleassist worker: {err}").into()),
+                Ok(ToWorker::Stop { seq }) => s.controller.protective_stop(seq),
+                Ok(ToWorker::Sticks(slots)) => {
+                    let mut seen = s.sticks_seen;
+                    for (stick, sample) in slots.fresh(&mut seen) {
+                        s.controller.record_stick(stick, sample);
+                    }
+                    s.sticks_seen = seen;
+                }
+                Ok(ToWorker::Request(request)) => s.controller.handle(&request),
+                Err(err) => {
+                    web_sys::console::error_1(&format!("teleassist worker: refused: {err}").into());
+                }
             }
         })
     };

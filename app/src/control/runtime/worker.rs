@@ -1,21 +1,30 @@
-//! The controller in a named worker thread. Requests arrive through a bounded channel and are
-//! taken at the start of a tick; the latest snapshot leaves through a triple buffer (no lock, no
-//! allocation); events and trace samples through bounded channels that drop rather than block.
+//! The controller in a named worker thread. STOP arrives out of band, as a counter the worker
+//! reads before every tick and before every request (so a stop is taken before anything sent
+//! after it, and nothing queued can delay it); the sticks through a triple buffer of latest
+//! values; the other requests through a bounded channel, taken at the start of a tick. The latest
+//! snapshot leaves through a triple buffer (no lock, no allocation); events and trace samples
+//! through bounded channels that drop rather than block.
 //! In real time the loop is fixed-rate (sleep to the next deadline, lateness measured); in
 //! simulated time it runs as fast as possible for the time it was asked to advance. A panic in
 //! the controller stops the drives and is published as a fault; the thread then only answers.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::sync::mpsc::{Receiver, SyncSender, TryRecvError, TrySendError, sync_channel};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::mpsc::{
+    Receiver, RecvTimeoutError, SyncSender, TryRecvError, TrySendError, sync_channel,
+};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+use super::port::{StickSlots, check_stick};
 use super::{
     Controller, ControllerPort, Event, Fault, PortError, Request, Snapshot, TimingStats,
     TraceSample,
 };
 use crate::control::execution::JointHardware;
 use crate::control::periods::periods_in;
+use crate::control::sticks::{STICKS, StickSample};
 
 /// How the worker's time runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -33,6 +42,9 @@ const EVENT_CAPACITY: usize = 1024;
 
 /// The handle to a controller running in its own thread.
 pub struct ControllerThread {
+    stops: Arc<AtomicU64>,
+    sticks: triple_buffer::Input<StickSlots>,
+    stick_slots: StickSlots,
     requests: SyncSender<Request>,
     snapshots: triple_buffer::Output<Snapshot>,
     events: Receiver<Event>,
@@ -55,12 +67,31 @@ impl ControllerThread {
         let (event_tx, events) = sync_channel(EVENT_CAPACITY);
         let (trace_tx, trace) = sync_channel(trace_capacity);
         let (input, snapshots) = triple_buffer::triple_buffer(&controller.snapshot());
-        let worker =
-            Worker { controller, input, requests: request_rx, events: event_tx, trace: trace_tx };
+        let (sticks, stick_rx) = triple_buffer::triple_buffer(&StickSlots::default());
+        let stops = Arc::new(AtomicU64::new(controller.snapshot().stop_seq));
+        let worker = Worker {
+            controller,
+            input,
+            stops: Arc::clone(&stops),
+            sticks: stick_rx,
+            sticks_seen: [0; STICKS],
+            requests: request_rx,
+            events: event_tx,
+            trace: trace_tx,
+        };
         let thread = std::thread::Builder::new()
             .name("teleassist-controller".to_owned())
             .spawn(move || worker.run(clock))?;
-        Ok(Self { requests, snapshots, events, trace, thread: Some(thread) })
+        Ok(Self {
+            stops,
+            sticks,
+            stick_slots: StickSlots::default(),
+            requests,
+            snapshots,
+            events,
+            trace,
+            thread: Some(thread),
+        })
     }
 
     /// The trace samples recorded since the last call.
@@ -87,7 +118,28 @@ impl Drop for ControllerThread {
     }
 }
 
+impl ControllerThread {
+    fn alive(&self) -> bool {
+        self.thread.as_ref().is_some_and(|t| !t.is_finished())
+    }
+}
+
 impl ControllerPort for ControllerThread {
+    fn stop(&mut self) -> Result<u64, PortError> {
+        let seq = self.stops.fetch_add(1, Ordering::SeqCst) + 1;
+        if self.alive() { Ok(seq) } else { Err(PortError::Disconnected) }
+    }
+
+    fn stick(&mut self, stick: usize, sample: StickSample) -> Result<(), PortError> {
+        check_stick(stick, &sample)?;
+        if !self.alive() {
+            return Err(PortError::Disconnected);
+        }
+        self.stick_slots.write(stick, sample);
+        self.sticks.write(self.stick_slots);
+        Ok(())
+    }
+
     fn send(&mut self, request: Request) -> Result<(), PortError> {
         self.requests.try_send(request).map_err(|e| match e {
             TrySendError::Full(_) => PortError::Full,
@@ -112,6 +164,9 @@ impl ControllerPort for ControllerThread {
 struct Worker<H: JointHardware> {
     controller: Controller<H>,
     input: triple_buffer::Input<Snapshot>,
+    stops: Arc<AtomicU64>,
+    sticks: triple_buffer::Output<StickSlots>,
+    sticks_seen: [u64; STICKS],
     requests: Receiver<Request>,
     events: SyncSender<Event>,
     trace: SyncSender<TraceSample>,
@@ -125,15 +180,18 @@ impl<H: JointHardware> Worker<H> {
         let start = Instant::now();
         let mut deadline = start;
         loop {
-            // Requests: in simulated time with nothing to run, wait for one.
-            let mut next = if clock == Clock::Simulated && credit == 0 {
-                self.requests.recv().map_err(|_| TryRecvError::Disconnected)
-            } else {
-                self.requests.try_recv()
-            };
+            // Requests: in simulated time with nothing to run, wait for one (a stop wakes the
+            // worker within a period, since it does not travel through the queue).
+            let wait =
+                if clock == Clock::Simulated && credit == 0 { period } else { Duration::ZERO };
+            let mut next =
+                if wait.is_zero() { self.try_next() } else { self.requests.recv_timeout(wait) };
             loop {
+                if self.take_stop_and_sticks().is_err() {
+                    return self.after_panic();
+                }
                 match next {
-                    Ok(Request::Shutdown) | Err(TryRecvError::Disconnected) => return,
+                    Ok(Request::Shutdown) | Err(RecvTimeoutError::Disconnected) => return,
                     Ok(Request::Advance { secs }) => {
                         credit += periods_in(secs, period.as_secs_f64());
                     }
@@ -142,9 +200,9 @@ impl<H: JointHardware> Worker<H> {
                             return self.after_panic();
                         }
                     }
-                    Err(TryRecvError::Empty) => break,
+                    Err(RecvTimeoutError::Timeout) => break,
                 }
-                next = self.requests.try_recv();
+                next = self.try_next();
             }
             if clock == Clock::Simulated && credit == 0 {
                 self.publish(timing);
@@ -176,6 +234,28 @@ impl<H: JointHardware> Worker<H> {
                 }
             }
         }
+    }
+
+    fn try_next(&self) -> Result<Request, RecvTimeoutError> {
+        self.requests.try_recv().map_err(|e| match e {
+            TryRecvError::Empty => RecvTimeoutError::Timeout,
+            TryRecvError::Disconnected => RecvTimeoutError::Disconnected,
+        })
+    }
+
+    /// Takes a stop asked for since the last look, then the sticks' latest samples.
+    fn take_stop_and_sticks(&mut self) -> Result<(), ()> {
+        let seq = self.stops.load(Ordering::SeqCst);
+        if seq > self.controller.snapshot().stop_seq {
+            self.guarded(|c| c.protective_stop(seq))?;
+        }
+        if self.sticks.update() {
+            let slots = *self.sticks.output_buffer();
+            for (stick, sample) in slots.fresh(&mut self.sticks_seen) {
+                self.controller.record_stick(stick, sample);
+            }
+        }
+        Ok(())
     }
 
     fn guarded<T>(&mut self, f: impl FnOnce(&mut Controller<H>) -> T) -> Result<T, ()> {

@@ -75,7 +75,7 @@ pub fn guide_sticks(
     model: &ArmModel,
     reference: &ArmPose,
     tool_in_ra: &nalgebra::Vector3<f64>,
-    sticks: &[[f64; 3]; STICKS],
+    sticks: &[Option<[f64; 3]>; STICKS],
     ramp: &mut Ramp,
     tol: &Tolerances,
     period_secs: f64,

@@ -8,7 +8,9 @@
 //! a P-mode one a proportional pull toward the coordinate its stick's deflection maps to, and the
 //! residual off the group's directions is pulled back to zero (the OT point stays on its line or
 //! plane, the attitude about undriven axes stays put). A released V stick thus stops the arm at
-//! once instead of letting it catch up on lag.
+//! once instead of letting it catch up on lag. A silent stick (no word for 200 ms) holds its degrees
+//! of freedom where they are in both modes; only a zero the operator sends returns a P axis to its
+//! start. A command that joins the set keeps the start of the P axes already in it.
 
 use nalgebra::{Matrix3, Point3, UnitQuaternion, Vector3};
 
@@ -137,6 +139,41 @@ impl StickGuidance {
         }
     }
 
+    /// Starts the coordinations from the reference pose, replacing `old` (the set in force and
+    /// its state): every P degree of freedom that was already in force keeps its start, so that
+    /// the stick's deflection still maps to the same place.
+    #[must_use]
+    pub fn start_after(&self, pose: &ArmPose, old: &Self, old_state: &StickState) -> StickState {
+        let mut state = self.start(pose);
+        let same = |a: &Dof, b: &Dof| {
+            a.input == b.input
+                && a.tool_frame == b.tool_frame
+                && a.mode == b.mode
+                && (a.direction * a.sign - b.direction * b.sign).norm() < 1e-9
+        };
+        // Where the old P axes stand off their starts, measured now in the old basis.
+        let point = pose.point_in_world(&old.point_in_ra);
+        let (old_dirs, old_n) = directions(&old.translation, pose);
+        let (old_coords, _) = decompose(&old_dirs, old_n, &(point - old_state.origin));
+        let point = pose.point_in_world(&self.point_in_ra);
+        let (dirs, n) = directions(&self.translation, pose);
+        let (coords, _) = decompose(&dirs, n, &(point - state.origin));
+        for (i, dof) in self.translation.iter().flatten().enumerate() {
+            if !matches!(dof.mode, DofMode::Position { .. }) {
+                continue;
+            }
+            if let Some(j) = old.translation.iter().flatten().position(|o| same(o, dof)) {
+                state.start_coords[i] = coords[i] + old_state.start_coords[j] - old_coords[j];
+            }
+        }
+        for (i, dof) in self.rotation.iter().flatten().enumerate() {
+            if let Some(j) = old.rotation.iter().flatten().position(|o| same(o, dof)) {
+                state.angles[i] = old_state.angles[j];
+            }
+        }
+        state
+    }
+
     /// The point whose velocity the twist gives, in R_A: the moved point, or the held centre.
     #[must_use]
     pub fn guided_point(&self) -> Vector3<f64> {
@@ -153,11 +190,16 @@ impl StickGuidance {
         &self,
         state: &mut StickState,
         pose: &ArmPose,
-        sticks: &[[f64; 3]; STICKS],
+        sticks: &[Option<[f64; 3]>; STICKS],
         gain_per_s: f64,
     ) -> Twist {
+        // `None`: the stick is silent, and its degree of freedom holds where it is.
         let deflection = |dof: &Dof| {
-            sticks.get(dof.input.stick).map_or(0.0, |s| s[dof.input.axis.min(2)]) * dof.sign
+            sticks
+                .get(dof.input.stick)
+                .copied()
+                .flatten()
+                .map(|s| s[dof.input.axis.min(2)] * dof.sign)
         };
         let travel = |dof: &Dof, s: f64| match dof.mode {
             DofMode::Velocity => 0.0,
@@ -184,10 +226,10 @@ impl StickGuidance {
             let (coords, residual) = decompose(&dirs, n, &(point - state.origin));
             let mut v = -residual * gain_per_s;
             for (i, dof) in self.translation.iter().flatten().enumerate() {
-                let s = deflection(dof);
-                let rate = match dof.mode {
-                    DofMode::Velocity => s * self.full_speed_m_s,
-                    DofMode::Position { .. } => {
+                let rate = match (dof.mode, deflection(dof)) {
+                    (_, None) => 0.0,
+                    (DofMode::Velocity, Some(s)) => s * self.full_speed_m_s,
+                    (DofMode::Position { .. }, Some(s)) => {
                         gain_per_s * (state.start_coords[i] + travel(dof, s) - coords[i])
                     }
                 };
@@ -210,10 +252,12 @@ impl StickGuidance {
         state.hold = UnitQuaternion::from_scaled_axis(residual) * pose.rotation();
         let mut angular = residual * gain_per_s;
         for (i, dof) in self.rotation.iter().flatten().enumerate() {
-            let s = deflection(dof);
-            let rate = match dof.mode {
-                DofMode::Velocity => s * self.full_turn_rad_s,
-                DofMode::Position { .. } => gain_per_s * (travel(dof, s) - state.angles[i]),
+            let rate = match (dof.mode, deflection(dof)) {
+                (_, None) => 0.0,
+                (DofMode::Velocity, Some(s)) => s * self.full_turn_rad_s,
+                (DofMode::Position { .. }, Some(s)) => {
+                    gain_per_s * (travel(dof, s) - state.angles[i])
+                }
             };
             angular += axes[i] * rate;
         }

@@ -14,10 +14,10 @@ use super::error::InterpretError;
 use super::lexer::tokenize;
 
 /// Every command word, for HELP, completion and the error for an unknown one.
-pub const COMMANDS: [&str; 21] = [
+pub const COMMANDS: [&str; 22] = [
     "EDITAB", "SUPTAB", "DEFIPT", "DEFITR", "MODIPT", "MODITR", "COINCI", "TRADRO", "ROTAXE",
-    "TRAPLA", "ORIENT", "MANUEL", "ARTIC", "STOP", "ETAT", "SAUVE", "CHARGE", "MANCHE", "ATTEND",
-    "HELP", "AIDE",
+    "TRAPLA", "ORIENT", "MANUEL", "ARTIC", "STOP", "REPRISE", "ETAT", "SAUVE", "CHARGE", "MANCHE",
+    "ATTEND", "HELP", "AIDE",
 ];
 
 /// Parses one line; `Ok(None)` for a blank or comment line.
@@ -43,6 +43,7 @@ pub fn parse_line(line: &str) -> Result<Option<Command>, InterpretError> {
         "COINCI" => motion::coinci(&mut cursor)?,
         "ARTIC" => motion::artic(&mut cursor)?,
         "STOP" => Command::Stop,
+        "REPRISE" => Command::Reprise,
         "TRADRO" => sticks::tradro(&mut cursor)?,
         "ROTAXE" => sticks::rotaxe(&mut cursor)?,
         "TRAPLA" => sticks::trapla(&mut cursor)?,

@@ -8,10 +8,11 @@ use nalgebra::{Point3, UnitQuaternion, Vector3};
 
 use super::Session;
 use super::coordinations::{Group, StickCommand};
+use super::events::Commit;
 use super::motion_ops::RelativeMove;
 use super::reach::{line_range, turn_range};
 use super::report::{fixed, mm3};
-use crate::control::runtime::{ControllerPort, Event, Motion, Request};
+use crate::control::runtime::{ControllerPort, Motion};
 use crate::control::strategy::{
     Dof, StickInput, axis_dof, line_dof, line_target, manual_dofs, plane_dofs, plane_target,
     pointing_axes, pointing_dofs, project_on_line, project_on_plane, repointed, spans_a_plane,
@@ -97,7 +98,7 @@ impl<P: ControllerPort> Session<P> {
     ) -> Answer {
         let mv =
             RelativeMove { command, spot, point_in_ra: h.tool, target, rotation: h.attitude, what };
-        self.relative_move(&mv, options)
+        self.relative_move(&mv, options, None)
     }
 
     fn tradro(&mut self, h: &Here, axial: &Axial) -> Answer {
@@ -128,14 +129,15 @@ impl<P: ControllerPort> Session<P> {
         );
         let dofs = vec![line_dof(&d, StickInput { stick: s, axis: 0 }, range)];
         self.stick_command(
-            StickCommand {
+            vec![StickCommand {
                 label,
                 group: Group::Position,
                 dofs,
                 origin: Some(origin),
                 centre_in_ra: None,
-            },
+            }],
             options,
+            None,
         )
     }
 
@@ -153,7 +155,7 @@ impl<P: ControllerPort> Session<P> {
         let c_world = h.pose.point_in_world(&c_ra);
         let axis = self.direction_in_world(direction, &h.pose, "ROTAXE")? * *sign;
         let what = format!("about {} through MP{centre_mp:02}", direction_name(direction, *sign));
-        let out = if *mode == Mode::A {
+        if *mode == Mode::A {
             let angle = amount.unwrap_or(0.0);
             if angle > 180.0 {
                 return Err(direction
@@ -171,7 +173,7 @@ impl<P: ControllerPort> Session<P> {
                 rotation,
                 what,
             };
-            self.relative_move(&mv, options)?
+            self.relative_move(&mv, options, Some(centre_mp))
         } else {
             let range = (*mode == Mode::P)
                 .then(|| turn_range(&self.model, &h.q, &c_ra, &c_world, &axis, &h.attitude));
@@ -179,18 +181,17 @@ impl<P: ControllerPort> Session<P> {
             let label = format!("ROTAXE {what}{}", mode_text(range, "°", DEG_PER_RAD, s, &[0]));
             let dofs = vec![axis_dof(&axis, StickInput { stick: s, axis: 0 }, range)];
             self.stick_command(
-                StickCommand {
+                vec![StickCommand {
                     label,
                     group: Group::Orientation,
                     dofs,
                     origin: None,
                     centre_in_ra: Some(c_ra),
-                },
+                }],
                 options,
-            )?
-        };
-        self.last_centre = Some(centre_mp);
-        Ok(out)
+                Some(centre_mp),
+            )
+        }
     }
 
     fn trapla(
@@ -233,14 +234,15 @@ impl<P: ControllerPort> Session<P> {
         );
         let dofs = plane_dofs(&d1, &d2, s, ranges).to_vec();
         self.stick_command(
-            StickCommand {
+            vec![StickCommand {
                 label,
                 group: Group::Position,
                 dofs,
                 origin: Some(origin),
                 centre_in_ra: None,
-            },
+            }],
             options,
+            None,
         )
     }
 
@@ -272,7 +274,7 @@ impl<P: ControllerPort> Session<P> {
                 rotation,
                 what,
             };
-            return self.relative_move(&mv, options);
+            return self.relative_move(&mv, options, None);
         }
         let s = stick(options, 0, 0);
         let (azimuth, elevation) = pointing_axes(&h.attitude);
@@ -283,14 +285,15 @@ impl<P: ControllerPort> Session<P> {
         let label = format!("ORIENT {what}{}", mode_text(ranges[0], "°", DEG_PER_RAD, s, &[0, 1]));
         let dofs = pointing_dofs(&h.attitude, s, ranges).to_vec();
         self.stick_command(
-            StickCommand {
+            vec![StickCommand {
                 label,
                 group: Group::Orientation,
                 dofs,
                 origin: None,
                 centre_in_ra: Some(c_ra),
-            },
+            }],
             options,
+            None,
         )
     }
 
@@ -306,57 +309,50 @@ impl<P: ControllerPort> Session<P> {
         let frame = if absolute { "R0" } else { "R_A" };
         let label = format!("MANUEL translation in {frame} on stick {}", ts + 1);
         let translation: Vec<Dof> = manual_dofs(ts, !absolute).to_vec();
-        let mut out = self.stick_command(
-            StickCommand {
-                label,
-                group: Group::Position,
-                dofs: translation,
-                origin: Some(h.point),
-                centre_in_ra: None,
-            },
-            options,
-        )?;
+        let translation = StickCommand {
+            label,
+            group: Group::Position,
+            dofs: translation,
+            origin: Some(h.point),
+            centre_in_ra: None,
+        };
         let label = format!("MANUEL rotation in {frame} on stick {}", rs + 1);
         let rotation: Vec<Dof> = manual_dofs(rs, !absolute).to_vec();
-        out.extend(self.stick_command(
-            StickCommand {
-                label,
-                group: Group::Orientation,
-                dofs: rotation,
-                origin: None,
-                centre_in_ra: Some(h.tool),
-            },
-            options,
-        )?);
-        Ok(out)
+        let rotation = StickCommand {
+            label,
+            group: Group::Orientation,
+            dofs: rotation,
+            origin: None,
+            centre_in_ra: Some(h.tool),
+        };
+        self.stick_command(vec![translation, rotation], options, None)
     }
 
-    /// Joins a stick command to the set and sends the controller the new guidance; a refused
-    /// guidance leaves the set as it was.
-    fn stick_command(&mut self, command: StickCommand, options: &Options) -> Answer {
+    /// Joins stick commands to the set in force and sends the controller the new guidance; the
+    /// set changes once the controller accepts it (a refusal leaves it as it was).
+    fn stick_command(
+        &mut self,
+        commands: Vec<StickCommand>,
+        options: &Options,
+        centre: Option<usize>,
+    ) -> Answer {
         let speed = self.speed(options);
-        let mut out = vec![command.label.clone()];
-        let before = self.coordinations.clone();
-        out.extend(self.coordinations.add(command));
+        let word =
+            commands.first().and_then(|c| c.label.split(' ').next()).unwrap_or_default().to_owned();
+        let mut set = self.coordinations.clone();
+        let mut lines = Vec::new();
+        for command in commands {
+            lines.push(command.label.clone());
+            lines.extend(set.add(command));
+        }
         let m = &self.model.motion;
         let (full_speed, full_turn) =
             (m.stick_speed_m_s * speed / 100.0, m.max_turn_rad_s * speed / 100.0);
-        let Some(guidance) = self.coordinations.guidance(self.tool_m(), full_speed, full_turn)
-        else {
-            return Ok(out);
+        let Some(guidance) = set.guidance(self.tool_m(), full_speed, full_turn) else {
+            return Ok(lines);
         };
-        let id = self.new_id();
-        let sent = self.port.send(Request::Motion { id, motion: Motion::Sticks(guidance) });
-        let refused = std::iter::from_fn(|| self.port.poll_event()).find_map(|e| match e {
-            Event::Refused(i, r) if i == id => Some(r.to_string()),
-            _ => None,
-        });
-        if let Some(reason) = sent.err().map(|e| e.to_string()).or(refused) {
-            self.coordinations = before;
-            let word = out[0].split(' ').next().unwrap_or_default().to_owned();
-            return Err(Spot { word: word.clone(), column: 1 }.error(&word, reason));
-        }
-        self.memory.speed_percent = speed;
-        Ok(out)
+        let commit = Commit { speed: Some(speed), centre, coordinations: set, ..Commit::default() };
+        let spot = Spot { word: word.clone(), column: 1 };
+        self.run_motion(&Motion::Sticks(guidance), (&word, &spot), &lines.join("\n"), commit)
     }
 }

@@ -9,23 +9,26 @@
 
 mod coordination_ops;
 mod coordinations;
+mod events;
 mod memory_ops;
 mod motion_ops;
 mod reach;
 pub mod report;
 mod session_ops;
+mod stop;
 mod table_edits;
 
 use nalgebra::Vector3;
 
 pub use coordinations::{CoordinationSet, Group, StickCommand};
+pub use events::Notice;
 
 use super::ast::Command;
 use super::error::{InterpretError, Spot};
 use super::parse::parse_line;
-use crate::control::runtime::{ControllerPort, Request};
+use crate::control::runtime::{ControllerConfig, ControllerPort, Request};
 use crate::memory::{MemoryError, SpaceMemory};
-use crate::robot::{ArmModel, ArmPose};
+use crate::robot::{ArmModel, ArmPose, IkSolver};
 
 /// How the session waits for motions.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -58,8 +61,20 @@ pub struct Session<P: ControllerPort> {
     /// The guided point's target and R_A's attitude of the last automatic motion.
     goal: Option<(nalgebra::Point3<f64>, nalgebra::UnitQuaternion<f64>)>,
     coordinations: CoordinationSet,
+    /// The stick motion in force, whose end ends the coordinations.
+    sticks_id: Option<u64>,
     next_id: u64,
     pending: Option<Pending>,
+    /// The admission's solver (the same check the controller makes).
+    ik: Option<IkSolver>,
+    /// Commands sent, waiting for their events.
+    sent: Vec<events::Sent>,
+    /// What the console has yet to show.
+    notices: Vec<Notice>,
+    /// The stop asked for and not yet confirmed by the controller's snapshot.
+    stop_wait: Option<stop::StopWait>,
+    /// How long the last stop took the controller, its own clock, seconds.
+    stop_latency: Option<f64>,
 }
 
 impl<P: ControllerPort> Session<P> {
@@ -75,9 +90,16 @@ impl<P: ControllerPort> Session<P> {
             last_centre: None,
             goal: None,
             coordinations: CoordinationSet::default(),
+            sticks_id: None,
             next_id: 1,
             pending: None,
+            ik: None,
+            sent: Vec::new(),
+            notices: Vec::new(),
+            stop_wait: None,
+            stop_latency: None,
         };
+        session.ik = IkSolver::new(&session.model).ok();
         session.send_tool();
         session
     }
@@ -97,6 +119,17 @@ impl<P: ControllerPort> Session<P> {
     /// The controller's port.
     pub fn port(&mut self) -> &mut P {
         &mut self.port
+    }
+
+    /// Puts a new controller behind the session (a restart after the old one died): what was
+    /// sent to the old one is forgotten, the coordinations end, the active OT point is told.
+    pub fn replace_port(&mut self, port: P) -> P {
+        let old = std::mem::replace(&mut self.port, port);
+        self.sent.clear();
+        self.stop_wait = None;
+        self.end_coordinations();
+        self.send_tool();
+        old
     }
 
     /// The stick coordinations in force.
@@ -130,18 +163,47 @@ impl<P: ControllerPort> Session<P> {
         self.pending.map(|_| "COORDONNEE ?")
     }
 
-    /// Carries out one line; returns the console's answers.
+    /// Carries out one line; returns the console's answers. STOP is carried out whatever the
+    /// console is doing: a pending `COORDONNEE ?` is dropped, not answered. In a script the
+    /// answers include what the controller said meanwhile; in the console that waits for
+    /// [`Session::poll`].
     ///
     /// # Errors
     /// [`InterpretError`] naming the command, the word and its column; nothing has changed.
     pub fn execute(&mut self, line: &str) -> Result<Vec<String>, InterpretError> {
-        if let Some(pending) = self.pending.take() {
-            return self.answer(pending, line);
+        if stop::is_stop(line) {
+            self.pending = None;
+            let mut out = self.stop();
+            out.extend(self.script_notices());
+            return Ok(out);
         }
-        match parse_line(line)? {
-            None => Ok(Vec::new()),
-            Some(command) => self.run(command),
+        let mut out = if let Some(pending) = self.pending.take() {
+            self.answer(pending, line)?
+        } else {
+            match parse_line(line)? {
+                None => Vec::new(),
+                Some(command) => self.run(command)?,
+            }
+        };
+        out.extend(self.script_notices());
+        Ok(out)
+    }
+
+    /// In a script, what the controller said, as text; in the console, nothing (see `poll`).
+    fn script_notices(&mut self) -> Vec<String> {
+        if self.waiting != Waiting::Script {
+            return Vec::new();
         }
+        while let Some(event) = self.port.poll_event() {
+            self.on_event(event);
+        }
+        self.check_stop();
+        self.notices.drain(..).map(|n| n.text()).collect()
+    }
+
+    /// Twice the strategy period: how long a stop may take to be confirmed, seconds.
+    fn stop_confirm_secs() -> f64 {
+        2.0 * ControllerConfig::default().strategy_period_secs
     }
 
     fn run(&mut self, command: Command) -> Result<Vec<String>, InterpretError> {
@@ -162,6 +224,7 @@ impl<P: ControllerPort> Session<P> {
             | Command::Orient { .. }
             | Command::Manuel { .. } => self.coordination(command),
             Command::Stop => Ok(self.stop()),
+            Command::Reprise => self.reprise(),
             Command::Etat => Ok(self.etat()),
             Command::Sauve(path, spot) => self.sauve(&path, &spot),
             Command::Charge(path, spot) => self.charge(&path, &spot),

@@ -1,12 +1,14 @@
 //! The automatic motions: COINCI with its holding rules, ARTIC, the modes A of TRADRO, ROTAXE,
 //! TRAPLA and ORIENT (each a straight coincidence computed at the command's start, so the OT
-//! directions are frozen in R0), STOP; and the waiting for a motion's end in a script.
+//! directions are frozen in R0); the admission the session makes first; sending a motion, with
+//! what it changes committed on acceptance; and the waiting for a motion's end in a script.
 
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
+use super::events::{Commit, Sent};
 use super::report::fixed;
 use super::{SCRIPT_MOTION_LIMIT_SECS, Session, Waiting, element_error};
-use crate::control::runtime::{ControllerPort, Event, Motion, Request};
+use crate::control::runtime::{ControllerPort, Event, Motion, Refusal, Request, admit};
 use crate::control::strategy::{CoincideGoal, JointGoal};
 use crate::interpreter::ast::{Direction, Options, Ref};
 use crate::interpreter::error::{InterpretError, Spot};
@@ -177,24 +179,17 @@ impl<P: ControllerPort> Session<P> {
             rotation,
             speed_fraction: speed / 100.0,
         };
-        let outcome = self.run_motion(&Motion::Coincide(goal), "COINCI", &spot)?;
-        // Accepted (and in a script, done): now what the command remembers changes.
-        if let Some((mp, ma)) = points {
-            self.last_points = Some((mp.number, ma.number));
-        }
-        if let Some((tp, ta)) = trihedra {
-            self.last_trihedra = Some((tp.number, ta.number));
-        }
-        self.memory.speed_percent = speed;
-        if goal_points.mp != self.memory.active_tool {
-            self.memory.active_tool = goal_points.mp;
-            self.send_tool();
-        }
-        Ok(vec![format!(
-            "COINCI {}, {trihedron_text}, V {}: {outcome}",
-            goal_points.text,
-            fixed(speed, 0)
-        )])
+        // What the command remembers changes once the controller accepts it.
+        let commit = Commit {
+            points: points.map(|(mp, ma)| (mp.number, ma.number)),
+            trihedra: trihedra.map(|(tp, ta)| (tp.number, ta.number)),
+            speed: Some(speed),
+            active_tool: Some(goal_points.mp),
+            goal: Some((goal.target, goal.rotation)),
+            ..Commit::default()
+        };
+        let what = format!("COINCI {}, {trihedron_text}, V {}", goal_points.text, fixed(speed, 0));
+        self.run_motion(&Motion::Coincide(goal), ("COINCI", &spot), &what, commit)
     }
 
     pub(super) fn artic(&mut self, q_deg: [f64; 6], spots: &[Spot], options: &Options) -> Answer {
@@ -215,17 +210,19 @@ impl<P: ControllerPort> Session<P> {
                 .error("ARTIC", message));
         }
         let goal = JointGoal { q, speed_fraction: speed / 100.0 };
-        let outcome = self.run_motion(
-            &Motion::Joints(goal),
-            "ARTIC",
-            &Spot { word: "ARTIC".into(), column: 1 },
-        )?;
-        self.memory.speed_percent = speed;
-        Ok(vec![format!("ARTIC V {}: {outcome}", fixed(speed, 0))])
+        let commit = Commit { speed: Some(speed), ..Commit::default() };
+        let spot = Spot { word: "ARTIC".into(), column: 1 };
+        let what = format!("ARTIC V {}", fixed(speed, 0));
+        self.run_motion(&Motion::Joints(goal), ("ARTIC", &spot), &what, commit)
     }
 
     /// The mode A of a coordination: one straight coincidence.
-    pub(super) fn relative_move(&mut self, mv: &RelativeMove<'_>, options: &Options) -> Answer {
+    pub(super) fn relative_move(
+        &mut self,
+        mv: &RelativeMove<'_>,
+        options: &Options,
+        centre: Option<usize>,
+    ) -> Answer {
         let speed = self.speed(options);
         let goal = CoincideGoal {
             point_in_ra: mv.point_in_ra,
@@ -233,60 +230,97 @@ impl<P: ControllerPort> Session<P> {
             rotation: mv.rotation,
             speed_fraction: speed / 100.0,
         };
-        let outcome = self.run_motion(&Motion::Coincide(goal), mv.command, mv.spot)?;
-        self.memory.speed_percent = speed;
-        Ok(vec![format!("{} {}, V {}: {outcome}", mv.command, mv.what, fixed(speed, 0))])
+        let commit = Commit {
+            speed: Some(speed),
+            centre,
+            goal: Some((goal.target, goal.rotation)),
+            ..Commit::default()
+        };
+        let what = format!("{} {}, V {}", mv.command, mv.what, fixed(speed, 0));
+        self.run_motion(&Motion::Coincide(goal), (mv.command, mv.spot), &what, commit)
     }
 
-    pub(super) fn stop(&mut self) -> Vec<String> {
-        let _ = self.port.send(Request::Stop);
-        self.coordinations.clear();
-        vec!["STOP: every coordination ended, the sticks released; the arm holds".to_owned()]
-    }
-
-    /// Sends a motion (ending the stick coordinations); in a script, runs it to its end.
-    pub(super) fn run_motion(
+    /// The checks the controller will make, made first: a refusal points at the word at fault.
+    pub(super) fn admit(
         &mut self,
         motion: &Motion,
         command: &str,
         spot: &Spot,
-    ) -> Result<String, InterpretError> {
+    ) -> Result<(), InterpretError> {
+        let s = self.port.latest();
+        let refusal = if s.fault.is_some() {
+            Some(Refusal::Faulted)
+        } else if s.stopped {
+            Some(Refusal::Stopped)
+        } else {
+            admit(&self.model, self.ik.as_ref(), motion).err()
+        };
+        match refusal {
+            Some(r) => Err(spot.error(command, r.to_string())),
+            None => Ok(()),
+        }
+    }
+
+    /// Sends a motion (its commit applied once the controller accepts it); in a script, runs it
+    /// to its end. `what` is what the console says of it.
+    pub(super) fn run_motion(
+        &mut self,
+        motion: &Motion,
+        (command, spot): (&str, &Spot),
+        what: &str,
+        commit: Commit,
+    ) -> Answer {
+        self.admit(motion, command, spot)?;
         let id = self.new_id();
         self.port
             .send(Request::Motion { id, motion: *motion })
             .map_err(|e| spot.error(command, e.to_string()))?;
-        if let Motion::Coincide(goal) = motion {
-            self.goal = Some((goal.target, goal.rotation));
-        }
-        self.coordinations.clear();
         let start = self.port.latest().time_secs;
+        let sticks = matches!(motion, Motion::Sticks(_));
+        let answer = if self.waiting == Waiting::Console || sticks {
+            what.lines().map(str::to_owned).collect()
+        } else {
+            Vec::new()
+        };
+        self.remember(Sent {
+            id,
+            command: command.to_owned(),
+            spot: spot.clone(),
+            answer,
+            sticks,
+            asked_at: start,
+            commit: Some(commit),
+        });
+        if self.waiting == Waiting::Console || sticks {
+            return self.settle(id).map(|()| Vec::new());
+        }
         loop {
             while let Some(event) = self.port.poll_event() {
-                match event {
+                let failed = match event {
                     Event::Done(i) if i == id => {
+                        self.take_sent(id);
                         let t = self.port.latest().time_secs - start;
-                        return Ok(format!("done in {} s", fixed(t, 2)));
+                        return Ok(vec![format!("{what}: done in {} s", fixed(t, 2))]);
                     }
-                    Event::Refused(i, refusal) if i == id => {
-                        return Err(spot.error(command, refusal.to_string()));
-                    }
-                    Event::Blocked(i, reason) if i == id => {
-                        return Err(spot.error(command, reason.to_string()));
-                    }
-                    Event::Stopped(i) if i == id => {
-                        return Err(spot.error(command, "stopped before its end"));
-                    }
+                    Event::Refused(i, refusal) if i == id => Some(refusal.to_string()),
+                    Event::Blocked(i, reason) if i == id => Some(reason.to_string()),
+                    Event::Stopped(i) if i == id => Some("stopped before its end".to_owned()),
                     Event::Faulted(fault) => {
-                        return Err(spot.error(command, format!("fault: {fault}")));
+                        self.end_coordinations();
+                        Some(format!("fault: {fault}"))
                     }
-                    _ => {}
+                    other => {
+                        self.on_event(other);
+                        None
+                    }
+                };
+                if let Some(message) = failed {
+                    self.take_sent(id);
+                    return Err(spot.error(command, message));
                 }
             }
-            if self.waiting == Waiting::Console {
-                return Ok("started".to_owned());
-            }
             if self.port.latest().time_secs - start > SCRIPT_MOTION_LIMIT_SECS {
-                let _ = self.port.send(Request::Stop);
+                let _ = self.port.stop();
                 return Err(
                     spot.error(command, format!("did not end within {SCRIPT_MOTION_LIMIT_SECS} s"))
                 );
@@ -295,5 +329,20 @@ impl<P: ControllerPort> Session<P> {
                 .send(Request::Advance { secs: WAIT_STEP_SECS })
                 .map_err(|e| spot.error(command, e.to_string()))?;
         }
+    }
+
+    /// Takes the events already there; a refusal of motion `id` among them is this command's
+    /// error (over the stepped controller the answer is there at once).
+    pub(super) fn settle(&mut self, id: u64) -> Result<(), InterpretError> {
+        while let Some(event) = self.port.poll_event() {
+            if let Event::Refused(i, refusal) = event
+                && i == id
+                && let Some(sent) = self.take_sent(id)
+            {
+                return Err(sent.spot.error(&sent.command, refusal.to_string()));
+            }
+            self.on_event(event);
+        }
+        Ok(())
     }
 }

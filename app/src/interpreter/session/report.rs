@@ -57,3 +57,28 @@ pub fn attitude(q: &UnitQuaternion<f64>, both: bool) -> String {
 pub fn trihedron_line(table: TableKind, n: usize, q: &UnitQuaternion<f64>) -> String {
     format!("{table}{n:02} = {}", attitude(q, false))
 }
+
+/// What the arm is doing, in words: "coincidence under way", "holding", "stopped", …
+#[must_use]
+pub fn motion_words(s: &crate::control::runtime::Snapshot) -> String {
+    use crate::control::runtime::{Fault, MotionKind, MotionState};
+    if let Some(fault) = s.fault {
+        return match fault {
+            Fault::Panicked | Fault::WorkerGone => format!("controller down: {fault}"),
+            _ => format!("held by a fault: {fault}"),
+        };
+    }
+    if s.stopped {
+        return "stopped: protective stop (REPRISE resumes)".to_owned();
+    }
+    match (s.motion, s.motion_state) {
+        (MotionKind::Coincide, MotionState::Running) => "coincidence under way".to_owned(),
+        (MotionKind::Joints, MotionState::Running) => "joint move under way".to_owned(),
+        (MotionKind::Sticks, _) => "following the sticks".to_owned(),
+        (_, MotionState::Done) => "holding (the last motion reached its goal)".to_owned(),
+        (_, MotionState::Blocked(r)) => format!("holding (the last motion was {r})"),
+        (_, MotionState::Refused(r)) => format!("holding (the last motion was refused: {r})"),
+        (_, MotionState::Stopped) => "holding (the last motion was ended)".to_owned(),
+        _ => "holding".to_owned(),
+    }
+}

@@ -2,9 +2,9 @@
 
 use std::path::Path;
 
-use super::report::{attitude, deg, fixed, mm3};
+use super::report::{attitude, deg, fixed, mm3, motion_words};
 use super::{Session, Waiting};
-use crate::control::runtime::{ControllerPort, MotionState, Request};
+use crate::control::runtime::{ControllerPort, Request};
 use crate::control::sticks::StickSample;
 use crate::interpreter::error::{InterpretError, Spot};
 use crate::interpreter::help;
@@ -46,14 +46,9 @@ impl<P: ControllerPort> Session<P> {
             out.extend(self.coordinations.commands().iter().map(|c| format!("  {}", c.label)));
         }
         out.push(format!("speed {} %", fixed(self.memory.speed_percent, 0)));
-        if let MotionState::Blocked(reason) = s.motion_state {
-            out.push(format!("last motion: {reason}"));
-        }
+        out.push(format!("arm: {}", motion_words(&s)));
         if let Some(near) = s.singularity.near {
             out.push(format!("warning: near the {} singularity", near.name()));
-        }
-        if let Some(fault) = s.fault {
-            out.push(format!("FAULT: {fault}"));
         }
         out
     }
@@ -110,9 +105,10 @@ impl<P: ControllerPort> Session<P> {
         let secs = secs.unwrap_or(1.0);
         let sample = StickSample { axes };
         self.run_time(secs, |port| {
-            let _ = port.send(Request::Stick { stick: stick - 1, sample });
+            let _ = port.stick(stick - 1, sample);
         })?;
-        let _ = self.port.send(Request::Stick { stick: stick - 1, sample: StickSample::default() });
+        // The operator's release: a zero sent (silence would hold the arm where it is).
+        let _ = self.port.stick(stick - 1, StickSample::default());
         Ok(vec![format!(
             "MANCHE {stick} ({}, {}, {}) for {} s",
             fixed(axes[0], 2),

@@ -1,0 +1,100 @@
+//! The memory of space kept between runs, in eframe's storage (a file in the user's data folder
+//! on the desktop, the browser's local storage on the page). Nothing stored is ever lost: the
+//! autosave writes only what it has read back equal to the memory, and a stored memory that
+//! cannot be read at start is kept aside, under a key of its own (and, on the desktop, in a file
+//! beside eframe's), before anything is written over it; the operator is told where.
+
+use crate::memory::{SpaceMemory, file};
+
+/// The storage key of the memory of space.
+pub const MEMORY_KEY: &str = "teleassist-memory";
+/// The storage key an unreadable stored memory is kept aside under.
+pub const UNREADABLE_KEY: &str = "teleassist-memory-unreadable";
+
+/// What the start found in the storage.
+pub enum Stored {
+    /// Nothing: a first start.
+    Nothing,
+    /// The memory of the last session.
+    Memory(SpaceMemory),
+    /// Text that is not a memory: kept aside, with why.
+    Unreadable {
+        /// The text as it was stored.
+        text: String,
+        /// Why it could not be read.
+        why: String,
+    },
+}
+
+/// Reads the stored memory.
+#[must_use]
+pub fn read(storage: Option<&dyn eframe::Storage>) -> Stored {
+    match storage.and_then(|s| s.get_string(MEMORY_KEY)) {
+        None => Stored::Nothing,
+        Some(text) => match file::from_json(&text, None) {
+            Ok(m) => Stored::Memory(m),
+            Err(e) => Stored::Unreadable { text, why: e.to_string() },
+        },
+    }
+}
+
+/// Where an unreadable memory is kept aside on the desktop: a file beside eframe's storage.
+#[must_use]
+pub fn aside_path() -> Option<std::path::PathBuf> {
+    #[cfg(not(target_arch = "wasm32"))]
+    {
+        let secs = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_secs());
+        eframe::storage_dir("teleassist")
+            .map(|dir| dir.join(format!("memory-unreadable-{secs}.json")))
+    }
+    #[cfg(target_arch = "wasm32")]
+    {
+        None
+    }
+}
+
+/// Keeps an unreadable stored memory aside: in a file where there is one, and under
+/// [`UNREADABLE_KEY`]. Returns where, for the operator.
+pub fn keep_aside(storage: &mut dyn eframe::Storage, text: &str) -> String {
+    storage.set_string(UNREADABLE_KEY, text.to_owned());
+    let mut at = format!("the storage key {UNREADABLE_KEY}");
+    if let Some(path) = aside_path() {
+        let written = path.parent().is_some_and(|d| std::fs::create_dir_all(d).is_ok())
+            && std::fs::write(&path, text).is_ok();
+        if written {
+            at = format!("{} and {at}", path.display());
+        }
+    }
+    at
+}
+
+/// The memory as the autosave writes it, if it reads back equal; else why not.
+///
+/// # Errors
+/// A text for the operator when the memory would not read back.
+pub fn checked_text(memory: &SpaceMemory) -> Result<String, String> {
+    let text = file::to_json(memory);
+    match file::from_json(&text, None) {
+        Ok(back) if back == *memory => Ok(text),
+        Ok(_) => Err("it reads back different".to_owned()),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_memory_reads_back_before_it_is_written() {
+        let mut memory = SpaceMemory::new(nalgebra::Vector3::new(0.0, 0.0, 260.0));
+        memory.ma.add(nalgebra::Vector3::new(1.0, 2.0, 3.0)).unwrap();
+        let text = checked_text(&memory).unwrap();
+        assert!(matches!(file::from_json(&text, None), Ok(m) if m == memory));
+        // A number the file cannot hold: the autosave must not write it.
+        memory.speed_percent = f64::NAN;
+        assert!(checked_text(&memory).is_err());
+    }
+}

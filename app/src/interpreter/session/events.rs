@@ -1,0 +1,204 @@
+//! The session's side of the controller's events: what a motion or stick command changes in the
+//! session is committed only when the controller says it started (a refusal changes nothing), and
+//! every event — started, done, blocked, ended, fault, stop, resume — becomes a notice for the
+//! console. The same code serves every port: over the stepped controller the answer is there at
+//! once, over the thread or the Web Worker it comes a tick or a frame later.
+
+use nalgebra::{Point3, UnitQuaternion};
+
+use super::coordinations::CoordinationSet;
+use super::report::fixed;
+use super::{Session, Waiting};
+use crate::control::runtime::{ControllerPort, Event};
+use crate::interpreter::error::{InterpretError, Spot};
+
+/// The most motions kept waiting for their end (older ones are forgotten: their events were lost).
+const SENT_KEPT: usize = 64;
+
+/// Something the console shows.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Notice {
+    /// An answer.
+    Say(String),
+    /// Something the operator must notice: a blocked motion, a fault, a stop not confirmed.
+    Warn(String),
+    /// A command refused by the controller, pointing at the word at fault.
+    Refused(InterpretError),
+}
+
+impl Notice {
+    /// The text, as a script prints it.
+    #[must_use]
+    pub fn text(&self) -> String {
+        match self {
+            Self::Say(s) | Self::Warn(s) => s.clone(),
+            Self::Refused(e) => e.to_string(),
+        }
+    }
+}
+
+/// What a command changes in the session once the controller accepts it.
+#[derive(Debug, Clone, Default)]
+pub(super) struct Commit {
+    /// COINCI's point pair.
+    pub points: Option<(usize, usize)>,
+    /// COINCI's trihedron pair.
+    pub trihedra: Option<(usize, usize)>,
+    /// The speed, percent.
+    pub speed: Option<f64>,
+    /// The new active OT point.
+    pub active_tool: Option<usize>,
+    /// The new rotation centre (ROTAXE).
+    pub centre: Option<usize>,
+    /// The stick coordinations in force after it (empty for an automatic motion).
+    pub coordinations: CoordinationSet,
+    /// The target of a coincidence (the guided point in R0, R_A's attitude).
+    pub goal: Option<(Point3<f64>, UnitQuaternion<f64>)>,
+}
+
+/// A command sent to the controller, waiting for its events.
+#[derive(Debug, Clone)]
+pub(super) struct Sent {
+    /// The motion's number.
+    pub id: u64,
+    /// The command word.
+    pub command: String,
+    /// Where a refusal points.
+    pub spot: Spot,
+    /// What the console says once it started (one line a coordination and a note).
+    pub answer: Vec<String>,
+    /// Whether it drives the sticks (it never ends by itself).
+    pub sticks: bool,
+    /// The controller's time when it was sent, seconds.
+    pub asked_at: f64,
+    /// Committed on acceptance (`None` once done).
+    pub commit: Option<Commit>,
+}
+
+impl<P: ControllerPort> Session<P> {
+    /// Takes the controller's events and the stop's confirmation; returns what the console shows.
+    pub fn poll(&mut self) -> Vec<Notice> {
+        while let Some(event) = self.port.poll_event() {
+            self.on_event(event);
+        }
+        self.check_stop();
+        std::mem::take(&mut self.notices)
+    }
+
+    pub(super) fn remember(&mut self, sent: Sent) {
+        if self.sent.len() == SENT_KEPT {
+            self.sent.remove(0);
+        }
+        self.sent.push(sent);
+    }
+
+    pub(super) fn take_sent(&mut self, id: u64) -> Option<Sent> {
+        let i = self.sent.iter().position(|s| s.id == id)?;
+        Some(self.sent.remove(i))
+    }
+
+    /// One event: commits what it accepts, and says what happened.
+    pub(super) fn on_event(&mut self, event: Event) {
+        let now = self.port.latest().time_secs;
+        let notice = match event {
+            Event::Started(id) => {
+                let Some(sent) = self.sent.iter_mut().find(|s| s.id == id) else { return };
+                let commit = sent.commit.take();
+                let answer = std::mem::take(&mut sent.answer);
+                let console = self.waiting == Waiting::Console;
+                if let Some(commit) = commit {
+                    self.commit(id, commit);
+                }
+                let sticks = self.sent_is_sticks(id);
+                if console {
+                    let started = if sticks { "in force" } else { "started" };
+                    let mut lines = answer.into_iter();
+                    if let Some(first) = lines.next() {
+                        self.notices.push(Notice::Say(format!("{first}: {started}")));
+                    }
+                    self.notices.extend(lines.map(Notice::Say));
+                } else if sticks {
+                    // A script's automatic motion is answered when it ends (see `run_motion`).
+                    self.notices.extend(answer.into_iter().map(Notice::Say));
+                }
+                return;
+            }
+            Event::Refused(id, refusal) => {
+                let Some(sent) = self.take_sent(id) else { return };
+                Notice::Refused(sent.spot.error(&sent.command, refusal.to_string()))
+            }
+            Event::Done(id) => {
+                let Some(sent) = self.take_sent(id) else { return };
+                let secs = fixed(now - sent.asked_at, 2);
+                Notice::Say(format!("{}: done in {secs} s", sent.command))
+            }
+            Event::Blocked(id, reason) => {
+                let Some(sent) = self.take_sent(id) else { return };
+                Notice::Warn(format!("{}: {reason}; the arm holds", sent.command))
+            }
+            Event::Stopped(id) => {
+                if self.sticks_id == Some(id) {
+                    self.sticks_id = None;
+                    self.coordinations.clear();
+                }
+                let Some(sent) = self.take_sent(id) else { return };
+                if sent.commit.is_some() {
+                    // Ended before it started: nothing was committed.
+                    Notice::Warn(format!("{}: ended before it started", sent.command))
+                } else if sent.sticks {
+                    return;
+                } else {
+                    Notice::Say(format!("{}: ended before its goal", sent.command))
+                }
+            }
+            Event::Faulted(fault) => {
+                self.end_coordinations();
+                Notice::Warn(format!("FAULT: {fault}; the arm is held (REPRISE once it is cleared)"))
+            }
+            Event::ProtectiveStop(_) => {
+                self.end_coordinations();
+                return;
+            }
+            Event::Resumed => Notice::Say(
+                "REPRISE: the protective stop is cleared; the arm stays put until a command moves it"
+                    .to_owned(),
+            ),
+            Event::ResumeRefused(fault) => {
+                Notice::Warn(format!("REPRISE: the fault is still there: {fault}"))
+            }
+        };
+        self.notices.push(notice);
+    }
+
+    fn sent_is_sticks(&self, id: u64) -> bool {
+        self.sent.iter().any(|s| s.id == id && s.sticks)
+    }
+
+    pub(super) fn end_coordinations(&mut self) {
+        self.coordinations.clear();
+        self.sticks_id = None;
+        self.goal = None;
+    }
+
+    fn commit(&mut self, id: u64, c: Commit) {
+        if let Some(p) = c.points {
+            self.last_points = Some(p);
+        }
+        if let Some(t) = c.trihedra {
+            self.last_trihedra = Some(t);
+        }
+        if let Some(v) = c.speed {
+            self.memory.speed_percent = v;
+        }
+        if let Some(centre) = c.centre {
+            self.last_centre = Some(centre);
+        }
+        if let Some(tool) = c.active_tool.filter(|t| *t != self.memory.active_tool) {
+            self.memory.active_tool = tool;
+            self.send_tool();
+        }
+        self.sticks_id = (!c.coordinations.is_empty()).then_some(id);
+        self.coordinations = c.coordinations;
+        self.goal = c.goal;
+    }
+}
