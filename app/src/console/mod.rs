@@ -14,6 +14,7 @@ pub mod memory_store;
 mod menu_ui;
 mod pick_cache;
 
+mod readout;
 pub mod scene;
 pub mod script_run;
 mod script_steps;

@@ -3,7 +3,7 @@
 //! active OT point in both angle systems, the speed, the coordinations in force, singularity
 //! warnings, faults, and the controller loop's timing.
 
-use super::workstation::Workstation;
+use super::workstation::{Restart, Workstation};
 use crate::control::runtime::Fault;
 use crate::interpreter::report::{attitude, deg, fixed, mm3, motion_words};
 
@@ -36,6 +36,9 @@ impl Workstation {
             ui.colored_label(egui::Color32::from_rgb(255, 90, 80), &words);
         } else {
             ui.label(egui::RichText::new(&words).strong());
+        }
+        if let Some(fault) = s.fault {
+            ui.colored_label(egui::Color32::from_rgb(255, 90, 80), format!("FAULT: {fault}"));
         }
         if down && ui.button("Restart the controller").clicked() {
             self.restart_controller();
@@ -99,5 +102,27 @@ impl Workstation {
             fixed(t.mean_step_us, 1),
             t.overruns
         ));
+    }
+
+    /// Sets how a controller that died is restarted.
+    pub fn set_restart(&mut self, restart: Restart) {
+        self.restart = Some(restart);
+    }
+
+    /// Starts a new controller in place of the one that died.
+    pub fn restart_controller(&mut self) {
+        let joints = self.snapshot.joints;
+        let Some(restart) = self.restart.as_mut() else {
+            return self.console.say("no way to restart this controller".to_owned(), true);
+        };
+        match restart(&joints) {
+            Ok(port) => {
+                drop(self.session.replace_port(port));
+                self.snapshot = self.session.port().latest();
+                self.console
+                    .say("controller restarted; the arm holds where it was".to_owned(), false);
+            }
+            Err(e) => self.console.say(format!("the controller could not restart: {e}"), true),
+        }
     }
 }

@@ -163,28 +163,6 @@ impl Workstation {
         Ok(w)
     }
 
-    /// Sets how a controller that died is restarted.
-    pub fn set_restart(&mut self, restart: Restart) {
-        self.restart = Some(restart);
-    }
-
-    /// Starts a new controller in place of the one that died.
-    pub fn restart_controller(&mut self) {
-        let joints = self.snapshot.joints;
-        let Some(restart) = self.restart.as_mut() else {
-            return self.console.say("no way to restart this controller".to_owned(), true);
-        };
-        match restart(&joints) {
-            Ok(port) => {
-                drop(self.session.replace_port(port));
-                self.snapshot = self.session.port().latest();
-                self.console
-                    .say("controller restarted; the arm holds where it was".to_owned(), false);
-            }
-            Err(e) => self.console.say(format!("the controller could not restart: {e}"), true),
-        }
-    }
-
     /// The workstation as eframe starts it, over `port`: the memory of the last run, else the
     /// demonstration cell; the gamepad mapping of the last run.
     ///
@@ -269,67 +247,6 @@ impl Workstation {
             self.tables.scroll_to_selected = true;
         }
         self.view.selected = element;
-    }
-
-    /// The latest state of the controller.
-    #[must_use]
-    pub fn snapshot(&self) -> &Snapshot {
-        &self.snapshot
-    }
-
-    /// The memory of space.
-    #[must_use]
-    pub fn memory(&self) -> &SpaceMemory {
-        self.session.memory()
-    }
-
-    /// The console's last `n` lines.
-    #[must_use]
-    pub fn console_tail(&self, n: usize) -> Vec<String> {
-        let lines: Vec<&str> = self.console.lines().collect();
-        lines[lines.len().saturating_sub(n)..].iter().map(|l| (*l).to_owned()).collect()
-    }
-
-    /// The words underlined as at fault in the console.
-    #[must_use]
-    pub fn underlined_words(&self) -> Vec<String> {
-        self.console.underlined().collect()
-    }
-
-    /// Where the command line was drawn in the last frame, points.
-    #[must_use]
-    pub fn command_line_rect(&self) -> egui::Rect {
-        self.console.line_rect
-    }
-
-    /// Whether the command line has the keyboard.
-    #[must_use]
-    pub fn command_line_focused(&self) -> bool {
-        self.console.line_focused
-    }
-
-    /// The command line as typed so far.
-    #[must_use]
-    pub fn command_line(&self) -> &str {
-        self.console.input()
-    }
-
-    /// The element under the mouse in the view.
-    #[must_use]
-    pub fn hovered(&self) -> Option<ViewElement> {
-        self.view.hovered
-    }
-
-    /// The element selected in the view.
-    #[must_use]
-    pub fn selected(&self) -> Option<ViewElement> {
-        self.view.selected
-    }
-
-    /// The console's lines.
-    #[must_use]
-    pub fn console_lines(&self) -> Vec<String> {
-        self.console.lines().map(str::to_owned).collect()
     }
 
     /// Takes the controller's news: the latest state, the events, the trace.

@@ -64,8 +64,8 @@ pub fn motion_words(s: &crate::control::runtime::Snapshot) -> String {
     use crate::control::runtime::{Fault, MotionKind, MotionState};
     if let Some(fault) = s.fault {
         return match fault {
-            Fault::Panicked | Fault::WorkerGone => format!("controller down: {fault}"),
-            _ => format!("held by a fault: {fault}"),
+            Fault::Panicked | Fault::WorkerGone => "controller down".to_owned(),
+            _ => "held by a fault (REPRISE once it is cleared)".to_owned(),
         };
     }
     if s.stopped {
