@@ -12,8 +12,10 @@ use teleassist::robot::{ArmModel, Joints};
 use teleassist_tests::{coincide, rv80, simulated};
 
 /// Runs a motion to its end (done or blocked, at most `max_secs`), checking at every tick that
-/// the arm's true joint speeds and positions stay within their limits. Returns the final state
-/// and whether the operator was told of a singularity (damping on, or a singularity named).
+/// the arm's true joint positions stay within their limits, and from the trace (the encoders at
+/// every strategy tick) that no joint moved faster than its speed limit: what the arm did, not
+/// what the servo's clamp guarantees. Returns the final state and whether the operator was told
+/// of a singularity (damping on, or a singularity named).
 fn drive(
     model: &ArmModel,
     ctl: &mut SteppedController<SimulatedArm>,
@@ -21,25 +23,50 @@ fn drive(
     max_secs: f64,
 ) -> (MotionState, bool) {
     ctl.send(Request::Motion { id: 1, motion: *motion }).unwrap();
-    let (min, max, speed) = (model.min_limits(), model.max_limits(), model.speed_limits());
+    let (min, max) = (model.min_limits(), model.max_limits());
     let mut told = false;
+    let mut state = MotionState::Running;
     for _ in 0..teleassist::control::periods::periods_in(max_secs, 0.005) {
         ctl.tick();
         let s = ctl.latest();
-        let arm = ctl.controller().hardware();
-        let (q, v) = (arm.true_position(), arm.true_velocity());
+        let q = ctl.controller().hardware().true_position();
         for i in 0..6 {
             assert!(q[i] >= min[i] && q[i] <= max[i], "joint {} left its limits: {q}", i + 1);
-            assert!(v[i].abs() <= speed[i] * (1.0 + 1e-9), "joint {} too fast: {v}", i + 1);
-            assert!(s.joint_rates[i].abs() <= speed[i], "joint {} commanded too fast", i + 1);
         }
         told |= s.damped || s.singularity.near.is_some();
         assert_eq!(s.fault, None);
-        if !matches!(s.motion_state, MotionState::Running) {
-            return (s.motion_state, told);
+        state = s.motion_state;
+        if !matches!(state, MotionState::Running) {
+            break;
         }
     }
-    (ctl.latest().motion_state, told)
+    joint_speeds_within_limits(model, ctl.trace());
+    (state, told)
+}
+
+/// From the trace: every joint's speed between two strategy ticks within its limit (the
+/// encoders resolve 0.001°, a few hundredths of a degree a second over 20 ms).
+fn joint_speeds_within_limits(
+    model: &ArmModel,
+    trace: &[teleassist::control::runtime::TraceSample],
+) {
+    let speed = model.speed_limits();
+    for pair in trace.windows(2) {
+        let dt = pair[1].time_secs - pair[0].time_secs;
+        let v = (pair[1].joints - pair[0].joints) / dt;
+        for i in 0..6 {
+            let allowed = speed[i] + 2.0 * 0.001f64.to_radians() / dt;
+            assert!(
+                v[i].abs() <= allowed,
+                "joint {} at {:.2}°/s over its {:.2}°/s at t = {:.2} s",
+                i + 1,
+                v[i].abs().to_degrees(),
+                speed[i].to_degrees(),
+                pair[0].time_secs
+            );
+        }
+    }
+    assert!(trace.len() > 10, "no trace recorded");
 }
 
 fn start_at(model: &ArmModel, q: Joints) -> SteppedController<SimulatedArm> {

@@ -257,7 +257,7 @@ fn reprise_clears_a_fault_once_its_cause_is_gone() {
     ctl.advance(0.5);
     assert_eq!(ctl.latest().fault, Some(Fault::Hardware(HardwareError::Disconnected)));
     let _: Vec<Event> = std::iter::from_fn(|| ctl.poll_event()).collect();
-    ctl.send(Request::Resume).unwrap();
+    ctl.send(Request::Resume { after_stop: 0 }).unwrap();
     assert_eq!(
         ctl.poll_event(),
         Some(Event::ResumeRefused(Fault::Hardware(HardwareError::Disconnected))),
@@ -265,7 +265,7 @@ fn reprise_clears_a_fault_once_its_cause_is_gone() {
     );
     ctl.advance(2.0);
     let held = ctl.latest().joints;
-    ctl.send(Request::Resume).unwrap();
+    ctl.send(Request::Resume { after_stop: 0 }).unwrap();
     assert_eq!(ctl.poll_event(), Some(Event::Resumed));
     assert_eq!(ctl.latest().fault, None);
     ctl.advance(0.5);
@@ -292,4 +292,31 @@ fn a_controller_that_died_never_answers_started() {
     let texts: Vec<String> = notices.iter().map(teleassist::interpreter::Notice::text).collect();
     assert!(texts.iter().any(|t| t.contains("has not confirmed")), "{texts:?}");
     assert!(!texts.iter().any(|t| t.contains("started")), "{texts:?}");
+}
+
+#[test]
+fn the_controller_itself_refuses_motions_while_stopped_and_a_resume_sent_before_a_stop_is_void() {
+    let model = rv80();
+    let mut ctl = simulated(&model, model.home);
+    let target = ctl.latest().tool + Vector3::new(0.0, 0.2, 0.0);
+    let goal = coincide(&model, target, ctl.latest().rotation, 0.5);
+    ctl.send(Request::Motion { id: 1, motion: Motion::Coincide(goal) }).unwrap();
+    ctl.advance(0.3);
+    let seq = ctl.stop().unwrap();
+    let events: Vec<Event> = std::iter::from_fn(|| ctl.poll_event()).collect();
+    assert!(events.contains(&Event::ProtectiveStop(seq)), "{events:?}");
+    // Past the session's admission: the controller's own latch refuses.
+    ctl.send(Request::Motion { id: 2, motion: Motion::Coincide(goal) }).unwrap();
+    assert!(matches!(ctl.poll_event(), Some(Event::Refused(2, _))));
+    // A REPRISE given before this stop (it names the one before) does not undo it.
+    ctl.send(Request::Resume { after_stop: seq - 1 }).unwrap();
+    assert_eq!(ctl.poll_event(), None);
+    ctl.advance(1.0);
+    let s = ctl.latest();
+    assert!(s.stopped, "the stop was undone");
+    assert!((s.tool - target).norm() > 0.05, "the arm went on to its target");
+    ctl.send(Request::Resume { after_stop: seq }).unwrap();
+    assert_eq!(ctl.poll_event(), Some(Event::Resumed));
+    ctl.send(Request::Motion { id: 3, motion: Motion::Coincide(goal) }).unwrap();
+    assert_eq!(ctl.poll_event(), Some(Event::Started(3)));
 }

@@ -112,15 +112,19 @@ impl Workstation {
     /// Starts a new controller in place of the one that died.
     pub fn restart_controller(&mut self) {
         let joints = self.snapshot.joints;
+        let was_stopped = self.snapshot.stopped;
         let Some(restart) = self.restart.as_mut() else {
             return self.console.say("no way to restart this controller".to_owned(), true);
         };
         match restart(&joints) {
             Ok(port) => {
                 drop(self.session.replace_port(port));
+                if was_stopped {
+                    // A stop latched before the old one died stands.
+                    let _ = self.session.stop();
+                }
                 self.snapshot = self.session.port().latest();
-                self.console
-                    .say("controller restarted; the arm holds where it was".to_owned(), false);
+                self.console.say("controller restarted".to_owned(), false);
             }
             Err(e) => self.console.say(format!("the controller could not restart: {e}"), true),
         }

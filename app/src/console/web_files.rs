@@ -8,7 +8,9 @@ use wasm_bindgen::JsCast;
 /// # Errors
 /// The browser's refusal, as text.
 pub fn download(name: &str, text: &str) -> Result<(), String> {
-    let err = |e: wasm_bindgen::JsValue| format!("{e:?}");
+    let err = |e: wasm_bindgen::JsValue| {
+        e.as_string().unwrap_or_else(|| "the browser refused the download".to_owned())
+    };
     let document = web_sys::window().and_then(|w| w.document()).ok_or("no document")?;
     let parts = js_sys::Array::of1(&text.into());
     let options = web_sys::BlobPropertyBag::new();

@@ -123,7 +123,10 @@ pub fn from_json(text: &str, path: Option<&Path>) -> Result<SpaceMemory, FileErr
         let line = line_of(text, "\"version\"").unwrap_or(1);
         return Err(invalid(
             line,
-            format!("version {version:?} is not {VERSION}, the version this build reads"),
+            match version {
+                Some(v) => format!("version {v} is not {VERSION}, the version this build reads"),
+                None => format!("no version number (this build reads version {VERSION})"),
+            },
         ));
     }
     let form: FileForm =

@@ -142,9 +142,10 @@ pub fn from_urdf(text: &str, defaults: &ArmModel) -> Result<ArmModel, RobotError
                     joint.name
                 )));
             }
-            ref other => {
+            _ => {
                 return Err(chain_error(format!(
-                    "joint {} is {other:?}; the arm must be six revolute joints in series",
+                    "joint {} is neither revolute nor fixed (prismatic, continuous, floating or \
+                     planar); the arm must be six revolute joints in series",
                     joint.name
                 )));
             }

@@ -161,7 +161,7 @@ impl<H: JointHardware> Controller<H> {
                     self.snapshot.tool_in_ra = point_in_ra;
                 }
             }
-            Request::Resume => self.resume(),
+            Request::Resume { after_stop } => self.resume(after_stop),
             Request::Advance { .. } | Request::Shutdown => {}
         }
     }
@@ -179,7 +179,6 @@ impl<H: JointHardware> Controller<H> {
     }
 
     fn start(&mut self, id: u64, motion: &Motion) {
-        self.snapshot.motion_id = id;
         if self.snapshot.fault.is_some() {
             return self.refuse(id, super::Refusal::Faulted);
         }
@@ -205,6 +204,7 @@ impl<H: JointHardware> Controller<H> {
             }
             _ => None,
         };
+        self.snapshot.motion_id = id;
         let stall = StallWatch::new(self.snapshot.time_secs);
         self.active = Some(Active { id, motion: *motion, stall, sticks });
         self.snapshot.motion_state = MotionState::Running;
@@ -217,7 +217,11 @@ impl<H: JointHardware> Controller<H> {
     }
 
     fn refuse(&mut self, id: u64, refusal: super::Refusal) {
-        self.snapshot.motion_state = MotionState::Refused(refusal);
+        // The motion under way, if any, goes on: its number and state stay in the snapshot.
+        if self.active.is_none() {
+            self.snapshot.motion_id = id;
+            self.snapshot.motion_state = MotionState::Refused(refusal);
+        }
         self.push(Event::Refused(id, refusal));
     }
 
@@ -228,7 +232,7 @@ impl<H: JointHardware> Controller<H> {
         self.snapshot.motion = MotionKind::Idle;
     }
 
-    /// Stops the drives and records a fault; the arm holds until [`Request::ResetFault`].
+    /// Stops the drives and records a fault; the arm holds until [`Request::Resume`].
     pub fn fault(&mut self, fault: Fault) {
         // Best effort: a failed write leaves nothing better to do than to report.
         let _ = self.hardware.write(&JointCommand { velocity: Joints::zeros() });

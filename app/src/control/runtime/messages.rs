@@ -29,8 +29,13 @@ pub enum Request {
         point_in_ra: Vector3<f64>,
     },
     /// The operator's REPRISE: clear the latched protective stop and any fault whose cause is
-    /// gone, taking the arm's present position as the reference.
-    Resume,
+    /// gone, taking the arm's present position as the reference. `after_stop` is the number of
+    /// the last stop the operator asked for: a REPRISE that a later stop overtook (it reached the
+    /// controller first) is ignored, so a stop is never undone by a resume sent before it.
+    Resume {
+        /// The last stop's number when REPRISE was given (0: none).
+        after_stop: u64,
+    },
     /// In simulated time: run this many seconds, as fast as possible.
     Advance {
         /// Simulated seconds to run.

@@ -132,7 +132,7 @@ mod tests {
             ToWorker::Sticks(slots),
             ToWorker::Request(Request::SetTool { point_in_ra: Vector3::new(0.0, 0.0, 0.26) }),
             ToWorker::Request(Request::Motion { id: 7, motion: Motion::Coincide(goal) }),
-            ToWorker::Request(Request::Resume),
+            ToWorker::Request(Request::Resume { after_stop: 3 }),
         ];
         for r in requests {
             assert_eq!(decode_request(&encode_request(&r)).unwrap(), r);

@@ -191,9 +191,14 @@ impl<H: JointHardware> Worker<H> {
                     return self.after_panic();
                 }
                 match next {
-                    Ok(Request::Shutdown) | Err(RecvTimeoutError::Disconnected) => return,
+                    Ok(Request::Shutdown) | Err(RecvTimeoutError::Disconnected) => {
+                        // Whatever ends the worker, the drives are left at zero velocity.
+                        let _ = self.guarded(|c| c.fault(Fault::WorkerGone));
+                        self.publish(timing);
+                        return;
+                    }
                     Ok(Request::Advance { secs }) => {
-                        credit += periods_in(secs, period.as_secs_f64());
+                        credit = credit.saturating_add(periods_in(secs, period.as_secs_f64()));
                     }
                     Ok(request) => {
                         if self.guarded(|c| c.handle(&request)).is_err() {
@@ -251,9 +256,14 @@ impl<H: JointHardware> Worker<H> {
         }
         if self.sticks.update() {
             let slots = *self.sticks.output_buffer();
-            for (stick, sample) in slots.fresh(&mut self.sticks_seen) {
-                self.controller.record_stick(stick, sample);
-            }
+            let mut seen = self.sticks_seen;
+            let recorded = self.guarded(|c| {
+                for (stick, sample) in slots.fresh(&mut seen) {
+                    c.record_stick(stick, sample);
+                }
+            });
+            self.sticks_seen = seen;
+            recorded?;
         }
         Ok(())
     }

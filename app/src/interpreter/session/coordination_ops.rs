@@ -339,7 +339,8 @@ impl<P: ControllerPort> Session<P> {
         let speed = self.speed(options);
         let word =
             commands.first().and_then(|c| c.label.split(' ').next()).unwrap_or_default().to_owned();
-        let mut set = self.coordinations.clone();
+        // On the newest set sent, even if the controller has not answered yet.
+        let mut set = self.pending_coordinations().unwrap_or_else(|| self.coordinations.clone());
         let mut lines = Vec::new();
         for command in commands {
             lines.push(command.label.clone());

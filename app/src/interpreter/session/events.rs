@@ -170,6 +170,16 @@ impl<P: ControllerPort> Session<P> {
         self.notices.push(notice);
     }
 
+    /// The stick coordinations of the newest stick command sent and not yet answered.
+    pub(super) fn pending_coordinations(&self) -> Option<CoordinationSet> {
+        self.sent
+            .iter()
+            .rev()
+            .find(|s| s.sticks && s.commit.is_some())
+            .and_then(|s| s.commit.as_ref())
+            .map(|c| c.coordinations.clone())
+    }
+
     fn sent_is_sticks(&self, id: u64) -> bool {
         self.sent.iter().any(|s| s.id == id && s.sticks)
     }

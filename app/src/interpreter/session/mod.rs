@@ -75,6 +75,8 @@ pub struct Session<P: ControllerPort> {
     stop_wait: Option<stop::StopWait>,
     /// How long the last stop took the controller, its own clock, seconds.
     stop_latency: Option<f64>,
+    /// The number of the last stop asked for (REPRISE names it).
+    last_stop: u64,
 }
 
 impl<P: ControllerPort> Session<P> {
@@ -98,6 +100,7 @@ impl<P: ControllerPort> Session<P> {
             notices: Vec::new(),
             stop_wait: None,
             stop_latency: None,
+            last_stop: 0,
         };
         session.ik = IkSolver::new(&session.model).ok();
         session.send_tool();
@@ -127,6 +130,7 @@ impl<P: ControllerPort> Session<P> {
         let old = std::mem::replace(&mut self.port, port);
         self.sent.clear();
         self.stop_wait = None;
+        self.last_stop = 0;
         self.end_coordinations();
         self.send_tool();
         old

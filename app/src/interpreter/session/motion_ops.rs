@@ -320,10 +320,14 @@ impl<P: ControllerPort> Session<P> {
                 }
             }
             if self.port.latest().time_secs - start > SCRIPT_MOTION_LIMIT_SECS {
-                let _ = self.port.stop();
-                return Err(
-                    spot.error(command, format!("did not end within {SCRIPT_MOTION_LIMIT_SECS} s"))
-                );
+                let _ = self.stop();
+                return Err(spot.error(
+                    command,
+                    format!(
+                        "did not end within {SCRIPT_MOTION_LIMIT_SECS} s; the arm is held by a \
+                         protective stop (REPRISE resumes)"
+                    ),
+                ));
             }
             self.port
                 .send(Request::Advance { secs: WAIT_STEP_SECS })

@@ -42,6 +42,7 @@ impl<P: ControllerPort> Session<P> {
         let asked_secs = self.port.latest().time_secs;
         match self.port.stop() {
             Ok(seq) => {
+                self.last_stop = seq;
                 let since = Instant::now();
                 self.stop_wait = Some(StopWait { seq, since, asked_secs, warned: false });
                 while let Some(event) = self.port.poll_event() {
@@ -54,7 +55,10 @@ impl<P: ControllerPort> Session<P> {
                     Vec::new()
                 }
             }
-            Err(e) => vec![format!("STOP: {e}; with it gone, its drives are stopped")],
+            Err(e) => vec![format!(
+                "STOP: {e}: the stop could not be delivered; its thread or worker is gone and no \
+                 longer drives the arm (restart it from the status panel)"
+            )],
         }
     }
 
@@ -75,7 +79,7 @@ impl<P: ControllerPort> Session<P> {
         let Some(mut wait) = self.stop_wait else { return };
         let s = self.port.latest();
         let elapsed = wait.since.elapsed().as_secs_f64();
-        if s.stop_seq >= wait.seq && s.stopped {
+        if s.stop_seq >= wait.seq {
             self.stop_wait = None;
             let latency = (s.stop_time_secs - wait.asked_secs).max(0.0);
             self.stop_latency = Some(latency);
@@ -101,7 +105,8 @@ impl<P: ControllerPort> Session<P> {
 
     /// REPRISE: asks the controller to clear the protective stop and the fault.
     pub(super) fn reprise(&mut self) -> Result<Vec<String>, InterpretError> {
-        self.port.send(Request::Resume).map_err(|e| {
+        let after_stop = self.last_stop;
+        self.port.send(Request::Resume { after_stop }).map_err(|e| {
             Spot { word: "REPRISE".into(), column: 1 }.error("REPRISE", e.to_string())
         })?;
         Ok(Vec::new())

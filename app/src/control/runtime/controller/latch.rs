@@ -53,7 +53,11 @@ impl<H: JointHardware> Controller<H> {
 
     /// REPRISE: clears the protective stop, and the fault if its cause is gone (the hardware's
     /// own fault cleared, a finite reading); the arm's present position becomes the reference.
-    pub(super) fn resume(&mut self) {
+    pub(super) fn resume(&mut self, after_stop: u64) {
+        if after_stop < self.snapshot.stop_seq {
+            // Sent before a stop that overtook it: the stop stands.
+            return;
+        }
         if let Some(fault) = self.snapshot.fault
             && let Err(refused) = self.clear_fault(fault)
         {
@@ -147,7 +151,7 @@ mod tests {
         assert_eq!(s.fault, Some(Fault::NonFinite(level)));
         assert!(s.joints.iter().all(|v| v.is_finite()), "a NaN in the snapshot");
         let v = c.hardware().arm.true_velocity();
-        assert!(v.amax() < 1e-3, "the arm still turns at {} rad/s", v.amax());
+        assert!(v.iter().all(|w| w.is_finite() && w.abs() < 1e-3), "the arm still turns: {v}");
     }
 
     #[test]
