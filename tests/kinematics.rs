@@ -1,5 +1,6 @@
 //! The kinematics against an independent model: forward kinematics written here from ROBOT.md's
 //! DH table with plain 4×4 arrays (not the crate's chain code), IK round trips on random targets,
+//! every whole-turn alias of J4 and J6 among the IK solutions and followed by mode P past ±180°,
 //! the Jacobian against finite differences, the decoupled inversion against a full 6×6 solve, and
 //! the shipped URDF against the data file.
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
@@ -9,8 +10,9 @@ use nalgebra::{Matrix6, Point3, Vector3, Vector6};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use teleassist::control::coordination::{Inversion, decoupled_rates};
+use teleassist::memory::angles::Angles1;
 use teleassist::robot::{ArmModel, Joints, urdf};
-use teleassist_tests::rv80;
+use teleassist_tests::{run_lines, rv80, script_session};
 
 type M4 = [[f64; 4]; 4];
 
@@ -119,20 +121,53 @@ fn every_ik_solution_lands_on_the_target_and_the_source_is_among_them() {
             assert!(model.joint_outside_limits(&s.q).is_none());
             solutions += 1;
         }
-        // The configuration we started from is one of them (modulo whole turns), unless the
-        // wrist is singular (then q4 and q6 are not apart).
+        // The configuration we started from is one of them, on its own turns of J4 and J6,
+        // unless the wrist is singular (then q4 and q6 are not apart).
         if model.forward(&q).singularities().wrist_deg > 1.0 {
-            let wrapped = |a: f64| (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU);
-            let hit = found.as_slice().iter().any(|s| {
-                (0..6).all(|i| {
-                    let d = (wrapped(s.q[i]) - wrapped(q[i])).abs();
-                    d < 1e-6 || (std::f64::consts::TAU - d) < 1e-6
-                })
-            });
+            let hit = found.as_slice().iter().any(|s| (s.q - q).amax() < 1e-6);
             assert!(hit, "{q:?} not among {found:?}");
         }
     }
     println!("{solutions} solutions for 1000 targets");
+}
+
+#[test]
+fn ik_lists_the_turns_of_j4_and_j6_beyond_half_a_turn() {
+    // As `kin fk 10 20 -10 190 40 250` then `kin ik` on its gripper centre and angles ψ θ φ.
+    let model = rv80();
+    let q = Joints::from([10.0, 20.0, -10.0, 190.0, 40.0, 250.0]).map(f64::to_radians);
+    let pose = model.forward(&q);
+    let centre = pose.point_in_world(&model.gripper_centre_in_ra);
+    let angles = Angles1::from_rotation(&pose.rotation());
+    let target =
+        ArmModel::ra_for_point(&centre, &angles.to_rotation(), &model.gripper_centre_in_ra);
+    let found = model.inverse(&target).unwrap();
+    assert!(found.as_slice().iter().any(|s| (s.q - q).amax() < 1e-6), "{found:?}");
+    for s in found.as_slice() {
+        let back = model.world_from_ra(&s.q);
+        assert!((back.translation.vector - target.translation.vector).norm() < 1e-9);
+        assert!(back.rotation.angle_to(&target.rotation) < 1e-9);
+        assert!(model.joint_outside_limits(&s.q).is_none(), "{s:?}");
+    }
+    assert!((found.nearest_to(&q).unwrap().q - q).amax() < 1e-6);
+}
+
+#[test]
+fn rotaxe_in_mode_p_about_the_tool_axis_spans_q6_past_180_degrees() {
+    // From q6 = 170°, a half turn either way about Z of R_A takes q6 over −10…350°, within ±360°:
+    // the stick's travel spans the whole ±180° (it was cut at +10° when q6 passed 180°).
+    let mut s = script_session();
+    let out = run_lines(&mut s, &["ARTIC 10 20 -10 30 40 170 V 100", "ROTAXE Z P 00 P"]);
+    let answer = out.iter().find(|l| l.contains("P over")).unwrap_or_else(|| panic!("{out:?}"));
+    let numbers: Vec<f64> = answer
+        .split("P over")
+        .nth(1)
+        .unwrap()
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .take(2)
+        .collect();
+    assert!(numbers.len() == 2 && numbers[0] <= -179.0 && numbers[1] >= 179.0, "{answer}");
 }
 
 #[test]

@@ -175,7 +175,14 @@ fn inverse_kinematics(c: &mut Criterion) {
             k_solver.solve(&arm, t).is_ok()
         })
         .count();
+    let listed: usize =
+        targets_ra.iter().filter_map(|t| solver.solve(t).ok()).map(|s| s.as_slice().len()).sum();
     println!("IK success on {TARGETS} random reachable targets: closed form {ours}, k {theirs}");
+    #[allow(clippy::cast_precision_loss)] // a few hundred
+    let average = listed as f64 / TARGETS as f64;
+    println!(
+        "closed form: {average:.2} solutions a target on average, whole-turn aliases included"
+    );
 }
 
 criterion_group!(benches, kinematics, control, inverse_kinematics);

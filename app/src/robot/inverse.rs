@@ -1,5 +1,6 @@
-//! Closed-form inverse kinematics of the spherical-wrist arm: every solution (up to eight:
-//! shoulder front/back × elbow up/down × wrist flip) that lies within the joint limits.
+//! Closed-form inverse kinematics of the spherical-wrist arm: every solution that lies within the
+//! joint limits: up to eight branches (shoulder front/back × elbow up/down × wrist flip), each with
+//! its whole-turn aliases q + 2πk in the joints whose range spans more than a turn ([`turns`]).
 //!
 //! Written on the product-of-exponentials form of the chain at q = 0, so it holds for any arm of
 //! the RV80's class loaded from a URDF, not only for its DH table. The wrist point moves by the
@@ -13,12 +14,13 @@ use nalgebra::{Isometry3, Point3, Rotation3, Unit, UnitQuaternion, Vector2, Vect
 use thiserror::Error;
 
 use super::subproblems::{angle_about, two_angles};
+use super::turns::{Aliases, Miss};
 use super::{ArmModel, Joints};
 
 /// Two axes whose directions differ by less than this (sine, or cosine for perpendicularity) are
 /// taken as parallel (perpendicular).
 const AXIS_TOLERANCE: f64 = 1e-9;
-/// Two solutions closer than this (radians, every joint) are the same solution.
+/// Two solutions closer than this (radians, every joint, modulo whole turns) are the same branch.
 const SAME_SOLUTION: f64 = 1e-9;
 
 /// Why the closed-form solver does not apply to an arm.
@@ -67,21 +69,22 @@ pub struct IkSolution {
     pub q: Joints,
 }
 
-/// Up to eight solutions, without allocation.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Every solution within the limits, whole-turn aliases included: branch by branch, in each the
+/// alias nearest to zero first.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct IkSolutions {
-    items: [IkSolution; 8],
-    len: usize,
+    items: Vec<IkSolution>,
 }
 
 impl IkSolutions {
     /// The solutions found.
     #[must_use]
     pub fn as_slice(&self) -> &[IkSolution] {
-        &self.items[..self.len]
+        &self.items
     }
 
-    /// The solution nearest to `q` (largest joint difference), if any.
+    /// The solution nearest to `q` (largest joint difference), if any: with the aliases listed,
+    /// the turn of each joint nearest to `q`'s, so a motion followed this way passes ±180°.
     #[must_use]
     pub fn nearest_to(&self, q: &Joints) -> Option<IkSolution> {
         self.as_slice().iter().copied().min_by(|a, b| {
@@ -89,14 +92,6 @@ impl IkSolutions {
             let db = (b.q - q).amax();
             da.total_cmp(&db)
         })
-    }
-
-    fn push(&mut self, q: Joints) {
-        let duplicate = self.as_slice().iter().any(|s| (s.q - q).amax() < SAME_SOLUTION);
-        if !duplicate && self.len < self.items.len() {
-            self.items[self.len] = IkSolution { q };
-            self.len += 1;
-        }
     }
 }
 
@@ -160,16 +155,21 @@ impl IkSolver {
         })
     }
 
-    /// Every solution within the joint limits that puts R_A at `world_from_ra`.
+    /// Every solution within the joint limits that puts R_A at `world_from_ra`, the whole-turn
+    /// aliases of every joint included.
     ///
     /// # Errors
     /// [`IkError::OutOfReach`] when the wrist point cannot be reached, [`IkError::JointLimit`]
-    /// when every solution leaves some joint's limits (the smallest violation is named).
+    /// when every solution leaves some joint's limits: the branch that misses by least (its worst
+    /// joint, at its nearest turn) is named.
     pub fn solve(&self, world_from_ra: &Isometry3<f64>) -> Result<IkSolutions, IkError> {
         let target_p = Point3::from(world_from_ra.translation.vector);
         let r_target = world_from_ra.rotation;
-        let mut found = IkSolutions { items: [IkSolution { q: Joints::zeros() }; 8], len: 0 };
-        let mut nearest_miss: Option<(f64, IkError)> = None;
+        let mut found = IkSolutions { items: Vec::with_capacity(16) };
+        let mut nearest_miss: Option<Miss> = None;
+        // The branches met so far (at most 4 arms × 2 wrists), to drop a repeated one.
+        let mut branches = [Joints::zeros(); 8];
+        let mut n_branches = 0;
         let arms = self.position_solutions(&target_p)?;
         for &(q1, q2, q3) in arms.as_slice() {
             let r123 = Rotation3::from_axis_angle(&self.omega[0], q1)
@@ -184,8 +184,15 @@ impl IkSolver {
                 let probe = perpendicular(w6);
                 let q6 = angle_about(w6, &probe, &(rest * probe)).unwrap_or(0.0);
                 let raw = Joints::from([q1, q2, q3, q4, q5, q6]);
-                match self.within_limits(&raw) {
-                    Ok(q) => found.push(q),
+                if branches[..n_branches].iter().any(|b| same_branch(b, &raw)) {
+                    continue;
+                }
+                if n_branches < branches.len() {
+                    branches[n_branches] = raw;
+                    n_branches += 1;
+                }
+                match Aliases::within(&raw, &self.limits) {
+                    Ok(aliases) => aliases.push_into(&mut found.items),
                     Err((excess, err)) => {
                         if nearest_miss.is_none_or(|(best, _)| excess < best) {
                             nearest_miss = Some((excess, err));
@@ -194,7 +201,7 @@ impl IkSolver {
                 }
             }
         }
-        match (found.len, nearest_miss) {
+        match (found.items.len(), nearest_miss) {
             (0, Some((_, err))) => Err(err),
             _ => Ok(found),
         }
@@ -247,37 +254,6 @@ impl IkSolver {
     fn turn(&self, i: usize, angle: f64, p: &Point3<f64>) -> Point3<f64> {
         let o = self.origin[i];
         o + Rotation3::from_axis_angle(&self.omega[i], angle) * (p - o)
-    }
-
-    /// Brings each angle into its joint's range by whole turns, choosing the value nearest to
-    /// zero; else reports the joint with the smallest violation.
-    fn within_limits(&self, raw: &Joints) -> Result<Joints, (f64, IkError)> {
-        let mut q = *raw;
-        for i in 0..6 {
-            let (lo, hi) = self.limits[i];
-            let mut best: Option<f64> = None;
-            for k in -2..=2 {
-                let candidate = raw[i] + f64::from(k) * std::f64::consts::TAU;
-                if (lo..=hi).contains(&candidate) && best.is_none_or(|b| candidate.abs() < b.abs())
-                {
-                    best = Some(candidate);
-                }
-            }
-            let Some(v) = best else {
-                let excess = (lo - raw[i]).max(raw[i] - hi);
-                return Err((
-                    excess,
-                    IkError::JointLimit {
-                        joint: i + 1,
-                        angle_deg: raw[i].to_degrees(),
-                        min_deg: lo.to_degrees(),
-                        max_deg: hi.to_degrees(),
-                    },
-                ));
-            };
-            q[i] = v;
-        }
-        Ok(q)
     }
 
     /// The unit vector e = ω₁ × ω₂ of the two-link plane.
@@ -338,6 +314,11 @@ fn rotate_2d(v: &Vector2<f64>, angle: f64) -> Vector2<f64> {
     Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y)
 }
 
+/// Whether two joint vectors are the same modulo whole turns of each joint.
+fn same_branch(a: &Joints, b: &Joints) -> bool {
+    a.iter().zip(b.iter()).all(|(x, y)| wrap(x - y).abs() < SAME_SOLUTION)
+}
+
 /// Wraps an angle into (−π, π].
 fn wrap(angle: f64) -> f64 {
     let a = angle.rem_euclid(std::f64::consts::TAU);
@@ -366,6 +347,29 @@ mod tests {
         assert!(sols.as_slice().len() >= 2, "{sols:?}");
         let nearest = sols.nearest_to(&model.home).unwrap();
         assert!((nearest.q - model.home).amax() < 1e-9, "{nearest:?}");
+    }
+
+    #[test]
+    fn the_turns_of_j4_and_j6_beyond_half_a_turn_are_listed() {
+        let model = rv80();
+        let q = Joints::from([10.0, 20.0, -10.0, 190.0, 40.0, 250.0]).map(f64::to_radians);
+        let target = model.world_from_ra(&q);
+        let sols = model.inverse(&target).unwrap();
+        // This wrist with J4 and J6 each on both of its turns, and the flipped wrist (q4 = 10°,
+        // q5 = −40°) with J6 on both of its.
+        for (q4, q6) in [(190.0, 250.0), (-170.0, 250.0), (190.0, -110.0), (-170.0, -110.0)] {
+            let alias = Joints::from([10.0, 20.0, -10.0, q4, 40.0, q6]).map(f64::to_radians);
+            assert!(sols.as_slice().iter().any(|s| (s.q - alias).amax() < 1e-6), "{sols:?}");
+        }
+        assert_eq!(sols.as_slice().len(), 6, "{sols:?}");
+        for s in sols.as_slice() {
+            let back = model.world_from_ra(&s.q);
+            assert!((back.translation.vector - target.translation.vector).norm() < 1e-9);
+            assert!(back.rotation.angle_to(&target.rotation) < 1e-9);
+            assert_eq!(model.joint_outside_limits(&s.q), None, "{s:?}");
+        }
+        let nearest = sols.nearest_to(&q).unwrap();
+        assert!((nearest.q - q).amax() < 1e-6, "{nearest:?}");
     }
 
     #[test]

@@ -14,6 +14,7 @@ pub mod jacobian;
 mod model;
 pub mod singularity;
 mod subproblems;
+mod turns;
 pub mod urdf;
 
 pub use error::RobotError;

@@ -1,6 +1,11 @@
 //! The reachable range of a coordination in mode P, computed, not guessed: the closed-form IK
 //! is sampled along the line (or about the axis), following the arm's present configuration
 //! branch, until no solution within the joint limits continues it.
+//!
+//! Each sample takes the solution nearest to the previous one, among every solution the IK lists,
+//! whole-turn aliases included: a joint whose range spans more than a turn (J4, J6 on the RV80) is
+//! followed past ±180° on the turn it is on, not wrapped back (which would read as leaving the
+//! branch and cut the range there).
 
 use nalgebra::{Point3, Unit, UnitQuaternion, Vector3};
 
@@ -33,6 +38,7 @@ fn range(
         let mut reached = 0.0;
         let mut s = step;
         while s <= limit + 1e-12 {
+            // The alias nearest to the previous configuration: the same branch, on the same turns.
             let next =
                 solver.solve(&pose_at(sign * s)).ok().and_then(|sols| sols.nearest_to(&previous));
             match next {
@@ -84,4 +90,52 @@ pub fn turn_range(
             centre_in_ra,
         )
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn degrees(q: [f64; 6]) -> Joints {
+        Joints::from(q).map(f64::to_radians)
+    }
+
+    /// The turn range about the tool's Z axis (axis 6) through the gripper centre, from `q`.
+    fn tool_z_range(model: &ArmModel, q: &Joints) -> (f64, f64) {
+        let pose = model.forward(q);
+        let rotation = pose.rotation();
+        let centre = pose.point_in_world(&model.gripper_centre_in_ra);
+        let axis = rotation * Vector3::z();
+        turn_range(model, q, &model.gripper_centre_in_ra, &centre, &axis, &rotation)
+    }
+
+    #[test]
+    fn a_turn_about_the_tool_axis_follows_q6_past_180_degrees() {
+        let model = ArmModel::rv80().unwrap();
+        // q6 = 170°: a turn of ±180° about the tool axis takes q6 over −10…350°, within ±360°.
+        let (below, above) = tool_z_range(&model, &degrees([10.0, 20.0, -10.0, 30.0, 40.0, 170.0]));
+        let near_half = TURN_LIMIT_RAD - 1e-9;
+        assert!(below <= -near_half && above >= near_half, "{below} … {above} rad");
+        // q6 = 300°: 60° left before +360° one way, the whole half turn the other.
+        let (below, above) = tool_z_range(&model, &degrees([10.0, 20.0, -10.0, 30.0, 40.0, 300.0]));
+        let (short, long) = if below.abs() < above { (below, above) } else { (above, below) };
+        assert!((short.abs().to_degrees() - 60.0).abs() <= 1.0 + 1e-9, "{below} … {above}");
+        assert!(long.abs() >= near_half, "{below} … {above}");
+    }
+
+    #[test]
+    fn a_line_follows_q4_past_180_degrees() {
+        let model = ArmModel::rv80().unwrap();
+        // Along +Y of R0 from here, attitude held, q4 grows from 178° to its limit of 200°.
+        let q = degrees([10.0, 20.0, -10.0, 178.0, 40.0, 30.0]);
+        let pose = model.forward(&q);
+        let start = pose.point_in_world(&model.gripper_centre_in_ra);
+        let tool = model.gripper_centre_in_ra;
+        let (below, above) = line_range(&model, &q, &tool, &start, &Vector3::y(), &pose.rotation());
+        // Wrapped to (−180°, 180°], the branch was lost after 35 mm.
+        assert!(below < -1.0 && above > 0.4, "{below} … {above} m");
+        let end = ArmModel::ra_for_point(&(start + Vector3::y() * above), &pose.rotation(), &tool);
+        let sols = IkSolver::new(&model).unwrap().solve(&end).unwrap();
+        assert!(sols.as_slice().iter().any(|s| s.q[3] > 190f64.to_radians()), "{sols:?}");
+    }
 }
