@@ -247,8 +247,19 @@ impl Page {
     fn type_line(&mut self, line: &str, at: (f64, f64)) {
         // The line keeps the keyboard after a command, as on the desktop; a click there would
         // hand it to eframe's hidden text input and back, so click only when it has not.
-        if self.status().is_none_or(|s| s["command_line_focused"] != true) {
+        // After a click elsewhere (the 3D view), the first click may only bring the keyboard back
+        // to the page: click again until the line has it.
+        for _ in 0..4 {
+            if self.status().is_some_and(|s| s["command_line_focused"] == true) {
+                break;
+            }
             self.click(at.0, at.1);
+            let end = Instant::now() + Duration::from_secs(5);
+            while Instant::now() < end
+                && self.status().is_none_or(|s| s["command_line_focused"] != true)
+            {
+                std::thread::sleep(Duration::from_millis(200));
+            }
         }
         self.wait_for("the command line's focus", 20, |s| s["command_line_focused"] == true);
         std::thread::sleep(Duration::from_millis(300));
@@ -346,6 +357,8 @@ fn the_workstation_runs_in_chromium_with_its_controller_in_a_worker() {
         before.chunks(4).zip(after.chunks(4)).filter(|(a, b)| (orange(a) + orange(b)) == 1).count();
     assert!(changed > 1000, "the arm is drawn where it was ({changed} pixels changed)");
 
+    keys_over_the_view_leave_the_worker_alive(&mut page, &first, at);
+
     // The memory survives a reload (local storage).
     std::thread::sleep(Duration::from_millis(1500));
     page.call("Page.reload", json!({}));
@@ -357,4 +370,75 @@ fn the_workstation_runs_in_chromium_with_its_controller_in_a_worker() {
     page.eval("window.teleassist_terminate_worker && window.teleassist_terminate_worker()");
     let dead = page.wait_for("the dead worker to be reported", 10, |s| s["fault"].is_string());
     assert_eq!(dead["fault"], "the controller worker stopped");
+
+    restart_from_the_status_panel(&mut page, &dead);
+}
+
+/// Stick and view keys typed over the 3D view (the keys reach the sticks and the view, not the
+/// command line) leave the worker alive and ticking, with a stick coordination in force; then
+/// Escape, still over the view, takes the protective stop.
+fn keys_over_the_view_leave_the_worker_alive(page: &mut Page, first: &Value, at: (f64, f64)) {
+    // Stick and view keys typed over the 3D view (the keys reach the sticks and the view, not
+    // the command line) leave the worker alive and ticking, with a stick coordination in force.
+    page.type_line("TRADRO Y A 00 V", at);
+    let v = &first["view"];
+    let (vx, vy) = (
+        v[0].as_f64().unwrap() + v[2].as_f64().unwrap() / 2.0,
+        v[1].as_f64().unwrap() + v[3].as_f64().unwrap() / 2.0,
+    );
+    page.click(vx, vy);
+    let before_keys =
+        page.wait_for("the click on the view", 10, |s| s["command_line_focused"] == false);
+    for c in "DEFIPT AB CO WASDQE".chars() {
+        let key = c.to_string();
+        let code = if c == ' ' { "Space".to_owned() } else { format!("Key{c}") };
+        for kind in ["keyDown", "keyUp"] {
+            page.call(
+                "Input.dispatchKeyEvent",
+                json!({ "type": kind, "key": key.to_lowercase(), "code": code,
+                        "windowsVirtualKeyCode": u32::from(c), "text": key.to_lowercase() }),
+            );
+            std::thread::sleep(Duration::from_millis(40));
+        }
+    }
+    // Alive and ticking: a page too busy drawing to hear the worker for a while recovers when
+    // its messages come (it used to declare the worker dead and never recover).
+    let ticks_before = before_keys["ticks"].as_u64().unwrap();
+    let after_keys = page.wait_for("the worker alive and ticking after the keys", 30, |s| {
+        s["worker_death"].is_null()
+            && s["fault"].is_null()
+            && s["ticks"].as_u64().is_some_and(|t| t > ticks_before + 600)
+    });
+    assert!(after_keys["worker_messages"].as_u64() > before_keys["worker_messages"].as_u64());
+    // Escape, with the keyboard still over the view: the protective stop, confirmed.
+    for kind in ["keyDown", "keyUp"] {
+        page.call(
+            "Input.dispatchKeyEvent",
+            json!({ "type": kind, "key": "Escape", "code": "Escape", "windowsVirtualKeyCode": 27 }),
+        );
+    }
+    let stopped = page.wait_for("the stop", 20, |s| {
+        s["motion_state"].as_str().is_some_and(|m| m.starts_with("stopped"))
+    });
+    assert!(
+        stopped["console_tail"].as_array().is_some_and(|t| t
+            .iter()
+            .any(|l| l.as_str().is_some_and(|l| l.starts_with("STOP: every coordination ended")))),
+        "{stopped}"
+    );
+}
+
+/// A dead worker restarted from the status panel: a new worker ticks.
+fn restart_from_the_status_panel(page: &mut Page, dead: &Value) {
+    // Restarted from the status panel: a new worker ticks, and the console takes a motion.
+    let b = dead["restart_button"].as_array().expect("a restart button for the dead worker");
+    let (bx, by) = (
+        b[0].as_f64().unwrap() + b[2].as_f64().unwrap() / 2.0,
+        b[1].as_f64().unwrap() + b[3].as_f64().unwrap() / 2.0,
+    );
+    page.click(bx, by);
+    let alive = page.wait_for("the restarted worker", 30, |s| {
+        s["fault"].is_null() && s["worker_death"].is_null() && s["ticks"].as_u64() > Some(50)
+    });
+    assert_eq!(alive["worker_scope"], "DedicatedWorkerGlobalScope");
 }

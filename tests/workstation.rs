@@ -4,74 +4,17 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
 
 mod snapshot_support;
+mod workstation_support;
 
 use std::time::{Duration, Instant};
 
 use egui::accesskit::{Role, Toggled};
-use egui_kittest::Harness;
 use egui_kittest::kittest::{NodeT, Queryable};
 use nalgebra::{Point3, Vector3};
 use teleassist::console::scene::ViewElement;
-use teleassist::console::workstation::Workstation;
-use teleassist::control::runtime::{
-    Clock, Controller, ControllerConfig, ControllerThread, Fault, MotionState,
-};
-use teleassist::memory::{SpaceMemory, TableKind};
-use teleassist_tests::{BuggyDriver, rv80};
-
-const SIZE: egui::Vec2 = egui::vec2(1280.0, 800.0);
-
-/// The tests run one at a time: each has a controller in real time and a software rasteriser,
-/// and on two cores they would otherwise starve one another's clocks.
-fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
-    static ONE: std::sync::Mutex<()> = std::sync::Mutex::new(());
-    ONE.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
-}
-
-/// The workstation as a first start opens it (the demonstration memory).
-fn harness() -> Harness<'static, Workstation> {
-    Harness::builder()
-        .with_size(SIZE)
-        .wgpu()
-        .build_eframe(|cc| Workstation::from_creation(cc).expect("the workstation starts"))
-}
-
-/// The workstation on the memory at start.
-fn fresh() -> Harness<'static, Workstation> {
-    Harness::builder().with_size(SIZE).wgpu().build_eframe(|_| {
-        let memory = SpaceMemory::new(rv80().gripper_centre_in_ra * 1e3);
-        Workstation::new(memory).expect("the workstation starts")
-    })
-}
-
-/// Steps frames for about `secs` of wall time: the controller runs in real time.
-fn wait(h: &mut Harness<'_, Workstation>, secs: f64) {
-    let end = Instant::now() + Duration::from_secs_f64(secs);
-    while Instant::now() < end {
-        h.step();
-        std::thread::sleep(Duration::from_millis(15));
-    }
-}
-
-/// Types into the command line.
-fn type_in(h: &mut Harness<'_, Workstation>, text: &str) {
-    let input = h.get_by_role(Role::TextInput);
-    input.focus();
-    input.type_text(text);
-    h.step();
-}
-
-/// Types a command into the command line and presses Enter.
-fn type_command(h: &mut Harness<'_, Workstation>, line: &str) {
-    type_in(h, line);
-    h.key_press(egui::Key::Enter);
-    h.step();
-    h.step();
-}
-
-fn said(h: &Harness<'_, Workstation>, start: &str) -> bool {
-    h.state().console_lines().iter().any(|l| l.starts_with(start))
-}
+use teleassist::control::runtime::MotionState;
+use teleassist::memory::TableKind;
+use workstation_support::{SIZE, fresh, harness, one_at_a_time, said, type_command, type_in, wait};
 
 #[test]
 fn the_workstation_at_start_matches_its_snapshot() {
@@ -125,23 +68,6 @@ fn typing_a_coinci_moves_the_arm_there() {
     let tool = h.state().snapshot().tool;
     assert!((tool - Point3::new(1.3, 0.2, 1.1)).norm() < 5e-4, "the arm is at {tool}");
     assert_eq!(h.state().snapshot().motion_state, MotionState::Done);
-}
-
-#[test]
-fn escape_halts_a_coinci_midway() {
-    let _one = one_at_a_time();
-    let mut h = fresh();
-    wait(&mut h, 0.2);
-    type_command(&mut h, "DEFIPT AB CO 1200 -500 700");
-    type_command(&mut h, "COINCI MP 01 MA 01 V 30");
-    wait(&mut h, 0.8);
-    h.key_press(egui::Key::Escape);
-    h.step();
-    wait(&mut h, 0.6);
-    let s = *h.state().snapshot();
-    assert_eq!(s.motion_state, MotionState::Stopped);
-    assert!((s.tool - Point3::new(1.2, -0.5, 0.7)).norm() > 0.1, "it reached the target anyway");
-    assert!(s.tool_speed_m_s < 0.005, "still moving at {} m/s", s.tool_speed_m_s);
 }
 
 #[test]
@@ -232,143 +158,6 @@ fn dragging_a_virtual_stick_moves_along_the_tradro_line_and_release_stops() {
         "still moving at {} m/s 200 ms after release",
         s.tool_speed_m_s
     );
-}
-
-#[test]
-fn losing_the_focus_releases_the_sticks() {
-    let _one = one_at_a_time();
-    let mut h = fresh();
-    wait(&mut h, 0.2);
-    type_command(&mut h, "TRADRO Y A 00 V");
-    let pad = h.get_by_label("stick 1").rect();
-    h.drag_at(pad.center());
-    h.step();
-    let held = pad.center() + egui::vec2(pad.width() * 0.4, 0.0);
-    for _ in 0..30 {
-        h.hover_at(held);
-        h.step();
-        std::thread::sleep(Duration::from_millis(15));
-    }
-    assert!(h.state().snapshot().tool_speed_m_s > 0.02);
-    // The window loses the focus with the mouse button still held down.
-    h.input_mut().focused = false;
-    h.step();
-    wait(&mut h, 0.45);
-    let s = *h.state().snapshot();
-    assert!(s.tool_speed_m_s < 0.002, "still moving at {} m/s without the focus", s.tool_speed_m_s);
-}
-
-#[test]
-fn a_controller_fault_shows_in_the_status_panel_and_the_ui_stays_alive() {
-    let _one = one_at_a_time();
-    let mut h = Harness::builder().with_size(SIZE).wgpu().build_eframe(|_| {
-        let model = rv80();
-        let controller = Controller::new(
-            model.clone(),
-            ControllerConfig::default(),
-            BuggyDriver::new(&model, 60),
-        )
-        .unwrap();
-        let thread = ControllerThread::spawn(controller, Clock::RealTime, 0).unwrap();
-        let mut w = Workstation::with_controller(
-            SpaceMemory::new(model.gripper_centre_in_ra * 1e3),
-            Box::new(thread),
-        )
-        .unwrap();
-        // A restart brings up a sound controller (the simulated arm where the old one left it).
-        w.set_restart(Box::new(move |q| {
-            let arm = teleassist::control::execution::SimulatedArm::new(&model, *q);
-            let controller = Controller::new(model.clone(), ControllerConfig::default(), arm)
-                .map_err(|e| e.to_string())?;
-            let thread = ControllerThread::spawn(controller, Clock::RealTime, 0)
-                .map_err(|e| e.to_string())?;
-            Ok(Box::new(thread) as Box<dyn teleassist::control::runtime::ControllerPort>)
-        }));
-        w
-    });
-    let end = Instant::now() + Duration::from_secs(5);
-    while h.state().snapshot().fault.is_none() && Instant::now() < end {
-        wait(&mut h, 0.05);
-    }
-    wait(&mut h, 0.1);
-    assert_eq!(
-        h.state().snapshot().fault,
-        Some(Fault::Panicked),
-        "{:?}",
-        h.state().console_lines()
-    );
-    let status_x = h.get_by_label("STOP  (Esc)").rect().left();
-    assert!(
-        h.get_all_by_label_contains("FAULT: the controller panicked")
-            .any(|n| n.rect().left() >= status_x),
-        "the status panel shows the fault"
-    );
-    // The console still answers, and a motion is refused rather than hanging.
-    type_command(&mut h, "DEFIPT AB CO 1300 0 1000");
-    type_command(&mut h, "COINCI MP 01 MA 01");
-    wait(&mut h, 0.3);
-    assert!(said(&h, "MA01 = (1300.00, 0.00, 1000.00)"), "{:?}", h.state().console_lines());
-    assert!(said(&h, "COINCI: the controller is in fault"), "{:?}", h.state().console_lines());
-    assert!(
-        !said(&h, "COINCI MP01"),
-        "a dead controller answered: {:?}",
-        h.state().console_lines()
-    );
-    // Shown as down, with a restart: the new controller takes the motion.
-    assert!(said_in_status(&h, "controller down"));
-    h.get_by_label("Restart the controller").click();
-    h.step();
-    wait(&mut h, 0.2);
-    assert_eq!(h.state().snapshot().fault, None);
-    type_command(&mut h, "COINCI MP 01 MA 01 V 50");
-    wait(&mut h, 5.0);
-    let tool = h.state().snapshot().tool;
-    assert!((tool - Point3::new(1.3, 0.0, 1.0)).norm() < 5e-4, "the arm is at {tool}");
-}
-
-fn said_in_status(h: &Harness<'_, Workstation>, text: &str) -> bool {
-    let status_x = h.get_by_label("STOP  (Esc)").rect().left();
-    h.get_all_by_label_contains(text).any(|n| n.rect().left() >= status_x)
-}
-
-#[test]
-fn escape_stops_a_coinci_while_the_console_asks_for_coordinates() {
-    let _one = one_at_a_time();
-    let mut h = fresh();
-    wait(&mut h, 0.2);
-    type_command(&mut h, "DEFIPT AB CO 1200 -500 700");
-    type_command(&mut h, "COINCI MP 01 MA 01 V 30");
-    wait(&mut h, 0.6);
-    type_command(&mut h, "DEFIPT AB CO");
-    assert_eq!(h.state().command_line_prompt(), Some("COORDONNEE ?"));
-    assert!(h.state().snapshot().tool_speed_m_s > 0.02, "not moving before the stop");
-    h.key_press(egui::Key::Escape);
-    h.step();
-    wait(&mut h, 0.1);
-    let latency = h.state().stop_latency_secs().expect("the controller confirmed the stop");
-    assert!(latency <= 0.04, "the stop took {latency} s, more than two strategy periods");
-    assert!(said(&h, "STOP: every coordination ended"), "{:?}", h.state().console_lines());
-    assert!(!said(&h, "DEFIPT: COORDONNEE"), "the STOP was taken as the answer");
-    assert_eq!(h.state().command_line_prompt(), None, "the question is dropped");
-    wait(&mut h, 0.5);
-    let s = *h.state().snapshot();
-    assert!(s.stopped, "the stop is not latched");
-    assert!((s.tool - Point3::new(1.2, -0.5, 0.7)).norm() > 0.1, "it reached the target anyway");
-    assert!(s.tool_speed_m_s < 0.002, "still moving at {} m/s", s.tool_speed_m_s);
-    // Nothing moves until REPRISE; then the same COINCI goes.
-    type_command(&mut h, "COINCI MP 01 MA 01 V 30");
-    assert!(
-        said(&h, "COINCI: the arm is held by a protective stop"),
-        "{:?}",
-        h.state().console_lines()
-    );
-    h.get_by_label("REPRISE").click();
-    h.step();
-    wait(&mut h, 0.1);
-    assert!(!h.state().snapshot().stopped);
-    type_command(&mut h, "COINCI MP 01 MA 01 V 30");
-    wait(&mut h, 0.3);
-    assert!(h.state().snapshot().tool_speed_m_s > 0.02, "REPRISE then COINCI: not moving");
 }
 
 #[test]

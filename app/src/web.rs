@@ -27,6 +27,8 @@ pub struct PageStatus {
     pub worker_scope: Option<String>,
     /// Why the worker died, if it did.
     pub worker_death: Option<String>,
+    /// Messages received from the worker.
+    pub worker_messages: u64,
     /// The active OT point, R0, mm.
     pub tool_mm: [f64; 3],
     /// The last motion's state.
@@ -37,6 +39,10 @@ pub struct PageStatus {
     pub ma_count: usize,
     /// The command line's rectangle, CSS pixels: x, y, width, height.
     pub command_line: [f32; 4],
+    /// The 3D view's rectangle, CSS pixels.
+    pub view: [f32; 4],
+    /// The restart button's rectangle, CSS pixels, when a dead controller shows it.
+    pub restart_button: Option<[f32; 4]>,
     /// What the command line holds.
     pub command_line_text: String,
     /// Whether the command line has the keyboard.
@@ -53,8 +59,9 @@ thread_local! {
 /// Records the workstation's state after a frame.
 pub fn publish(w: &Workstation, view_drawn: bool) {
     let now = web_sys::window().and_then(|win| win.performance()).map(|p| p.now());
-    let (scope, death) = WORKER
-        .with(|watch| watch.borrow().as_ref().map_or((None, None), |w| (w.scope(), w.death())));
+    let (scope, death, received) = WORKER.with(|watch| {
+        watch.borrow().as_ref().map_or((None, None, 0), |w| (w.scope(), w.death(), w.received()))
+    });
     STATUS.with(|status| {
         let mut s = status.borrow_mut();
         s.frames += 1;
@@ -65,12 +72,17 @@ pub fn publish(w: &Workstation, view_drawn: bool) {
         s.ticks = snapshot.tick;
         s.worker_scope = scope;
         s.worker_death = death;
+        s.worker_messages = received;
         s.tool_mm = (snapshot.tool.coords * 1e3).into();
         s.motion_state = crate::interpreter::report::motion_words(snapshot);
         s.fault = snapshot.fault.map(|f| f.to_string());
         s.ma_count = w.memory().ma.len();
         let r = w.command_line_rect();
         s.command_line = [r.min.x, r.min.y, r.width(), r.height()];
+        let v = w.view_rect();
+        s.view = [v.min.x, v.min.y, v.width(), v.height()];
+        s.restart_button =
+            w.restart_button_rect().map(|r| [r.min.x, r.min.y, r.width(), r.height()]);
         w.command_line().clone_into(&mut s.command_line_text);
         s.command_line_focused = w.command_line_focused();
         s.console_tail = w.console_tail(8);

@@ -1,5 +1,11 @@
 // The controller's Web Worker: the same wasm module as the page, running worker_main (the
-// control loop, ticked every 5 ms, answering the page by messages).
+// control loop, ticked every 5 ms, answering the page by messages). An error that escapes the
+// wasm (a trap, a failed start) is told to the page before the worker falls silent.
+const tell = (what) =>
+  self.postMessage(JSON.stringify({ Panicked: { message: String(what) } }));
+self.addEventListener("error", (e) => tell(e.message || e));
+self.addEventListener("unhandledrejection", (e) => tell(e.reason));
+
 import init, { worker_main } from "./pkg/teleassist.js";
 
 await init();

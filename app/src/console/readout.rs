@@ -39,6 +39,18 @@ impl Workstation {
         self.console.line_rect
     }
 
+    /// Where the restart button was drawn in the last frame (a controller that died), points.
+    #[must_use]
+    pub fn restart_button_rect(&self) -> Option<egui::Rect> {
+        self.restart_rect
+    }
+
+    /// Where the 3D view was drawn in the last frame, points.
+    #[must_use]
+    pub fn view_rect(&self) -> egui::Rect {
+        self.view.rect
+    }
+
     /// Whether the command line has the keyboard.
     #[must_use]
     pub fn command_line_focused(&self) -> bool {

@@ -10,7 +10,8 @@ use crate::interpreter::report::{attitude, deg, fixed, mm3, motion_words};
 impl Workstation {
     pub(super) fn status_ui(&mut self, ui: &mut egui::Ui) {
         let s = self.snapshot;
-        let down = matches!(s.fault, Some(Fault::Panicked | Fault::WorkerGone));
+        let down =
+            matches!(s.fault, Some(Fault::Panicked | Fault::WorkerGone | Fault::WorkerSilent));
         ui.horizontal(|ui| {
             let resume_width = 96.0;
             let stop = egui::Button::new(
@@ -40,8 +41,13 @@ impl Workstation {
         if let Some(fault) = s.fault {
             ui.colored_label(egui::Color32::from_rgb(255, 90, 80), format!("FAULT: {fault}"));
         }
-        if down && ui.button("Restart the controller").clicked() {
-            self.restart_controller();
+        self.restart_rect = None;
+        if down {
+            let restart = ui.button("Restart the controller");
+            self.restart_rect = Some(restart.rect);
+            if restart.clicked() {
+                self.restart_controller();
+            }
         }
         if let Some(near) = s.singularity.near {
             ui.colored_label(

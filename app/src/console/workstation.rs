@@ -77,6 +77,8 @@ pub struct Workstation {
     pub(super) autosave_error: Option<String>,
     /// Starts a new controller when the one running died (the arm's last joints given).
     pub(super) restart: Option<Restart>,
+    /// Where the restart button was drawn in the last frame, when it was.
+    pub(super) restart_rect: Option<egui::Rect>,
 }
 
 /// How the workstation starts a new controller after the one running died.
@@ -147,6 +149,7 @@ impl Workstation {
             unreadable: None,
             autosave_error: None,
             restart: None,
+            restart_rect: None,
         })
     }
 

@@ -159,6 +159,10 @@ pub enum Fault {
     /// The worker is gone.
     #[error("the controller worker stopped")]
     WorkerGone,
+    /// The worker has not been heard from for seconds (the page may be too busy to hear it);
+    /// cleared by its next message.
+    #[error("the controller worker has not answered for 4 s")]
+    WorkerSilent,
     /// A number inside the controller was not finite; the arm was held.
     #[error("a non-finite number in the {0}; the arm was held")]
     NonFinite(Level),

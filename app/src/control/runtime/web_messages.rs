@@ -55,6 +55,11 @@ pub enum FromWorker {
         /// e.g. `DedicatedWorkerGlobalScope`.
         scope: String,
     },
+    /// The controller's code panicked (the worker's wasm then traps): what it said.
+    Panicked {
+        /// The panic's message and place.
+        message: String,
+    },
     /// The latest state, and the events since the last message, in order.
     State {
         /// The snapshot.

@@ -26,11 +26,16 @@ struct Inbox {
     dead: Option<String>,
     /// When the last message came, ms on the page's clock.
     heard_ms: f64,
+    /// Messages received.
+    received: u64,
 }
 
-/// A worker silent for longer than this is dead, ms (it reports every 5 ms; the margin covers a
-/// page busy for a few seconds, whose messages wait meanwhile).
+/// A worker not heard for longer than this is shown as not answering, ms (it reports every
+/// 5 ms). Not heard is not dead: a page busy drawing (software WebGL under load, a burst of input)
+/// hears its messages late, all at once, and recovers when they come.
 const SILENCE_MS: f64 = 4000.0;
+/// A worker not heard for this long is taken as dead, ms.
+const DEAD_MS: f64 = 20_000.0;
 
 fn now_ms() -> f64 {
     web_sys::window().and_then(|w| w.performance()).map_or(0.0, |p| p.now())
@@ -78,18 +83,26 @@ impl WorkerPort {
             scope: None,
             dead: None,
             heard_ms: now_ms(),
+            received: 0,
         }));
         let on_message = {
             let inbox = Rc::clone(&inbox);
             Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |e: web_sys::MessageEvent| {
                 let Some(text) = e.data().as_string() else { return };
                 let mut inbox = inbox.borrow_mut();
+                inbox.received += 1;
                 if inbox.dead.is_some() {
                     return;
                 }
                 inbox.heard_ms = now_ms();
                 match web_messages::decode(&text) {
                     Ok(FromWorker::Hello { scope }) => inbox.scope = Some(scope),
+                    Ok(FromWorker::Panicked { message }) => {
+                        web_sys::console::error_1(
+                            &format!("teleassist: the controller panicked: {message}").into(),
+                        );
+                        inbox.die(format!("the controller panicked: {message}"));
+                    }
                     Ok(FromWorker::State { snapshot, events }) => {
                         inbox.latest = snapshot;
                         inbox.events.extend(events);
@@ -146,15 +159,23 @@ impl WorkerWatch {
         self.inbox.borrow().scope.clone()
     }
 
+    /// How many messages came from the worker.
+    #[must_use]
+    pub fn received(&self) -> u64 {
+        self.inbox.borrow().received
+    }
+
     /// Why the worker died, if it did.
     #[must_use]
     pub fn death(&self) -> Option<String> {
         self.inbox.borrow().dead.clone()
     }
 
-    /// Ends the worker, as a crash would (for the test that the page notices).
+    /// Ends the worker, as a crash would (for the test that the page notices): the page knows it
+    /// ended it.
     pub fn terminate(&self) {
         self.worker.terminate();
+        self.inbox.borrow_mut().die("the page ended the worker".to_owned());
     }
 }
 
@@ -228,8 +249,17 @@ impl ControllerPort for WorkerPort {
             let _ = self.flush();
         }
         let mut inbox = self.inbox.borrow_mut();
-        if inbox.scope.is_some() && now_ms() - inbox.heard_ms > SILENCE_MS {
-            inbox.die(format!("no word from the worker for {} s", SILENCE_MS / 1e3));
+        let silent_ms = now_ms() - inbox.heard_ms;
+        if inbox.scope.is_some() && inbox.dead.is_none() {
+            if silent_ms > DEAD_MS {
+                inbox.die(format!("no word from the worker for {} s", DEAD_MS / 1e3));
+            } else if silent_ms > SILENCE_MS {
+                if inbox.latest.fault.is_none() {
+                    inbox.events.push_back(Event::Faulted(Fault::WorkerSilent));
+                }
+                // Until its next message says otherwise.
+                inbox.latest.fault = Some(Fault::WorkerSilent);
+            }
         }
         inbox.latest
     }

@@ -35,6 +35,14 @@ struct Loop {
 /// When not in a dedicated worker, or the arm's data or the timer cannot be had.
 pub fn run() -> Result<(), JsValue> {
     let scope: web_sys::DedicatedWorkerGlobalScope = js_sys::global().dyn_into()?;
+    // A panic traps the worker's wasm: tell the page what it was before it does.
+    {
+        let scope = scope.clone();
+        std::panic::set_hook(Box::new(move |info| {
+            let message = FromWorker::Panicked { message: info.to_string() };
+            let _ = scope.post_message(&web_messages::encode(&message).into());
+        }));
+    }
     let model = ArmModel::rv80().map_err(|e| JsValue::from_str(&e.to_string()))?;
     let arm = SimulatedArm::new(&model, model.home);
     let controller = Controller::new(model, ControllerConfig::default(), arm)

@@ -9,7 +9,7 @@ use nalgebra::{Point3, UnitQuaternion};
 use super::coordinations::CoordinationSet;
 use super::report::fixed;
 use super::{Session, Waiting};
-use crate::control::runtime::{ControllerPort, Event};
+use crate::control::runtime::{ControllerPort, Event, Fault};
 use crate::interpreter::error::{InterpretError, Spot};
 
 /// The most motions kept waiting for their end (older ones are forgotten: their events were lost).
@@ -152,8 +152,17 @@ impl<P: ControllerPort> Session<P> {
                 }
             }
             Event::Faulted(fault) => {
-                self.end_coordinations();
-                Notice::Warn(format!("FAULT: {fault}; the arm is held (REPRISE once it is cleared)"))
+                // A worker not heard from may well be running them still: its next word says.
+                if fault == Fault::WorkerSilent {
+                    Notice::Warn(format!(
+                        "FAULT: {fault}; what is shown of the arm is old until it answers"
+                    ))
+                } else {
+                    self.end_coordinations();
+                    Notice::Warn(format!(
+                        "FAULT: {fault}; the arm is held (REPRISE once it is cleared)"
+                    ))
+                }
             }
             Event::ProtectiveStop(_) => {
                 self.end_coordinations();

@@ -70,7 +70,7 @@ impl<H: JointHardware> Controller<H> {
     }
 
     fn clear_fault(&mut self, fault: Fault) -> Result<(), Fault> {
-        if matches!(fault, Fault::Panicked | Fault::WorkerGone) {
+        if matches!(fault, Fault::Panicked | Fault::WorkerGone | Fault::WorkerSilent) {
             return Err(fault);
         }
         self.hardware.clear_fault().map_err(Fault::Hardware)?;
