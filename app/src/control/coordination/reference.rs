@@ -70,6 +70,9 @@ pub struct Coordination {
     max: Joints,
     speed: Joints,
     accel: Joints,
+    /// A point of R_A whose speed the joint rates may not take past a cap (the stick modes'
+    /// 250 mm/s): (the point in R_A, metres; the cap, m/s).
+    point_cap: Option<(Vector3<f64>, f64)>,
 }
 
 impl Coordination {
@@ -96,7 +99,15 @@ impl Coordination {
             max: model.max_limits(),
             speed: model.speed_limits() * PLANNING_SPEED_FRACTION,
             accel: model.servo.accel_rad_s2 * PLANNING_ACCEL_FRACTION,
+            point_cap: None,
         }
+    }
+
+    /// Caps the speed of a point of R_A (the active OT point in the stick modes) as the joint
+    /// rates give it, whatever the inversion did: near a singularity the damped solve turns R_A
+    /// otherwise than asked, and the point's speed with it. `None`: no cap.
+    pub fn set_point_cap(&mut self, cap: Option<(Vector3<f64>, f64)>) {
+        self.point_cap = cap;
     }
 
     /// Puts the reference at `q`, at rest (after a fault, or at start).
@@ -159,6 +170,37 @@ impl Coordination {
         self.rate
     }
 
+    /// The scale that keeps the capped point's speed under its cap, for these joint rates.
+    fn point_cap_scale(&self, model: &ArmModel, rate: &Joints) -> f64 {
+        let Some((point_in_ra, cap)) = self.point_cap else { return 1.0 };
+        let pose = model.forward(&self.reference);
+        let j = pose.jacobian_at(&pose.point_in_world(&point_in_ra));
+        let v = (j * rate).fixed_rows::<3>(0).norm();
+        if v > cap { cap / v } else { 1.0 }
+    }
+
+    /// The rate on the way from the last one to `next` that takes the capped point to its cap at
+    /// most: `next` itself when it is under the cap.
+    fn toward_under_cap(&self, model: &ArmModel, next: &Joints) -> Joints {
+        let Some((point_in_ra, cap)) = self.point_cap else { return *next };
+        let pose = model.forward(&self.reference);
+        let j = pose.jacobian_at(&pose.point_in_world(&point_in_ra));
+        let linear = |r: &Joints| (j * r).fixed_rows::<3>(0).into_owned();
+        let (a, b) = (linear(&self.rate), linear(next));
+        if b.norm() <= cap {
+            return *next;
+        }
+        if a.norm() >= cap {
+            // Already over it at this pose: the least change that brings it back.
+            return self.rate * (cap / a.norm());
+        }
+        // The largest c in [0, 1] with |a + c·(b − a)| = cap.
+        let d = b - a;
+        let (qa, qb, qc) = (d.dot(&d), 2.0 * a.dot(&d), a.dot(&a) - cap * cap);
+        let c = (-qb + (qb * qb - 4.0 * qa * qc).max(0.0).sqrt()) / (2.0 * qa);
+        self.rate + (next - self.rate) * c.clamp(0.0, 1.0)
+    }
+
     /// Advances the reference by `dt_secs` under the setpoint in force.
     pub fn advance(&mut self, model: &ArmModel, dt_secs: f64) -> CoordinationReport {
         let steps = crate::control::periods::periods_in(dt_secs, self.substep_secs).max(1);
@@ -178,10 +220,15 @@ impl Coordination {
                     rates
                 }
             };
+            rate *= self.point_cap_scale(model, &rate);
             let speed_scale = speed_limit_scale(&rate, &self.speed);
             report.speed_scale = report.speed_scale.min(speed_scale);
             rate *= speed_scale;
             rate = accel_limited(&self.rate, &rate, &self.accel, h);
+            // Limiting each joint's acceleration apart can take the point past its cap again:
+            // go from the last rate toward this one only as far as the cap allows (which keeps
+            // within the acceleration limits too).
+            rate = self.toward_under_cap(model, &rate);
             let (limit_scale, joint) = position_limit_scale(
                 &self.reference,
                 &rate,

@@ -227,6 +227,7 @@ impl<H: JointHardware> Controller<H> {
 
     fn end_motion(&mut self) {
         self.active = None;
+        self.coordination.set_point_cap(None);
         self.coordination.set_setpoint(Setpoint::Hold);
         self.ramp.reset();
         self.snapshot.motion = MotionKind::Idle;
@@ -391,6 +392,14 @@ impl<H: JointHardware> Controller<H> {
         if !latch::finite_setpoint(&setpoint) {
             return self.non_finite(super::Level::Strategy);
         }
+        // In the stick modes the cap holds for the active OT point as the joints move it, even
+        // where the damped inversion turns the end effector otherwise than asked.
+        let cap = active.sticks.is_some().then(|| {
+            let cap =
+                self.model.motion.stick_speed_m_s * crate::control::strategy::STICK_CAP_MARGIN;
+            (self.snapshot.tool_in_ra, cap)
+        });
+        self.coordination.set_point_cap(cap);
         self.active = Some(active);
         self.coordination.set_setpoint(setpoint);
     }

@@ -19,7 +19,7 @@ mod sticks;
 
 pub use axis::{axis_dof, turned};
 pub use coincidence::{CoincideGoal, coincidence_errors, coincidence_twist};
-pub use guidance::{ArmState, Guidance, Motion, Tolerances, guide, guide_sticks};
+pub use guidance::{ArmState, Guidance, Motion, STICK_CAP_MARGIN, Tolerances, guide, guide_sticks};
 pub use joint_move::{JointGoal, joint_rates};
 pub use line::{line_dof, line_target, project_on_line};
 pub use manual::manual_dofs;
