@@ -40,10 +40,12 @@ fn main() -> ExitCode {
         }
     };
     eprintln!(
-        "web: built {} (wasm {:.1} MB, {:.1} MB gzipped)",
+        "web: built {} (the app's wasm {:.1} MB, {:.1} MB gzipped; the worker's {:.2} MB, {:.2} MB gzipped)",
         built.dir.display(),
         built.wasm_bytes as f64 / 1e6,
-        built.wasm_gzip_bytes as f64 / 1e6
+        built.wasm_gzip_bytes as f64 / 1e6,
+        built.worker_bytes as f64 / 1e6,
+        built.worker_gzip_bytes as f64 / 1e6
     );
     if command == "serve" {
         match Server::start(&built.dir, port) {

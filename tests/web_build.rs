@@ -123,12 +123,16 @@ fn cargo() -> String {
 /// What a build made, and its sizes.
 #[derive(Debug, Clone)]
 pub struct Built {
-    /// The folder: `index.html`, `worker.js`, `pkg/`.
+    /// The folder: `index.html`, `worker.js`, `pkg/` (the app's module and the worker's).
     pub dir: PathBuf,
     /// The wasm module's size, bytes.
     pub wasm_bytes: u64,
     /// Its size gzipped (as a server would send it), bytes.
     pub wasm_gzip_bytes: u64,
+    /// The worker's own module's size, bytes.
+    pub worker_bytes: u64,
+    /// Its size gzipped, bytes.
+    pub worker_gzip_bytes: u64,
 }
 
 /// Builds the browser version into `out`.
@@ -137,14 +141,29 @@ pub struct Built {
 /// [`WebError`] when a tool or a file fails.
 pub fn build(out: &Path) -> Result<Built, WebError> {
     ensure_tools()?;
+    let pkg = out.join("pkg");
+    std::fs::create_dir_all(&pkg).map_err(io(&pkg))?;
+    let (wasm_bytes, wasm_gzip_bytes) = module(&pkg, "teleassist", "the app")?;
+    let (worker_bytes, worker_gzip_bytes) = module(&pkg, "teleassist-worker", "the worker")?;
+    let root = workspace_root();
+    for name in ["index.html", "worker.js"] {
+        let from = root.join("assets/web").join(name);
+        std::fs::copy(&from, out.join(name)).map_err(io(&from))?;
+    }
+    Ok(Built { dir: out.to_owned(), wasm_bytes, wasm_gzip_bytes, worker_bytes, worker_gzip_bytes })
+}
+
+/// Compiles crate `package` for wasm32 (profile web), generates its bindings into `pkg`, and
+/// returns the module's size and its size gzipped, bytes.
+fn module(pkg: &Path, package: &str, what: &str) -> Result<(u64, u64), WebError> {
     let root = workspace_root();
     run(
-        "compiling the app for wasm32 (profile web)",
+        &format!("compiling {what} for wasm32 (profile web)"),
         Command::new(cargo()).current_dir(&root).args([
             "rustc",
             "--locked",
             "-p",
-            "teleassist",
+            package,
             "--lib",
             "--crate-type",
             "cdylib",
@@ -156,30 +175,21 @@ pub fn build(out: &Path) -> Result<Built, WebError> {
     )?;
     let target_dir =
         std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from);
-    let wasm = target_dir.join("wasm32-unknown-unknown/web/teleassist.wasm");
-    let pkg = out.join("pkg");
-    std::fs::create_dir_all(&pkg).map_err(io(&pkg))?;
+    let stem = package.replace('-', "_");
+    let wasm = target_dir.join(format!("wasm32-unknown-unknown/web/{stem}.wasm"));
     run(
-        "generating the JavaScript bindings (wasm-bindgen)",
+        &format!("generating the JavaScript bindings of {what} (wasm-bindgen)"),
         Command::new(wasm_bindgen())
             .args(["--target", "web", "--no-typescript", "--out-dir"])
-            .arg(&pkg)
+            .arg(pkg)
             .arg(&wasm),
     )?;
-    for name in ["index.html", "worker.js"] {
-        let from = root.join("assets/web").join(name);
-        std::fs::copy(&from, out.join(name)).map_err(io(&from))?;
-    }
-    let module = pkg.join("teleassist_bg.wasm");
+    let module = pkg.join(format!("{stem}_bg.wasm"));
     let bytes = std::fs::read(&module).map_err(io(&module))?;
     let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
     gz.write_all(&bytes).map_err(io(&module))?;
     let gzipped = gz.finish().map_err(io(&module))?;
-    Ok(Built {
-        dir: out.to_owned(),
-        wasm_bytes: bytes.len() as u64,
-        wasm_gzip_bytes: gzipped.len() as u64,
-    })
+    Ok((bytes.len() as u64, gzipped.len() as u64))
 }
 
 /// The MIME type of a served file.

@@ -1,14 +1,11 @@
 //! teleassist: assisted teleoperation of a six-axis manipulator, after Llibre & Chrétien (CERT,
-//! 1981). The arm model and its kinematics ([`robot`]), the paper's three control levels
-//! ([`control`]), the memory of space ([`memory`]), the interpreter ([`interpreter`]), the
-//! workstation ([`console`]), the command line ([`cli`]) and, built for wasm32, the browser's
-//! entry points (`web`).
+//! 1981). The GUI-free core (crate `teleassist-core`: the arm model and its kinematics
+//! ([`robot`]), the paper's three control levels ([`control`]), the memory of space ([`memory`]),
+//! the interpreter ([`interpreter`])), re-exported here; the workstation ([`console`]), the
+//! command line ([`cli`]) and, built for wasm32, the browser's entry points (`web`).
 
 pub mod cli;
 pub mod console;
-pub mod control;
-pub mod interpreter;
-pub mod memory;
-pub mod robot;
+pub use teleassist_core::{control, interpreter, memory, robot};
 #[cfg(target_arch = "wasm32")]
 pub mod web;

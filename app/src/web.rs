@@ -11,7 +11,7 @@ use wasm_bindgen::{JsCast, JsValue};
 
 use crate::console::workstation::Workstation;
 use crate::control::execution::SimulatedArm;
-use crate::control::runtime::{Controller, ControllerConfig, WorkerPort, web_worker};
+use crate::control::runtime::{Controller, ControllerConfig, WorkerPort};
 use crate::robot::ArmModel;
 
 /// What the page exposes of itself.
@@ -104,15 +104,6 @@ pub fn teleassist_terminate_worker() {
             watch.terminate();
         }
     });
-}
-
-/// What the controller's worker runs.
-///
-/// # Errors
-/// When not in a dedicated worker, or the controller cannot start.
-#[wasm_bindgen]
-pub fn worker_main() -> Result<(), JsValue> {
-    web_worker::run()
 }
 
 /// Runs the workstation in the canvas of id `canvas_id`, with the controller in the module

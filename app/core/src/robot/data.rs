@@ -9,7 +9,7 @@ use super::model::{ArmParts, Joint, Joints, MotionLimits, ServoModel};
 use super::{ArmModel, RobotError};
 
 /// The RV80 data file shipped in `assets/`, embedded so that the wasm build needs no file system.
-pub const RV80_TOML: &str = include_str!("../../../assets/rv80.toml");
+pub const RV80_TOML: &str = include_str!("../../../../assets/rv80.toml");
 
 /// The robot data file as written.
 #[derive(Debug, Clone, Deserialize)]
