@@ -125,7 +125,7 @@ fn the_pick_and_place_script_runs_green_and_ends_home() {
     // The answers went to stderr, the state alone to stdout.
     assert!(err.contains("> COINCI MP 01 MA 02 TP 00 TA 02 V 60"), "{err}");
     assert!(
-        err.contains("MP01 (OT)   (1499.99, 399.96, 700.04) mm"),
+        err.contains("MP01 (OT)   (1500.00, 399.96, 700.06) mm"),
         "the part was set down off its drop point:\n{err}"
     );
     let v: Value = serde_json::from_str(out.trim()).unwrap();

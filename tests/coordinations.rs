@@ -1,7 +1,8 @@
 //! The interpreter's coordinations on the simulated arm, judged from the trace of every strategy
 //! tick (encoder joints, active OT point, attitude): COINCI's partial forms, TRADRO in each mode,
-//! ROTAXE, TRAPLA, the 250 mm/s cap, a line and a plane on two sticks, ORIENT with ROTAXE, and
-//! the release of a stick.
+//! ROTAXE, TRAPLA, the 250 mm/s cap, a line and a plane on two sticks, ORIENT with ROTAXE, the
+//! release of a stick, the centre of every stick rotation at full and partial stick, and ORIENT's
+//! elevation after a quarter turn of azimuth.
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
 
 use nalgebra::{Point3, UnitQuaternion, Vector3};
@@ -222,4 +223,78 @@ fn orient_and_rotaxe_about_the_pointing_direction_set_a_full_attitude() {
         &(UnitQuaternion::rotation_between(&z_start, &z_end).unwrap() * start.rotation),
     );
     assert!(roll > 10.0, "no turn about the pointing direction: {roll}°");
+}
+
+/// The largest distance (mm) of the active OT point from where it was when `lines` began, and
+/// the largest turn (degrees) of the attitude from its start.
+fn centre_drift_and_turn(setup: &[&str], lines: &[&str]) -> (f64, f64) {
+    let mut s = script_session();
+    run_lines(&mut s, setup);
+    let from = s.port().trace().len();
+    let start = s.port().latest();
+    run_lines(&mut s, lines);
+    let trace = trace_since(&mut s, from);
+    let drift = max_deviation(&trace, |t| (t.tool - start.tool).norm() * 1e3);
+    let turn = max_deviation(&trace, |t| angle_between_deg(&t.rotation, &start.rotation));
+    (drift, turn)
+}
+
+#[test]
+fn stick_rotations_keep_their_centre_at_every_speed() {
+    // Each turns about MP01 (the active OT point): the stick at full travel for a second, then
+    // released (a stop from full speed), or reversed, or partly deflected.
+    let cases: [(&str, &[&str], &[&str]); 7] = [
+        ("ROTAXE", &[], &["ROTAXE MP 01 X A 00 V V 100", "MANCHE 1 1.0 T 1.0", "ATTEND 0.5"]),
+        (
+            "ROTAXE reversed",
+            &[],
+            &["ROTAXE MP 01 Y A 00 V V 100", "MANCHE 1 0.5 T 0.6", "MANCHE 1 -1 T 1", "ATTEND 0.5"],
+        ),
+        ("ROTAXE V 30", &[], &["ROTAXE MP 01 X A 00 V V 30", "MANCHE 1 1 T 2", "ATTEND 0.5"]),
+        ("ORIENT elevation", &[], &["ORIENT MP 01 V V 100", "MANCHE 1 0 1 T 1", "ATTEND 0.5"]),
+        (
+            "ORIENT both",
+            &["ORIENT A 0 30 V 60"],
+            &["ORIENT MP 01 V V 100", "MANCHE 1 -1 1 T 1", "ATTEND 0.5"],
+        ),
+        ("MANUEL A", &[], &["MANUEL A V 100", "MANCHE 2 1.0 0 0 T 1.0", "ATTEND 0.5"]),
+        (
+            "MANUEL P",
+            &[],
+            &["MANUEL P V 100", "MANCHE 2 1 1 1 T 1", "MANCHE 2 -1 0 1 T 1", "ATTEND 0.5"],
+        ),
+    ];
+    for (name, setup, lines) in cases {
+        let (drift, turn) = centre_drift_and_turn(setup, lines);
+        assert!(drift < 0.5, "{name}: the centre moved by {drift} mm");
+        assert!(turn > 20.0, "{name}: it turned only {turn}°");
+    }
+}
+
+/// The pointing direction (Z of R_A) of an attitude: its azimuth and elevation, degrees.
+fn azimuth_elevation(rotation: &UnitQuaternion<f64>) -> (f64, f64) {
+    let z = rotation * Vector3::z();
+    (z.y.atan2(z.x).to_degrees(), z.z.clamp(-1.0, 1.0).asin().to_degrees())
+}
+
+#[test]
+fn orient_raises_its_pointing_after_a_quarter_turn_of_azimuth() {
+    let mut s = script_session();
+    // Tilted 30° off straight down, then turned in azimuth at full stick.
+    run_lines(&mut s, &["ORIENT A 0 30 V 60", "ORIENT MP 01 V V 100"]);
+    let (azimuth_0, _) = azimuth_elevation(&s.port().latest().rotation);
+    run_lines(&mut s, &["MANCHE 1 -1 0 T 0.9", "ATTEND 0.3"]);
+    let turned = s.port().latest();
+    let (azimuth, elevation) = azimuth_elevation(&turned.rotation);
+    assert!((azimuth - azimuth_0).abs() > 80.0, "azimuth turned {azimuth_0}° → {azimuth}°");
+    // Only the elevation stick now.
+    let from = s.port().trace().len();
+    run_lines(&mut s, &["MANCHE 1 0 1 T 0.4", "ATTEND 0.3"]);
+    let trace = trace_since(&mut s, from);
+    let swing = max_deviation(&trace, |t| (azimuth_elevation(&t.rotation).0 - azimuth).abs());
+    let (_, raised) = azimuth_elevation(&s.port().latest().rotation);
+    assert!(swing < 1.0, "the azimuth swung by {swing}°");
+    assert!(raised - elevation > 20.0, "elevation {elevation}° → {raised}°");
+    let drift = max_deviation(&trace, |t| (t.tool - turned.tool).norm() * 1e3);
+    assert!(drift < 0.5, "MP01 moved by {drift} mm");
 }

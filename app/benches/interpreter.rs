@@ -78,6 +78,7 @@ fn interpreter(c: &mut Criterion) {
     let dof = Dof {
         direction: Vector3::z(),
         tool_frame: false,
+        follows_pointing: false,
         input: StickInput { stick: 0, axis: 0 },
         sign: 1.0,
         mode: DofMode::Velocity,

@@ -4,7 +4,10 @@
 //! - acceleration: the change of the rates from one substep to the next within what the drives
 //!   can follow (this also makes a stop a maximum-deceleration stop, not a jump);
 //! - position: motion toward a limit brakes on the curve v ≤ √(2·a·d) and stops at a soft limit a
-//!   little inside the mechanical one, so the lagging arm never reaches the stop.
+//!   little inside the mechanical one, so the lagging arm never reaches the stop. The whole rate
+//!   vector brakes with the joint nearing its limit, so `a` is the deceleration that keeps every
+//!   joint within its own acceleration (a fast joint beside a slow one that nears its limit would
+//!   otherwise brake beyond what its drive can follow).
 
 use crate::robot::Joints;
 
@@ -39,6 +42,11 @@ pub fn position_limit_scale(
 ) -> (f64, Option<usize>) {
     let mut scale = 1.0;
     let mut joint = None;
+    // The vector's deceleration, per unit of rate: the slowest joint to brake sets it.
+    let braking = (0..6)
+        .filter(|&j| rates[j] != 0.0)
+        .map(|j| accel[j] / rates[j].abs())
+        .fold(f64::INFINITY, f64::min);
     for i in 0..6 {
         let speed = rates[i].abs();
         if speed == 0.0 {
@@ -50,7 +58,7 @@ pub fn position_limit_scale(
             q[i] - (min[i] + SOFT_LIMIT_MARGIN_RAD)
         }
         .max(0.0);
-        let allowed = (room / dt_secs).min((2.0 * accel[i] * room).sqrt());
+        let allowed = (room / dt_secs).min((2.0 * braking * speed * room).sqrt());
         let s = (allowed / speed).min(1.0);
         if s < scale {
             scale = s;
@@ -93,5 +101,20 @@ mod tests {
         q[3] = 1.0 - SOFT_LIMIT_MARGIN_RAD;
         assert_eq!(position_limit_scale(&q, &rates, 0.001, (&min, &max), &accel), (0.0, Some(3)));
         assert_eq!(position_limit_scale(&q, &(-rates), 0.001, (&min, &max), &accel), (1.0, None));
+    }
+
+    #[test]
+    fn a_fast_joint_beside_the_one_near_its_limit_brakes_within_its_own_acceleration() {
+        let (min, max) = (Joints::repeat(-1.0), Joints::repeat(1.0));
+        let accel = Joints::repeat(5.0);
+        // Joint 4 nears its limit at 1 rad/s while joint 1 runs at 4 rad/s: the vector brakes at
+        // 5/4 per unit of rate, joint 4 at 1.25 rad/s², so that joint 1 decelerates at 5.
+        let rates = Joints::from([4.0, 0.0, 0.0, 1.0, 0.0, 0.0]);
+        let mut q = Joints::zeros();
+        q[3] = 0.9;
+        let (s, j) = position_limit_scale(&q, &rates, 0.001, (&min, &max), &accel);
+        let room: f64 = 0.1 - SOFT_LIMIT_MARGIN_RAD;
+        assert!((s - (2.0 * 1.25 * room).sqrt()).abs() < 1e-9, "braking curve: {s}");
+        assert_eq!(j, Some(3));
     }
 }

@@ -4,11 +4,20 @@
 //! joint rates. A new setpoint of the same kind is blended in linearly over one strategy period
 //! (a first-order hold), so the reference's acceleration stays bounded and the servos' lag
 //! compensation sees no impulses; a change of kind (a stop above all) takes effect at once.
+//!
+//! Under a twist every substep's rates are the inversion of a twist, so that a turn keeps its
+//! centre at any speed: the reference goes from the twist it moves by toward the one asked as far
+//! as the joints' acceleration allows (`twist_step`), and a hold after a twist brakes
+//! along it; a twist is slowed where keeping it would take more than [`KEEPING_SHARE`] of the
+//! joints' acceleration (near a wrist singularity, or turning fast); the rates are those at the
+//! substep's midpoint (second order: the chord of rates held from its start lets the guided point
+//! drift by the square of the step, some tenths of a millimetre a second of turn).
 
 use nalgebra::Vector3;
 
 use super::inversion::{Inversion, decoupled_rates};
 use super::limits::{accel_limited, position_limit_scale, speed_limit_scale};
+use super::twist_step::{carried, slowed, twist_of_rates, twist_step};
 use crate::robot::{ArmModel, Joints};
 
 /// The share of each joint's speed and acceleration limits the reference may use: the rest is
@@ -17,6 +26,10 @@ use crate::robot::{ArmModel, Joints};
 pub const PLANNING_SPEED_FRACTION: f64 = 0.95;
 /// The share of each joint's acceleration limit the reference may use.
 pub const PLANNING_ACCEL_FRACTION: f64 = 0.8;
+
+/// The share of each joint's acceleration that keeping the commanded twist may take (see
+/// `Coordination::twist_step`); the rest is there to change it.
+pub const KEEPING_SHARE: f64 = 0.3;
 
 /// A twist of R_A, both parts in R0: the linear velocity of one point of the end effector
 /// (m/s) and the angular velocity (rad/s).
@@ -65,6 +78,9 @@ pub struct Coordination {
     from: Setpoint,
     to: Setpoint,
     blended_secs: f64,
+    /// The twist the reference moved by at the last substep and its point (in R_A); `None` when
+    /// it moved in joint space.
+    moving: Option<(Twist, Vector3<f64>)>,
     inversion: Inversion,
     min: Joints,
     max: Joints,
@@ -94,6 +110,7 @@ impl Coordination {
             from: Setpoint::Hold,
             to: Setpoint::Hold,
             blended_secs: 0.0,
+            moving: None,
             inversion,
             min: model.min_limits(),
             max: model.max_limits(),
@@ -116,6 +133,7 @@ impl Coordination {
         self.rate = Joints::zeros();
         self.from = Setpoint::Hold;
         self.to = Setpoint::Hold;
+        self.moving = None;
     }
 
     /// Takes the strategy level's new setpoint: blended in from the present one when both are
@@ -170,15 +188,6 @@ impl Coordination {
         self.rate
     }
 
-    /// The scale that keeps the capped point's speed under its cap, for these joint rates.
-    fn point_cap_scale(&self, model: &ArmModel, rate: &Joints) -> f64 {
-        let Some((point_in_ra, cap)) = self.point_cap else { return 1.0 };
-        let pose = model.forward(&self.reference);
-        let j = pose.jacobian_at(&pose.point_in_world(&point_in_ra));
-        let v = (j * rate).fixed_rows::<3>(0).norm();
-        if v > cap { cap / v } else { 1.0 }
-    }
-
     /// The rate on the way from the last one to `next` that takes the capped point to its cap at
     /// most: `next` itself when it is under the cap.
     fn toward_under_cap(&self, model: &ArmModel, next: &Joints) -> Joints {
@@ -208,26 +217,24 @@ impl Coordination {
         let mut report = CoordinationReport { speed_scale: 1.0, ..CoordinationReport::default() };
         for _ in 0..steps {
             self.blended_secs += h;
-            let mut rate = match &self.current() {
-                Setpoint::Hold => Joints::zeros(),
-                Setpoint::JointRates(rates) => *rates,
+            let step = match self.current() {
                 Setpoint::Twist { twist, point_in_ra } => {
-                    let pose = model.forward(&self.reference);
-                    let a = pose.point_in_world(point_in_ra);
-                    let (rates, damped) =
-                        decoupled_rates(&pose, &a, &twist.linear, &twist.angular, &self.inversion);
-                    report.damped |= damped;
-                    rates
+                    self.twist_step(model, &twist, &point_in_ra, h)
                 }
+                // A hold after a twist brakes along that twist.
+                Setpoint::Hold => match self.moving {
+                    Some((_, point)) if self.rate != Joints::zeros() => {
+                        self.twist_step(model, &Twist::default(), &point, h)
+                    }
+                    _ => self.joint_step(&Joints::zeros(), h),
+                },
+                Setpoint::JointRates(rates) => self.joint_step(&rates, h),
             };
-            rate *= self.point_cap_scale(model, &rate);
-            let speed_scale = speed_limit_scale(&rate, &self.speed);
-            report.speed_scale = report.speed_scale.min(speed_scale);
-            rate *= speed_scale;
-            rate = accel_limited(&self.rate, &rate, &self.accel, h);
-            // Limiting each joint's acceleration apart can take the point past its cap again:
-            // go from the last rate toward this one only as far as the cap allows (which keeps
-            // within the acceleration limits too).
+            report.damped |= step.damped;
+            report.speed_scale = report.speed_scale.min(step.speed_scale);
+            let mut rate = step.rate;
+            // The stick cap on the active OT point as the joints move it: from the last rate
+            // toward this one only as far as the cap allows (within the acceleration too).
             rate = self.toward_under_cap(model, &rate);
             let (limit_scale, joint) = position_limit_scale(
                 &self.reference,
@@ -240,6 +247,13 @@ impl Coordination {
                 report.limited_by = joint;
             }
             rate *= limit_scale;
+            self.moving = step.moving.map(|(twist, point)| {
+                let twist = Twist {
+                    linear: twist.linear * limit_scale,
+                    angular: twist.angular * limit_scale,
+                };
+                (twist, point)
+            });
             self.reference += rate * h;
             // Rounding must not carry the reference a hair past a limit.
             for i in 0..6 {
@@ -249,4 +263,89 @@ impl Coordination {
         }
         report
     }
+
+    /// One substep in joint space toward `rates`, scaled to the joints' speed limits, the change
+    /// within their acceleration.
+    fn joint_step(&self, rates: &Joints, h: f64) -> Step {
+        let speed_scale = speed_limit_scale(rates, &self.speed);
+        let rate = accel_limited(&self.rate, &(rates * speed_scale), &self.accel, h);
+        Step { rate, moving: None, speed_scale, damped: false }
+    }
+
+    /// One substep toward the twist `wanted` of the point `point_in_ra`, scaled to the joints'
+    /// speed limits, reached from the twist the reference moves by as far as the joints'
+    /// acceleration allows (see [`twist_step`]), or that twist slowed where the joints cannot
+    /// keep it (see [`slowed`]); in joint space where neither serves. The rates are those at the
+    /// substep's midpoint, predicted from the present rates (a second-order step: rates held
+    /// from its start would let the guided point drift by the square of the step).
+    fn twist_step(
+        &self,
+        model: &ArmModel,
+        wanted: &Twist,
+        point_in_ra: &Vector3<f64>,
+        h: f64,
+    ) -> Step {
+        let middle = self.reference + self.rate * (h / 2.0);
+        let pose = model.forward(&middle);
+        let a = pose.point_in_world(point_in_ra);
+        let (to_rates, to_damped) =
+            decoupled_rates(&pose, &a, &wanted.linear, &wanted.angular, &self.inversion);
+        let speed_scale = speed_limit_scale(&to_rates, &self.speed);
+        // Keeping a twist asks the joints for accelerations that grow as its square: slow it so
+        // that keeping it takes at most a share of their acceleration, the rest left to change
+        // it (the joints could otherwise not follow it without letting its point drift).
+        let to =
+            Twist { linear: wanted.linear * speed_scale, angular: wanted.angular * speed_scale };
+        let ahead = model.forward(&(middle + to_rates * (speed_scale * h)));
+        let (ahead_rates, _) = decoupled_rates(
+            &ahead,
+            &ahead.point_in_world(point_in_ra),
+            &to.linear,
+            &to.angular,
+            &self.inversion,
+        );
+        let keeping = (ahead_rates - to_rates * speed_scale).abs();
+        let budget = self.accel * h;
+        let slowing = keeping
+            .iter()
+            .zip(budget.iter())
+            .filter(|(k, _)| **k > 0.0)
+            .map(|(k, b)| (KEEPING_SHARE * b / k).sqrt())
+            .fold(1.0, f64::min);
+        let to_rates = to_rates * (speed_scale * slowing);
+        let to = Twist { linear: to.linear * slowing, angular: to.angular * slowing };
+        let from = match self.moving {
+            Some((twist, point)) => carried(&twist, &pose.point_in_world(&point), &a),
+            None => twist_of_rates(&pose, &a, &self.rate),
+        };
+        let (from_rates, from_damped) =
+            decoupled_rates(&pose, &a, &from.linear, &from.angular, &self.inversion);
+        let damped = to_damped || from_damped;
+        let (rate, twist) =
+            if let Some(lambda) = twist_step(&self.rate, &from_rates, &to_rates, &budget) {
+                let twist = Twist {
+                    linear: from.linear + (to.linear - from.linear) * lambda,
+                    angular: from.angular + (to.angular - from.angular) * lambda,
+                };
+                (from_rates + (to_rates - from_rates) * lambda, twist)
+            } else if let Some(mu) = slowed(&self.rate, &from_rates, &budget) {
+                (from_rates * mu, Twist { linear: from.linear * mu, angular: from.angular * mu })
+            } else {
+                let rate = accel_limited(&self.rate, &to_rates, &self.accel, h);
+                return Step { rate, moving: None, speed_scale, damped };
+            };
+        Step { rate, moving: Some((twist, *point_in_ra)), speed_scale, damped }
+    }
+}
+
+/// The outcome of one substep, before the position limits.
+struct Step {
+    /// The joint rates.
+    rate: Joints,
+    /// The twist they give and its point (in R_A), `None` for a step in joint space.
+    moving: Option<(Twist, Vector3<f64>)>,
+    /// The speed scale applied.
+    speed_scale: f64,
+    /// A block of the inversion was damped.
+    damped: bool,
 }

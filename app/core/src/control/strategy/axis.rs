@@ -12,7 +12,14 @@ use super::{Dof, DofMode, StickInput};
 #[must_use]
 pub fn axis_dof(axis: &Vector3<f64>, input: StickInput, range: Option<(f64, f64)>) -> Dof {
     let mode = range.map_or(DofMode::Velocity, |(below, above)| DofMode::Position { below, above });
-    Dof { direction: axis.normalize(), tool_frame: false, input, sign: 1.0, mode }
+    Dof {
+        direction: axis.normalize(),
+        tool_frame: false,
+        follows_pointing: false,
+        input,
+        sign: 1.0,
+        mode,
+    }
 }
 
 /// Mode A: the attitude `attitude` turned by `angle` radians about `axis` (in R0).

@@ -22,7 +22,14 @@ pub fn project_on_line(
 #[must_use]
 pub fn line_dof(direction: &Vector3<f64>, input: StickInput, range: Option<(f64, f64)>) -> Dof {
     let mode = range.map_or(DofMode::Velocity, |(below, above)| DofMode::Position { below, above });
-    Dof { direction: direction.normalize(), tool_frame: false, input, sign: 1.0, mode }
+    Dof {
+        direction: direction.normalize(),
+        tool_frame: false,
+        follows_pointing: false,
+        input,
+        sign: 1.0,
+        mode,
+    }
 }
 
 /// Mode A: the target `distance` metres along the line from `start`.

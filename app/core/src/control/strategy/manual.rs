@@ -13,6 +13,7 @@ pub fn manual_dofs(stick: usize, in_tool: bool) -> [Dof; 3] {
     std::array::from_fn(|i| Dof {
         direction: axes[i],
         tool_frame: in_tool,
+        follows_pointing: false,
         input: StickInput { stick, axis: i },
         sign: 1.0,
         mode: DofMode::Velocity,

@@ -1,6 +1,6 @@
 //! The pointing (ORIENT): the direction of the end effector's Z set by its azimuth (about Z of R0)
-//! and its elevation (about the horizontal axis across the pointing direction), an OT point held
-//! in R0. Two degrees of freedom of the orientation group on one stick's x and y, or in mode A a
+//! and its elevation (about the horizontal axis across the present pointing direction, found
+//! again at every tick), an OT point held in R0. Two degrees of freedom of the orientation group on one stick's x and y, or in mode A a
 //! turn of both angles. Pointing straight up or down, azimuth and the turn about the pointing
 //! direction are the same axis (the parameterisation's own singularity).
 
@@ -20,7 +20,9 @@ pub fn pointing_axes(attitude: &UnitQuaternion<f64>) -> (Vector3<f64>, Vector3<f
     (vertical, elevation)
 }
 
-/// The two degrees of freedom: azimuth on the stick's x, elevation on its y.
+/// The two degrees of freedom: azimuth on the stick's x, about Z of R0; elevation on its y,
+/// about the horizontal axis across the pointing direction as it stands at each tick (so that
+/// after any turn of azimuth the elevation stick still raises and lowers the pointing direction).
 #[must_use]
 pub fn pointing_dofs(
     attitude: &UnitQuaternion<f64>,
@@ -28,10 +30,11 @@ pub fn pointing_dofs(
     ranges: [Option<(f64, f64)>; 2],
 ) -> [Dof; 2] {
     let (azimuth, elevation) = pointing_axes(attitude);
-    [
-        axis_dof(&azimuth, StickInput { stick, axis: 0 }, ranges[0]),
-        axis_dof(&elevation, StickInput { stick, axis: 1 }, ranges[1]),
-    ]
+    let elevation = Dof {
+        follows_pointing: true,
+        ..axis_dof(&elevation, StickInput { stick, axis: 1 }, ranges[1])
+    };
+    [axis_dof(&azimuth, StickInput { stick, axis: 0 }, ranges[0]), elevation]
 }
 
 /// Mode A: the attitude with its azimuth changed by `psi` and its elevation by `theta`, radians.

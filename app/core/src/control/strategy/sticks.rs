@@ -12,8 +12,11 @@
 //! of freedom where they are in both modes; only a zero the operator sends returns a P axis to its
 //! start. A command that joins the set keeps the start of the P axes already in it.
 
+use std::f64::consts::FRAC_PI_2;
+
 use nalgebra::{Matrix3, Point3, UnitQuaternion, Vector3};
 
+use super::pointing_axes;
 use crate::control::coordination::Twist;
 use crate::control::sticks::STICKS;
 use crate::robot::ArmPose;
@@ -49,6 +52,11 @@ pub struct Dof {
     pub direction: Vector3<f64>,
     /// The direction is in R_A and follows the end effector (MANUEL P); else it is fixed in R0.
     pub tool_frame: bool,
+    /// The direction is the elevation axis of the present pointing direction (ORIENT's
+    /// elevation: the horizontal axis across Z of R_A, see [`pointing_axes`]), found again at
+    /// every tick; `direction` is then that axis when the command was given.
+    #[serde(default)]
+    pub follows_pointing: bool,
     /// The stick axis that drives it.
     pub input: StickInput,
     /// +1 or −1: the command's sign.
@@ -92,10 +100,27 @@ fn directions(set: &[Option<Dof>; 3], pose: &ArmPose) -> ([Vector3<f64>; 3], usi
     let mut out = [Vector3::zeros(); 3];
     let mut n = 0;
     for dof in set.iter().flatten() {
-        out[n] = if dof.tool_frame { pose.rotation() * dof.direction } else { dof.direction };
+        out[n] = if dof.follows_pointing {
+            pointing_axes(&pose.rotation()).1
+        } else if dof.tool_frame {
+            pose.rotation() * dof.direction
+        } else {
+            dof.direction
+        };
         n += 1;
     }
     (out, n)
+}
+
+/// The turn rate about the elevation axis held short of the poles: the pointing direction's
+/// elevation ends at straight up and straight down, where it approaches them on the
+/// proportional law instead of turning through (past a pole the axis would turn over, and the
+/// stick's sign with it).
+fn short_of_the_poles(rate: f64, pose: &ArmPose, gain_per_s: f64) -> f64 {
+    let elevation = (pose.rotation() * Vector3::z()).z.clamp(-1.0, 1.0).asin();
+    let up = gain_per_s * (FRAC_PI_2 - elevation);
+    let down = gain_per_s * (FRAC_PI_2 + elevation);
+    rate.clamp(-down, up)
 }
 
 /// Least-squares coordinates of `v` on the first `n` directions, and the residual off them.
@@ -148,8 +173,10 @@ impl StickGuidance {
         let same = |a: &Dof, b: &Dof| {
             a.input == b.input
                 && a.tool_frame == b.tool_frame
+                && a.follows_pointing == b.follows_pointing
                 && a.mode == b.mode
-                && (a.direction * a.sign - b.direction * b.sign).norm() < 1e-9
+                && (a.follows_pointing
+                    || (a.direction * a.sign - b.direction * b.sign).norm() < 1e-9)
         };
         // Where the old P axes stand off their starts, measured now in the old basis.
         let point = pose.point_in_world(&old.point_in_ra);
@@ -259,6 +286,11 @@ impl StickGuidance {
                     gain_per_s * (travel(dof, s) - state.angles[i])
                 }
             };
+            let rate = if dof.follows_pointing {
+                short_of_the_poles(rate, pose, gain_per_s)
+            } else {
+                rate
+            };
             angular += axes[i] * rate;
         }
         Twist { linear, angular }
@@ -268,6 +300,21 @@ impl StickGuidance {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_elevation_stops_short_of_the_poles() {
+        let model = crate::robot::ArmModel::rv80().expect("the shipped robot data loads");
+        // At home the tool points straight down: no lower, and up at the stick's rate.
+        let home = model.forward(&model.home);
+        assert!(short_of_the_poles(-1.0, &home, 5.0).abs() < 1e-6);
+        assert!((short_of_the_poles(1.0, &home, 5.0) - 1.0).abs() < 1e-12);
+        // Tilted 60° up from straight down (elevation −30°), the way down is short: 5·60°.
+        let mut q = model.home;
+        q[4] -= 60f64.to_radians();
+        let tilted = model.forward(&q);
+        let down = short_of_the_poles(-10.0, &tilted, 5.0);
+        assert!((down + 5.0 * 60f64.to_radians()).abs() < 1e-9, "{down}");
+    }
 
     #[test]
     fn decomposition_in_a_skew_basis() {
