@@ -127,7 +127,9 @@ fn dragging_a_virtual_stick_moves_along_the_tradro_line_and_release_stops() {
     let mut h = fresh();
     wait(&mut h, 0.2);
     type_command(&mut h, "TRADRO Y A 00 V");
-    h.step();
+    // In force once the controller accepts it (its Started event, a tick or two later).
+    wait(&mut h, 0.2);
+    assert!(said(&h, "TRADRO along Y TA00"), "{:?}", h.state().console_lines());
     let start = h.state().snapshot().tool;
     let pad = h.get_by_label("stick 1").rect();
     assert!(

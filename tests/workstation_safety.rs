@@ -43,6 +43,8 @@ fn losing_the_focus_releases_the_sticks() {
     let mut h = fresh();
     wait(&mut h, 0.2);
     type_command(&mut h, "TRADRO Y A 00 V");
+    // In force once the controller accepts it.
+    wait(&mut h, 0.2);
     let pad = h.get_by_label("stick 1").rect();
     h.drag_at(pad.center());
     h.step();
