@@ -26,7 +26,7 @@ const COMMANDS: &[&str] = &[
     "MANUEL P",
 ];
 
-/// Simulated seconds of the soak.
+/// Simulated seconds of the soak (`SOAK_SECS` in the environment runs another length).
 const SOAK_SECS: u32 = 600;
 /// Seconds between two new sets of commands.
 const SEGMENT_SECS: u32 = 20;
@@ -77,7 +77,9 @@ fn ten_minutes_of_random_sticks_keep_every_limit() {
     let mut previous = None;
     let mut deflection = [[0.0f64; 3]; 4];
     let mut commands_run = 0;
-    for segment in 0..SOAK_SECS / SEGMENT_SECS {
+    let soak_secs =
+        std::env::var("SOAK_SECS").ok().and_then(|s| s.parse().ok()).unwrap_or(SOAK_SECS);
+    for segment in 0..soak_secs / SEGMENT_SECS {
         let _ = session.execute("STOP");
         let _ = session.execute("REPRISE");
         // Now and then, back to a pose of the work cell, so that the soak visits many.

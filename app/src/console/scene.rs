@@ -218,8 +218,19 @@ impl ViewInputs<'_> {
 
     fn coordination_geometry(&self, scene: &mut Scene, pose: &crate::robot::ArmPose) {
         for command in self.coordinations.commands() {
-            let world_dirs: Vec<Vec3> =
-                command.dofs.iter().filter(|d| !d.tool_frame).map(|d| gv(&d.direction)).collect();
+            // ORIENT's elevation axis follows the present pointing direction.
+            let world_dirs: Vec<Vec3> = command
+                .dofs
+                .iter()
+                .filter(|d| !d.tool_frame)
+                .map(|d| {
+                    if d.follows_pointing {
+                        gv(&crate::control::strategy::pointing_axes(&pose.rotation()).1)
+                    } else {
+                        gv(&d.direction)
+                    }
+                })
+                .collect();
             match command.group {
                 Group::Position => {
                     let Some(origin) = command.origin else { continue };
