@@ -320,3 +320,51 @@ fn the_controller_itself_refuses_motions_while_stopped_and_a_resume_sent_before_
     ctl.send(Request::Motion { id: 3, motion: Motion::Coincide(goal) }).unwrap();
     assert_eq!(ctl.poll_event(), Some(Event::Started(3)));
 }
+
+/// A port that loses every event but the starts (as a full channel would).
+struct Lossy<P: ControllerPort>(P);
+
+impl<P: ControllerPort> ControllerPort for Lossy<P> {
+    fn stop(&mut self) -> Result<u64, teleassist::control::runtime::PortError> {
+        self.0.stop()
+    }
+    fn stick(
+        &mut self,
+        stick: usize,
+        sample: StickSample,
+    ) -> Result<(), teleassist::control::runtime::PortError> {
+        self.0.stick(stick, sample)
+    }
+    fn send(&mut self, request: Request) -> Result<(), teleassist::control::runtime::PortError> {
+        self.0.send(request)
+    }
+    fn latest(&mut self) -> teleassist::control::runtime::Snapshot {
+        self.0.latest()
+    }
+    fn poll_event(&mut self) -> Option<Event> {
+        while let Some(e) = self.0.poll_event() {
+            if matches!(e, Event::Started(_)) {
+                return Some(e);
+            }
+        }
+        None
+    }
+}
+
+#[test]
+fn coordinations_the_controller_ended_end_in_the_session_even_when_its_events_are_lost() {
+    let model = rv80();
+    let hardware = Flaky { arm: SimulatedArm::new(&model, model.home), reads: 0, down: 60..80 };
+    let controller = Controller::new(model.clone(), ControllerConfig::default(), hardware).unwrap();
+    let port = Lossy(SteppedController::new(controller, false));
+    let mut session = Session::new(model, memory(), port, Waiting::Console);
+    session.execute("TRADRO Y A 00 V").unwrap();
+    let _ = session.poll();
+    assert!(!session.coordinations().is_empty(), "not in force");
+    // The drives drop out: the controller ends the stick motion; its events are lost.
+    session.port().send(Request::Advance { secs: 0.5 }).unwrap();
+    assert!(session.port().latest().fault.is_some());
+    let notices = session.poll();
+    assert!(session.coordinations().is_empty(), "the session still shows them in force");
+    assert!(notices.iter().any(|n| n.text().contains("no longer follows")), "{notices:?}");
+}

@@ -9,7 +9,7 @@ use nalgebra::{Point3, UnitQuaternion};
 use super::coordinations::CoordinationSet;
 use super::report::fixed;
 use super::{Session, Waiting};
-use crate::control::runtime::{ControllerPort, Event, Fault};
+use crate::control::runtime::{ControllerPort, Event, Fault, MotionKind};
 use crate::interpreter::error::{InterpretError, Spot};
 
 /// The most motions kept waiting for their end (older ones are forgotten: their events were lost).
@@ -82,7 +82,24 @@ impl<P: ControllerPort> Session<P> {
             self.on_event(event);
         }
         self.check_stop();
+        self.reconcile();
         std::mem::take(&mut self.notices)
+    }
+
+    /// Events can be lost (a full channel drops them): the snapshot has the last word. Stick
+    /// coordinations the controller no longer follows end here too.
+    fn reconcile(&mut self) {
+        let Some(id) = self.sticks_id else { return };
+        let s = self.port.latest();
+        // A snapshot older than the stick motion's start says nothing of it yet.
+        let current = s.motion_id >= id && s.fault != Some(Fault::WorkerSilent);
+        if current && s.motion != MotionKind::Sticks {
+            self.end_coordinations();
+            self.notices.push(Notice::Warn(
+                "the stick coordinations ended: the controller no longer follows the sticks"
+                    .to_owned(),
+            ));
+        }
     }
 
     pub(super) fn remember(&mut self, sent: Sent) {
