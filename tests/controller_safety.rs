@@ -84,7 +84,7 @@ fn through_the_wrist_singularity() {
     let centre = target * Point3::from(model.gripper_centre_in_ra);
     let goal = coincide(&model, centre, target.rotation, 1.0);
     let (state, told) = drive(&model, &mut ctl, &Motion::Coincide(goal), 20.0);
-    assert!(matches!(state, MotionState::Done | MotionState::Blocked(_)), "{state:?}");
+    assert_eq!(state, MotionState::Done, "{state:?}");
     assert!(told, "the operator was not told of the wrist singularity");
     // And a turn demanding the lost direction right at the singularity.
     let q_at = Joints::from([0.0, 0.2, 0.1, 0.0, 0.5f64.to_radians(), 0.0]);
@@ -94,7 +94,7 @@ fn through_the_wrist_singularity() {
     let centre = here * Point3::from(model.gripper_centre_in_ra);
     let (state, _) =
         drive(&model, &mut ctl, &Motion::Coincide(coincide(&model, centre, turned, 1.0)), 20.0);
-    assert!(matches!(state, MotionState::Done | MotionState::Blocked(_)), "{state:?}");
+    assert_eq!(state, MotionState::Done, "{state:?}");
 }
 
 #[test]
@@ -109,20 +109,20 @@ fn through_the_shoulder_singularity() {
     let centre = end * Point3::from(model.gripper_centre_in_ra);
     let (state, told) =
         drive(&model, &mut ctl, &Motion::Coincide(coincide(&model, centre, forward, 1.0)), 30.0);
-    assert!(matches!(state, MotionState::Done | MotionState::Blocked(_)), "{state:?}");
+    assert_eq!(state, MotionState::Done, "{state:?}");
     assert!(told, "the operator was not told of the shoulder singularity");
 }
 
 #[test]
 fn toward_the_stretched_elbow() {
     // This arm's elbow singularity (forearm in line with the upper arm) lies beyond joint 3's
-    // limit: a straight reach outward ends at the limit or at the target, never in a runaway.
+    // limit: a straight reach outward reaches its target, with no runaway.
     let model = rv80();
     let mut ctl = start_at(&model, model.home);
     let down = ctl.latest().rotation;
     let goal = coincide(&model, Point3::new(1.8, 0.0, 1.1), down, 1.0);
     let (state, _) = drive(&model, &mut ctl, &Motion::Coincide(goal), 30.0);
-    assert!(matches!(state, MotionState::Done | MotionState::Blocked(_)), "{state:?}");
+    assert_eq!(state, MotionState::Done, "{state:?}");
     let s = ctl.latest();
     println!("elbow: {state:?}, margin {:.1}°", s.singularity.elbow_deg);
 }
