@@ -3,8 +3,9 @@
 //! P; deflections that wander, jump, return to zero, or fall silent), judged from the trace at
 //! every strategy tick: no joint past its limit, no number that is not finite, the active OT
 //! point under the 250 mm/s stick cap, no fault and no panic. Seeded, so a failure replays.
-//! (The issue asks for an hour: with this seed the simulated arm reaches joint 5's mechanical stop
-//! after 11.5 minutes, an open defect; the debug build runs ten minutes in about 90 s.)
+//! CI runs ten minutes (about 100 s in the debug build); `SOAK_SECS=3600` runs the hour (about
+//! ten minutes; it passes: before the coordination level's twist stepping, this seed reached
+//! joint 5's mechanical stop at 11.5 minutes and a following-error fault on joint 6 at 21).
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
 
 use rand::rngs::StdRng;
