@@ -162,35 +162,11 @@ impl Reason for MotionState {
 
 #[test]
 fn a_fault_refuses_motions_until_reset() {
-    use teleassist::control::execution::{
-        HardwareError, JointCommand, JointHardware, JointReading,
-    };
+    use teleassist::control::execution::HardwareError;
     use teleassist::control::runtime::{Controller, ControllerConfig, Fault};
 
-    /// A simulated arm whose link drops after a while and comes back when asked.
-    struct Flaky {
-        arm: SimulatedArm,
-        reads: u32,
-        down: bool,
-    }
-    impl JointHardware for Flaky {
-        fn read(&mut self) -> Result<JointReading, HardwareError> {
-            self.reads += 1;
-            if self.reads == 50 {
-                self.down = true;
-            }
-            if self.down { Err(HardwareError::Disconnected) } else { self.arm.read() }
-        }
-        fn write(&mut self, command: &JointCommand) -> Result<(), HardwareError> {
-            self.arm.write(command)
-        }
-        fn elapse(&mut self, dt: f64) {
-            self.arm.elapse(dt);
-        }
-    }
-
     let model = rv80();
-    let hardware = Flaky { arm: SimulatedArm::new(&model, model.home), reads: 0, down: false };
+    let hardware = teleassist_tests::FlakyDrives::new(&model, 50..u32::MAX);
     let controller = Controller::new(model.clone(), ControllerConfig::default(), hardware).unwrap();
     let mut ctl = SteppedController::new(controller, false);
     let target = ctl.latest().tool + Vector3::new(0.0, 0.2, 0.0);

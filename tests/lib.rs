@@ -159,3 +159,36 @@ impl JointHardware for BuggyDriver {
         self.arm.elapse(dt);
     }
 }
+
+/// Drives that stop answering (`HardwareError::Disconnected`) from one reading to another: the
+/// simulated arm otherwise.
+pub struct FlakyDrives {
+    arm: SimulatedArm,
+    reads: u32,
+    down: std::ops::Range<u32>,
+}
+
+impl FlakyDrives {
+    /// The arm at home; readings numbered `down` (from 1) fail.
+    #[must_use]
+    pub fn new(model: &ArmModel, down: std::ops::Range<u32>) -> Self {
+        Self { arm: SimulatedArm::new(model, model.home), reads: 0, down }
+    }
+}
+
+impl JointHardware for FlakyDrives {
+    fn read(&mut self) -> Result<JointReading, HardwareError> {
+        self.reads += 1;
+        if self.down.contains(&self.reads) {
+            Err(HardwareError::Disconnected)
+        } else {
+            self.arm.read()
+        }
+    }
+    fn write(&mut self, command: &JointCommand) -> Result<(), HardwareError> {
+        self.arm.write(command)
+    }
+    fn elapse(&mut self, dt: f64) {
+        self.arm.elapse(dt);
+    }
+}

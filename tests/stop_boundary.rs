@@ -10,9 +10,7 @@
 use std::time::{Duration, Instant};
 
 use nalgebra::{Point3, Vector3};
-use teleassist::control::execution::{
-    HardwareError, JointCommand, JointHardware, JointReading, SimulatedArm,
-};
+use teleassist::control::execution::{HardwareError, SimulatedArm};
 use teleassist::control::runtime::{
     Clock, Controller, ControllerConfig, ControllerPort, ControllerThread, Event, Fault, Motion,
     MotionState, Request, SteppedController,
@@ -20,7 +18,7 @@ use teleassist::control::runtime::{
 use teleassist::control::sticks::StickSample;
 use teleassist::interpreter::{Session, Waiting};
 use teleassist::memory::SpaceMemory;
-use teleassist_tests::{BuggyDriver, coincide, rv80, simulated};
+use teleassist_tests::{BuggyDriver, FlakyDrives, coincide, rv80, simulated};
 
 fn memory() -> SpaceMemory {
     SpaceMemory::new(rv80().gripper_centre_in_ra * 1e3)
@@ -221,34 +219,10 @@ fn a_refused_coinci_leaves_the_motion_and_the_session_as_they_were() {
     refusal_changes_nothing(Clocked::new(threaded));
 }
 
-/// Drives that stop answering between two reading counts.
-struct Flaky {
-    arm: SimulatedArm,
-    reads: u32,
-    down: std::ops::Range<u32>,
-}
-
-impl JointHardware for Flaky {
-    fn read(&mut self) -> Result<JointReading, HardwareError> {
-        self.reads += 1;
-        if self.down.contains(&self.reads) {
-            Err(HardwareError::Disconnected)
-        } else {
-            self.arm.read()
-        }
-    }
-    fn write(&mut self, command: &JointCommand) -> Result<(), HardwareError> {
-        self.arm.write(command)
-    }
-    fn elapse(&mut self, dt: f64) {
-        self.arm.elapse(dt);
-    }
-}
-
 #[test]
 fn reprise_clears_a_fault_once_its_cause_is_gone() {
     let model = rv80();
-    let hardware = Flaky { arm: SimulatedArm::new(&model, model.home), reads: 0, down: 50..400 };
+    let hardware = FlakyDrives::new(&model, 50..400);
     let controller = Controller::new(model.clone(), ControllerConfig::default(), hardware).unwrap();
     let mut ctl = SteppedController::new(controller, false);
     let target = ctl.latest().tool + Vector3::new(0.0, 0.2, 0.0);
@@ -354,7 +328,7 @@ impl<P: ControllerPort> ControllerPort for Lossy<P> {
 #[test]
 fn coordinations_the_controller_ended_end_in_the_session_even_when_its_events_are_lost() {
     let model = rv80();
-    let hardware = Flaky { arm: SimulatedArm::new(&model, model.home), reads: 0, down: 60..80 };
+    let hardware = FlakyDrives::new(&model, 60..80);
     let controller = Controller::new(model.clone(), ControllerConfig::default(), hardware).unwrap();
     let port = Lossy(SteppedController::new(controller, false));
     let mut session = Session::new(model, memory(), port, Waiting::Console);

@@ -5,21 +5,13 @@
 
 use nalgebra::{Unit, UnitQuaternion, Vector3};
 
-use super::{Dof, DofMode, StickInput};
+use super::{Dof, StickInput};
 
 /// The axis's degree of freedom on a stick axis; `range` (radians below and above the start) for
 /// mode P, `None` for mode V.
 #[must_use]
 pub fn axis_dof(axis: &Vector3<f64>, input: StickInput, range: Option<(f64, f64)>) -> Dof {
-    let mode = range.map_or(DofMode::Velocity, |(below, above)| DofMode::Position { below, above });
-    Dof {
-        direction: axis.normalize(),
-        tool_frame: false,
-        follows_pointing: false,
-        input,
-        sign: 1.0,
-        mode,
-    }
+    Dof::fixed(axis, input, range)
 }
 
 /// Mode A: the attitude `attitude` turned by `angle` radians about `axis` (in R0).

@@ -5,7 +5,7 @@
 
 use nalgebra::{Point3, Vector3};
 
-use super::{Dof, DofMode, StickInput};
+use super::{Dof, StickInput};
 
 /// The point of the line through `origin` along the unit `direction` nearest to `p`.
 #[must_use]
@@ -21,15 +21,7 @@ pub fn project_on_line(
 /// mode P, `None` for mode V.
 #[must_use]
 pub fn line_dof(direction: &Vector3<f64>, input: StickInput, range: Option<(f64, f64)>) -> Dof {
-    let mode = range.map_or(DofMode::Velocity, |(below, above)| DofMode::Position { below, above });
-    Dof {
-        direction: direction.normalize(),
-        tool_frame: false,
-        follows_pointing: false,
-        input,
-        sign: 1.0,
-        mode,
-    }
+    Dof::fixed(direction, input, range)
 }
 
 /// Mode A: the target `distance` metres along the line from `start`.

@@ -65,6 +65,24 @@ pub struct Dof {
     pub mode: DofMode,
 }
 
+impl Dof {
+    /// A degree of freedom along (or about) `direction`, fixed in R0, on a stick axis; `range`
+    /// (below and above the start, metres or radians) for mode P, `None` for mode V.
+    #[must_use]
+    pub fn fixed(direction: &Vector3<f64>, input: StickInput, range: Option<(f64, f64)>) -> Self {
+        let mode =
+            range.map_or(DofMode::Velocity, |(below, above)| DofMode::Position { below, above });
+        Self {
+            direction: direction.normalize(),
+            tool_frame: false,
+            follows_pointing: false,
+            input,
+            sign: 1.0,
+            mode,
+        }
+    }
+}
+
 /// The stick coordinations in force.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StickGuidance {
