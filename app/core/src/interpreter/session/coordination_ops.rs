@@ -7,7 +7,7 @@
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
 use super::Session;
-use super::coordinations::{Group, StickCommand};
+use super::coordinations::StickCommand;
 use super::events::Commit;
 use super::motion_ops::RelativeMove;
 use super::reach::{line_range, turn_range};
@@ -128,17 +128,7 @@ impl<P: ControllerPort> Session<P> {
             mode_text(range, "mm", 1e3, s, &[0])
         );
         let dofs = vec![line_dof(&d, StickInput { stick: s, axis: 0 }, range)];
-        self.stick_command(
-            vec![StickCommand {
-                label,
-                group: Group::Position,
-                dofs,
-                origin: Some(origin),
-                centre_in_ra: None,
-            }],
-            options,
-            None,
-        )
+        self.stick_command(vec![StickCommand::position(label, dofs, origin)], options, None)
     }
 
     fn rotaxe(&mut self, h: &Here, axial: &Axial) -> Answer {
@@ -181,13 +171,7 @@ impl<P: ControllerPort> Session<P> {
             let label = format!("ROTAXE {what}{}", mode_text(range, "°", DEG_PER_RAD, s, &[0]));
             let dofs = vec![axis_dof(&axis, StickInput { stick: s, axis: 0 }, range)];
             self.stick_command(
-                vec![StickCommand {
-                    label,
-                    group: Group::Orientation,
-                    dofs,
-                    origin: None,
-                    centre_in_ra: Some(c_ra),
-                }],
+                vec![StickCommand::orientation(label, dofs, c_ra)],
                 options,
                 Some(centre_mp),
             )
@@ -233,17 +217,7 @@ impl<P: ControllerPort> Session<P> {
             mode_text(ranges[0], "mm", 1e3, s, &[0, 1])
         );
         let dofs = plane_dofs(&d1, &d2, s, ranges).to_vec();
-        self.stick_command(
-            vec![StickCommand {
-                label,
-                group: Group::Position,
-                dofs,
-                origin: Some(origin),
-                centre_in_ra: None,
-            }],
-            options,
-            None,
-        )
+        self.stick_command(vec![StickCommand::position(label, dofs, origin)], options, None)
     }
 
     fn orient(
@@ -284,17 +258,7 @@ impl<P: ControllerPort> Session<P> {
         });
         let label = format!("ORIENT {what}{}", mode_text(ranges[0], "°", DEG_PER_RAD, s, &[0, 1]));
         let dofs = pointing_dofs(&h.attitude, s, ranges).to_vec();
-        self.stick_command(
-            vec![StickCommand {
-                label,
-                group: Group::Orientation,
-                dofs,
-                origin: None,
-                centre_in_ra: Some(c_ra),
-            }],
-            options,
-            None,
-        )
+        self.stick_command(vec![StickCommand::orientation(label, dofs, c_ra)], options, None)
     }
 
     fn manuel(&mut self, h: &Here, absolute: bool, options: &Options) -> Answer {
@@ -309,22 +273,10 @@ impl<P: ControllerPort> Session<P> {
         let frame = if absolute { "R0" } else { "R_A" };
         let label = format!("MANUEL translation in {frame} on stick {}", ts + 1);
         let translation: Vec<Dof> = manual_dofs(ts, !absolute).to_vec();
-        let translation = StickCommand {
-            label,
-            group: Group::Position,
-            dofs: translation,
-            origin: Some(h.point),
-            centre_in_ra: None,
-        };
+        let translation = StickCommand::position(label, translation, h.point);
         let label = format!("MANUEL rotation in {frame} on stick {}", rs + 1);
         let rotation: Vec<Dof> = manual_dofs(rs, !absolute).to_vec();
-        let rotation = StickCommand {
-            label,
-            group: Group::Orientation,
-            dofs: rotation,
-            origin: None,
-            centre_in_ra: Some(h.tool),
-        };
+        let rotation = StickCommand::orientation(label, rotation, h.tool);
         self.stick_command(vec![translation, rotation], options, None)
     }
 

@@ -31,6 +31,26 @@ pub struct StickCommand {
     pub centre_in_ra: Option<Vector3<f64>>,
 }
 
+impl StickCommand {
+    /// A command of the position group, its line or plane through `origin` (R0, metres).
+    #[must_use]
+    pub fn position(label: String, dofs: Vec<Dof>, origin: Point3<f64>) -> Self {
+        Self { label, group: Group::Position, dofs, origin: Some(origin), centre_in_ra: None }
+    }
+
+    /// A command of the orientation group, turning about `centre_in_ra` (R_A, metres).
+    #[must_use]
+    pub fn orientation(label: String, dofs: Vec<Dof>, centre_in_ra: Vector3<f64>) -> Self {
+        Self {
+            label,
+            group: Group::Orientation,
+            dofs,
+            origin: None,
+            centre_in_ra: Some(centre_in_ra),
+        }
+    }
+}
+
 /// The stick commands in force.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct CoordinationSet {
