@@ -77,29 +77,8 @@ impl<H: JointHardware> Controller<H> {
         let pose = model.forward(&reading.position);
         let tool_in_ra = model.gripper_centre_in_ra;
         let tool = pose.point_in_world(&tool_in_ra);
-        let snapshot = Snapshot {
-            tick: 0,
-            time_secs: 0.0,
-            joints: reading.position,
-            joints_reference: reading.position,
-            joint_rates: Joints::zeros(),
-            wrist: pose.wrist(),
-            tool,
-            tool_in_ra,
-            rotation: pose.rotation(),
-            tool_speed_m_s: 0.0,
-            motion: MotionKind::Idle,
-            motion_id: 0,
-            motion_state: MotionState::None,
-            singularity: pose.singularities(),
-            damped: false,
-            limited_by: None,
-            fault: None,
-            stopped: false,
-            stop_seq: 0,
-            stop_time_secs: 0.0,
-            timing: TimingStats::new(config.execution_period_secs),
-        };
+        let snapshot =
+            Snapshot::at_rest(&pose, reading.position, tool_in_ra, config.execution_period_secs);
         Ok(Self {
             ik: IkSolver::new(&model).ok(),
             servo: JointServo::new(&model),

@@ -255,6 +255,42 @@ pub struct Snapshot {
     pub timing: TimingStats,
 }
 
+impl Snapshot {
+    /// The state of an arm at rest at `joints` (pose `pose`), before the first tick, the active
+    /// OT point at `tool_in_ra`.
+    #[must_use]
+    pub fn at_rest(
+        pose: &crate::robot::ArmPose,
+        joints: Joints,
+        tool_in_ra: Vector3<f64>,
+        period_secs: f64,
+    ) -> Self {
+        Self {
+            tick: 0,
+            time_secs: 0.0,
+            joints,
+            joints_reference: joints,
+            joint_rates: Joints::zeros(),
+            wrist: pose.wrist(),
+            tool: pose.point_in_world(&tool_in_ra),
+            tool_in_ra,
+            rotation: pose.rotation(),
+            tool_speed_m_s: 0.0,
+            motion: MotionKind::Idle,
+            motion_id: 0,
+            motion_state: MotionState::None,
+            singularity: pose.singularities(),
+            damped: false,
+            limited_by: None,
+            fault: None,
+            stopped: false,
+            stop_seq: 0,
+            stop_time_secs: 0.0,
+            timing: TimingStats::new(period_secs),
+        }
+    }
+}
+
 /// One row of the trajectory trace, at every strategy tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TraceSample {
