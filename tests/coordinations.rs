@@ -6,7 +6,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
 
 use nalgebra::{Point3, UnitQuaternion, Vector3};
-use teleassist::control::runtime::{ControllerPort, TraceSample};
+use teleassist::control::runtime::{ControllerPort, Snapshot, TraceSample};
 
 use teleassist_tests::{angle_between_deg, distance_to_line, run_lines, rv80, script_session};
 
@@ -16,6 +16,17 @@ type ScriptSession = teleassist::interpreter::Session<
 
 fn trace_since(session: &mut ScriptSession, from: usize) -> Vec<TraceSample> {
     session.port().trace()[from..].to_vec()
+}
+
+/// A script session at home runs `setup`, then `lines`: the state before and after `lines`, and
+/// their trace.
+fn traced(setup: &[&str], lines: &[&str]) -> (Snapshot, Vec<TraceSample>, Snapshot) {
+    let mut s = script_session();
+    run_lines(&mut s, setup);
+    let from = s.port().trace().len();
+    let start = s.port().latest();
+    run_lines(&mut s, lines);
+    (start, trace_since(&mut s, from), s.port().latest())
 }
 
 fn max_deviation(trace: &[TraceSample], f: impl Fn(&TraceSample) -> f64) -> f64 {
@@ -65,16 +76,11 @@ fn coinci_with_only_trihedra_turns_about_the_held_point() {
 
 /// Runs a TRADRO and measures the OT point's distance from its line and the attitude's drift.
 fn tradro_case(setup: &[&str], lines: &[&str]) -> (f64, f64, f64) {
-    let mut s = script_session();
-    run_lines(&mut s, setup);
-    let from = s.port().trace().len();
-    let start = s.port().latest();
-    run_lines(&mut s, lines);
-    let trace = trace_since(&mut s, from);
+    let (start, trace, end) = traced(setup, lines);
     let dir = Vector3::z();
     let off_line = max_deviation(&trace, |t| distance_to_line(&t.tool, &start.tool, &dir) * 1e3);
     let attitude = max_deviation(&trace, |t| angle_between_deg(&t.rotation, &start.rotation));
-    let travel = (s.port().latest().tool - start.tool).norm() * 1e3;
+    let travel = (end.tool - start.tool).norm() * 1e3;
     (off_line, attitude, travel)
 }
 
@@ -228,12 +234,7 @@ fn orient_and_rotaxe_about_the_pointing_direction_set_a_full_attitude() {
 /// The largest distance (mm) of the active OT point from where it was when `lines` began, and
 /// the largest turn (degrees) of the attitude from its start.
 fn centre_drift_and_turn(setup: &[&str], lines: &[&str]) -> (f64, f64) {
-    let mut s = script_session();
-    run_lines(&mut s, setup);
-    let from = s.port().trace().len();
-    let start = s.port().latest();
-    run_lines(&mut s, lines);
-    let trace = trace_since(&mut s, from);
+    let (start, trace, _) = traced(setup, lines);
     let drift = max_deviation(&trace, |t| (t.tool - start.tool).norm() * 1e3);
     let turn = max_deviation(&trace, |t| angle_between_deg(&t.rotation, &start.rotation));
     (drift, turn)

@@ -116,28 +116,23 @@ impl<P: ControllerPort> Session<P> {
 
     /// One event: commits what it accepts, and says what happened.
     pub(super) fn on_event(&mut self, event: Event) {
-        let now = self.port.latest().time_secs;
         let notice = match event {
             Event::Started(id) => {
                 let Some(sent) = self.sent.iter_mut().find(|s| s.id == id) else { return };
-                let commit = sent.commit.take();
-                let answer = std::mem::take(&mut sent.answer);
-                let console = self.waiting == Waiting::Console;
+                let (commit, answer, sticks) =
+                    (sent.commit.take(), std::mem::take(&mut sent.answer), sent.sticks);
                 if let Some(commit) = commit {
                     self.commit(id, commit);
                 }
-                let sticks = self.sent_is_sticks(id);
-                if console {
+                // A script's automatic motion has no answer here: it is answered when it ends.
+                let mut lines = answer.into_iter();
+                if self.waiting == Waiting::Console
+                    && let Some(first) = lines.next()
+                {
                     let started = if sticks { "in force" } else { "started" };
-                    let mut lines = answer.into_iter();
-                    if let Some(first) = lines.next() {
-                        self.notices.push(Notice::Say(format!("{first}: {started}")));
-                    }
-                    self.notices.extend(lines.map(Notice::Say));
-                } else if sticks {
-                    // A script's automatic motion is answered when it ends (see `run_motion`).
-                    self.notices.extend(answer.into_iter().map(Notice::Say));
+                    self.notices.push(Notice::Say(format!("{first}: {started}")));
                 }
+                self.notices.extend(lines.map(Notice::Say));
                 return;
             }
             Event::Refused(id, refusal) => {
@@ -146,7 +141,7 @@ impl<P: ControllerPort> Session<P> {
             }
             Event::Done(id) => {
                 let Some(sent) = self.take_sent(id) else { return };
-                let secs = fixed(now - sent.asked_at, 2);
+                let secs = fixed(self.port.latest().time_secs - sent.asked_at, 2);
                 Notice::Say(format!("{}: done in {secs} s", sent.command))
             }
             Event::Blocked(id, reason) => {
@@ -204,10 +199,6 @@ impl<P: ControllerPort> Session<P> {
             .find(|s| s.sticks && s.commit.is_some())
             .and_then(|s| s.commit.as_ref())
             .map(|c| c.coordinations.clone())
-    }
-
-    fn sent_is_sticks(&self, id: u64) -> bool {
-        self.sent.iter().any(|s| s.id == id && s.sticks)
     }
 
     pub(super) fn end_coordinations(&mut self) {

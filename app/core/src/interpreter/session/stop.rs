@@ -62,12 +62,6 @@ impl<P: ControllerPort> Session<P> {
         }
     }
 
-    /// Whether a stop is asked for and not yet confirmed.
-    #[must_use]
-    pub fn stop_unconfirmed(&self) -> bool {
-        self.stop_wait.is_some()
-    }
-
     /// How long the controller took to take the last stop confirmed, on its own clock, seconds.
     #[must_use]
     pub fn stop_latency_secs(&self) -> Option<f64> {
