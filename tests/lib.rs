@@ -81,7 +81,8 @@ pub fn script_session()
     )
 }
 
-/// Runs script lines, failing the test on the first error; returns the answers.
+/// Runs script lines through the script engine in simulated time, failing the test on the first
+/// error; returns the answers.
 pub fn run_lines(
     session: &mut teleassist::interpreter::Session<
         SteppedController<teleassist::control::execution::SimulatedArm>,
@@ -90,12 +91,32 @@ pub fn run_lines(
 ) -> Vec<String> {
     let mut out = Vec::new();
     for line in lines {
-        match session.execute(line) {
+        match script_line(session, line) {
             Ok(answers) => out.extend(answers),
             Err(e) => panic!("{line}: {e}"),
         }
     }
     out
+}
+
+/// Carries out one line as a script does (its motion waited for, in simulated time); returns
+/// the answers, or the failure.
+///
+/// # Errors
+/// The failure of the line.
+pub fn script_line<P: teleassist::control::runtime::ControllerPort>(
+    session: &mut teleassist::interpreter::Session<P>,
+    line: &str,
+) -> Result<Vec<String>, teleassist::interpreter::script::ScriptFailure> {
+    use teleassist::interpreter::script::{ScriptOutput, ScriptRun, SimulatedTime, run_to_end};
+    let mut out = Vec::new();
+    let mut run = ScriptRun::new("test", line);
+    run_to_end(&mut run, session, &mut SimulatedTime, &mut |o| {
+        if let ScriptOutput::Answer(a) = o {
+            out.push(a);
+        }
+    })?;
+    Ok(out)
 }
 
 /// The 3D view's scene of a session's arm and memory, seen from `view` in a `width` × `height`

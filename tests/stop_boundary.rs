@@ -172,7 +172,8 @@ fn a_command_joining_a_p_group_keeps_the_old_axes_references() {
     c.hold(0.1, 3000);
     // Stick 1 still deflected, a second axis joins the group on stick 2.
     c.session.port().stick(0, sample(0.1)).unwrap();
-    let out = c.session.execute("TRADRO Z A 00 P SUR 2").unwrap();
+    let mut out = c.session.execute("TRADRO Z A 00 P SUR 2").unwrap();
+    out.extend(c.session.poll().iter().map(teleassist::interpreter::Notice::text));
     assert!(out.iter().any(|l| l.contains("joins the group")), "{out:?}");
     c.hold(0.1, 500);
     let y_held = c.tool().y;

@@ -1,7 +1,8 @@
 //! Golden transcripts of the interpreter: every command and every class of error, as the console
 //! answers them. Each file in `transcripts/` holds input lines (`> …`) and the answers expected
-//! after each (`! …` for an error); the test replays the inputs in a fresh script session (the
-//! simulated arm at home, the memory at start) and compares. `UPDATE_SNAPSHOTS=1` rewrites the
+//! after each (`! …` for an error); the test replays each input as a one-line script through the
+//! script engine in simulated time, in a fresh session (the simulated arm at home, the memory at
+//! start), and compares. `UPDATE_SNAPSHOTS=1` rewrites the
 //! files; a mismatch writes `<file>.new` beside the old one and names the first differing line.
 //! `$TMP` in a line stands for a fresh temporary folder.
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
@@ -9,6 +10,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use teleassist::interpreter::script::{ScriptOutput, ScriptRun, SimulatedTime, run_to_end};
 use teleassist::interpreter::{Session, Waiting};
 use teleassist::memory::SpaceMemory;
 use teleassist_tests::{rv80, simulated};
@@ -27,15 +29,14 @@ fn replay(source: &str, tmp: &Path) -> String {
         }
         let Some(input) = line.strip_prefix("> ") else { continue };
         let _ = writeln!(out, "> {input}");
-        match session.execute(&input.replace("$TMP", &tmp)) {
-            Ok(answers) => {
-                for a in answers {
-                    let _ = writeln!(out, "{}", a.replace(&tmp, "$TMP"));
-                }
+        let mut run = ScriptRun::new("transcript", &input.replace("$TMP", &tmp));
+        let result = run_to_end(&mut run, &mut session, &mut SimulatedTime, &mut |o| {
+            if let ScriptOutput::Answer(a) = o {
+                let _ = writeln!(out, "{}", a.replace(&tmp, "$TMP"));
             }
-            Err(e) => {
-                let _ = writeln!(out, "! {}", e.to_string().replace(&tmp, "$TMP"));
-            }
+        });
+        if let Err(failure) = result {
+            let _ = writeln!(out, "! {}", failure.message.replace(&tmp, "$TMP"));
         }
     }
     out

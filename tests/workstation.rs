@@ -246,3 +246,28 @@ fn a_shipped_script_runs_from_the_menu_to_its_end() {
     let home = h.state().snapshot().joints[4];
     assert!((home.to_degrees() - 90.0).abs() < 0.1, "back home: q5 = {}°", home.to_degrees());
 }
+
+#[test]
+fn a_menu_script_holds_its_stick_in_real_time_and_releases_it() {
+    // The Scripts menu runs the engine `teleassist run` uses, on the wall clock: MANCHE moves
+    // the arm as a held stick would, then lets it go.
+    let _one = one_at_a_time();
+    let mut h = fresh();
+    h.step();
+    let start = h.state().snapshot().tool;
+    let text = "TRADRO Y A 00 V V 100\nMANCHE 1 1 T 0.6\nATTEND 0.3\n";
+    h.state_mut().start_script(teleassist::interpreter::script::ScriptRun::new("hold", text));
+    let end = Instant::now() + Duration::from_secs(10);
+    while h.state().script().is_some() && Instant::now() < end {
+        h.step();
+        std::thread::sleep(Duration::from_millis(15));
+    }
+    assert!(said(&h, "script hold: finished"), "{:?}", h.state().console_lines());
+    assert!(said(&h, "MANCHE 1 (1.00, 0.00, 0.00) for 0.60 s"), "{:?}", h.state().console_lines());
+    let moved = (h.state().snapshot().tool - start).norm() * 1e3;
+    assert!(moved > 30.0, "the script's stick moved the point {moved:.1} mm");
+    let after = h.state().snapshot().tool;
+    wait(&mut h, 0.5);
+    let still = (h.state().snapshot().tool - after).norm() * 1e3;
+    assert!(still < 0.5, "released, the point still moved {still:.2} mm");
+}

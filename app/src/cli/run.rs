@@ -1,6 +1,6 @@
 //! `teleassist run SCRIPT [--memory FILE] [--json] [--trace CSV] [--snapshot PNG [--view V]
-//! [--size WxH]]`: a command script against the
-//! simulated arm in simulated time. The console's answers go to stdout (to stderr with `--json`,
+//! [--size WxH]]`: a command script against the simulated arm, run by the script engine on the
+//! stepped controller's simulated time. The console's answers go to stdout (to stderr with `--json`,
 //! whose final state is then alone on stdout); a failing line stops the script with its number on
 //! stderr and exit code 1; `--trace` writes every strategy tick as CSV; `--snapshot` renders the
 //! 3D view at the end (also after a failing line, to show where the arm stopped).
@@ -19,6 +19,7 @@ use crate::control::execution::SimulatedArm;
 use crate::control::runtime::{
     Controller, ControllerConfig, ControllerPort, SteppedController, TraceSample,
 };
+use crate::interpreter::script::{self, ScriptOutput, ScriptRun, SimulatedTime};
 use crate::interpreter::{Session, Waiting};
 use crate::memory::angles::Angles1;
 use crate::memory::{SpaceMemory, file};
@@ -94,28 +95,22 @@ pub(super) fn run(
         SteppedController::new(controller, args.trace.is_some() || args.snapshot.is_some());
     let mut session = Session::new(model.clone(), memory, stepped, Waiting::Script);
     let answers: &mut dyn Write = if args.json { err } else { out };
-    let mut failure = None;
-    for (number, line) in text.lines().enumerate() {
-        if line.trim().is_empty() || line.trim_start().starts_with('#') {
-            continue;
+    let mut run = ScriptRun::new(&args.script.display().to_string(), &text);
+    let mut written = Ok(());
+    let result = script::run_to_end(&mut run, &mut session, &mut SimulatedTime, &mut |o| {
+        if written.is_ok() {
+            written = match o {
+                ScriptOutput::Line(_, line) => writeln!(answers, "> {}", line.trim_end()),
+                ScriptOutput::Answer(a) => writeln!(answers, "{a}"),
+            };
         }
-        writeln!(answers, "> {}", line.trim_end())?;
-        match session.execute(line) {
-            Ok(lines) => {
-                for l in lines {
-                    writeln!(answers, "{l}")?;
-                }
-            }
-            Err(e) => {
-                failure = Some(ScriptError {
-                    script: args.script.display().to_string(),
-                    line: number + 1,
-                    message: e.to_string(),
-                });
-                break;
-            }
-        }
-    }
+    });
+    written?;
+    let failure = result.err().map(|f| ScriptError {
+        script: args.script.display().to_string(),
+        line: f.line,
+        message: f.message,
+    });
     if let Some(path) = &args.trace {
         write_trace(path, session.port().trace())?;
     }

@@ -11,9 +11,9 @@ use std::sync::mpsc;
 
 use teleassist_render::View;
 
-use super::script_run::ScriptRun;
 use super::scripts::{SCRIPTS, demo_memory};
 use super::workstation::Workstation;
+use crate::interpreter::script::ScriptRun;
 use crate::memory::SpaceMemory;
 
 /// What a file dialog was opened for.
@@ -144,7 +144,7 @@ impl Workstation {
                     self.view.fit_pending = true;
                 }
             });
-            if let Some(run) = &self.script {
+            if let Some(run) = self.script() {
                 let (at, of) = run.progress();
                 ui.separator();
                 ui.label(format!("running {} — line {at} of {of}", run.name()));

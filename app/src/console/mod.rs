@@ -16,7 +16,6 @@ mod pick_cache;
 
 mod readout;
 pub mod scene;
-pub mod script_run;
 mod script_steps;
 
 pub mod scripts;

@@ -1,22 +1,21 @@
 //! The workstation's side of a script run from the Scripts menu: starting and ending it, and
-//! advancing it each frame by what the runner ([`super::script_run`]) allows — each line carried
-//! out as the console would, a failing line ending the run and saying where.
+//! stepping the script engine ([`crate::interpreter::script`]) once a frame on the wall clock —
+//! each line carried out as the console would, a failing line ending the run and saying where.
+//! It is the engine `teleassist run` uses, on another clock.
 
-use web_time::Instant;
-
-use super::script_run::{ScriptRun, ScriptStep};
 use super::workstation::Workstation;
+use crate::interpreter::script::{RealTime, ScriptRun, ScriptStep};
 
 impl Workstation {
     /// Starts running a script (replacing one under way).
     pub fn start_script(&mut self, run: ScriptRun) {
         self.console.say(format!("script {}: started", run.name()), false);
-        self.script = Some(run);
+        self.script = Some((run, RealTime::default()));
     }
 
     /// Ends the script under way, saying why.
     pub(super) fn end_script(&mut self, why: &str) {
-        if let Some(run) = self.script.take() {
+        if let Some((run, _)) = self.script.take() {
             self.console.say(format!("script {}: {why}", run.name()), false);
         }
     }
@@ -24,39 +23,35 @@ impl Workstation {
     /// The script under way, if any.
     #[must_use]
     pub fn script(&self) -> Option<&ScriptRun> {
-        self.script.as_ref()
+        self.script.as_ref().map(|(run, _)| run)
     }
 
     /// Advances the script under way by what can be done this frame.
     pub(super) fn step_script(&mut self) {
-        let now = Instant::now();
         for _ in 0..100 {
-            let Some(run) = self.script.as_mut() else { return };
-            match run.step(now, self.snapshot.motion_id, self.snapshot.motion_state) {
+            let Some((run, clock)) = self.script.as_mut() else { return };
+            match run.step(&mut self.session, clock.now()) {
                 ScriptStep::Waiting => return,
                 ScriptStep::Finished => {
                     self.end_script("finished");
                     return;
                 }
-                ScriptStep::Failed(why) => {
-                    self.console.say(format!("script stopped at {why}"), true);
+                ScriptStep::Failed(failure) => {
+                    self.console.say(format!("script stopped at {failure}"), true);
                     self.end_script("stopped");
                     return;
                 }
-                ScriptStep::Line(_, line) => {
-                    let before = self.session.last_motion_id();
+                ScriptStep::Timed { text, answer, .. } => {
+                    self.console.echo(&text);
+                    if let Some(answer) = answer {
+                        self.console.say(answer, false);
+                    }
+                }
+                ScriptStep::Line(n, line) => {
                     self.execute(&line);
                     if self.console.last_was_error() {
-                        let n = self.script.as_ref().map_or(0, |r| r.progress().0);
                         self.console.say(format!("script stopped at line {n}"), true);
                         self.end_script("stopped");
-                        return;
-                    }
-                    let after = self.session.last_motion_id();
-                    if after != before
-                        && let Some(run) = self.script.as_mut()
-                    {
-                        run.started_motion(after, now);
                         return;
                     }
                 }

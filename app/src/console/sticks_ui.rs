@@ -10,6 +10,7 @@ use super::stick_inputs::{self, PadAxis, PadMapping, StickAxes};
 use super::workstation::Workstation;
 use crate::control::runtime::ControllerPort;
 use crate::control::sticks::{STICKS, StickSample};
+use crate::interpreter::script::ScriptRun;
 
 /// What the sticks panel remembers.
 pub struct SticksState {
@@ -231,8 +232,13 @@ impl Workstation {
             .gamepad
             .poll()
             .map_or([[0.0; 3]; STICKS], |values| self.sticks.mapping.apply(&values));
+        // A script's MANCHE holds its stick as the operator would.
+        let mut script = [[0.0; 3]; STICKS];
+        if let Some((stick, axes)) = self.script().and_then(ScriptRun::held_stick) {
+            script[stick] = axes;
+        }
         self.sticks.combined = if focused {
-            stick_inputs::combine(&[self.sticks.dragged, keys, pad])
+            stick_inputs::combine(&[self.sticks.dragged, keys, pad, script])
         } else {
             self.sticks.dragged = [[0.0; 3]; STICKS];
             [[0.0; 3]; STICKS]

@@ -17,7 +17,6 @@ use super::memory_store::{self, MEMORY_KEY, Stored};
 use super::menu_ui::PendingDialog;
 use super::pick_cache::PickCache;
 use super::scene::ViewElement;
-use super::script_run::ScriptRun;
 use super::scripts::demo_memory;
 use super::stick_inputs::PadMapping;
 use super::sticks_ui::SticksState;
@@ -26,6 +25,7 @@ use crate::control::execution::SimulatedArm;
 use crate::control::runtime::{
     Clock, Controller, ControllerConfig, ControllerPort, ControllerThread, Snapshot,
 };
+use crate::interpreter::script::{RealTime, ScriptRun};
 use crate::interpreter::{Session, Waiting};
 use crate::memory::SpaceMemory;
 use crate::robot::{ArmModel, Joints};
@@ -66,7 +66,7 @@ pub struct Workstation {
     pub(super) snapshot: Snapshot,
     pub(super) tables: TablesState,
     pub(super) sticks: SticksState,
-    pub(super) script: Option<ScriptRun>,
+    pub(super) script: Option<(ScriptRun, RealTime)>,
     /// The file the memory was last opened from or saved to.
     pub(super) file: Option<PathBuf>,
     pub(super) dialog: Option<PendingDialog>,

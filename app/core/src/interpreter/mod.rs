@@ -7,10 +7,12 @@ mod error;
 pub mod help;
 pub mod lexer;
 pub mod parse;
+pub mod script;
 mod session;
 
 pub use error::{InterpretError, Spot};
 pub use session::report;
 pub use session::{
-    CoordinationSet, Group, Notice, SCRIPT_MOTION_LIMIT_SECS, Session, StickCommand, Waiting,
+    CoordinationSet, Group, MotionOutcome, Notice, SCRIPT_MOTION_LIMIT_SECS, Session, StickCommand,
+    Waiting,
 };

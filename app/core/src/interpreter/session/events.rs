@@ -15,6 +15,22 @@ use crate::interpreter::error::{InterpretError, Spot};
 /// The most motions kept waiting for their end (older ones are forgotten: their events were lost).
 const SENT_KEPT: usize = 64;
 
+/// The most outcomes of automatic motions kept for a script to read.
+const OUTCOMES_KEPT: usize = 16;
+
+/// How an automatic motion went, as a script waiting for it sees it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MotionOutcome {
+    /// Sent, not yet ended.
+    UnderWay,
+    /// It reached its goal.
+    Done,
+    /// Refused, blocked, stopped or ended by a fault: why, naming the command.
+    Failed(InterpretError),
+    /// Nothing to wait for: a stick motion (it never ends by itself), or a motion not known.
+    NotAwaited,
+}
+
 /// Something the console shows.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Notice {
@@ -65,6 +81,8 @@ pub(super) struct Sent {
     pub command: String,
     /// Where a refusal points.
     pub spot: Spot,
+    /// The command as the console names it (a script's "done" line).
+    pub what: String,
     /// What the console says once it started (one line a coordination and a note).
     pub answer: Vec<String>,
     /// Whether it drives the sticks (it never ends by itself).
@@ -137,15 +155,25 @@ impl<P: ControllerPort> Session<P> {
             }
             Event::Refused(id, refusal) => {
                 let Some(sent) = self.take_sent(id) else { return };
-                Notice::Refused(sent.spot.error(&sent.command, refusal.to_string()))
+                let error = sent.spot.error(&sent.command, refusal.to_string());
+                if self.ended(&sent, MotionOutcome::Failed(error.clone())) {
+                    return;
+                }
+                Notice::Refused(error)
             }
             Event::Done(id) => {
                 let Some(sent) = self.take_sent(id) else { return };
                 let secs = fixed(self.port.latest().time_secs - sent.asked_at, 2);
-                Notice::Say(format!("{}: done in {secs} s", sent.command))
+                self.ended(&sent, MotionOutcome::Done);
+                let name = if self.waiting == Waiting::Script { &sent.what } else { &sent.command };
+                Notice::Say(format!("{name}: done in {secs} s"))
             }
             Event::Blocked(id, reason) => {
                 let Some(sent) = self.take_sent(id) else { return };
+                let error = sent.spot.error(&sent.command, reason.to_string());
+                if self.ended(&sent, MotionOutcome::Failed(error)) {
+                    return;
+                }
                 Notice::Warn(format!("{}: {reason}; the arm holds", sent.command))
             }
             Event::Stopped(id) => {
@@ -154,6 +182,13 @@ impl<P: ControllerPort> Session<P> {
                     self.coordinations.clear();
                 }
                 let Some(sent) = self.take_sent(id) else { return };
+                let why = self.port.latest().fault.map_or_else(
+                    || "stopped before its end".to_owned(),
+                    |fault| format!("fault: {fault}"),
+                );
+                if self.ended(&sent, MotionOutcome::Failed(sent.spot.error(&sent.command, why))) {
+                    return;
+                }
                 if sent.commit.is_some() {
                     // Ended before it started: nothing was committed.
                     Notice::Warn(format!("{}: ended before it started", sent.command))
@@ -189,6 +224,32 @@ impl<P: ControllerPort> Session<P> {
             }
         };
         self.notices.push(notice);
+    }
+
+    /// How automatic motion `id` went, as far as the session heard.
+    #[must_use]
+    pub fn motion_outcome(&self, id: u64) -> MotionOutcome {
+        if let Some(sent) = self.sent.iter().find(|s| s.id == id) {
+            return if sent.sticks { MotionOutcome::NotAwaited } else { MotionOutcome::UnderWay };
+        }
+        self.outcomes
+            .iter()
+            .find(|(i, _)| *i == id)
+            .map_or(MotionOutcome::NotAwaited, |(_, o)| o.clone())
+    }
+
+    /// Records how an automatic motion ended; true if a script waits for it, which then says
+    /// what went wrong instead of the console.
+    fn ended(&mut self, sent: &Sent, outcome: MotionOutcome) -> bool {
+        if sent.sticks {
+            return false;
+        }
+        if self.outcomes.len() == OUTCOMES_KEPT {
+            self.outcomes.remove(0);
+        }
+        let failed = matches!(outcome, MotionOutcome::Failed(_));
+        self.outcomes.push((sent.id, outcome));
+        failed && self.waiting == Waiting::Script
     }
 
     /// The stick coordinations of the newest stick command sent and not yet answered.

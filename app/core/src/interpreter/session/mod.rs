@@ -3,9 +3,9 @@
 //! rotation centre, the stick coordinations in force, a pending `COORDONNEE ?`). Each line is
 //! parsed, then carried out; a failing line changes nothing.
 //!
-//! In a script ([`Waiting::Script`], simulated time) an automatic motion runs to its end before
-//! the next line, and one that cannot end fails after at most 60 s; in the console
-//! ([`Waiting::Console`]) motions run while the operator types.
+//! The session never waits: a motion is sent and its events come later, over any port. A script
+//! is carried out by [`crate::interpreter::script`], which waits for each motion's end on a clock
+//! (simulated or real); [`Waiting::Script`] only changes how the session words its answers.
 
 mod coordination_ops;
 mod coordinations;
@@ -21,7 +21,7 @@ mod table_edits;
 use nalgebra::Vector3;
 
 pub use coordinations::{CoordinationSet, Group, StickCommand};
-pub use events::Notice;
+pub use events::{MotionOutcome, Notice};
 
 use super::ast::Command;
 use super::error::{InterpretError, Spot};
@@ -30,12 +30,13 @@ use crate::control::runtime::{ControllerConfig, ControllerPort, Request};
 use crate::memory::{MemoryError, SpaceMemory};
 use crate::robot::{ArmModel, ArmPose, IkSolver};
 
-/// How the session waits for motions.
+/// Who reads the session's answers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Waiting {
-    /// A script in simulated time: automatic motions run to their end, MANCHE and ATTEND run time.
+    /// A script engine that waits for each automatic motion: a motion is answered once, when it
+    /// ends ("done in 2.12 s"), and its failure is the script's error, not a notice.
     Script,
-    /// The console: motions run on while the operator types.
+    /// The console: motions run on while the operator types; "started", then "done".
     Console,
 }
 
@@ -69,6 +70,8 @@ pub struct Session<P: ControllerPort> {
     ik: Option<IkSolver>,
     /// Commands sent, waiting for their events.
     sent: Vec<events::Sent>,
+    /// How the last automatic motions ended (a script reads them).
+    outcomes: Vec<(u64, MotionOutcome)>,
     /// What the console has yet to show.
     notices: Vec<Notice>,
     /// The stop asked for and not yet confirmed by the controller's snapshot.
@@ -97,6 +100,7 @@ impl<P: ControllerPort> Session<P> {
             pending: None,
             ik: None,
             sent: Vec::new(),
+            outcomes: Vec::new(),
             notices: Vec::new(),
             stop_wait: None,
             stop_latency: None,
@@ -167,42 +171,24 @@ impl<P: ControllerPort> Session<P> {
         self.pending.map(|_| "COORDONNEE ?")
     }
 
-    /// Carries out one line; returns the console's answers. STOP is carried out whatever the
-    /// console is doing: a pending `COORDONNEE ?` is dropped, not answered. In a script the
-    /// answers include what the controller said meanwhile; in the console that waits for
-    /// [`Session::poll`].
+    /// Carries out one line; returns its answers (what the controller says comes through
+    /// [`Session::poll`]). STOP is carried out whatever the console is doing: a pending
+    /// `COORDONNEE ?` is dropped, not answered.
     ///
     /// # Errors
     /// [`InterpretError`] naming the command, the word and its column; nothing has changed.
     pub fn execute(&mut self, line: &str) -> Result<Vec<String>, InterpretError> {
         if stop::is_stop(line) {
             self.pending = None;
-            let mut out = self.stop();
-            out.extend(self.script_notices());
-            return Ok(out);
+            return Ok(self.stop());
         }
-        let mut out = if let Some(pending) = self.pending.take() {
-            self.answer(pending, line)?
-        } else {
-            match parse_line(line)? {
-                None => Vec::new(),
-                Some(command) => self.run(command)?,
-            }
-        };
-        out.extend(self.script_notices());
-        Ok(out)
-    }
-
-    /// In a script, what the controller said, as text; in the console, nothing (see `poll`).
-    fn script_notices(&mut self) -> Vec<String> {
-        if self.waiting != Waiting::Script {
-            return Vec::new();
+        if let Some(pending) = self.pending.take() {
+            return self.answer(pending, line);
         }
-        while let Some(event) = self.port.poll_event() {
-            self.on_event(event);
+        match parse_line(line)? {
+            None => Ok(Vec::new()),
+            Some(command) => self.run(command),
         }
-        self.check_stop();
-        self.notices.drain(..).map(|n| n.text()).collect()
     }
 
     /// Twice the strategy period: how long a stop may take to be confirmed, seconds.
@@ -232,8 +218,8 @@ impl<P: ControllerPort> Session<P> {
             Command::Etat => Ok(self.etat()),
             Command::Sauve(path, spot) => self.sauve(&path, &spot),
             Command::Charge(path, spot) => self.charge(&path, &spot),
-            Command::Manche { stick, axes, secs } => self.manche(stick, axes, secs),
-            Command::Attend(secs) => self.attend(secs),
+            Command::Manche { .. } => Err(session_ops::script_only("MANCHE")),
+            Command::Attend(_) => Err(session_ops::script_only("ATTEND")),
             Command::Help(name) => Ok(session_ops::help(name.as_deref())),
         }
     }

@@ -1,13 +1,13 @@
 //! The automatic motions: COINCI with its holding rules, ARTIC, the modes A of TRADRO, ROTAXE,
 //! TRAPLA and ORIENT (each a straight coincidence computed at the command's start, so the OT
 //! directions are frozen in R0); the admission the session makes first; sending a motion, with
-//! what it changes committed on acceptance; and the waiting for a motion's end in a script.
+//! what it changes committed on acceptance.
 
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
 use super::events::{Commit, Sent};
 use super::report::fixed;
-use super::{SCRIPT_MOTION_LIMIT_SECS, Session, Waiting, element_error};
+use super::{Session, Waiting, element_error};
 use crate::control::runtime::{ControllerPort, Event, Motion, Refusal, Request, admit};
 use crate::control::strategy::{CoincideGoal, JointGoal};
 use crate::interpreter::ast::{Direction, Options, Ref};
@@ -16,9 +16,6 @@ use crate::memory::TableKind;
 use crate::robot::{ArmPose, Joints};
 
 type Answer = Result<Vec<String>, InterpretError>;
-
-/// Simulated time run per step while a script waits for a motion, seconds.
-const WAIT_STEP_SECS: f64 = 0.02;
 
 /// A mode-A move: one straight coincidence of an OT point.
 pub(super) struct RelativeMove<'a> {
@@ -261,8 +258,8 @@ impl<P: ControllerPort> Session<P> {
         }
     }
 
-    /// Sends a motion (its commit applied once the controller accepts it); in a script, runs it
-    /// to its end. `what` is what the console says of it.
+    /// Sends a motion (its commit applied once the controller accepts it). `what` is what the
+    /// console says of it; a script waits for its end ([`crate::interpreter::script`]).
     pub(super) fn run_motion(
         &mut self,
         motion: &Motion,
@@ -286,53 +283,13 @@ impl<P: ControllerPort> Session<P> {
             id,
             command: command.to_owned(),
             spot: spot.clone(),
+            what: what.lines().next().unwrap_or(command).to_owned(),
             answer,
             sticks,
             asked_at: start,
             commit: Some(commit),
         });
-        if self.waiting == Waiting::Console || sticks {
-            return self.settle(id).map(|()| Vec::new());
-        }
-        loop {
-            while let Some(event) = self.port.poll_event() {
-                let failed = match event {
-                    Event::Done(i) if i == id => {
-                        self.take_sent(id);
-                        let t = self.port.latest().time_secs - start;
-                        return Ok(vec![format!("{what}: done in {} s", fixed(t, 2))]);
-                    }
-                    Event::Refused(i, refusal) if i == id => Some(refusal.to_string()),
-                    Event::Blocked(i, reason) if i == id => Some(reason.to_string()),
-                    Event::Stopped(i) if i == id => Some("stopped before its end".to_owned()),
-                    Event::Faulted(fault) => {
-                        self.end_coordinations();
-                        Some(format!("fault: {fault}"))
-                    }
-                    other => {
-                        self.on_event(other);
-                        None
-                    }
-                };
-                if let Some(message) = failed {
-                    self.take_sent(id);
-                    return Err(spot.error(command, message));
-                }
-            }
-            if self.port.latest().time_secs - start > SCRIPT_MOTION_LIMIT_SECS {
-                let _ = self.stop();
-                return Err(spot.error(
-                    command,
-                    format!(
-                        "did not end within {SCRIPT_MOTION_LIMIT_SECS} s; the arm is held by a \
-                         protective stop (REPRISE resumes)"
-                    ),
-                ));
-            }
-            self.port
-                .send(Request::Advance { secs: WAIT_STEP_SECS })
-                .map_err(|e| spot.error(command, e.to_string()))?;
-        }
+        self.settle(id).map(|()| Vec::new())
     }
 
     /// Takes the events already there; a refusal of motion `id` among them is this command's

@@ -1,19 +1,21 @@
-//! ETAT, SAUVE, CHARGE, MANCHE, ATTEND, HELP.
+//! ETAT, SAUVE, CHARGE, HELP, and the refusal of MANCHE and ATTEND outside a script.
 
 use std::path::Path;
 
+use super::Session;
 use super::report::{attitude, deg, fixed, mm3, motion_words};
-use super::{Session, Waiting};
-use crate::control::runtime::{ControllerPort, Request};
-use crate::control::sticks::StickSample;
+use crate::control::runtime::ControllerPort;
 use crate::interpreter::error::{InterpretError, Spot};
 use crate::interpreter::help;
 use crate::memory::file;
 
 type Answer = Result<Vec<String>, InterpretError>;
 
-/// How often a held stick is sent again in a script, so that it never reads as released.
-const STICK_REFRESH_SECS: f64 = 0.05;
+/// MANCHE and ATTEND outside a script: the script engine carries them out.
+pub fn script_only(command: &str) -> InterpretError {
+    Spot { word: command.to_owned(), column: 1 }
+        .error(command, "runs in scripts; in the console the sticks and time are live")
+}
 
 /// HELP and HELP name.
 pub fn help(name: Option<&str>) -> Vec<String> {
@@ -71,56 +73,5 @@ impl<P: ControllerPort> Session<P> {
             m.mp.len(),
             m.tp.len()
         )])
-    }
-
-    fn script_only(&self, command: &str) -> Result<(), InterpretError> {
-        if self.waiting == Waiting::Script {
-            Ok(())
-        } else {
-            Err(Spot { word: command.to_owned(), column: 1 }
-                .error(command, "runs in scripts; in the console the sticks and time are live"))
-        }
-    }
-
-    /// Runs `secs` of simulated time in short steps.
-    fn run_time(
-        &mut self,
-        secs: f64,
-        mut each_step: impl FnMut(&mut P),
-    ) -> Result<(), InterpretError> {
-        let mut left = secs;
-        while left > 1e-9 {
-            let step = left.min(STICK_REFRESH_SECS);
-            each_step(&mut self.port);
-            self.port.send(Request::Advance { secs: step }).map_err(|e| {
-                Spot { word: String::new(), column: 1 }.error("ATTEND", e.to_string())
-            })?;
-            left -= step;
-        }
-        Ok(())
-    }
-
-    pub(super) fn manche(&mut self, stick: usize, axes: [f64; 3], secs: Option<f64>) -> Answer {
-        self.script_only("MANCHE")?;
-        let secs = secs.unwrap_or(1.0);
-        let sample = StickSample { axes };
-        self.run_time(secs, |port| {
-            let _ = port.stick(stick - 1, sample);
-        })?;
-        // The operator's release: a zero sent (silence would hold the arm where it is).
-        let _ = self.port.stick(stick - 1, StickSample::default());
-        Ok(vec![format!(
-            "MANCHE {stick} ({}, {}, {}) for {} s",
-            fixed(axes[0], 2),
-            fixed(axes[1], 2),
-            fixed(axes[2], 2),
-            fixed(secs, 2)
-        )])
-    }
-
-    pub(super) fn attend(&mut self, secs: f64) -> Answer {
-        self.script_only("ATTEND")?;
-        self.run_time(secs, |_| {})?;
-        Ok(Vec::new())
     }
 }
