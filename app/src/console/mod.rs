@@ -1,25 +1,23 @@
 //! The operator console: the workstation ([`workstation`]) with its panels — the menus
 //! (`menu_ui`), the 3D view (`view_ui`), the tables (`tables_ui`), the console (`console_ui`), the
 //! sticks (`sticks_ui`), the status (`status_ui`) — what they work with (completion, scripts, the
-//! stick sources, the gamepad, the pick index kept between frames), and the view's content: the
+//! stick sources, the gamepad, the pick index kept between frames). The view's content — the
 //! link meshes ([`arm_meshes`]) and the scene filled from the arm, the memory and the
-//! coordinations ([`scene`]), which the command line also renders to PNG ([`snapshot`]).
+//! coordinations ([`scene`]), which the command line also renders to PNG ([`snapshot`]) — lives
+//! in crate `teleassist-view`, without a GUI, and is re-exported here.
 
-pub mod arm_meshes;
+pub use teleassist_view::{arm_meshes, convert, scene, snapshot};
 pub mod completion;
 mod console_ui;
-pub mod convert;
 pub mod gamepad;
 pub mod memory_store;
 mod menu_ui;
 mod pick_cache;
 
 mod readout;
-pub mod scene;
 mod script_steps;
 
 pub mod scripts;
-pub mod snapshot;
 mod status_ui;
 pub mod stick_inputs;
 mod sticks_ui;

@@ -1,17 +1,23 @@
-//! The command line: `teleassist run` (a command script in simulated time), `teleassist kin
-//! fk|ik` (kinematics as JSON) and `teleassist robot urdf`.
-//! [`run`] takes the arguments and the output streams, so that the tests drive it in-process.
+//! The command line, over the GUI-free core (crate `teleassist-core`): `teleassist run` (a
+//! command script in simulated time), `teleassist kin fk|ik` (kinematics as JSON) and
+//! `teleassist robot urdf|meshes`. The renderer (`run --snapshot`, `robot meshes`) comes with
+//! the `render` feature. [`run`] takes the arguments and the output streams, so that the tests
+//! drive it in-process.
 
 mod kin;
 mod pose_json;
 mod run;
+mod snapshot;
 
 use std::ffi::OsString;
 use std::io::Write;
 use std::path::PathBuf;
 
+#[cfg(feature = "render")]
 use anyhow::Context as _;
 use clap::{Parser, Subcommand};
+
+use teleassist_core::{control, interpreter, memory, robot};
 
 use crate::robot::data::RobotData;
 use crate::robot::{ArmModel, urdf};
@@ -102,10 +108,15 @@ fn execute(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Resul
             write!(out, "{}", urdf::to_urdf(&model))?;
             Ok(0)
         }
+        #[cfg(not(feature = "render"))]
+        Command::Robot { which: RobotCommand::Meshes { .. } } => {
+            Err(UsageError(snapshot::NO_RENDERER.to_owned()).into())
+        }
+        #[cfg(feature = "render")]
         Command::Robot { which: RobotCommand::Meshes { folder } } => {
             std::fs::create_dir_all(folder)
                 .with_context(|| format!("cannot create {}", folder.display()))?;
-            for (name, text) in crate::console::arm_meshes::generate_obj(&model) {
+            for (name, text) in teleassist_view::arm_meshes::generate_obj(&model) {
                 let path = folder.join(name);
                 std::fs::write(&path, text)
                     .with_context(|| format!("cannot write {}", path.display()))?;

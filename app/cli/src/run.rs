@@ -12,9 +12,6 @@ use anyhow::Context;
 use clap::Args;
 
 use super::PoseJson;
-use crate::console::arm_meshes;
-use crate::console::scene::ViewInputs;
-use crate::console::snapshot::{render_view, write_png};
 use crate::control::execution::SimulatedArm;
 use crate::control::runtime::{
     Controller, ControllerConfig, ControllerPort, SteppedController, TraceSample,
@@ -24,7 +21,6 @@ use crate::interpreter::{Session, Waiting};
 use crate::memory::angles::Angles1;
 use crate::memory::{SpaceMemory, file};
 use crate::robot::ArmModel;
-use teleassist_render::View;
 
 /// The header of `--trace`.
 pub const TRACE_HEADER: &str = "time_s,q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,q6_deg,tool_x_mm,tool_y_mm,tool_z_mm,psi_deg,theta_deg,phi_deg,qw,qx,qy,qz";
@@ -32,29 +28,36 @@ pub const TRACE_HEADER: &str = "time_s,q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,q6_deg
 #[derive(Debug, Args)]
 pub(super) struct RunArgs {
     /// The command script: one command a line.
-    script: PathBuf,
+    pub(super) script: PathBuf,
     /// Start from this memory of space instead of the characteristic elements alone.
     #[arg(long, value_name = "FILE")]
-    memory: Option<PathBuf>,
+    pub(super) memory: Option<PathBuf>,
     /// Print the final state as JSON, alone on stdout (the answers go to stderr).
     #[arg(long)]
-    json: bool,
+    pub(super) json: bool,
     /// Write time, joints, OT point and attitude at every strategy tick to this CSV file.
     #[arg(long, value_name = "CSV")]
-    trace: Option<PathBuf>,
+    pub(super) trace: Option<PathBuf>,
     /// Render the 3D view at the end of the script to this PNG file.
     #[arg(long, value_name = "PNG")]
-    snapshot: Option<PathBuf>,
+    pub(super) snapshot: Option<PathBuf>,
     /// The snapshot's view: iso, front, side or top.
     #[arg(long, default_value = "iso", value_parser = parse_view)]
-    view: View,
+    pub(super) view: String,
     /// The snapshot's size, WIDTHxHEIGHT in pixels.
     #[arg(long, default_value = "1280x720", value_parser = parse_size)]
-    size: (u32, u32),
+    pub(super) size: (u32, u32),
 }
 
-fn parse_view(text: &str) -> Result<View, String> {
-    View::parse(text).ok_or_else(|| format!("{text} is not a view (iso, front, side or top)"))
+/// The snapshot's views (the renderer's `View::parse` reads them).
+const VIEWS: [&str; 4] = ["iso", "front", "side", "top"];
+
+fn parse_view(text: &str) -> Result<String, String> {
+    if VIEWS.iter().any(|v| v.eq_ignore_ascii_case(text)) {
+        Ok(text.to_ascii_lowercase())
+    } else {
+        Err(format!("{text} is not a view (iso, front, side or top)"))
+    }
 }
 
 fn parse_size(text: &str) -> Result<(u32, u32), String> {
@@ -115,7 +118,7 @@ pub(super) fn run(
         write_trace(path, session.port().trace())?;
     }
     if let Some(path) = &args.snapshot {
-        snapshot(&mut session, model, args, path, answers)?;
+        super::snapshot::snapshot(&mut session, model, args, path, answers)?;
     }
     if let Some(f) = failure {
         return Err(f.into());
@@ -128,35 +131,6 @@ pub(super) fn run(
         writeln!(out, "{}", serde_json::to_string(&json)?)?;
     }
     Ok(0)
-}
-
-fn snapshot(
-    session: &mut Session<SteppedController<SimulatedArm>>,
-    model: &ArmModel,
-    args: &RunArgs,
-    path: &Path,
-    answers: &mut dyn Write,
-) -> anyhow::Result<()> {
-    let meshes = arm_meshes::rv80_meshes()?;
-    let joints = session.port().latest().joints;
-    let trace: Vec<_> = session.port().trace().iter().map(|t| t.tool).collect();
-    let target = session.motion_target();
-    let inputs = ViewInputs {
-        model,
-        meshes: &meshes,
-        joints,
-        memory: session.memory(),
-        coordinations: session.coordinations(),
-        target,
-        trace: &trace,
-        hovered: None,
-        selected: None,
-    };
-    let (w, h) = args.size;
-    let (image, adapter) = render_view(&inputs, args.view, w, h)?;
-    write_png(path, &image)?;
-    writeln!(answers, "snapshot {} ({w}×{h}, {adapter})", path.display())?;
-    Ok(())
 }
 
 fn write_trace(path: &Path, samples: &[TraceSample]) -> anyhow::Result<()> {
