@@ -1,8 +1,8 @@
-//! A fuzz run in the test profile: 2.5·10⁵ random and mutated command lines through a console
+//! A fuzz run in the test profile: 10⁶ random and mutated command lines through a console
 //! session over the stepped controller, with no panic and the memory unchanged after every line
-//! refused; 2.5·10⁴ mutated memory files, each refused with a message or loaded, none panicking
-//! (a quarter of the counts: the debug build runs the full counts in three minutes).
-//! Seeded, so a failure replays.
+//! refused; 10⁵ mutated memory files, each refused with a message or loaded, none panicking. The
+//! core is optimised in the test profile (the workspace's `Cargo.toml`), which runs it all in
+//! under a minute. Seeded, so a failure replays.
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
 
 use rand::rngs::StdRng;
@@ -104,7 +104,7 @@ fn random_lines_never_panic_and_refusals_change_nothing() {
         Session::new(model.clone(), memory, simulated(&model, model.home), Waiting::Console);
     let mut rng = StdRng::seed_from_u64(0x7e1e_a551);
     let (mut refused, mut accepted) = (0u32, 0u32);
-    for n in 0..250_000u32 {
+    for n in 0..1_000_000u32 {
         let line = if n % 2 == 0 { random_line(&mut rng) } else { mutated(&mut rng) };
         let before = session.memory().clone();
         match session.execute(&line) {
@@ -123,7 +123,7 @@ fn random_lines_never_panic_and_refusals_change_nothing() {
             session.replace_memory(SpaceMemory::new(model.gripper_centre_in_ra * 1e3));
         }
     }
-    assert!(refused > 25_000 && accepted > 2_500, "{refused} refused, {accepted} accepted");
+    assert!(refused > 100_000 && accepted > 10_000, "{refused} refused, {accepted} accepted");
 }
 
 #[test]
@@ -135,7 +135,7 @@ fn mutated_memory_files_are_loaded_or_refused() {
     let mut rng = StdRng::seed_from_u64(0xf11e);
     let swaps: &[&str] = &["null", "1e999", "-1e999", "NaN", "\"x\"", "[]", "{}", "0", "-1", "2.5"];
     let (mut loaded, mut refused) = (0u32, 0u32);
-    for _ in 0..25_000 {
+    for _ in 0..100_000 {
         let mut bytes = text.clone().into_bytes();
         for _ in 0..rng.random_range(1..4) {
             let i = rng.random_range(0..bytes.len());
@@ -166,5 +166,5 @@ fn mutated_memory_files_are_loaded_or_refused() {
             }
         }
     }
-    assert!(refused > 2_500 && loaded > 25, "{refused} refused, {loaded} loaded");
+    assert!(refused > 10_000 && loaded > 100, "{refused} refused, {loaded} loaded");
 }

@@ -1,11 +1,11 @@
-//! A soak in simulated time: ten minutes of random stick input through every stick coordination and
+//! A soak in simulated time: one hour of random stick input through every stick coordination and
 //! their combinations (a new random set of commands every 20 s, on random sticks, in modes V and
 //! P; deflections that wander, jump, return to zero, or fall silent), judged from the trace at
 //! every strategy tick: no joint past its limit, no number that is not finite, the active OT
 //! point under the 250 mm/s stick cap, no fault and no panic. Seeded, so a failure replays.
-//! CI runs ten minutes (about 100 s in the debug build); `SOAK_SECS=3600` runs the hour (about
-//! ten minutes; it passes: before the coordination level's twist stepping, this seed reached
-//! joint 5's mechanical stop at 11.5 minutes and a following-error fault on joint 6 at 21).
+//! CI runs the hour (seconds, with the core optimised in the test profile); `SOAK_SECS` in the
+//! environment runs another length. Before the coordination level's twist stepping this seed
+//! reached joint 5's mechanical stop at 11.5 minutes and a following-error fault on joint 6 at 21.
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
 
 use rand::rngs::StdRng;
@@ -28,7 +28,7 @@ const COMMANDS: &[&str] = &[
 ];
 
 /// Simulated seconds of the soak (`SOAK_SECS` in the environment runs another length).
-const SOAK_SECS: u32 = 600;
+const SOAK_SECS: u32 = 3600;
 /// Seconds between two new sets of commands.
 const SEGMENT_SECS: u32 = 20;
 
@@ -71,7 +71,7 @@ fn check(
 }
 
 #[test]
-fn ten_minutes_of_random_sticks_keep_every_limit() {
+fn an_hour_of_random_sticks_keeps_every_limit() {
     let model = rv80();
     let mut session = script_session();
     let mut rng = StdRng::seed_from_u64(0x50a4);
@@ -87,7 +87,9 @@ fn ten_minutes_of_random_sticks_keep_every_limit() {
         if segment % 10 == 0 {
             let q: Vec<String> =
                 ["0", "10", "-10", "0", "60", "0"].iter().map(|s| (*s).to_owned()).collect();
-            let _ = session.execute(&format!("ARTIC {} V 50", q.join(" ")));
+            // As a script does: the joint move waited for.
+            teleassist_tests::script_line(&mut session, &format!("ARTIC {} V 50", q.join(" ")))
+                .expect("the joint move to a pose of the work cell");
             // A joint move is not under the stick cap: its trace is not judged by it.
             let _ = session.port().take_trace();
             previous = None;
@@ -125,4 +127,6 @@ fn ten_minutes_of_random_sticks_keep_every_limit() {
         check(&model, &session.port().take_trace(), &mut previous);
     }
     assert!(commands_run > 40, "only {commands_run} stick commands were accepted");
+    let t = session.port().latest().time_secs;
+    assert!(t >= f64::from(soak_secs), "the soak ran {t:.0} s of its {soak_secs} s");
 }

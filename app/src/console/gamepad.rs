@@ -1,8 +1,27 @@
 //! A real gamepad through `gilrs`: the first connected one is read each frame, its axes named as
-//! the mapping names them ([`PadAxis`]). Where the platform gives no gamepad support (no udev,
-//! a sandbox) the workstation runs without one and says why.
+//! the mapping names them ([`PadAxis`]). Its STOP button ([`STOP_BUTTON`], B on an Xbox pad,
+//! circle on a PlayStation one) is read from the press events, so that a press shorter than a
+//! frame is not missed. Where the platform gives no gamepad support (no udev, a sandbox) the
+//! workstation runs without one and says why.
 
-use gilrs::{Axis, Button};
+use gilrs::{Axis, Button, EventType};
+
+/// The gamepad's STOP button: the right face button (B, circle), the usual "cancel".
+pub const STOP_BUTTON: Button = Button::East;
+
+/// The button a gamepad event presses, if it is a press.
+fn pressed(event: &EventType) -> Option<Button> {
+    match event {
+        EventType::ButtonPressed(b, _) => Some(*b),
+        _ => None,
+    }
+}
+
+/// Whether a press of `button` is a STOP.
+#[must_use]
+pub fn is_stop(button: Option<Button>) -> bool {
+    button == Some(STOP_BUTTON)
+}
 
 use super::stick_inputs::PadAxis;
 
@@ -10,6 +29,8 @@ use super::stick_inputs::PadAxis;
 pub struct Gamepad {
     gilrs: Option<gilrs::Gilrs>,
     status: String,
+    /// A press of the STOP button not yet taken.
+    stop: bool,
 }
 
 impl Gamepad {
@@ -17,8 +38,10 @@ impl Gamepad {
     #[must_use]
     pub fn new() -> Self {
         match gilrs::Gilrs::new() {
-            Ok(gilrs) => Self { gilrs: Some(gilrs), status: "no gamepad connected".to_owned() },
-            Err(e) => Self { gilrs: None, status: format!("no gamepad support: {e}") },
+            Ok(gilrs) => {
+                Self { gilrs: Some(gilrs), status: "no gamepad connected".to_owned(), stop: false }
+            }
+            Err(e) => Self { gilrs: None, status: format!("no gamepad support: {e}"), stop: false },
         }
     }
 
@@ -28,10 +51,23 @@ impl Gamepad {
         &self.status
     }
 
+    /// Whether the STOP button was pressed since the last call (on any gamepad).
+    pub fn take_stop(&mut self) -> bool {
+        self.read_events();
+        std::mem::take(&mut self.stop)
+    }
+
+    fn read_events(&mut self) {
+        let Some(gilrs) = self.gilrs.as_mut() else { return };
+        while let Some(event) = gilrs.next_event() {
+            self.stop |= is_stop(pressed(&event.event));
+        }
+    }
+
     /// The axes of the first connected gamepad, or `None` without one.
     pub fn poll(&mut self) -> Option<Vec<(PadAxis, f64)>> {
+        self.read_events();
         let gilrs = self.gilrs.as_mut()?;
-        while gilrs.next_event().is_some() {}
         let Some((_, pad)) = gilrs.gamepads().find(|(_, g)| g.is_connected()) else {
             "no gamepad connected".clone_into(&mut self.status);
             return None;
@@ -57,5 +93,17 @@ impl Gamepad {
 impl Default for Gamepad {
     fn default() -> Self {
         Self::new()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_a_press_of_the_stop_button_is_a_stop() {
+        assert!(is_stop(Some(Button::East)));
+        assert!(!is_stop(Some(Button::South)));
+        assert!(!is_stop(None));
     }
 }

@@ -108,6 +108,7 @@ impl Workstation {
         });
         ui.horizontal(|ui| {
             ui.label(egui::RichText::new(self.sticks.gamepad.status()).small());
+            ui.label(egui::RichText::new("B / circle: STOP").small().weak());
             if ui.small_button("mapping…").clicked() {
                 self.sticks.editing_mapping = !self.sticks.editing_mapping;
             }

@@ -283,7 +283,9 @@ impl eframe::App for Workstation {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.poll();
         self.poll_dialog();
-        if ui.input(|i| i.key_pressed(egui::Key::Escape)) {
+        // Escape and the gamepad's STOP button, whatever has the focus.
+        let pad_stop = self.sticks.gamepad.take_stop();
+        if ui.input(|i| i.key_pressed(egui::Key::Escape)) || pad_stop {
             self.stop();
         }
         self.step_script();
