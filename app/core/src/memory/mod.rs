@@ -10,9 +10,11 @@
 pub mod angles;
 mod error;
 pub mod file;
+mod obstacle;
 mod space;
 mod table;
 
 pub use error::MemoryError;
+pub use obstacle::{Margins, Obstacle, ObstacleShape};
 pub use space::{SpaceMemory, TableKind};
 pub use table::{Element, MAX_ELEMENTS, Table};

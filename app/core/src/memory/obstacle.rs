@@ -1,0 +1,123 @@
+//! The fifth table's elements, OB: the obstacles of the work cell (SPEC §7). Each has a name, a
+//! shape and a pose: a centre (mm) and a rotation, in R0, or in R_A while the gripper holds it
+//! (`PRISE`). OB00 is the floor (the half-space under z = 0 of R0), always there. The distances
+//! the controller keeps from them are the [`Margins`].
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+use super::Element;
+
+/// The shape of an obstacle, in its own frame (centred on its centre), millimetres.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum ObstacleShape {
+    /// The half-space under the plane z = 0 of its frame (the floor).
+    Floor,
+    /// A box of these sides along its X, Y and Z.
+    Box {
+        /// The sides, mm.
+        size: Vector3<f64>,
+    },
+    /// A cylinder along its Z.
+    Cylinder {
+        /// Radius, mm.
+        radius: f64,
+        /// Height, mm.
+        height: f64,
+    },
+    /// A sphere.
+    Sphere {
+        /// Radius, mm.
+        radius: f64,
+    },
+}
+
+impl ObstacleShape {
+    /// What the shape is, in words, with its sizes.
+    #[must_use]
+    pub fn describe(&self) -> String {
+        let f = |v: f64| format!("{v:.1}");
+        match self {
+            Self::Floor => "the floor (z = 0)".to_owned(),
+            Self::Box { size } => format!("box {} × {} × {} mm", f(size.x), f(size.y), f(size.z)),
+            Self::Cylinder { radius, height } => {
+                format!("cylinder r {} mm, h {} mm", f(*radius), f(*height))
+            }
+            Self::Sphere { radius } => format!("sphere r {} mm", f(*radius)),
+        }
+    }
+
+    /// Whether its sizes are finite and positive.
+    #[must_use]
+    pub fn is_valid(&self) -> bool {
+        let ok = |v: f64| v.is_finite() && v > 0.0;
+        match self {
+            Self::Floor => true,
+            Self::Box { size } => size.iter().all(|v| ok(*v)),
+            Self::Cylinder { radius, height } => ok(*radius) && ok(*height),
+            Self::Sphere { radius } => ok(*radius),
+        }
+    }
+}
+
+/// An obstacle of the work cell.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Obstacle {
+    /// Its name, as the operator reads it ("TABLE").
+    pub name: String,
+    /// Its shape.
+    pub shape: ObstacleShape,
+    /// Its centre, mm: in R0, or in R_A when `held`.
+    pub centre: Vector3<f64>,
+    /// Its attitude: of R0, or of R_A when `held`.
+    pub rotation: UnitQuaternion<f64>,
+    /// Held by the gripper (`PRISE`): it moves with R_A.
+    pub held: bool,
+}
+
+impl Obstacle {
+    /// The floor, OB00.
+    #[must_use]
+    pub fn floor() -> Self {
+        Self {
+            name: "FLOOR".to_owned(),
+            shape: ObstacleShape::Floor,
+            centre: Vector3::zeros(),
+            rotation: UnitQuaternion::identity(),
+            held: false,
+        }
+    }
+}
+
+impl Element for Obstacle {
+    const WHAT: &'static str = "an obstacle's size or place";
+    fn is_valid(&self) -> bool {
+        self.shape.is_valid() && self.centre.is_valid() && self.rotation.is_valid()
+    }
+}
+
+/// The distances the controller keeps from the obstacles (`MARGES di ds pad`), mm.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Margins {
+    /// Inside this distance the approach is slowed (the velocity damper's d_i).
+    pub influence_mm: f64,
+    /// At this distance the controller takes a protective stop (d_s, beyond the padding).
+    pub stop_mm: f64,
+    /// The padding around the arm's shapes.
+    pub padding_mm: f64,
+}
+
+impl Default for Margins {
+    fn default() -> Self {
+        Self { influence_mm: 150.0, stop_mm: 20.0, padding_mm: 10.0 }
+    }
+}
+
+impl Margins {
+    /// Whether they make sense: finite, 0 ≤ pad, 0 < ds < di.
+    #[must_use]
+    pub fn is_valid(&self) -> bool {
+        let finite =
+            [self.influence_mm, self.stop_mm, self.padding_mm].iter().all(|v| v.is_finite());
+        finite && self.padding_mm >= 0.0 && self.stop_mm > 0.0 && self.stop_mm < self.influence_mm
+    }
+}
