@@ -324,6 +324,12 @@ impl<P: ControllerPort> ControllerPort for Lossy<P> {
         }
         None
     }
+    fn set_cell(
+        &mut self,
+        cell: teleassist::cell::CellModel,
+    ) -> Result<(), teleassist::control::runtime::PortError> {
+        self.0.set_cell(cell)
+    }
 }
 
 #[test]

@@ -9,6 +9,6 @@
 #[cfg(not(target_arch = "wasm32"))]
 pub use teleassist_cli as cli;
 pub mod console;
-pub use teleassist_core::{control, interpreter, memory, robot};
+pub use teleassist_core::{cell, control, interpreter, memory, robot};
 #[cfg(target_arch = "wasm32")]
 pub mod web;

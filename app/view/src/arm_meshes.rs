@@ -12,6 +12,7 @@ use teleassist_render::Mesh;
 use super::convert;
 use crate::robot::urdf::LINK_NAMES;
 use crate::robot::{ArmModel, Joints};
+use teleassist_core::cell::body::{self, Piece};
 
 /// The shipped meshes, embedded (base link, then links 1 to 6).
 pub const RV80_MESHES: [&str; 7] = [
@@ -47,70 +48,28 @@ fn block(mesh: &mut Mesh, centre: Vec3, half: Vec3, z: Vec3, x: Vec3) {
     mesh.append(&Mesh::cube(), Mat4::from_scale_rotation_translation(half, rotation, centre));
 }
 
-/// A joint housing: a short, fat cylinder along `axis` centred at `at`.
-fn housing(mesh: &mut Mesh, at: Vec3, axis: Vec3, radius: f32, width: f32) {
-    rod(mesh, at - axis * width / 2.0, at + axis * width / 2.0, radius);
-}
-
-/// The seven meshes (base, links 1–6), each in its link's frame, for any arm of the class.
+/// The seven meshes (base, links 1–6), each in its link's frame, for any arm of the class: the
+/// body's pieces ([`teleassist_core::cell::body`]), which the controller checks against the
+/// obstacles too, drawn.
 #[must_use]
 pub fn generate(model: &ArmModel) -> [Mesh; 7] {
     let pose = model.forward(&Joints::zeros());
-    let o: Vec<Vec3> = (0..6).map(|i| convert::point(&pose.joint_origin(i))).collect();
-    let e: Vec<Vec3> =
-        (0..6).map(|i| convert::vector(&pose.joint_axis(i)).normalize_or_zero()).collect();
-    let p = convert::point(&pose.wrist());
-    let tool_z = convert::vector(&(pose.rotation() * nalgebra::Vector3::z())).normalize_or_zero();
-    let flange = convert::vector(&pose.world_from_flange.translation.vector);
-    let centre = convert::point(&pose.point_in_world(&model.gripper_centre_in_ra));
     let mut world: [Mesh; 7] = Default::default();
-    // Base: a pedestal up to just under the turret.
-    let turret_foot = o[0] + e[0] * (o[1] - o[0]).dot(e[0]) * 0.55;
-    rod(&mut world[0], o[0], turret_foot - e[0] * 0.02, 0.34);
-    rod(&mut world[0], o[0], o[0] + e[0] * 0.05, 0.45);
-    // Link 1: the turret, and the shoulder housing offset on it.
-    let shoulder_height = o[0] + e[0] * (o[1] - o[0]).dot(e[0]);
-    rod(&mut world[1], turret_foot, shoulder_height, 0.29);
-    block(
-        &mut world[1],
-        (shoulder_height + o[1]) / 2.0,
-        Vec3::new(((o[1] - shoulder_height).length() / 2.0).max(0.12), 0.2, 0.18),
-        e[0],
-        o[1] - shoulder_height,
-    );
-    housing(&mut world[1], o[1] - e[1] * 0.18, e[1], 0.2, 0.12);
-    // Link 2: the upper arm, shoulder to elbow.
-    housing(&mut world[2], o[1], e[1], 0.17, 0.26);
-    rod(&mut world[2], o[1], o[2], 0.12);
-    housing(&mut world[2], o[2], e[2], 0.15, 0.26);
-    // Link 3: the forearm: the elbow block out to where axis 4 passes nearest the elbow, then a
-    // tube toward the wrist.
-    let foot = p + e[3] * (o[2] - p).dot(e[3]);
-    let split = foot + (p - foot) * 0.55;
-    let offset = foot - o[2];
-    let (z, half_len) =
-        if offset.length() > 1e-3 { (offset, offset.length() / 2.0 + 0.1) } else { (e[3], 0.12) };
-    block(&mut world[3], (o[2] + foot) / 2.0, Vec3::new(0.13, 0.13, half_len), z, e[2]);
-    rod(&mut world[3], foot, split, 0.11);
-    // Link 4: the wrist roll body up to the wrist.
-    rod(&mut world[4], split, p - e[3] * 0.06, 0.09);
-    // Link 5: the wrist pitch housing at P.
-    housing(&mut world[5], p, e[4], 0.085, 0.17);
-    rod(&mut world[5], p, p + tool_z * 0.09, 0.065);
-    // Link 6: the flange, the gripper body and two fingers reaching the gripper centre.
-    rod(&mut world[6], p + tool_z * 0.09, flange, 0.055);
-    rod(&mut world[6], flange, flange + tool_z * 0.03, 0.09);
-    let side = e[4];
-    block(&mut world[6], flange + tool_z * 0.06, Vec3::new(0.11, 0.035, 0.03), tool_z, side);
-    for s in [-1.0f32, 1.0] {
-        let base = flange + tool_z * 0.09 + side * (0.07 * s);
-        block(
-            &mut world[6],
-            (base + centre + side * (0.05 * s)) / 2.0,
-            Vec3::new(0.012, 0.03, ((centre - base).dot(tool_z) / 2.0).max(0.01)),
-            tool_z,
-            side,
-        );
+    for (mesh, pieces) in world.iter_mut().zip(body::pieces_at_zero(model)) {
+        for piece in pieces {
+            match piece {
+                Piece::Rod { a, b, radius } => {
+                    rod(mesh, convert::point(&a), convert::point(&b), convert::scalar(radius));
+                }
+                Piece::Block { centre, half, z, x } => block(
+                    mesh,
+                    convert::point(&centre),
+                    convert::vector(&half),
+                    convert::vector(&z),
+                    convert::vector(&x),
+                ),
+            }
+        }
     }
     // Into each link's frame.
     let mut out: [Mesh; 7] = Default::default();

@@ -35,3 +35,9 @@ pub fn transform(iso: &Isometry3<f64>) -> Mat4 {
 pub fn mm(v: &Vector3<f64>) -> Vec3 {
     vector(&(v / 1000.0))
 }
+
+/// A length or a size, to f32.
+#[must_use]
+pub fn scalar(v: f64) -> f32 {
+    v as f32
+}

@@ -18,6 +18,7 @@ use nalgebra::Vector3;
 use super::inversion::{Inversion, decoupled_rates};
 use super::limits::{accel_limited, position_limit_scale, speed_limit_scale};
 use super::twist_step::{carried, slowed, twist_of_rates, twist_step};
+use crate::cell::damper::{Limit, damped};
 use crate::robot::{ArmModel, Joints};
 
 /// The share of each joint's speed and acceleration limits the reference may use: the rest is
@@ -66,6 +67,8 @@ pub struct CoordinationReport {
     pub limited_by: Option<usize>,
     /// The smallest speed scale applied to respect the joints' speed limits (1: none).
     pub speed_scale: f64,
+    /// The smallest share of the rates' size the work cell's damper left (1: none cut).
+    pub cell_scale: f64,
 }
 
 /// The coordination level's state: the joint reference and its rate.
@@ -89,6 +92,8 @@ pub struct Coordination {
     /// A point of R_A whose speed the joint rates may not take past a cap (the stick modes'
     /// 250 mm/s): (the point in R_A, metres; the cap, m/s).
     point_cap: Option<(Vector3<f64>, f64)>,
+    /// The work cell's limits on the rates (the velocity damper), for the strategy period.
+    limits: Vec<Limit>,
 }
 
 impl Coordination {
@@ -117,6 +122,7 @@ impl Coordination {
             speed: model.speed_limits() * PLANNING_SPEED_FRACTION,
             accel: model.servo.accel_rad_s2 * PLANNING_ACCEL_FRACTION,
             point_cap: None,
+            limits: Vec::new(),
         }
     }
 
@@ -125,6 +131,13 @@ impl Coordination {
     /// otherwise than asked, and the point's speed with it. `None`: no cap.
     pub fn set_point_cap(&mut self, cap: Option<(Vector3<f64>, f64)>) {
         self.point_cap = cap;
+    }
+
+    /// The work cell's limits on the joint rates until the next call (the velocity damper,
+    /// [`crate::cell::damper`]); none: the cell is clear.
+    pub fn set_limits(&mut self, limits: &[Limit]) {
+        self.limits.clear();
+        self.limits.extend_from_slice(limits);
     }
 
     /// Puts the reference at `q`, at rest (after a fault, or at start).
@@ -214,7 +227,11 @@ impl Coordination {
     pub fn advance(&mut self, model: &ArmModel, dt_secs: f64) -> CoordinationReport {
         let steps = crate::control::periods::periods_in(dt_secs, self.substep_secs).max(1);
         let h = dt_secs / steps as f64;
-        let mut report = CoordinationReport { speed_scale: 1.0, ..CoordinationReport::default() };
+        let mut report = CoordinationReport {
+            speed_scale: 1.0,
+            cell_scale: 1.0,
+            ..CoordinationReport::default()
+        };
         for _ in 0..steps {
             self.blended_secs += h;
             let step = match self.current() {
@@ -236,6 +253,21 @@ impl Coordination {
             // The stick cap on the active OT point as the joints move it: from the last rate
             // toward this one only as far as the cap allows (within the acceleration too).
             rate = self.toward_under_cap(model, &rate);
+            // The work cell: the approach toward an obstacle cut to what the damper allows.
+            let mut moving = step.moving;
+            if !self.limits.is_empty() {
+                let damped = damped(&rate, &self.limits);
+                if damped != rate {
+                    if rate.norm() > 1e-9 {
+                        report.cell_scale = report.cell_scale.min(damped.norm() / rate.norm());
+                    }
+                    rate = damped;
+                    moving = moving.map(|(_, point)| {
+                        let pose = model.forward(&self.reference);
+                        (twist_of_rates(&pose, &pose.point_in_world(&point), &rate), point)
+                    });
+                }
+            }
             let (limit_scale, joint) = position_limit_scale(
                 &self.reference,
                 &rate,
@@ -247,7 +279,7 @@ impl Coordination {
                 report.limited_by = joint;
             }
             rate *= limit_scale;
-            self.moving = step.moving.map(|(twist, point)| {
+            self.moving = moving.map(|(twist, point)| {
                 let twist = Twist {
                     linear: twist.linear * limit_scale,
                     angular: twist.angular * limit_scale,

@@ -3,6 +3,7 @@
 //! writes the drives. The tick allocates nothing and takes no lock. The latched protective stop,
 //! REPRISE and the checks that no number inside is other than finite live in `latch`.
 
+mod cell_guard;
 mod latch;
 
 use nalgebra::Point3;
@@ -51,6 +52,8 @@ pub struct Controller<H: JointHardware> {
     sticks: Sticks,
     snapshot: Snapshot,
     previous_tool: Point3<f64>,
+    /// The work cell kept out of, once one is set.
+    cell: Option<cell_guard::CellGuard>,
 }
 
 impl<H: JointHardware> Controller<H> {
@@ -94,6 +97,7 @@ impl<H: JointHardware> Controller<H> {
             sticks: Sticks::default(),
             snapshot,
             previous_tool: tool,
+            cell: None,
         })
     }
 
@@ -278,6 +282,9 @@ impl<H: JointHardware> Controller<H> {
         let present = self.coordination.reference();
         let report = self.coordination.advance(&self.model, dt);
         self.period_report.damped |= report.damped;
+        if let Some(guard) = self.cell.as_mut() {
+            guard.scale = guard.scale.min(report.cell_scale);
+        }
         if report.limited_by.is_some() {
             self.period_report.limited_by = report.limited_by;
         }
@@ -319,6 +326,7 @@ impl<H: JointHardware> Controller<H> {
         let limited_by = s.limited_by;
         self.previous_tool = tool;
         self.period_report = CoordinationReport::default();
+        self.guard_cell();
 
         let Some(mut active) = self.active else {
             return;

@@ -7,6 +7,7 @@ use nalgebra::{Point3, UnitQuaternion, Vector3};
 use thiserror::Error;
 
 use super::TimingStats;
+use crate::cell::Proximity;
 use crate::control::execution::HardwareError;
 pub use crate::control::strategy::Motion;
 use crate::robot::{IkError, Joints, Singularity, SingularityReport};
@@ -206,6 +207,8 @@ pub enum Event {
     Resumed,
     /// REPRISE could not clear the fault: its cause is still there.
     ResumeRefused(Fault),
+    /// The work cell took a protective stop: this pair came within the stop distance.
+    CellStop(Proximity),
 }
 
 /// The controller's state, as published after every execution tick.
@@ -253,6 +256,13 @@ pub struct Snapshot {
     pub stop_time_secs: f64,
     /// Loop timing.
     pub timing: TimingStats,
+    /// The nearest pair of the work cell within the influence distance (at the reference).
+    pub nearest: Option<Proximity>,
+    /// The pair whose distance took the protective stop in force, if the cell took it.
+    pub cell_stop: Option<Proximity>,
+    /// The share of the asked joint speed the velocity damper left, this strategy period (1:
+    /// none cut).
+    pub cell_scale: f64,
 }
 
 impl Snapshot {
@@ -287,6 +297,9 @@ impl Snapshot {
             stop_seq: 0,
             stop_time_secs: 0.0,
             timing: TimingStats::new(period_secs),
+            nearest: None,
+            cell_stop: None,
+            cell_scale: 1.0,
         }
     }
 }

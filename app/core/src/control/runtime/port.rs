@@ -8,10 +8,14 @@
 //!   overwrites the slot, it neither delays nor displaces a request;
 //! - [`ControllerPort::send`] queues the other requests in order; each motion is answered by an
 //!   event that names it.
+//!
+//! The work cell ([`ControllerPort::set_cell`]) goes through a latest-value slot of its own: it
+//! is rare and large, and the newest description is the only one that matters.
 
 use thiserror::Error;
 
 use super::{Event, Request, Snapshot};
+use crate::cell::CellModel;
 use crate::control::sticks::{STICKS, StickSample};
 
 /// Why something could not be delivered.
@@ -56,6 +60,14 @@ pub trait ControllerPort {
 
     /// The next event, if any; never blocks.
     fn poll_event(&mut self) -> Option<Event>;
+
+    /// The work cell to keep the arm out of: the newest replaces the last, whole.
+    ///
+    /// # Errors
+    /// [`PortError::Invalid`] for a cell with a number that is not finite or margins that do not
+    /// make sense (the cell in force stays); [`PortError::Disconnected`] when the controller is
+    /// gone.
+    fn set_cell(&mut self, cell: CellModel) -> Result<(), PortError>;
 }
 
 /// Checks a stick sample at the port's boundary.
@@ -119,6 +131,10 @@ impl ControllerPort for Box<dyn ControllerPort> {
 
     fn poll_event(&mut self) -> Option<Event> {
         (**self).poll_event()
+    }
+
+    fn set_cell(&mut self, cell: CellModel) -> Result<(), PortError> {
+        (**self).set_cell(cell)
     }
 }
 

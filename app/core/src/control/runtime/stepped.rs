@@ -6,6 +6,7 @@ use std::collections::VecDeque;
 
 use super::port::check_stick;
 use super::{Controller, ControllerPort, Event, PortError, Request, Snapshot, TraceSample};
+use crate::cell::CellModel;
 use crate::control::execution::JointHardware;
 use crate::control::periods::periods_in;
 use crate::control::sticks::StickSample;
@@ -102,5 +103,9 @@ impl<H: JointHardware> ControllerPort for SteppedController<H> {
 
     fn poll_event(&mut self) -> Option<Event> {
         self.events.pop_front()
+    }
+
+    fn set_cell(&mut self, cell: CellModel) -> Result<(), PortError> {
+        if self.controller.set_cell(cell) { Ok(()) } else { Err(PortError::Invalid) }
     }
 }

@@ -6,9 +6,10 @@
 //! natively.
 
 use super::{Event, Request, Snapshot, StickSlots};
+use crate::cell::CellModel;
 
 /// A message from the page to the worker.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 // Made, serialised and dropped at once.
 #[allow(clippy::large_enum_variant)]
 pub enum ToWorker {
@@ -21,6 +22,8 @@ pub enum ToWorker {
     Sticks(StickSlots),
     /// A request, in order.
     Request(Request),
+    /// The work cell (the newest replaces the last).
+    Cell(CellModel),
 }
 
 /// Why a message was refused.
@@ -77,6 +80,11 @@ pub fn decode_request(text: &str) -> Result<ToWorker, MessageError> {
     let message: ToWorker = serde_json::from_str(text)?;
     if let ToWorker::Sticks(slots) = &message
         && !slots.samples.iter().flat_map(|s| s.axes).all(f64::is_finite)
+    {
+        return Err(MessageError::NotFinite);
+    }
+    if let ToWorker::Cell(cell) = &message
+        && !cell.is_valid()
     {
         return Err(MessageError::NotFinite);
     }

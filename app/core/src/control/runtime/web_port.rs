@@ -16,6 +16,7 @@ use wasm_bindgen::closure::Closure;
 
 use super::web_messages::{self, FromWorker, ToWorker};
 use super::{ControllerPort, Event, Fault, PortError, Request, Snapshot, StickSlots, check_stick};
+use crate::cell::CellModel;
 use crate::control::sticks::StickSample;
 
 /// What the worker told the page.
@@ -206,6 +207,22 @@ impl WorkerPort {
 }
 
 impl ControllerPort for WorkerPort {
+    fn set_cell(&mut self, cell: CellModel) -> Result<(), PortError> {
+        if !cell.is_valid() {
+            return Err(PortError::Invalid);
+        }
+        if self.dead() {
+            return Err(PortError::Disconnected);
+        }
+        let text = web_messages::encode_request(&ToWorker::Cell(cell));
+        if !self.heard_hello() {
+            self.waiting.push(text);
+            return Ok(());
+        }
+        self.flush()?;
+        self.post(&text)
+    }
+
     fn stop(&mut self) -> Result<u64, PortError> {
         if self.dead() {
             return Err(PortError::Disconnected);

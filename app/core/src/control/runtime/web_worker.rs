@@ -72,6 +72,9 @@ pub fn run() -> Result<(), JsValue> {
                     s.sticks_seen = seen;
                 }
                 Ok(ToWorker::Request(request)) => s.controller.handle(&request),
+                Ok(ToWorker::Cell(cell)) => {
+                    s.controller.set_cell(cell);
+                }
                 Err(err) => {
                     web_sys::console::error_1(&format!("teleassist worker: refused: {err}").into());
                 }

@@ -9,11 +9,11 @@
 //! the controller stops the drives and is published as a fault; the thread then only answers.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc::{
     Receiver, RecvTimeoutError, SyncSender, TryRecvError, TrySendError, sync_channel,
 };
+use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
@@ -22,6 +22,7 @@ use super::{
     Controller, ControllerPort, Event, Fault, PortError, Request, Snapshot, TimingStats,
     TraceSample,
 };
+use crate::cell::CellModel;
 use crate::control::execution::JointHardware;
 use crate::control::periods::periods_in;
 use crate::control::sticks::{STICKS, StickSample};
@@ -43,6 +44,7 @@ const EVENT_CAPACITY: usize = 1024;
 /// The handle to a controller running in its own thread.
 pub struct ControllerThread {
     stops: Arc<AtomicU64>,
+    cell: Arc<Mutex<Option<CellModel>>>,
     sticks: triple_buffer::Input<StickSlots>,
     stick_slots: StickSlots,
     requests: SyncSender<Request>,
@@ -69,10 +71,12 @@ impl ControllerThread {
         let (input, snapshots) = triple_buffer::triple_buffer(&controller.snapshot());
         let (sticks, stick_rx) = triple_buffer::triple_buffer(&StickSlots::default());
         let stops = Arc::new(AtomicU64::new(controller.snapshot().stop_seq));
+        let cell = Arc::new(Mutex::new(None));
         let worker = Worker {
             controller,
             input,
             stops: Arc::clone(&stops),
+            cell: Arc::clone(&cell),
             sticks: stick_rx,
             sticks_seen: [0; STICKS],
             requests: request_rx,
@@ -84,6 +88,7 @@ impl ControllerThread {
             .spawn(move || worker.run(clock))?;
         Ok(Self {
             stops,
+            cell,
             sticks,
             stick_slots: StickSlots::default(),
             requests,
@@ -159,12 +164,25 @@ impl ControllerPort for ControllerThread {
     fn poll_event(&mut self) -> Option<Event> {
         self.events.try_recv().ok()
     }
+
+    fn set_cell(&mut self, cell: CellModel) -> Result<(), PortError> {
+        if !cell.is_valid() {
+            return Err(PortError::Invalid);
+        }
+        if !self.alive() {
+            return Err(PortError::Disconnected);
+        }
+        // The worker only ever holds the lock to take what is there.
+        *self.cell.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some(cell);
+        Ok(())
+    }
 }
 
 struct Worker<H: JointHardware> {
     controller: Controller<H>,
     input: triple_buffer::Input<Snapshot>,
     stops: Arc<AtomicU64>,
+    cell: Arc<Mutex<Option<CellModel>>>,
     sticks: triple_buffer::Output<StickSlots>,
     sticks_seen: [u64; STICKS],
     requests: Receiver<Request>,
@@ -253,6 +271,11 @@ impl<H: JointHardware> Worker<H> {
         let seq = self.stops.load(Ordering::SeqCst);
         if seq > self.controller.snapshot().stop_seq {
             self.guarded(|c| c.protective_stop(seq))?;
+        }
+        // Never waits: a console writing the slot now is read at the next tick.
+        let new_cell = self.cell.try_lock().ok().and_then(|mut slot| slot.take());
+        if let Some(cell) = new_cell {
+            self.guarded(|c| c.set_cell(cell))?;
         }
         if self.sticks.update() {
             let slots = *self.sticks.output_buffer();

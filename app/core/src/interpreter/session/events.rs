@@ -219,6 +219,14 @@ impl<P: ControllerPort> Session<P> {
                 "REPRISE: the protective stop is cleared; the arm stays put until a command moves it"
                     .to_owned(),
             ),
+            Event::CellStop(p) => {
+                self.end_coordinations();
+                let words = super::report::proximity_words(&p, Self::obstacle_label);
+                Notice::Warn(format!(
+                    "STOP: stopped {words}; the arm is held by a protective stop (REPRISE, then \
+                     move away: a motion that opens the distance is allowed)"
+                ))
+            }
             Event::ResumeRefused(fault) => {
                 Notice::Warn(format!("REPRISE: the fault is still there: {fault}"))
             }

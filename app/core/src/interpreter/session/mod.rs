@@ -240,6 +240,11 @@ impl<P: ControllerPort> Session<P> {
         let _ = self.port.send(Request::SetTool { point_in_ra });
     }
 
+    /// Obstacle `number` as the operator reads it: "TABLE (OB01)".
+    pub(super) fn obstacle_label(number: usize) -> String {
+        format!("OB{number:02}")
+    }
+
     fn new_id(&mut self) -> u64 {
         let id = self.next_id;
         self.next_id += 1;

@@ -83,3 +83,24 @@ pub fn motion_words(s: &crate::control::runtime::Snapshot) -> String {
         _ => "holding".to_owned(),
     }
 }
+
+/// A body of the arm in words: "the base", "link 5", "the held part".
+#[must_use]
+pub fn body_words(body: usize) -> String {
+    match body {
+        0 => "the base".to_owned(),
+        crate::cell::HELD => "the held part".to_owned(),
+        k => format!("link {k}"),
+    }
+}
+
+/// A pair of the cell in words, `obstacle` naming an obstacle by its number:
+/// "19.6 mm from TABLE (OB01) by link 5".
+#[must_use]
+pub fn proximity_words(p: &crate::cell::Proximity, obstacle: impl Fn(usize) -> String) -> String {
+    let other = match p.other {
+        crate::cell::Other::Obstacle(n) => obstacle(n),
+        crate::cell::Other::Body(b) => body_words(b),
+    };
+    format!("{} mm from {other} by {}", fixed(p.distance * 1e3, 1), body_words(p.body))
+}

@@ -64,6 +64,7 @@ impl<H: JointHardware> Controller<H> {
             return self.push(Event::ResumeRefused(refused));
         }
         self.snapshot.stopped = false;
+        self.snapshot.cell_stop = None;
         self.sticks.release_all();
         self.ramp.reset();
         self.push(Event::Resumed);

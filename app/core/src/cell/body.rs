@@ -1,0 +1,143 @@
+//! The arm's body: simple, recognisable pieces (pedestal, turret, shoulder, upper arm, forearm,
+//! wrist, flange, gripper and its fingers) laid out from the arm's own geometry at q = 0, each
+//! piece spanning the joints it joins, for any arm of the class. The same pieces are what the 3D
+//! view draws (crate `teleassist-view` makes its meshes from them) and what the controller keeps
+//! away from the obstacles and from each other: what the operator sees is what is checked.
+
+use nalgebra::{Point3, Vector3};
+
+use crate::robot::{ArmModel, Joints};
+
+/// One convex piece of a link, in the world at q = 0 or in its link's frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Piece {
+    /// A cylinder of `radius` from `a` to `b`, metres.
+    Rod {
+        /// One end.
+        a: Point3<f64>,
+        /// The other.
+        b: Point3<f64>,
+        /// Radius.
+        radius: f64,
+    },
+    /// A box of half-sizes `half` centred at `centre`, turned so that its Z follows `z` and its X
+    /// lies as near `x` as it can.
+    Block {
+        /// Centre.
+        centre: Point3<f64>,
+        /// Half-sizes along its X, Y, Z.
+        half: Vector3<f64>,
+        /// The direction of its Z.
+        z: Vector3<f64>,
+        /// The direction its X is nearest.
+        x: Vector3<f64>,
+    },
+}
+
+/// How many bodies: the base (0) and links 1 to 6.
+pub const BODIES: usize = 7;
+
+/// A joint housing: a short, fat cylinder along `axis` centred at `at`.
+fn housing(at: Point3<f64>, axis: Vector3<f64>, radius: f64, width: f64) -> Piece {
+    Piece::Rod { a: at - axis * (width / 2.0), b: at + axis * (width / 2.0), radius }
+}
+
+fn rod(a: Point3<f64>, b: Point3<f64>, radius: f64) -> Piece {
+    Piece::Rod { a, b, radius }
+}
+
+/// The pieces of each body (base, links 1–6) in the world, the arm at q = 0.
+#[must_use]
+pub fn pieces_at_zero(model: &ArmModel) -> [Vec<Piece>; BODIES] {
+    let pose = model.forward(&Joints::zeros());
+    let o: Vec<Point3<f64>> = (0..6).map(|i| pose.joint_origin(i)).collect();
+    let e: Vec<Vector3<f64>> =
+        (0..6).map(|i| pose.joint_axis(i).try_normalize(0.0).unwrap_or_default()).collect();
+    let p = pose.wrist();
+    let tool_z = (pose.rotation() * Vector3::z()).try_normalize(0.0).unwrap_or_default();
+    let flange = Point3::from(pose.world_from_flange.translation.vector);
+    let centre = pose.point_in_world(&model.gripper_centre_in_ra);
+    let mut world: [Vec<Piece>; BODIES] = Default::default();
+    // Base: a pedestal up to just under the turret.
+    let turret_foot = o[0] + e[0] * ((o[1] - o[0]).dot(&e[0]) * 0.55);
+    world[0].push(rod(o[0], turret_foot - e[0] * 0.02, 0.34));
+    world[0].push(rod(o[0], o[0] + e[0] * 0.05, 0.45));
+    // Link 1: the turret, and the shoulder housing offset on it.
+    let shoulder_height = o[0] + e[0] * (o[1] - o[0]).dot(&e[0]);
+    world[1].push(rod(turret_foot, shoulder_height, 0.29));
+    world[1].push(Piece::Block {
+        centre: shoulder_height + (o[1] - shoulder_height) / 2.0,
+        half: Vector3::new(((o[1] - shoulder_height).norm() / 2.0).max(0.12), 0.2, 0.18),
+        z: e[0],
+        x: o[1] - shoulder_height,
+    });
+    world[1].push(housing(o[1] - e[1] * 0.18, e[1], 0.2, 0.12));
+    // Link 2: the upper arm, shoulder to elbow.
+    world[2].push(housing(o[1], e[1], 0.17, 0.26));
+    world[2].push(rod(o[1], o[2], 0.12));
+    world[2].push(housing(o[2], e[2], 0.15, 0.26));
+    // Link 3: the forearm: the elbow block out to where axis 4 passes nearest the elbow, then a
+    // tube toward the wrist.
+    let foot = p + e[3] * (o[2] - p).dot(&e[3]);
+    let split = foot + (p - foot) * 0.55;
+    let offset = foot - o[2];
+    let (z, half_len) =
+        if offset.norm() > 1e-3 { (offset, offset.norm() / 2.0 + 0.1) } else { (e[3], 0.12) };
+    world[3].push(Piece::Block {
+        centre: o[2] + (foot - o[2]) / 2.0,
+        half: Vector3::new(0.13, 0.13, half_len),
+        z,
+        x: e[2],
+    });
+    world[3].push(rod(foot, split, 0.11));
+    // Link 4: the wrist roll body up to the wrist.
+    world[4].push(rod(split, p - e[3] * 0.06, 0.09));
+    // Link 5: the wrist pitch housing at P.
+    world[5].push(housing(p, e[4], 0.085, 0.17));
+    world[5].push(rod(p, p + tool_z * 0.09, 0.065));
+    // Link 6: the flange, the gripper body and two fingers reaching the gripper centre.
+    world[6].push(rod(p + tool_z * 0.09, flange, 0.055));
+    world[6].push(rod(flange, flange + tool_z * 0.03, 0.09));
+    let side = e[4];
+    world[6].push(Piece::Block {
+        centre: flange + tool_z * 0.06,
+        half: Vector3::new(0.11, 0.035, 0.03),
+        z: tool_z,
+        x: side,
+    });
+    for s in [-1.0, 1.0] {
+        let base = flange + tool_z * 0.09 + side * (0.07 * s);
+        let tip = centre + side * (0.05 * s);
+        world[6].push(Piece::Block {
+            centre: base + (tip - base) / 2.0,
+            half: Vector3::new(0.012, 0.03, ((centre - base).dot(&tool_z) / 2.0).max(0.01)),
+            z: tool_z,
+            x: side,
+        });
+    }
+    world
+}
+
+/// The pieces of each body in its own frame (the base's is R0): they move with it.
+#[must_use]
+pub fn pieces(model: &ArmModel) -> [Vec<Piece>; BODIES] {
+    let pose = model.forward(&Joints::zeros());
+    let mut world = pieces_at_zero(model);
+    for (k, body) in world.iter_mut().enumerate().skip(1) {
+        let link_from_world = pose.world_from_link[k - 1].inverse();
+        for piece in body.iter_mut() {
+            *piece = match *piece {
+                Piece::Rod { a, b, radius } => {
+                    Piece::Rod { a: link_from_world * a, b: link_from_world * b, radius }
+                }
+                Piece::Block { centre, half, z, x } => Piece::Block {
+                    centre: link_from_world * centre,
+                    half,
+                    z: link_from_world * z,
+                    x: link_from_world * x,
+                },
+            };
+        }
+    }
+    world
+}

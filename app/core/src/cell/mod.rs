@@ -1,0 +1,11 @@
+//! The work cell as the controller sees it (SPEC §7): the arm's body as convex pieces
+//! ([`body`]), the obstacles of the memory's OB table, the distances between them every strategy
+//! tick, and the velocity damper that slows the approach and stops the arm short of contact.
+
+pub mod body;
+pub mod damper;
+pub mod model;
+pub mod proximity;
+
+pub use model::{CellModel, CellObstacle};
+pub use proximity::{HELD, Monitor, Other, Proximity};

@@ -1,0 +1,57 @@
+//! The work cell as it crosses the controller's port: the obstacles of the OB table (metres, with
+//! the one the gripper holds marked) and the margins. It is rebuilt from the memory whenever the
+//! table, the held part or the margins change, and travels as a whole: the newest cell wins.
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+use crate::memory::{Margins, ObstacleShape};
+
+/// One obstacle as the controller gets it.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CellObstacle {
+    /// Its number in OB.
+    pub number: usize,
+    /// Its name.
+    pub name: String,
+    /// Its shape, mm.
+    pub shape: ObstacleShape,
+    /// Its centre, metres: in R0, or in R_A when held.
+    pub centre: Vector3<f64>,
+    /// Its attitude: of R0, or of R_A when held.
+    pub rotation: UnitQuaternion<f64>,
+    /// Held by the gripper: it moves with R_A.
+    pub held: bool,
+}
+
+/// The work cell: the obstacles and the margins.
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct CellModel {
+    /// The obstacles, the floor among them.
+    pub obstacles: Vec<CellObstacle>,
+    /// The distances kept from them.
+    pub margins: Margins,
+}
+
+impl CellModel {
+    /// Whether every number is finite and every size and margin valid: a cell that is not is
+    /// refused at the port.
+    #[must_use]
+    pub fn is_valid(&self) -> bool {
+        self.margins.is_valid()
+            && self.obstacles.iter().all(|o| {
+                o.shape.is_valid()
+                    && o.centre.iter().all(|v| v.is_finite())
+                    && o.rotation.coords.iter().all(|v| v.is_finite())
+            })
+    }
+
+    /// The name of obstacle `number` as the operator reads it: "TABLE (OB01)".
+    #[must_use]
+    pub fn label(&self, number: usize) -> String {
+        let name = self.obstacles.iter().find(|o| o.number == number).map(|o| o.name.as_str());
+        match name {
+            Some(name) => format!("{name} (OB{number:02})"),
+            None => format!("OB{number:02}"),
+        }
+    }
+}

@@ -1,0 +1,312 @@
+//! The distances of the cell, every strategy tick: for each body of the arm (the base, links 1–6,
+//! the part it holds) the nearest point of each obstacle and of each other body in range, with
+//! both points and the normal along which the distance grows. Computed with parry3d between the
+//! body's convex pieces and the obstacles' shapes; the arm's shapes are padded by subtracting the
+//! padding from the distances. Pairs that cannot be apart are skipped, as MoveIt's setup does:
+//! neighbours in the chain, pairs already within the stop distance at the arm's home pose, the
+//! base and the turret against the floor they stand on, and the held part against the gripper.
+
+// parry3d computes in f32: at the cell's scale (metres) that keeps a fraction of a micrometre.
+#![allow(clippy::cast_possible_truncation)]
+
+use nalgebra::{Isometry3, Point3, Vector3};
+use parry3d::math::{Pose, Rotation, Vector};
+use parry3d::query;
+use parry3d::shape::SharedShape;
+
+use super::body::{self, BODIES, Piece};
+use super::model::{CellModel, CellObstacle};
+use crate::memory::ObstacleShape;
+use crate::robot::{ArmModel, ArmPose, Joints};
+
+/// The body index of the part the gripper holds (it moves with link 6).
+pub const HELD: usize = BODIES;
+
+/// What a body is near.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Other {
+    /// Obstacle number (in OB).
+    Obstacle(usize),
+    /// Another body of the arm (0 the base, 1–6 the links).
+    Body(usize),
+}
+
+/// The nearest pair between a body and something else, in R0, metres.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Proximity {
+    /// The body (0 the base, 1–6 the links, [`HELD`] the held part).
+    pub body: usize,
+    /// What it is near.
+    pub other: Other,
+    /// The distance between them, the arm's padding taken off (negative: inside the padding).
+    pub distance: f64,
+    /// The nearest point of the body.
+    pub point: Point3<f64>,
+    /// The nearest point of the other.
+    pub other_point: Point3<f64>,
+    /// The unit direction, from the other toward the body, along which the distance grows.
+    pub normal: Vector3<f64>,
+}
+
+/// A nearest pair between two shapes, raw (unpadded): the distance, the point of the first, the
+/// point of the second, and the normal from the second toward the first.
+type Near = (f64, Point3<f64>, Point3<f64>, Vector3<f64>);
+
+/// Shapes placed in R0.
+type Placed = Vec<(SharedShape, Pose)>;
+
+/// The shapes of the arm and of the cell, ready for the distance queries.
+pub struct Monitor {
+    /// Each body's pieces, in its link's frame (the base's in R0).
+    bodies: Vec<Vec<(SharedShape, Isometry3<f64>)>>,
+    /// The obstacles: number, shape, pose (in R0, or in R_A when held), held.
+    obstacles: Vec<(usize, SharedShape, Isometry3<f64>, bool)>,
+    /// The pairs of bodies checked against each other.
+    self_pairs: Vec<(usize, usize)>,
+    /// The padding, the influence and the stop distances, metres.
+    padding: f64,
+    influence: f64,
+    stop: f64,
+}
+
+fn pose(iso: &Isometry3<f64>) -> Pose {
+    let t = iso.translation.vector;
+    let q = iso.rotation.quaternion();
+    Pose::from_parts(
+        Vector::new(t.x as f32, t.y as f32, t.z as f32),
+        Rotation::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32).normalize(),
+    )
+}
+
+fn vector(v: Vector) -> Vector3<f64> {
+    Vector3::new(f64::from(v.x), f64::from(v.y), f64::from(v.z))
+}
+
+/// The rotation that takes Y (parry's cylinder axis) or Z (a box's) to `to`.
+fn arc(from: &Vector3<f64>, to: &Vector3<f64>) -> nalgebra::UnitQuaternion<f64> {
+    nalgebra::UnitQuaternion::rotation_between(from, to).unwrap_or_else(|| {
+        // Opposite: half a turn about any perpendicular.
+        let axis = nalgebra::Unit::new_normalize(
+            from.cross(&Vector3::x()).try_normalize(1e-9).unwrap_or_else(Vector3::z),
+        );
+        nalgebra::UnitQuaternion::from_axis_angle(&axis, std::f64::consts::PI)
+    })
+}
+
+/// A piece as a parry shape and its pose in its body's frame.
+fn piece_shape(piece: &Piece) -> Option<(SharedShape, Isometry3<f64>)> {
+    match *piece {
+        Piece::Rod { a, b, radius } => {
+            let d = b - a;
+            (d.norm() > 1e-6).then(|| {
+                let rotation = arc(&Vector3::y(), &d);
+                let centre = a + d / 2.0;
+                let shape = SharedShape::cylinder((d.norm() / 2.0) as f32, radius as f32);
+                (shape, Isometry3::from_parts(centre.coords.into(), rotation))
+            })
+        }
+        Piece::Block { centre, half, z, x } => {
+            let z = z.try_normalize(1e-12)?;
+            let y = z.cross(&x).try_normalize(1e-12).unwrap_or_else(|| {
+                z.cross(&Vector3::x()).try_normalize(1e-12).unwrap_or_else(Vector3::y)
+            });
+            let x = y.cross(&z);
+            let m = nalgebra::Matrix3::from_columns(&[x, y, z]);
+            let rotation = nalgebra::UnitQuaternion::from_rotation_matrix(
+                &nalgebra::Rotation3::from_matrix_unchecked(m),
+            );
+            let shape = SharedShape::cuboid(half.x as f32, half.y as f32, half.z as f32);
+            Some((shape, Isometry3::from_parts(centre.coords.into(), rotation)))
+        }
+    }
+}
+
+/// An obstacle as a parry shape and its pose (metres).
+fn obstacle_shape(o: &CellObstacle) -> (SharedShape, Isometry3<f64>) {
+    let at = Isometry3::from_parts(o.centre.into(), o.rotation);
+    match &o.shape {
+        ObstacleShape::Floor => (SharedShape::halfspace(Vector::Z), at),
+        ObstacleShape::Box { size } => {
+            let h = size / 2000.0;
+            (SharedShape::cuboid(h.x as f32, h.y as f32, h.z as f32), at)
+        }
+        ObstacleShape::Cylinder { radius, height } => {
+            let shape = SharedShape::cylinder((height / 2000.0) as f32, (radius / 1000.0) as f32);
+            (shape, at * arc(&Vector3::y(), &Vector3::z()))
+        }
+        ObstacleShape::Sphere { radius } => (SharedShape::ball((radius / 1000.0) as f32), at),
+    }
+}
+
+/// The nearest pair between a convex shape and a half-space (parry's general contact query
+/// mixes their frames up when the half-space comes second): the shape's point furthest along
+/// the inward normal, and its foot on the plane.
+fn below_plane(
+    shape: &SharedShape,
+    at: &Pose,
+    local_normal: Vector,
+    plane_at: &Pose,
+) -> Option<Near> {
+    let support = shape.as_support_map()?;
+    let n = plane_at.rotation * local_normal;
+    let p = support.support_point(at, -n);
+    let d = (p - plane_at.translation).dot(n);
+    let foot = p - n * d;
+    Some((f64::from(d), vector(p).into(), vector(foot).into(), vector(n)))
+}
+
+impl Monitor {
+    /// The monitor of `cell` for the arm `model`.
+    #[must_use]
+    pub fn new(model: &ArmModel, cell: &CellModel) -> Self {
+        let bodies: Vec<Vec<_>> = body::pieces(model)
+            .iter()
+            .map(|pieces| pieces.iter().filter_map(piece_shape).collect())
+            .collect();
+        let obstacles = cell
+            .obstacles
+            .iter()
+            .map(|o| {
+                let (shape, at) = obstacle_shape(o);
+                (o.number, shape, at, o.held)
+            })
+            .collect();
+        let m = cell.margins;
+        let mut monitor = Self {
+            bodies,
+            obstacles,
+            self_pairs: Vec::new(),
+            padding: m.padding_mm / 1e3,
+            influence: m.influence_mm / 1e3,
+            stop: m.stop_mm / 1e3,
+        };
+        let home = model.forward(&model.home);
+        let placed = monitor.placed(&home);
+        for i in 0..BODIES {
+            for j in i + 2..BODIES {
+                let near = Self::nearest(&placed[i], &placed[j], 2.0 * monitor.padding);
+                if near.is_none_or(|(d, ..)| d - 2.0 * monitor.padding > monitor.stop) {
+                    monitor.self_pairs.push((i, j));
+                }
+            }
+        }
+        monitor
+    }
+
+    /// The stop distance, metres.
+    #[must_use]
+    pub fn stop_distance(&self) -> f64 {
+        self.stop
+    }
+
+    /// The influence distance, metres.
+    #[must_use]
+    pub fn influence_distance(&self) -> f64 {
+        self.influence
+    }
+
+    /// Each body's pieces placed in R0 for `pose`.
+    fn placed(&self, pose: &ArmPose) -> Vec<Placed> {
+        self.bodies
+            .iter()
+            .enumerate()
+            .map(|(k, pieces)| {
+                let frame =
+                    if k == 0 { Isometry3::identity() } else { pose.world_from_link[k - 1] };
+                pieces.iter().map(|(s, at)| (s.clone(), self::pose(&(frame * at)))).collect()
+            })
+            .collect()
+    }
+
+    /// The nearest pair between two sets of placed shapes within `range` (raw, unpadded):
+    /// (distance, point of the first, point of the second, normal from the second to the first).
+    fn nearest(a: &[(SharedShape, Pose)], b: &[(SharedShape, Pose)], range: f64) -> Option<Near> {
+        let mut best: Option<Near> = None;
+        for (sa, pa) in a {
+            let ba = sa.compute_bounding_sphere(pa);
+            for (sb, pb) in b {
+                if let Some(plane) = sb.as_halfspace() {
+                    let near = below_plane(sa, pa, plane.normal, pb);
+                    if near.is_some_and(|(d, ..)| best.is_none_or(|(bd, ..)| d < bd)) {
+                        best = near;
+                    }
+                    continue;
+                }
+                let bb = sb.compute_bounding_sphere(pb);
+                let gap = f64::from((ba.center - bb.center).length() - ba.radius - bb.radius);
+                if gap > range || best.is_some_and(|(d, ..)| gap > d) {
+                    continue;
+                }
+                let Ok(Some(c)) = query::contact(pa, sa.as_ref(), pb, sb.as_ref(), range as f32)
+                else {
+                    continue;
+                };
+                let d = f64::from(c.dist);
+                if best.is_none_or(|(bd, ..)| d < bd) {
+                    let (p1, p2) = (vector(c.point1), vector(c.point2));
+                    best = Some((d, p1.into(), p2.into(), -vector(c.normal1)));
+                }
+            }
+        }
+        best
+    }
+
+    /// Every pair within the influence distance at joints `q`, nearest first.
+    #[must_use]
+    pub fn proximities(&self, model: &ArmModel, q: &Joints) -> Vec<Proximity> {
+        let pose = model.forward(q);
+        let mut placed = self.placed(&pose);
+        let world_from_ra = model.world_from_ra(q);
+        let mut fixed = Vec::new();
+        for (number, shape, at, held) in &self.obstacles {
+            if *held {
+                while placed.len() <= HELD {
+                    placed.push(Vec::new());
+                }
+                placed[HELD].push((shape.clone(), self::pose(&(world_from_ra * at))));
+            } else {
+                fixed.push((*number, vec![(shape.clone(), self::pose(at))]));
+            }
+        }
+        let range = self.influence + self.padding;
+        let mut out = Vec::new();
+        let mut push = |body: usize, other: Other, near: Option<Near>, pads: f64| {
+            if let Some((d, point, other_point, normal)) = near {
+                let distance = d - pads;
+                if distance <= self.influence {
+                    out.push(Proximity { body, other, distance, point, other_point, normal });
+                }
+            }
+        };
+        for (body, shapes) in placed.iter().enumerate() {
+            for (number, obstacle) in &fixed {
+                // The base stands on the floor and the turret turns above it.
+                let on_floor = *number == 0 && body <= 1;
+                if on_floor || body == 0 {
+                    continue;
+                }
+                push(
+                    body,
+                    Other::Obstacle(*number),
+                    Self::nearest(shapes, obstacle, range),
+                    self.padding,
+                );
+            }
+        }
+        for &(i, j) in &self.self_pairs {
+            let near = Self::nearest(&placed[j], &placed[i], range + self.padding);
+            push(j, Other::Body(i), near, 2.0 * self.padding);
+        }
+        if placed.len() > HELD {
+            for i in 0..5 {
+                let near = Self::nearest(&placed[HELD], &placed[i], range + self.padding);
+                push(HELD, Other::Body(i), near, 2.0 * self.padding);
+            }
+        }
+        out.sort_by(|a, b| a.distance.total_cmp(&b.distance));
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,132 @@
+//! The distances against analytic cases: a rod and a block against a sphere, a box and the floor,
+//! within 0.1 mm; the real arm at home above a sphere; penetration reads negative.
+#![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
+
+use nalgebra::{Point3, UnitQuaternion, Vector3};
+
+use super::*;
+use crate::memory::Margins;
+
+const MM: f64 = 1e-4; // 0.1 mm, in metres
+
+fn obstacle(number: usize, shape: ObstacleShape, centre: [f64; 3]) -> CellObstacle {
+    CellObstacle {
+        number,
+        name: format!("O{number}"),
+        shape,
+        centre: Vector3::from(centre),
+        rotation: UnitQuaternion::identity(),
+        held: false,
+    }
+}
+
+fn placed_piece(piece: &Piece) -> Vec<(SharedShape, Pose)> {
+    let (shape, at) = piece_shape(piece).unwrap();
+    vec![(shape, pose(&at))]
+}
+
+fn placed_obstacle(o: &CellObstacle) -> Vec<(SharedShape, Pose)> {
+    let (shape, at) = obstacle_shape(o);
+    vec![(shape, pose(&at))]
+}
+
+fn distance(piece: &Piece, o: &CellObstacle) -> (f64, Vector3<f64>) {
+    let (d, _, _, n) = Monitor::nearest(&placed_piece(piece), &placed_obstacle(o), 10.0).unwrap();
+    (d, n)
+}
+
+fn rod(a: [f64; 3], b: [f64; 3], radius: f64) -> Piece {
+    Piece::Rod { a: Point3::from(a), b: Point3::from(b), radius }
+}
+
+#[test]
+fn a_rod_and_a_sphere() {
+    let sphere = obstacle(1, ObstacleShape::Sphere { radius: 100.0 }, [0.5, 0.0, 0.5]);
+    let (d, n) = distance(&rod([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 0.05), &sphere);
+    assert!((d - 0.35).abs() < MM, "{d}");
+    assert!((n - Vector3::new(-1.0, 0.0, 0.0)).norm() < 1e-3, "the normal {n} points to the rod");
+}
+
+#[test]
+fn a_block_and_a_box_turned_about_z() {
+    let block = Piece::Block {
+        centre: Point3::origin(),
+        half: Vector3::new(0.1, 0.2, 0.3),
+        z: Vector3::z(),
+        x: Vector3::x(),
+    };
+    let mut cube = obstacle(
+        2,
+        ObstacleShape::Box { size: Vector3::new(200.0, 200.0, 200.0) },
+        [1.0, 0.0, 0.0],
+    );
+    let (d, _) = distance(&block, &cube);
+    assert!((d - 0.8).abs() < MM, "{d}");
+    // Turned 45° about Z, its edge comes nearer by (√2 − 1)·100 mm.
+    cube.rotation =
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_4);
+    let (d, _) = distance(&block, &cube);
+    let expected = 1.0 - 0.1 * std::f64::consts::SQRT_2 - 0.1;
+    assert!((d - expected).abs() < MM, "{d} against {expected}");
+}
+
+#[test]
+fn a_tilted_rod_above_the_floor() {
+    let floor = obstacle(0, ObstacleShape::Floor, [0.0, 0.0, 0.0]);
+    let (d, n) = distance(&rod([0.0, 0.0, 0.3], [0.5, 0.0, 0.8], 0.05), &floor);
+    // The lowest point is on the rim of the lower end: r·sin 45° below its centre.
+    let expected = 0.3 - 0.05 * std::f64::consts::FRAC_1_SQRT_2;
+    assert!((d - expected).abs() < MM, "{d} against {expected}");
+    assert!((n - Vector3::z()).norm() < 1e-3, "{n}");
+}
+
+#[test]
+fn a_cylinder_obstacle_stands_along_z() {
+    // A column of radius 100 mm, 2 m high, centred at 1 m: a rod beside it and one above it.
+    let column =
+        obstacle(3, ObstacleShape::Cylinder { radius: 100.0, height: 2000.0 }, [1.0, 0.0, 1.0]);
+    let (d, _) = distance(&rod([0.5, 0.0, 0.5], [0.5, 0.0, 1.5], 0.05), &column);
+    assert!((d - 0.35).abs() < MM, "beside: {d}");
+    let (d, _) = distance(&rod([1.0, 0.0, 2.5], [1.0, 0.0, 3.0], 0.05), &column);
+    assert!((d - 0.5).abs() < MM, "above: {d}");
+}
+
+#[test]
+fn a_rod_inside_a_box_is_at_a_negative_distance() {
+    let cube = obstacle(
+        4,
+        ObstacleShape::Box { size: Vector3::new(400.0, 400.0, 400.0) },
+        [0.0, 0.0, 0.0],
+    );
+    let (d, _) = distance(&rod([0.0, 0.0, -0.05], [0.0, 0.0, 0.05], 0.02), &cube);
+    assert!(d < -0.1, "{d}");
+}
+
+#[test]
+fn the_arm_at_home_above_a_sphere_is_as_near_as_its_fingers() {
+    // A 50 mm sphere 200 mm under the gripper centre (1080, 0, 1460) mm: the fingers' inner
+    // faces end 48 mm off the axis at the centre's height.
+    let model = ArmModel::rv80().unwrap();
+    let sphere = obstacle(1, ObstacleShape::Sphere { radius: 50.0 }, [1.08, 0.0, 1.26]);
+    let cell = CellModel { obstacles: vec![sphere], margins: Margins::default() };
+    let near = Monitor::new(&model, &cell).proximities(&model, &model.home);
+    let first = near
+        .iter()
+        .find(|p| p.other == Other::Obstacle(1))
+        .expect("the sphere is within the influence distance");
+    assert_eq!(first.body, 6, "the gripper is nearest: {first:?}");
+    let expected = (0.048f64.powi(2) + 0.2f64.powi(2)).sqrt() - 0.05 - 0.01;
+    assert!((first.distance - expected).abs() < MM, "{} against {expected}", first.distance);
+    assert!(first.normal.z > 0.9, "the normal points up, to the fingers: {}", first.normal);
+}
+
+#[test]
+fn the_arm_at_home_is_clear_of_itself_and_of_the_floor() {
+    let model = ArmModel::rv80().unwrap();
+    let floor = obstacle(0, ObstacleShape::Floor, [0.0, 0.0, 0.0]);
+    let cell = CellModel { obstacles: vec![floor], margins: Margins::default() };
+    let m = Monitor::new(&model, &cell);
+    assert!(m.self_pairs.len() >= 10, "only {:?} are checked", m.self_pairs);
+    let near = m.proximities(&model, &model.home);
+    assert!(near.iter().all(|p| p.distance > m.stop_distance()), "{near:?}");
+}

@@ -1,0 +1,140 @@
+//! The work cell on the simulated arm, judged from the trace of every strategy tick (the encoder
+//! joints): the distances are measured again from each sample's joints. A stick driving the
+//! gripper down onto a table or toward the floor is slowed and held short of the stop distance,
+//! never closer; sliding along the table top is not slowed; an obstacle brought onto the arm
+//! takes a protective stop that names the pair, after which backing away works and closing in
+//! does not.
+#![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
+
+use nalgebra::{UnitQuaternion, Vector3};
+use teleassist::cell::{CellModel, CellObstacle, Monitor, Other};
+use teleassist::control::runtime::{ControllerPort, TraceSample};
+use teleassist::memory::{Margins, ObstacleShape};
+use teleassist_tests::{run_lines, rv80, script_session};
+
+const STOP_M: f64 = 0.020;
+
+fn table(top_z: f64) -> CellObstacle {
+    // 800 × 800 mm, 200 mm thick, under the gripper at home (1080, 0, 1460) mm.
+    CellObstacle {
+        number: 1,
+        name: "TABLE".into(),
+        shape: ObstacleShape::Box { size: Vector3::new(800.0, 800.0, 200.0) },
+        centre: Vector3::new(1.08, 0.0, top_z - 0.1),
+        rotation: UnitQuaternion::identity(),
+        held: false,
+    }
+}
+
+fn floor() -> CellObstacle {
+    CellObstacle {
+        number: 0,
+        name: "FLOOR".into(),
+        shape: ObstacleShape::Floor,
+        centre: Vector3::zeros(),
+        rotation: UnitQuaternion::identity(),
+        held: false,
+    }
+}
+
+fn cell(obstacles: Vec<CellObstacle>) -> CellModel {
+    CellModel { obstacles, margins: Margins::default() }
+}
+
+/// The smallest distance between the arm and obstacle `number` over the trace, metres.
+fn nearest_over(trace: &[TraceSample], cell: &CellModel, number: usize) -> f64 {
+    let model = rv80();
+    let monitor = Monitor::new(&model, cell);
+    trace
+        .iter()
+        .flat_map(|t| monitor.proximities(&model, &t.joints))
+        .filter(|p| p.other == Other::Obstacle(number))
+        .map(|p| p.distance)
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn a_stick_driving_the_gripper_onto_a_table_is_held_short_of_it() {
+    let mut s = script_session();
+    let c = cell(vec![floor(), table(1.2)]);
+    s.port().set_cell(c.clone()).unwrap();
+    run_lines(&mut s, &["TRADRO Z A 00 V V 100", "MANCHE 1 -1 T 4"]);
+    let trace = s.port().take_trace();
+    let nearest = nearest_over(&trace, &c, 1);
+    assert!(nearest >= STOP_M - 1e-3, "the gripper came {:.1} mm from the table", nearest * 1e3);
+    assert!(nearest < 0.04, "it did come down to the table: {:.1} mm", nearest * 1e3);
+    let end = s.port().latest();
+    assert!(!end.stopped, "the damper held it without a stop");
+    assert!(end.nearest.is_some_and(|p| p.other == Other::Obstacle(1)), "{:?}", end.nearest);
+}
+
+#[test]
+fn the_floor_stops_a_descent_too() {
+    let mut s = script_session();
+    let c = cell(vec![floor()]);
+    s.port().set_cell(c.clone()).unwrap();
+    // Down along Z with the stick for long enough to reach the floor at 250 mm/s.
+    run_lines(&mut s, &["TRADRO Z A 00 V V 100", "MANCHE 1 -1 T 9"]);
+    let trace = s.port().take_trace();
+    let nearest = nearest_over(&trace, &c, 0);
+    assert!(nearest >= STOP_M - 1e-3, "{:.1} mm from the floor", nearest * 1e3);
+    let low = trace.iter().map(|t| t.tool.z).fold(f64::INFINITY, f64::min);
+    assert!(low < 0.5, "the descent went on to the floor's neighbourhood: {low} m");
+}
+
+#[test]
+fn sliding_along_the_table_top_is_not_slowed() {
+    // The gripper's fingertips 50 mm (padded) over the table, then a slide along X.
+    let free = slide(None);
+    let over_table = slide(Some(table(1.46 - 0.06)));
+    assert!(
+        over_table > 0.97 * free,
+        "over the table the slide went {:.1} mm against {:.1} mm free",
+        over_table * 1e3,
+        free * 1e3
+    );
+}
+
+fn slide(table: Option<CellObstacle>) -> f64 {
+    let mut s = script_session();
+    let obstacles = [Some(floor()), table].into_iter().flatten().collect();
+    s.port().set_cell(cell(obstacles)).unwrap();
+    let start = s.port().latest().tool;
+    run_lines(&mut s, &["TRADRO Y A 00 V V 50", "MANCHE 1 1 T 1"]);
+    (s.port().latest().tool - start).norm()
+}
+
+#[test]
+fn an_obstacle_brought_onto_the_arm_stops_it_and_backing_away_works() {
+    let mut s = script_session();
+    run_lines(&mut s, &["TRADRO Z A 00 V V 100"]);
+    // The table rises toward the gripper, 10 mm a tick, until the pair closes within 20 mm.
+    let mut top = 1.30;
+    let mut notices = Vec::new();
+    while top < 1.46 && !s.port().latest().stopped {
+        s.port().set_cell(cell(vec![floor(), table(top)])).unwrap();
+        s.port().send(teleassist::control::runtime::Request::Advance { secs: 0.02 }).unwrap();
+        notices.extend(s.poll().iter().map(teleassist::interpreter::Notice::text));
+        top += 0.01;
+    }
+    let snapshot = s.port().latest();
+    let p = snapshot.cell_stop.expect("a protective stop taken by the cell");
+    assert!(snapshot.stopped);
+    assert_eq!((p.body, p.other), (6, Other::Obstacle(1)), "{p:?}");
+    assert!(p.distance <= STOP_M, "{p:?}");
+    assert!(
+        notices.iter().any(|n| n.contains("mm from OB01 by link 6")),
+        "the console names the pair: {notices:?}"
+    );
+    // REPRISE, then up: the distance opens; down again: it does not close.
+    let before = s.port().latest().tool.z;
+    run_lines(&mut s, &["REPRISE", "TRADRO Z A 00 V V 100", "MANCHE 1 0.5 T 1"]);
+    let up = s.port().latest().tool.z;
+    assert!(up > before + 0.05, "backing away moved {:.1} mm", (up - before) * 1e3);
+    run_lines(&mut s, &["MANCHE 1 -1 T 3"]);
+    let trace = s.port().take_trace();
+    let fixed = cell(vec![floor(), table(top - 0.01)]);
+    let tail: Vec<_> = trace.iter().rev().take(100).copied().collect();
+    let nearest = nearest_over(&tail, &fixed, 1);
+    assert!(nearest >= p.distance - 1e-3, "closing in again came to {:.1} mm", nearest * 1e3);
+}
