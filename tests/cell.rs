@@ -138,3 +138,65 @@ fn an_obstacle_brought_onto_the_arm_stops_it_and_backing_away_works() {
     let nearest = nearest_over(&tail, &fixed, 1);
     assert!(nearest >= p.distance - 1e-3, "closing in again came to {:.1} mm", nearest * 1e3);
 }
+
+fn column(x: f64, y: f64) -> CellObstacle {
+    CellObstacle {
+        number: 3,
+        name: "COLUMN".into(),
+        shape: ObstacleShape::Cylinder { radius: 80.0, height: 1800.0 },
+        centre: Vector3::new(x, y, 0.9),
+        rotation: UnitQuaternion::identity(),
+        held: false,
+    }
+}
+
+#[test]
+fn paths_through_the_column_are_refused_and_clear_ones_admitted() {
+    use teleassist::cell::check_path;
+    use teleassist::control::runtime::Motion;
+    use teleassist::control::strategy::{CoincideGoal, JointGoal};
+    let model = rv80();
+    let ik = teleassist::robot::IkSolver::new(&model).unwrap();
+    let c = cell(vec![floor(), column(1.08, 0.3)]);
+    let monitor = Monitor::new(&model, &c);
+    let home = model.home;
+    let start = model.forward(&home);
+    let goal = |y: f64| {
+        Motion::Coincide(CoincideGoal {
+            point_in_ra: model.gripper_centre_in_ra,
+            target: nalgebra::Point3::new(1.08, y, 1.46),
+            rotation: start.rotation(),
+            speed_fraction: 0.5,
+        })
+    };
+    // Sideways through the column (its top is at 1.8 m, the gripper at 1.46 m).
+    let clash = check_path(&monitor, &model, &ik, &home, &goal(0.6)).unwrap_err();
+    assert_eq!(clash.near.other, Other::Obstacle(3), "{clash:?}");
+    assert!(clash.near.distance < STOP_M, "{clash:?}");
+    assert!(clash.along > 0.1 && clash.along < 0.6, "where: {clash:?}");
+    // The other way is clear.
+    check_path(&monitor, &model, &ik, &home, &goal(-0.6)).unwrap();
+    // A joint move swinging the arm round through it too.
+    let mut q = home;
+    q[0] = 40f64.to_radians();
+    let swing = Motion::Joints(JointGoal { q, speed_fraction: 0.5 });
+    let clash = check_path(&monitor, &model, &ik, &home, &swing).unwrap_err();
+    assert_eq!(clash.near.other, Other::Obstacle(3), "{clash:?}");
+}
+
+#[test]
+fn a_joint_move_folding_the_arm_onto_its_base_is_refused() {
+    use teleassist::cell::check_path;
+    use teleassist::control::runtime::Motion;
+    use teleassist::control::strategy::JointGoal;
+    let model = rv80();
+    let ik = teleassist::robot::IkSolver::new(&model).unwrap();
+    // No floor: the arm against itself alone (with the floor, the wrist meets it first).
+    let monitor = Monitor::new(&model, &cell(vec![]));
+    let deg = f64::to_radians;
+    let q = teleassist::robot::Joints::new(0.0, deg(96.0), deg(65.0), 0.0, deg(90.0), 0.0);
+    let fold = Motion::Joints(JointGoal { q, speed_fraction: 0.5 });
+    let clash = check_path(&monitor, &model, &ik, &model.home, &fold).unwrap_err();
+    assert_eq!(clash.near.other, Other::Body(0), "the wrist meets the base: {clash:?}");
+    assert!(clash.along < 1.0, "before the end: {clash:?}");
+}

@@ -5,7 +5,9 @@
 pub mod body;
 pub mod damper;
 pub mod model;
+pub mod path;
 pub mod proximity;
 
 pub use model::{CellModel, CellObstacle};
+pub use path::{PathClash, check_path};
 pub use proximity::{HELD, Monitor, Other, Proximity};

@@ -1,0 +1,103 @@
+//! Automatic motions checked against the cell before they start (SPEC §7): the path a COINCI
+//! takes (its guided point on the straight line, the attitude turning uniformly, the joints on
+//! the inverse kinematics' branch nearest the last sample) or an ARTIC takes (the straight line
+//! in joint space) is sampled, and a motion that would bring a pair within the stop distance, or
+//! closer than it already is inside it, is refused with the pair, the place along the path and
+//! the distance. While it runs, the damper still acts.
+
+use super::proximity::{Monitor, Proximity};
+use crate::control::periods::periods_in;
+use crate::control::runtime::Motion;
+use crate::robot::{ArmModel, IkSolver, Joints};
+
+/// The longest step between two samples of a path: of the guided point, metres; of a joint,
+/// radians.
+const STEP_M: f64 = 0.01;
+const STEP_RAD: f64 = 0.02;
+/// The most samples of a path.
+const MOST_SAMPLES: usize = 400;
+/// A pair inside the stop distance may come this much closer (measurement noise), metres.
+const SLACK_M: f64 = 1e-3;
+
+/// Where a path would come too near.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PathClash {
+    /// The pair and its distance there.
+    pub near: Proximity,
+    /// How far along the path, 0 to 1.
+    pub along: f64,
+}
+
+/// How many steps of at most about `step` cover `length`, within 1 and [`MOST_SAMPLES`].
+fn sample_count(length: f64, step: f64) -> usize {
+    let n = periods_in(length, step) + 1;
+    usize::try_from(n).unwrap_or(MOST_SAMPLES).clamp(1, MOST_SAMPLES)
+}
+
+/// The joint positions along `motion` from `start`, sampled; `None` for a motion without a path
+/// of its own (the sticks) or a pose the solver cannot reach (admission refuses that already).
+fn samples(
+    model: &ArmModel,
+    ik: &IkSolver,
+    start: &Joints,
+    motion: &Motion,
+) -> Option<Vec<Joints>> {
+    match motion {
+        Motion::Joints(goal) => {
+            let n = sample_count((goal.q - start).amax(), STEP_RAD);
+            Some((0..=n).map(|i| start + (goal.q - start) * (i as f64 / n as f64)).collect())
+        }
+        Motion::Coincide(goal) => {
+            let pose = model.forward(start);
+            let from = pose.point_in_world(&goal.point_in_ra);
+            let turn = pose.rotation().angle_to(&goal.rotation);
+            let n =
+                sample_count((goal.target - from).norm(), STEP_M).max(sample_count(turn, STEP_RAD));
+            let mut q = *start;
+            let mut out = vec![q];
+            for i in 1..=n {
+                let t = i as f64 / n as f64;
+                let point = from + (goal.target - from) * t;
+                let rotation = pose.rotation().slerp(&goal.rotation, t);
+                let ra = ArmModel::ra_for_point(&point, &rotation, &goal.point_in_ra);
+                q = ik.solve(&ra).ok()?.nearest_to(&q)?.q;
+                out.push(q);
+            }
+            Some(out)
+        }
+        Motion::Sticks(_) => None,
+    }
+}
+
+/// Checks the path of `motion` from `start`: the first place where a pair comes within the stop
+/// distance (or closer than it started, inside it).
+///
+/// # Errors
+/// [`PathClash`]: the pair, where along the path, how near.
+pub fn check_path(
+    monitor: &Monitor,
+    model: &ArmModel,
+    ik: &IkSolver,
+    start: &Joints,
+    motion: &Motion,
+) -> Result<(), PathClash> {
+    let Some(path) = samples(model, ik, start, motion) else { return Ok(()) };
+    let stop = monitor.stop_distance();
+    let at_start = monitor.proximities(model, start);
+    let last = path.len().saturating_sub(1).max(1) as f64;
+    for (i, q) in path.iter().enumerate().skip(1) {
+        for near in monitor.proximities(model, q) {
+            if near.distance >= stop {
+                break; // nearest first
+            }
+            let before = at_start
+                .iter()
+                .find(|p| p.body == near.body && p.other == near.other)
+                .map_or(f64::INFINITY, |p| p.distance);
+            if near.distance < before - SLACK_M {
+                return Err(PathClash { near, along: i as f64 / last });
+            }
+        }
+    }
+    Ok(())
+}
