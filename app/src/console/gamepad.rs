@@ -31,6 +31,12 @@ pub struct Gamepad {
     status: String,
     /// A press of the STOP button not yet taken.
     stop: bool,
+    /// The rumble's effects on the gamepad in use, when it has force feedback.
+    #[cfg(not(target_arch = "wasm32"))]
+    motors: Option<super::rumble::Motors>,
+    /// When the page last played a rumble.
+    #[cfg(target_arch = "wasm32")]
+    played: Option<web_time::Instant>,
 }
 
 impl Gamepad {
@@ -38,10 +44,44 @@ impl Gamepad {
     #[must_use]
     pub fn new() -> Self {
         match gilrs::Gilrs::new() {
-            Ok(gilrs) => {
-                Self { gilrs: Some(gilrs), status: "no gamepad connected".to_owned(), stop: false }
-            }
-            Err(e) => Self { gilrs: None, status: format!("no gamepad support: {e}"), stop: false },
+            Ok(gilrs) => Self::with(Some(gilrs), "no gamepad connected".to_owned()),
+            Err(e) => Self::with(None, format!("no gamepad support: {e}")),
+        }
+    }
+
+    fn with(gilrs: Option<gilrs::Gilrs>, status: String) -> Self {
+        Self {
+            gilrs,
+            status,
+            stop: false,
+            #[cfg(not(target_arch = "wasm32"))]
+            motors: None,
+            #[cfg(target_arch = "wasm32")]
+            played: None,
+        }
+    }
+
+    /// Lets the operator feel the cell: the rumble's `strength` (0 to 1), and the stop's pulse.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn feel(&mut self, strength: f32, pulse: bool) {
+        let Some(gilrs) = self.gilrs.as_mut() else { return };
+        let pad = gilrs.gamepads().find(|(_, g)| g.is_connected()).map(|(id, _)| id);
+        if pad != self.motors.as_ref().map(super::rumble::Motors::pad) {
+            self.motors = pad.and_then(|id| super::rumble::Motors::new(gilrs, id));
+        }
+        if let Some(motors) = &self.motors {
+            motors.update(strength, pulse);
+        }
+    }
+
+    /// Lets the operator feel the cell: in the browser, the page plays it (every 40 ms at most).
+    #[cfg(target_arch = "wasm32")]
+    pub fn feel(&mut self, strength: f32, pulse: bool) {
+        let now = web_time::Instant::now();
+        let due = self.played.is_none_or(|t| now.duration_since(t).as_millis() >= 40);
+        if pulse || (due && strength > 0.0) {
+            self.played = Some(now);
+            super::rumble::play_in_page(strength, pulse);
         }
     }
 

@@ -15,6 +15,7 @@ mod menu_ui;
 mod pick_cache;
 
 mod readout;
+pub mod rumble;
 mod script_steps;
 
 pub mod scripts;

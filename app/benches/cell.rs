@@ -1,0 +1,129 @@
+//! Benchmarks of the work cell (`cargo bench -p teleassist --bench cell`): the distances of every
+//! pair in range for one strategy tick, for the demonstration-sized cell (the floor, a table, a
+//! part, a column) and for it plus 50 more obstacles, at random poses; and one strategy period of
+//! the controller (four execution ticks, one strategy tick) following a stick, with the cell's
+//! checks on and off, side by side. Results and the machine are in BENCHMARKS.md.
+#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)] // a benchmark: failures abort it
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use nalgebra::{UnitQuaternion, Vector3};
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+use teleassist::cell::{CellModel, CellObstacle, Monitor};
+use teleassist::control::execution::SimulatedArm;
+use teleassist::control::runtime::{
+    Controller, ControllerConfig, ControllerPort, Request, SteppedController,
+};
+use teleassist::control::sticks::StickSample;
+use teleassist::interpreter::{Session, Waiting};
+use teleassist::memory::{Margins, ObstacleShape, SpaceMemory};
+use teleassist::robot::{ArmModel, Joints};
+
+fn obstacle(number: usize, shape: ObstacleShape, centre: [f64; 3]) -> CellObstacle {
+    CellObstacle {
+        number,
+        name: format!("OB{number:02}"),
+        shape,
+        centre: Vector3::from(centre),
+        rotation: UnitQuaternion::identity(),
+        held: false,
+    }
+}
+
+/// The floor, a table, a part on it and a column.
+fn demo_cell() -> Vec<CellObstacle> {
+    vec![
+        obstacle(0, ObstacleShape::Floor, [0.0, 0.0, 0.0]),
+        obstacle(
+            1,
+            ObstacleShape::Box { size: Vector3::new(800.0, 1400.0, 650.0) },
+            [1.5, 0.0, 0.325],
+        ),
+        obstacle(2, ObstacleShape::Box { size: Vector3::new(30.0, 30.0, 80.0) }, [1.5, -0.3, 0.69]),
+        obstacle(3, ObstacleShape::Cylinder { radius: 100.0, height: 2000.0 }, [0.2, -1.2, 1.0]),
+    ]
+}
+
+/// The demonstration cell and `extra` spheres and boxes scattered around the arm.
+fn cell(extra: usize) -> CellModel {
+    let mut rng = StdRng::seed_from_u64(0xce11);
+    let mut obstacles = demo_cell();
+    for i in 0..extra {
+        let (r, a, z) = (
+            rng.random_range(0.9..2.2),
+            rng.random_range(-3.1..3.1f64),
+            rng.random_range(0.1..2.0),
+        );
+        let centre = [r * a.cos(), r * a.sin(), z];
+        let shape = if i % 2 == 0 {
+            ObstacleShape::Sphere { radius: rng.random_range(40.0..150.0) }
+        } else {
+            ObstacleShape::Box { size: Vector3::new(100.0, 150.0, 200.0) }
+        };
+        obstacles.push(obstacle(10 + i, shape, centre));
+    }
+    CellModel { obstacles, margins: Margins::default() }
+}
+
+fn poses(model: &ArmModel) -> Vec<Joints> {
+    let mut rng = StdRng::seed_from_u64(1987);
+    (0..64)
+        .map(|_| {
+            Joints::from_fn(|i, _| {
+                let j = &model.joints[i];
+                rng.random_range(j.min_rad * 0.6..j.max_rad * 0.6)
+            })
+        })
+        .collect()
+}
+
+fn distances(c: &mut Criterion) {
+    let model = ArmModel::rv80().unwrap();
+    let q = poses(&model);
+    for (name, extra) in
+        [("the demonstration cell", 0), ("the demonstration cell + 50 obstacles", 50)]
+    {
+        let monitor = Monitor::new(&model, &cell(extra));
+        let mut i = 0;
+        c.bench_function(&format!("cell distances, one tick: {name}"), |b| {
+            b.iter(|| {
+                i = (i + 1) % q.len();
+                black_box(monitor.proximities(&model, &q[i]))
+            });
+        });
+    }
+}
+
+fn strategy_period(c: &mut Criterion) {
+    let model = ArmModel::rv80().unwrap();
+    for (name, with_cell) in [("without the cell", false), ("with the cell + 50 obstacles", true)] {
+        let arm = SimulatedArm::new(&model, model.home);
+        let ctl = Controller::new(model.clone(), ControllerConfig::default(), arm).unwrap();
+        let memory = SpaceMemory::new(model.gripper_centre_in_ra * 1e3);
+        let port = SteppedController::new(ctl, false);
+        let mut session = Session::new(model.clone(), memory, port, Waiting::Console);
+        if with_cell {
+            session.port().set_cell(cell(50)).unwrap();
+        }
+        session.execute("TRADRO Y A 00 V V 100").unwrap();
+        let mut t = 0u64;
+        c.bench_function(
+            &format!("controller: one strategy period following a stick, {name}"),
+            |b| {
+                b.iter(|| {
+                    // Back and forth along Y, a second each way.
+                    t += 1;
+                    let x = if (t / 50).is_multiple_of(2) { 0.6 } else { -0.6 };
+                    session.port().stick(0, StickSample { axes: [x, 0.0, 0.0] }).unwrap();
+                    session.port().send(Request::Advance { secs: 0.02 }).unwrap();
+                    black_box(session.port().latest().tick)
+                });
+            },
+        );
+    }
+}
+
+criterion_group!(benches, distances, strategy_period);
+criterion_main!(benches);
