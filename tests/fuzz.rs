@@ -16,6 +16,8 @@ const WORDS: &[&str] = &[
     "TRAPLA", "ORIENT", "MANUEL", "ARTIC", "STOP", "REPRISE", "ETAT", "HELP", "MANCHE", "ATTEND",
     "PT", "TR", "AB", "PI", "CO", "CO2", "AP", "M", "T", "A", "P", "V", "X", "Y", "Z", "SUR", "MA",
     "MP", "TA", "TP", "MA01", "MP 01", "TA 01", "TP00", "00", "01", "02", "7", "+", "-", "#", "é",
+    "DEFIOB", "MODIOB", "PRISE", "LACHE", "MARGES", "BOITE", "CYLIND", "SPHERE", "MAILLE", "NOM",
+    "OB", "OB01", "OB 02", "OB00",
 ];
 
 const NUMBERS: &[&str] = &[
@@ -74,6 +76,15 @@ fn mutated(rng: &mut StdRng) -> String {
         "MODIPT X A 01 +150",
         "SUPTAB M A 01",
         "DEFIPT AB A 01 Z -50",
+        "DEFIOB BOITE CO 1500 0 325 600 1300 650 NOM TABLE",
+        "DEFIOB CYLIND MA 01 150 2500 TA 01",
+        "DEFIOB SPHERE CO 0 800 1000 120",
+        "MODIOB Z 01 +20",
+        "SUPTAB OB 01",
+        "EDITAB OB",
+        "PRISE OB 01",
+        "LACHE",
+        "MARGES 150 20 10",
     ];
     let mut words: Vec<String> =
         VALID[rng.random_range(0..VALID.len())].split(' ').map(str::to_owned).collect();
@@ -119,7 +130,8 @@ fn random_lines_never_panic_and_refusals_change_nothing() {
         }
         let _ = session.poll();
         // Keep the tables small: a fresh memory now and then.
-        if session.memory().ma.len() > 200 || session.memory().mp.len() > 200 {
+        let m = session.memory();
+        if m.ma.len() > 200 || m.mp.len() > 200 || m.ob.len() > 200 {
             session.replace_memory(SpaceMemory::new(model.gripper_centre_in_ra * 1e3));
         }
     }

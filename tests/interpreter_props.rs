@@ -16,6 +16,8 @@ const WORDS: &[&str] = &[
     "HELP", "AB", "PI", "PT", "TR", "CO", "CO2", "AP", "MA", "TA", "MP", "TP", "M", "T", "A", "P",
     "V", "X", "Y", "Z", "SUR", "MA01", "TP00", "A02", "V50", "+", "-", "#", "é", "∞", "\t", "",
     "1e309", "NaN", "-0", "00", "9999", "10000", "0.5", "-1", "1.2.3", "--", "+-3", "180", "720",
+    "DEFIOB", "MODIOB", "PRISE", "LACHE", "MARGES", "BOITE", "CYLIND", "SPHERE", "MAILLE", "NOM",
+    "OB", "OB01", "OB00",
 ];
 
 fn line() -> impl Strategy<Value = String> {

@@ -1,5 +1,5 @@
 //! Completion of the command line (Tab): the command word from the interpreter's commands, and
-//! after a table's name (MA, TA, MP, TP) the numbers of the elements that table holds. One
+//! after a table's name (MA, TA, MP, TP, OB) the numbers of the elements that table holds. One
 //! candidate completes the word; several complete their common prefix and are listed.
 
 use crate::interpreter::parse::COMMANDS;
@@ -46,6 +46,7 @@ fn numbers_of(word: &str, memory: &SpaceMemory) -> Option<Vec<usize>> {
         "TA" => numbers(&mut memory.ta.iter().map(|(n, _)| n)),
         "MP" => numbers(&mut memory.mp.iter().map(|(n, _)| n)),
         "TP" => numbers(&mut memory.tp.iter().map(|(n, _)| n)),
+        "OB" => numbers(&mut memory.ob.iter().map(|(n, _)| n)),
         _ => return None,
     })
 }
@@ -83,7 +84,7 @@ mod tests {
     fn several_commands_complete_their_common_prefix_and_are_listed() {
         let c = complete("DEF", &memory());
         assert_eq!(c.line, "DEFI");
-        assert_eq!(c.candidates, vec!["DEFIPT", "DEFITR"]);
+        assert_eq!(c.candidates, vec!["DEFIPT", "DEFITR", "DEFIOB"]);
     }
 
     #[test]
@@ -95,5 +96,15 @@ mod tests {
         assert_eq!(complete("COINCI MP 0", &m).candidates, vec!["00", "01"]);
         assert_eq!(complete("COINCI TP ", &m).line, "COINCI TP 00 ");
         assert_eq!(complete("COINCI XX 1", &m).line, "COINCI XX 1");
+        assert_eq!(complete("PRISE OB ", &m).line, "PRISE OB 00 ");
+    }
+
+    #[test]
+    fn the_work_cell_commands_complete() {
+        let m = memory();
+        assert_eq!(complete("DEFIO", &m).line, "DEFIOB ");
+        assert_eq!(complete("LA", &m).line, "LACHE ");
+        assert_eq!(complete("MAR", &m).line, "MARGES ");
+        assert_eq!(complete("PR", &m).line, "PRISE ");
     }
 }

@@ -15,8 +15,8 @@ pub const UNREADABLE_KEY: &str = "teleassist-memory-unreadable";
 pub enum Stored {
     /// Nothing: a first start.
     Nothing,
-    /// The memory of the last session.
-    Memory(SpaceMemory),
+    /// The memory of the last session (boxed: it is large beside the other two).
+    Memory(Box<SpaceMemory>),
     /// Text that is not a memory: kept aside, with why.
     Unreadable {
         /// The text as it was stored.
@@ -32,7 +32,7 @@ pub fn read(storage: Option<&dyn eframe::Storage>) -> Stored {
     match storage.and_then(|s| s.get_string(MEMORY_KEY)) {
         None => Stored::Nothing,
         Some(text) => match file::from_json(&text, None) {
-            Ok(m) => Stored::Memory(m),
+            Ok(m) => Stored::Memory(Box::new(m)),
             Err(e) => Stored::Unreadable { text, why: e.to_string() },
         },
     }

@@ -1,16 +1,19 @@
-//! The tables panel: the four tables of the memory of space as editable tables, one tab each.
+//! The tables panel: the five tables of the memory of space as editable tables, one tab each.
 //! A coordinate or an angle is edited in place (drag it, or click and type); trihedra show the
 //! aeronautical angles ψ θ φ and, where |θ| > 60°, the second system α β γ as well, each editable,
 //! while the stored value stays an exact quaternion. Teach buttons store the present pose
-//! (DEFIPT / DEFITR AB AP); a row's × deletes it (SUPTAB). Rows are drawn only where visible, so
-//! 10 000 points cost nothing; the selected element's row is highlighted and scrolled to.
+//! (DEFIPT / DEFITR AB AP); a row's × deletes it (SUPTAB). The obstacles (OB) show their name,
+//! shape and centre, the centre editable while the gripper does not hold them; OB00, the floor,
+//! is read-only. Rows are drawn only where visible, so 10 000 points cost nothing; the selected
+//! element's row is highlighted and scrolled to.
 
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::scene::ViewElement;
 use super::workstation::Workstation;
-use crate::memory::TableKind;
+use crate::interpreter::report::margins_line;
 use crate::memory::angles::{Angles1, Angles2};
+use crate::memory::{ObstacleShape, TableKind};
 
 /// What the tables panel remembers.
 #[derive(Debug)]
@@ -31,6 +34,7 @@ impl Default for TablesState {
 enum TableEdit {
     Point(usize, Vector3<f64>, bool),
     Trihedron(usize, UnitQuaternion<f64>, bool),
+    Obstacle(usize, Vector3<f64>, bool),
     Command(String),
     Select(ViewElement),
 }
@@ -58,12 +62,13 @@ fn coordinate(
 impl Workstation {
     pub(super) fn tables_ui(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
-            for tab in [TableKind::Ma, TableKind::Ta, TableKind::Mp, TableKind::Tp] {
+            for tab in [TableKind::Ma, TableKind::Ta, TableKind::Mp, TableKind::Tp, TableKind::Ob] {
                 let count = match tab {
                     TableKind::Ma => self.memory().ma.len(),
                     TableKind::Ta => self.memory().ta.len(),
                     TableKind::Mp => self.memory().mp.len(),
                     TableKind::Tp => self.memory().tp.len(),
+                    TableKind::Ob => self.memory().ob.len(),
                 };
                 ui.selectable_value(&mut self.tables.tab, tab, format!("{tab} ({count})"));
             }
@@ -109,11 +114,17 @@ impl Workstation {
             TableKind::Tp => {
                 ui.label("OT trihedra: DEFITR PI …");
             }
+            TableKind::Ob => {
+                ui.label("obstacles: DEFIOB BOITE, CYLIND or SPHERE …");
+                ui.label(margins_line(&self.memory().margins))
+                    .on_hover_text("MARGES di ds [pad] sets them");
+            }
         });
         ui.separator();
         let edits = match self.tables.tab {
             t @ (TableKind::Ma | TableKind::Mp) => self.point_rows(ui, t),
             t @ (TableKind::Ta | TableKind::Tp) => self.trihedron_rows(ui, t),
+            TableKind::Ob => self.obstacle_rows(ui),
         };
         for edit in edits {
             self.apply(edit);
@@ -126,6 +137,9 @@ impl Workstation {
             TableEdit::Point(n, p, log) => self.session.set_point(table, n, p).map(|l| (l, log)),
             TableEdit::Trihedron(n, q, log) => {
                 self.session.set_trihedron(table, n, q).map(|l| (l, log))
+            }
+            TableEdit::Obstacle(n, centre, log) => {
+                self.session.set_obstacle_centre(n, centre).map(|l| (l, log))
             }
             TableEdit::Command(line) => {
                 self.execute(&line);
@@ -253,6 +267,52 @@ impl Workstation {
                             }
                         });
                     }
+                });
+            }
+        });
+        edits
+    }
+
+    /// The obstacles: number and name, shape, centre x y z (R0; R_A while held, then read-only),
+    /// a delete button; the floor, OB00, read-only.
+    fn obstacle_rows(&mut self, ui: &mut egui::Ui) -> Vec<TableEdit> {
+        let numbers: Vec<usize> = self.memory().ob.iter().map(|(n, _)| n).collect();
+        // Rows of two lines: the number, name and shape; the centre's cells.
+        let row = ROW * 2.0;
+        let area = self.scroll_area(row + ui.spacing().item_spacing.y, None);
+        let memory = self.session.memory();
+        let mut edits = Vec::new();
+        area.show_rows(ui, row, numbers.len(), |ui, rows| {
+            for &n in &numbers[rows] {
+                let Ok(o) = memory.ob.get(n) else { continue };
+                let mut c = o.centre;
+                ui.vertical(|ui| {
+                    ui.set_min_height(row);
+                    let held = if o.held { ", held (centre in R_A)" } else { "" };
+                    let words = format!("OB{n:02} {}: {}{held}", o.name, o.shape.describe());
+                    ui.add(egui::Label::new(&words).truncate()).on_hover_text(&words);
+                    if matches!(o.shape, ObstacleShape::Floor) || n == 0 {
+                        return;
+                    }
+                    ui.horizontal(|ui| {
+                        ui.add_space(38.0);
+                        let (mut changed, mut done) = (false, false);
+                        ui.add_enabled_ui(!o.held, |ui| {
+                            for (axis, letter) in ["x", "y", "z"].into_iter().enumerate() {
+                                let name = format!("OB{n:02} {letter}");
+                                let r = coordinate(ui, &mut c[axis], 1.0, "", &name)
+                                    .on_disabled_hover_text("held: LACHE sets it down first");
+                                changed |= r.changed();
+                                done |= r.drag_stopped() || r.lost_focus();
+                            }
+                        });
+                        if changed || done {
+                            edits.push(TableEdit::Obstacle(n, c, done));
+                        }
+                        if ui.small_button("×").on_hover_text("delete (SUPTAB OB)").clicked() {
+                            edits.push(TableEdit::Command(format!("SUPTAB OB {n:02}")));
+                        }
+                    });
                 });
             }
         });

@@ -178,7 +178,7 @@ impl Workstation {
         let model = ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))?;
         let mut unreadable = None;
         let (memory, origin) = match memory_store::read(cc.storage) {
-            Stored::Memory(m) => (m, "the memory of the last session".to_owned()),
+            Stored::Memory(m) => (*m, "the memory of the last session".to_owned()),
             Stored::Unreadable { text, why } => {
                 unreadable = Some(text);
                 (

@@ -40,6 +40,8 @@ impl ViewElement {
             TableKind::Ta => 1,
             TableKind::Mp => 2,
             TableKind::Tp => 3,
+            // Obstacles are neither points nor trihedra: no element of the view is one yet.
+            TableKind::Ob => 4,
         };
         PickId(match self {
             Self::Point(t, n) | Self::Trihedron(t, n) => (table(t) << 32) | n as u64,

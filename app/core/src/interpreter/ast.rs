@@ -2,7 +2,7 @@
 //! numbers checked for form, with the spot of each word an error might point at.
 
 use super::error::Spot;
-use crate::memory::TableKind;
+use crate::memory::{ObstacleShape, TableKind};
 
 /// A reference to an element, with where it was written.
 #[derive(Debug, Clone, PartialEq)]
@@ -88,6 +88,26 @@ pub enum TrihedronDef {
     Turn(Ref, Axis, f64),
 }
 
+/// Where a new obstacle's centre is.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ObstacleAt {
+    /// By coordinates in R0, mm.
+    Coordinates([f64; 3]),
+    /// At a point of MA.
+    Point(Ref),
+}
+
+/// `MARGES di ds [pad]`: the distances (mm) with where each was written.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MarginsArgs {
+    /// di, the influence distance.
+    pub influence: (f64, Spot),
+    /// ds, the stop distance.
+    pub stop: (f64, Spot),
+    /// The padding, when given.
+    pub padding: Option<(f64, Spot)>,
+}
+
 /// A motion command's common options.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Options {
@@ -121,7 +141,9 @@ pub struct Axial {
 pub enum Command {
     /// `EDITAB {PT|TR} {AB|PI}`.
     Editab { points: bool, absolute: bool },
-    /// `SUPTAB {M|T} {A|P} ij`.
+    /// `EDITAB OB`.
+    EditabOb,
+    /// `SUPTAB {M|T} {A|P} ij`, `SUPTAB OB ij`.
     Suptab(Ref),
     /// `DEFIPT {AB|PI} …`.
     Defipt { absolute: bool, def: PointDef },
@@ -166,6 +188,16 @@ pub enum Command {
     Manche { stick: usize, axes: [f64; 3], secs: Option<f64> },
     /// `ATTEND secs`.
     Attend(f64),
+    /// `DEFIOB {BOITE|CYLIND|SPHERE} {CO x y z | MA ij} sizes [TA kl] [NOM name]`.
+    Defiob { shape: ObstacleShape, at: ObstacleAt, trihedron: Option<Ref>, name: Option<String> },
+    /// `MODIOB {X|Y|Z} ij ±uvw`: a shift along X, Y or Z of R0, mm.
+    Modiob { target: Ref, axis: Axis, amount: f64 },
+    /// `PRISE OB ij`.
+    Prise(Ref),
+    /// `LACHE`, with where it was written.
+    Lache(Spot),
+    /// `MARGES [di ds [pad]]`: show or set the margins.
+    Marges(Option<MarginsArgs>),
     /// `HELP [command]`.
     Help(Option<String>),
 }

@@ -8,10 +8,10 @@ use std::fmt::Write as _;
 pub fn text(command: &str) -> Option<&'static str> {
     Some(match command {
         "EDITAB" => {
-            "EDITAB {PT|TR} {AB|PI}\n  List the table of points (PT) or trihedra (TR), absolute (AB) or of the OT (PI).\n  Example: EDITAB PT AB"
+            "EDITAB {PT|TR} {AB|PI}\n  List the table of points (PT) or trihedra (TR), absolute (AB) or of the OT (PI).\nEDITAB OB\n  List the obstacles of the work cell (shape, centre, attitude, held) and the margins.\n  Example: EDITAB PT AB"
         }
         "SUPTAB" => {
-            "SUPTAB {M|T} {A|P} ij\n  Delete element ij of MA, MP, TA or TP (element 00 cannot be deleted).\n  Example: SUPTAB M A 05"
+            "SUPTAB {M|T} {A|P} ij\n  Delete element ij of MA, MP, TA or TP (element 00 cannot be deleted).\nSUPTAB OB ij\n  Delete obstacle ij (OB00, the floor, stays).\n  Example: SUPTAB M A 05"
         }
         "DEFIPT" => {
             "DEFIPT {AB|PI} CO x y z        new point by coordinates (mm); without them the console asks COORDONNEE ?\n\
@@ -33,6 +33,27 @@ DEFITR {AB|PI} {A|P} ij {X|Y|Z} ±uvw   new trihedron = trihedron ij turned by u
         }
         "MODITR" => {
             "MODITR {X|Y|Z} {A|P} ij ±uvw\n  Turn trihedron ij itself by uvw degrees about its own X, Y or Z.\n  Example: MODITR Z A 02 +45"
+        }
+        "DEFIOB" => {
+            "DEFIOB BOITE {CO x y z | MA ij} dx dy dz [TA kl] [NOM name]   a box of sides dx dy dz (mm)\n\
+DEFIOB CYLIND {CO x y z | MA ij} r h [TA kl] [NOM name]      a cylinder of radius r, height h along Z of TAkl\n\
+DEFIOB SPHERE {CO x y z | MA ij} r [NOM name]                a sphere of radius r\n  \
+A new obstacle of the work cell (table OB), centred at x y z of R0 or on point MAij, turned by\n  \
+trihedron TAkl (TA00 by default); sizes are positive, in mm. It takes the lowest free number and,\n  \
+without NOM, the name OBij. OB00 is the floor (z = 0), always there.\n  \
+Example: DEFIOB BOITE CO 1500 0 325 600 1300 650 NOM TABLE"
+        }
+        "MODIOB" => {
+            "MODIOB {X|Y|Z} ij ±uvw\n  Shift obstacle ij by uvw mm along X, Y or Z of R0 (a held one too, at the present pose).\n  Example: MODIOB Z 02 +50"
+        }
+        "PRISE" => {
+            "PRISE OB ij\n  The gripper takes obstacle ij: from now on it moves with R_A (its pose is kept in R_A, from\n  the present pose of the arm). One obstacle is held at a time; the floor cannot be taken.\n  Example: PRISE OB 02"
+        }
+        "LACHE" => {
+            "LACHE\n  Set the held obstacle down where it is: its pose goes back to R0, from the present pose of the arm."
+        }
+        "MARGES" => {
+            "MARGES [di ds [pad]]\n  The distances kept from the obstacles, mm: inside di the approach is slowed, at ds the controller\n  takes a protective stop, pad is the padding around the arm (kept as it is when left out);\n  0 < ds < di, 0 ≤ pad. At start 150, 20, 10. MARGES alone shows them.\n  Example: MARGES 200 30 10"
         }
         "COINCI" => {
             "COINCI [MP ij MA kl] [TP mm TA op] [V uu]\n  Bring OT point MPij onto MAkl and OT trihedron TPmm onto TAop, automatically, in a straight line,\n  at uu % of the allowed speed. Given only points, the last trihedron pair (else the present attitude)\n  is held; given only trihedra, the last point pair is held and the arm turns about it. MPij becomes\n  the active OT point. Done within 0.1 mm and 0.05°.\n  Example: COINCI MP 01 MA 05 TP 00 TA 01 V 50"
@@ -65,7 +86,7 @@ DEFITR {AB|PI} {A|P} ij {X|Y|Z} ±uvw   new trihedron = trihedron ij turned by u
             "ETAT\n  Print the joints, P and the active OT point in R0, the attitude in both angle systems, the active\n  coordinations with their sticks, the speed."
         }
         "SAUVE" => {
-            "SAUVE file\n  Save the memory of space (the four tables, the active OT point, the speed) to a file, atomically."
+            "SAUVE file\n  Save the memory of space (the five tables, the margins, the active OT point, the speed) to a file,\n  atomically."
         }
         "CHARGE" => {
             "CHARGE file\n  Load the memory of space from a file; a damaged or foreign file is refused and changes nothing."
@@ -83,8 +104,9 @@ DEFITR {AB|PI} {A|P} ij {X|Y|Z} ±uvw   new trihedron = trihedron ij turned by u
 #[must_use]
 pub fn overview() -> String {
     let mut out = String::from("Commands (HELP name for one):\n");
-    let groups: [(&str, &[&str]); 4] = [
+    let groups: [(&str, &[&str]); 5] = [
         ("memory of space", &["EDITAB", "SUPTAB", "DEFIPT", "DEFITR", "MODIPT", "MODITR"]),
+        ("work cell", &["DEFIOB", "MODIOB", "PRISE", "LACHE", "MARGES"]),
         ("motion", &["COINCI", "ARTIC", "STOP", "REPRISE"]),
         ("coordinations", &["TRADRO", "ROTAXE", "TRAPLA", "ORIENT", "MANUEL"]),
         ("session", &["ETAT", "SAUVE", "CHARGE", "MANCHE", "ATTEND", "HELP"]),

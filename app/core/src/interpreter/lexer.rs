@@ -30,9 +30,9 @@ pub struct Token {
     pub column: usize,
 }
 
-/// Prefixes that a number may be glued to: `MA03`, `X`-less axis references `A02`, speeds `V50`,
-/// seconds `T2`.
-const GLUED: [&str; 9] = ["MA", "TA", "MP", "TP", "M", "T", "A", "P", "V"];
+/// Prefixes that a number may be glued to: `MA03`, `OB02`, `X`-less axis references `A02`, speeds
+/// `V50`, seconds `T2`.
+const GLUED: [&str; 10] = ["MA", "TA", "MP", "TP", "OB", "M", "T", "A", "P", "V"];
 
 /// The line without its comment.
 #[must_use]

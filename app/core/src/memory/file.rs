@@ -2,6 +2,9 @@
 //! atomic (a temporary file beside the target, fsync, rename, fsync of the folder): a crash
 //! mid-save leaves the old file whole. Loading checks everything before anything is replaced: a
 //! damaged, truncated or foreign file is refused with the reason and, where it has one, the line.
+//!
+//! Version 2 added the work cell: the `ob` table (SPEC §7) and the `margins`; a version 1 file
+//! still loads, with the floor alone in OB and the default margins.
 
 use std::fs::{self, File};
 use std::io::Write;
@@ -11,12 +14,18 @@ use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use super::{Element, MAX_ELEMENTS, SpaceMemory, Table, TableKind};
+use super::{Element, MAX_ELEMENTS, Obstacle, SpaceMemory, Table, TableKind};
+
+mod obstacles;
+
+use obstacles::{MarginsForm, ObstacleForm};
 
 /// The `format` field of a memory file.
 pub const FORMAT: &str = "teleassist-memory";
-/// The version this build writes and reads.
-pub const VERSION: u32 = 1;
+/// The version this build writes (and the newest it reads).
+pub const VERSION: u32 = 2;
+/// The oldest version this build reads.
+pub const OLDEST_VERSION: u32 = 1;
 
 /// Why a memory file could not be written or read; the memory in use is unchanged.
 #[derive(Debug, Error)]
@@ -52,10 +61,16 @@ struct FileForm {
     version: u32,
     active_tool: usize,
     speed_percent: f64,
+    /// From version 2.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    margins: Option<MarginsForm>,
     ma: Vec<PointForm>,
     ta: Vec<TrihedronForm>,
     mp: Vec<PointForm>,
     tp: Vec<TrihedronForm>,
+    /// From version 2.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    ob: Option<Vec<ObstacleForm>>,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -86,10 +101,12 @@ pub fn to_json(memory: &SpaceMemory) -> String {
         version: VERSION,
         active_tool: memory.active_tool,
         speed_percent: memory.speed_percent,
+        margins: Some(MarginsForm::from(&memory.margins)),
         ma: points(&memory.ma),
         ta: trihedra(&memory.ta),
         mp: points(&memory.mp),
         tp: trihedra(&memory.tp),
+        ob: Some(memory.ob.iter().map(|(n, o)| ObstacleForm::from_obstacle(n, o)).collect()),
     };
     // Serialising plain numbers and strings cannot fail.
     let mut text = serde_json::to_string_pretty(&form).unwrap_or_default();
@@ -119,13 +136,18 @@ pub fn from_json(text: &str, path: Option<&Path>) -> Result<SpaceMemory, FileErr
         ));
     }
     let version = value.get("version").and_then(serde_json::Value::as_u64);
-    if version != Some(u64::from(VERSION)) {
+    let readable = u64::from(OLDEST_VERSION)..=u64::from(VERSION);
+    if !version.is_some_and(|v| readable.contains(&v)) {
         let line = line_of(text, "\"version\"").unwrap_or(1);
         return Err(invalid(
             line,
             match version {
-                Some(v) => format!("version {v} is not {VERSION}, the version this build reads"),
-                None => format!("no version number (this build reads version {VERSION})"),
+                Some(v) => format!(
+                    "version {v} is not one this build reads ({OLDEST_VERSION} to {VERSION})"
+                ),
+                None => format!(
+                    "no version number (this build reads versions {OLDEST_VERSION} to {VERSION})"
+                ),
             },
         ));
     }
@@ -137,11 +159,42 @@ pub fn from_json(text: &str, path: Option<&Path>) -> Result<SpaceMemory, FileErr
     load_table(&mut memory.ta, form.ta.iter().map(trihedron), &at)?;
     load_table(&mut memory.mp, form.mp.iter().map(point), &at)?;
     load_table(&mut memory.tp, form.tp.iter().map(trihedron), &at)?;
+    match (form.version, &form.ob, &form.margins) {
+        (1, None, None) => {
+            let _ = memory.ob.add(Obstacle::floor());
+        }
+        (1, ..) => {
+            let line = line_of(text, "\"ob\"").or_else(|| line_of(text, "\"margins\""));
+            return Err(invalid(
+                line.unwrap_or(0),
+                "a version 1 file has no ob or margins (they came with version 2)".to_owned(),
+            ));
+        }
+        (_, Some(ob), Some(margins)) => {
+            load_table(&mut memory.ob, ob.iter().map(ObstacleForm::to_obstacle), &at)?;
+            obstacles::check_held(&memory.ob, &at)?;
+            memory.margins = margins.to_margins().ok_or_else(|| {
+                invalid(
+                    line_of(text, "\"margins\"").unwrap_or(0),
+                    "margins must be finite, with 0 ≤ padding_mm and 0 < stop_mm < influence_mm"
+                        .to_owned(),
+                )
+            })?;
+        }
+        (v, ..) => {
+            let what = if form.ob.is_none() { "an ob table" } else { "margins" };
+            return Err(invalid(
+                line_of(text, "\"version\"").unwrap_or(1),
+                format!("a version {v} file has {what}, and this one has none"),
+            ));
+        }
+    }
     let fixed = [
         (memory.ma.get(0).is_ok_and(|p| p.norm() == 0.0), TableKind::Ma, "the origin O"),
         (memory.ta.get(0).is_ok_and(|q| q.angle() == 0.0), TableKind::Ta, "the axes of R0"),
         (memory.mp.get(0).is_ok_and(|p| p.norm() == 0.0), TableKind::Mp, "the wrist point P"),
         (memory.tp.get(0).is_ok_and(|q| q.angle() == 0.0), TableKind::Tp, "the axes of R_A"),
+        (memory.ob.get(0).is_ok_and(|o| *o == Obstacle::floor()), TableKind::Ob, "the floor"),
     ];
     for (ok, table, what) in fixed {
         if !ok {
@@ -201,19 +254,23 @@ fn point(item: &PointForm) -> (usize, Result<Vector3<f64>, &'static str>) {
 
 /// A trihedron of the file: a unit quaternion.
 fn trihedron(item: &TrihedronForm) -> (usize, Result<UnitQuaternion<f64>, &'static str>) {
-    let [w, x, y, z] = item.quaternion_wxyz;
+    (item.n, unit_quaternion(item.quaternion_wxyz))
+}
+
+/// A unit quaternion of the file (w, x, y, z).
+fn unit_quaternion(wxyz: [f64; 4]) -> Result<UnitQuaternion<f64>, &'static str> {
+    let [w, x, y, z] = wxyz;
     let q = Quaternion::new(w, x, y, z);
     if !(q.coords.iter().all(|v| v.is_finite()) && (q.norm() - 1.0).abs() < 1e-6) {
-        return (item.n, Err("quaternion_wxyz must be a unit quaternion"));
+        return Err("quaternion_wxyz must be a unit quaternion");
     }
     // Quaternions this program writes are unit to a few ulp: keep their bits; normalise only
     // the hand-edited ones.
-    let unit = if (q.norm() - 1.0).abs() <= 1e-12 {
+    Ok(if (q.norm() - 1.0).abs() <= 1e-12 {
         UnitQuaternion::new_unchecked(q)
     } else {
         UnitQuaternion::from_quaternion(q)
-    };
-    (item.n, Ok(unit))
+    })
 }
 
 fn json_reason(e: &serde_json::Error) -> String {
@@ -225,15 +282,15 @@ fn json_reason(e: &serde_json::Error) -> String {
 
 /// The line (1-based) of the first occurrence of `needle`.
 fn line_of(text: &str, needle: &str) -> Option<usize> {
-    text.find(needle).map(|i| text[..i].lines().count().max(1))
+    text.find(needle).map(|i| text[..i].matches('\n').count() + 1)
 }
 
 /// The line of element `n` of `table` in a file as this build writes it.
 fn line_of_element(text: &str, table: TableKind, n: usize) -> usize {
-    let key = format!("\"{}\"", table.to_string().to_lowercase());
+    let key = format!("\"{}\": [", table.to_string().to_lowercase());
     let Some(start) = text.find(&key) else { return 0 };
     let needle = format!("\"n\": {n},");
-    text[start..].find(&needle).map_or(0, |i| text[..start + i].lines().count() + 1)
+    text[start..].find(&needle).map_or(0, |i| text[..start + i].matches('\n').count() + 1)
 }
 
 /// A memory file written beside its destination, not yet in place.
@@ -301,51 +358,4 @@ pub fn load(path: &Path) -> Result<SpaceMemory, FileError> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn sample() -> SpaceMemory {
-        let mut m = SpaceMemory::new(Vector3::new(0.0, 0.0, 260.0));
-        m.ma.add(Vector3::new(1200.5, -300.25, 0.1)).unwrap();
-        m.ta.add(UnitQuaternion::from_euler_angles(0.1, 1.4, -2.0)).unwrap();
-        m.mp.add(Vector3::new(0.0, 35.0, 180.0)).unwrap();
-        m.speed_percent = 35.0;
-        m
-    }
-
-    #[test]
-    fn text_round_trip_is_exact() {
-        let m = sample();
-        let back = from_json(&to_json(&m), None).unwrap();
-        assert_eq!(back, m);
-    }
-
-    #[test]
-    fn truncated_and_foreign_files_are_refused_with_a_line() {
-        let text = to_json(&sample());
-        let truncated = &text[..text.len() / 2];
-        let err = from_json(truncated, None).unwrap_err().to_string();
-        assert!(err.contains("line") && err.contains("truncated"), "{err}");
-        let foreign = text.replace(FORMAT, "something-else");
-        let err = from_json(&foreign, None).unwrap_err().to_string();
-        assert!(err.starts_with("line 2: not a teleassist memory file"), "{err}");
-        let err = from_json("{\"a\": 1}", None).unwrap_err().to_string();
-        assert!(err.contains("not a teleassist memory file"), "{err}");
-    }
-
-    #[test]
-    fn duplicate_and_unnormalised_elements_are_refused_naming_them() {
-        let text = to_json(&sample());
-        let dup = text.replacen("\"n\": 1,", "\"n\": 0,", 1);
-        let err = from_json(&dup, None).unwrap_err().to_string();
-        assert!(err.contains("MA00 appears twice"), "{err}");
-        let bad_q = text.replacen(
-            "\"quaternion_wxyz\": [\n        1.0,",
-            "\"quaternion_wxyz\": [\n        3.0,",
-            1,
-        );
-        assert_ne!(bad_q, text);
-        let err = from_json(&bad_q, None).unwrap_err().to_string();
-        assert!(err.contains("TA00: quaternion_wxyz must be a unit quaternion"), "{err}");
-    }
-}
+mod tests;

@@ -1,7 +1,8 @@
 //! The memory of space (paper, part 2, I–II): four numbered tables of points and trihedra, of R0
-//! (MA, TA) and of the end effector (MP, TP), with their characteristic elements at start, the
-//! active OT point and the speed; the two angle systems in which trihedra are shown and entered;
-//! the file they are saved to.
+//! (MA, TA) and of the end effector (MP, TP), and a fifth of the work cell's obstacles (OB, SPEC
+//! §7) with the margins kept from them, with their characteristic elements at start, the active
+//! OT point and the speed; the two angle systems in which trihedra are shown and entered; the
+//! file they are saved to.
 //!
 //! Points are kept in millimetres, as the operator enters and reads them (150 stays 150, and a
 //! save and load gives back the same bits); the controller gets metres. Trihedra are unit
@@ -15,6 +16,6 @@ mod space;
 mod table;
 
 pub use error::MemoryError;
-pub use obstacle::{Margins, Obstacle, ObstacleShape};
+pub use obstacle::{MAX_NAME_CHARS, Margins, Obstacle, ObstacleShape, is_valid_name};
 pub use space::{SpaceMemory, TableKind};
 pub use table::{Element, MAX_ELEMENTS, Table};

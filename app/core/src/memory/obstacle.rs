@@ -59,6 +59,19 @@ impl ObstacleShape {
     }
 }
 
+/// The longest name an obstacle may have, characters.
+pub const MAX_NAME_CHARS: usize = 24;
+
+/// Whether `name` may name an obstacle: 1 to [`MAX_NAME_CHARS`] characters, a letter first, then
+/// letters, digits, `_` or `-` (one word of the command line, without `#`).
+#[must_use]
+pub fn is_valid_name(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars.next().is_some_and(char::is_alphabetic)
+        && chars.all(|c| c.is_alphanumeric() || c == '_' || c == '-')
+        && name.chars().count() <= MAX_NAME_CHARS
+}
+
 /// An obstacle of the work cell.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Obstacle {

@@ -1,14 +1,15 @@
-//! The four tables together, with their characteristic elements at start: MA00 = O, TA00 = the
+//! The five tables together, with their characteristic elements at start: MA00 = O, TA00 = the
 //! axes of R0, TA01 = the tool pointing down, MP00 = P, MP01 = the gripper centre, TP00 = the axes
-//! of R_A; the active OT point and the speed.
+//! of R_A, OB00 = the floor; the margins kept from the obstacles, the active OT point and the
+//! speed.
 
 use std::fmt;
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
-use super::{MemoryError, Table};
+use super::{Margins, MemoryError, Obstacle, Table};
 
-/// Which of the four tables.
+/// Which of the five tables.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum TableKind {
     /// Points of R0.
@@ -19,6 +20,8 @@ pub enum TableKind {
     Mp,
     /// Trihedra of the end effector.
     Tp,
+    /// Obstacles of the work cell.
+    Ob,
 }
 
 impl fmt::Display for TableKind {
@@ -28,6 +31,7 @@ impl fmt::Display for TableKind {
             Self::Ta => "TA",
             Self::Mp => "MP",
             Self::Tp => "TP",
+            Self::Ob => "OB",
         })
     }
 }
@@ -43,6 +47,10 @@ pub struct SpaceMemory {
     pub mp: Table<Vector3<f64>>,
     /// Trihedra of the end effector, in R_A.
     pub tp: Table<UnitQuaternion<f64>>,
+    /// Obstacles of the work cell; OB00 is the floor.
+    pub ob: Table<Obstacle>,
+    /// The distances the controller keeps from the obstacles.
+    pub margins: Margins,
     /// The number of the active OT point (in MP).
     pub active_tool: usize,
     /// The speed of the motion commands, percent of the allowed maximum.
@@ -64,17 +72,18 @@ impl SpaceMemory {
     #[must_use]
     pub fn new(gripper_centre_mm: Vector3<f64>) -> Self {
         let mut memory = Self::empty();
-        // The tables are empty: these four cannot fail.
+        // The tables are empty: these seven cannot fail.
         let _ = memory.ma.add(Vector3::zeros());
         let _ = memory.ta.add(UnitQuaternion::identity());
         let _ = memory.ta.add(tool_down());
         let _ = memory.mp.add(Vector3::zeros());
         let _ = memory.mp.add(gripper_centre_mm);
         let _ = memory.tp.add(UnitQuaternion::identity());
+        let _ = memory.ob.add(Obstacle::floor());
         memory
     }
 
-    /// Four empty tables (a file being loaded).
+    /// Five empty tables and the default margins (a file being loaded).
     #[must_use]
     pub fn empty() -> Self {
         Self {
@@ -82,6 +91,8 @@ impl SpaceMemory {
             ta: Table::new(TableKind::Ta),
             mp: Table::new(TableKind::Mp),
             tp: Table::new(TableKind::Tp),
+            ob: Table::new(TableKind::Ob),
+            margins: Margins::default(),
             active_tool: 1,
             speed_percent: DEFAULT_SPEED_PERCENT,
         }
@@ -109,6 +120,12 @@ impl SpaceMemory {
         if absolute { &mut self.ta } else { &mut self.tp }
     }
 
+    /// The obstacle the gripper holds (`PRISE`), if any.
+    #[must_use]
+    pub fn held_obstacle(&self) -> Option<(usize, &Obstacle)> {
+        self.ob.iter().find(|(_, o)| o.held)
+    }
+
     /// The active OT point, in R_A, mm.
     ///
     /// # Errors
@@ -129,6 +146,9 @@ mod tests {
         assert_eq!(m.ta.len(), 2);
         assert_eq!(m.mp.len(), 2);
         assert_eq!(m.tp.len(), 1);
+        assert_eq!(m.ob.len(), 1);
+        assert_eq!(m.ob.get(0), Ok(&Obstacle::floor()));
+        assert_eq!(m.margins, Margins::default());
         assert_eq!(m.active_tool_mm(), Ok(Vector3::new(0.0, 0.0, 260.0)));
         let down = m.ta.get(1).unwrap().to_rotation_matrix();
         assert!((down * Vector3::z() + Vector3::z()).norm() < 1e-15);

@@ -101,6 +101,16 @@ impl<T> Table<T> {
         Ok(n)
     }
 
+    /// The number the next [`Table::add`] gives (the lowest free one).
+    #[must_use]
+    pub fn next_number(&self) -> usize {
+        let mut n = self.lowest_free;
+        while n < self.slots.len() && self.slots[n].is_some() {
+            n += 1;
+        }
+        n
+    }
+
     /// Puts an element at number `n` (loading a file, or the characteristic elements).
     ///
     /// # Errors
@@ -225,7 +235,9 @@ mod tests {
         assert_eq!(t.add('b'), Ok(1));
         assert_eq!(t.add('c'), Ok(2));
         assert_eq!(t.remove(1), Ok('b'));
+        assert_eq!(t.next_number(), 1);
         assert_eq!(t.add('d'), Ok(1));
+        assert_eq!(t.next_number(), 3);
         assert_eq!(t.add('e'), Ok(3));
         assert_eq!(t.len(), 4);
     }

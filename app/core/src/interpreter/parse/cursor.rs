@@ -41,7 +41,9 @@ impl<'a> Cursor<'a> {
         self.spot().error(&self.command, message)
     }
 
-    fn expected(&self, what: &str) -> InterpretError {
+    /// An error at the next word: `what` was expected there (or at the end of the line).
+    #[must_use]
+    pub fn expected(&self, what: &str) -> InterpretError {
         if self.at >= self.tokens.len() {
             self.error(format!("{what} expected"))
         } else {
@@ -189,6 +191,43 @@ impl<'a> Cursor<'a> {
         };
         let written = format!("{word}{number:02}");
         Ok(Ref { table, number, spot: Spot { word: written, column: spot.column } })
+    }
+
+    /// Reads an obstacle's number, `OB ij` (or `ij` alone where `word_optional`).
+    ///
+    /// # Errors
+    /// When the OB word or the number is missing.
+    pub fn obstacle(&mut self, word_optional: bool) -> Result<Ref, InterpretError> {
+        let spot = self.spot();
+        if !self.accept("OB") && !word_optional {
+            return Err(self.expected("OB"));
+        }
+        let (number, _) = self.index("the number of the OB element")?;
+        Ok(Ref {
+            table: TableKind::Ob,
+            number,
+            spot: Spot { word: format!("OB{number:02}"), column: spot.column },
+        })
+    }
+
+    /// Reads a name: the next word as written, upper-cased, with what the lexer split off it
+    /// (`V2`, `OB1` are one name).
+    ///
+    /// # Errors
+    /// When nothing is left.
+    pub fn name(&mut self, what: &str) -> Result<(String, Spot), InterpretError> {
+        let Some(first) = self.tokens.get(self.at) else { return Err(self.expected(what)) };
+        let spot = Spot { word: first.text.clone(), column: first.column };
+        let mut text = first.text.clone();
+        let mut end = first.column + first.text.chars().count();
+        self.at += 1;
+        while let Some(next) = self.tokens.get(self.at).filter(|t| t.column == end) {
+            text.push_str(&next.text);
+            end += next.text.chars().count();
+            self.at += 1;
+        }
+        let spot = Spot { word: text.clone(), ..spot };
+        Ok((text.to_uppercase(), spot))
     }
 
     /// Reads `A` or `P` and a number: an element of the absolute (A) or the OT's (P) table of

@@ -1,4 +1,5 @@
-//! The space memory commands: EDITAB, SUPTAB, DEFIPT, DEFITR, MODIPT, MODITR.
+//! The space memory commands: EDITAB, SUPTAB, DEFIPT, DEFITR, MODIPT, MODITR (the work cell's own,
+//! DEFIOB and the others, are in `cell`).
 
 use super::Cursor;
 use crate::interpreter::ast::{Command, PointDef, TrihedronDef};
@@ -6,16 +7,22 @@ use crate::interpreter::error::InterpretError;
 
 type Parsed = Result<Command, InterpretError>;
 
-/// `EDITAB {PT|TR} {AB|PI}`.
+/// `EDITAB {PT|TR} {AB|PI}`, `EDITAB OB`.
 pub fn editab(c: &mut Cursor<'_>) -> Parsed {
-    let (what, _) = c.choice(&["PT", "TR"])?;
+    let (what, _) = c.choice(&["PT", "TR", "OB"])?;
+    if what == "OB" {
+        return Ok(Command::EditabOb);
+    }
     let (frame, _) = c.choice(&["AB", "PI"])?;
     Ok(Command::Editab { points: what == "PT", absolute: frame == "AB" })
 }
 
-/// `SUPTAB {M|T} {A|P} ij`.
+/// `SUPTAB {M|T} {A|P} ij`, `SUPTAB OB ij`.
 pub fn suptab(c: &mut Cursor<'_>) -> Parsed {
-    let (kind, _) = c.choice(&["M", "T"])?;
+    if c.peek_word() == Some("OB") {
+        return Ok(Command::Suptab(c.obstacle(false)?));
+    }
+    let (kind, _) = c.choice(&["M", "T", "OB"])?;
     Ok(Command::Suptab(c.short_reference(kind == "M")?))
 }
 

@@ -1,6 +1,7 @@
 //! The parser: a command line's words into a [`Command`], one module per command family. It
 //! checks the form (keywords, numbers, references) and nothing of the memory or the arm.
 
+mod cell;
 mod cursor;
 mod memory;
 mod motion;
@@ -14,10 +15,10 @@ use super::error::InterpretError;
 use super::lexer::tokenize;
 
 /// Every command word, for HELP, completion and the error for an unknown one.
-pub const COMMANDS: [&str; 22] = [
-    "EDITAB", "SUPTAB", "DEFIPT", "DEFITR", "MODIPT", "MODITR", "COINCI", "TRADRO", "ROTAXE",
-    "TRAPLA", "ORIENT", "MANUEL", "ARTIC", "STOP", "REPRISE", "ETAT", "SAUVE", "CHARGE", "MANCHE",
-    "ATTEND", "HELP", "AIDE",
+pub const COMMANDS: [&str; 27] = [
+    "EDITAB", "SUPTAB", "DEFIPT", "DEFITR", "MODIPT", "MODITR", "DEFIOB", "MODIOB", "PRISE",
+    "LACHE", "MARGES", "COINCI", "TRADRO", "ROTAXE", "TRAPLA", "ORIENT", "MANUEL", "ARTIC", "STOP",
+    "REPRISE", "ETAT", "SAUVE", "CHARGE", "MANCHE", "ATTEND", "HELP", "AIDE",
 ];
 
 /// Parses one line; `Ok(None)` for a blank or comment line.
@@ -40,6 +41,11 @@ pub fn parse_line(line: &str) -> Result<Option<Command>, InterpretError> {
         "DEFITR" => memory::defitr(&mut cursor)?,
         "MODIPT" => memory::modify(&mut cursor, true)?,
         "MODITR" => memory::modify(&mut cursor, false)?,
+        "DEFIOB" => cell::defiob(&mut cursor)?,
+        "MODIOB" => cell::modiob(&mut cursor)?,
+        "PRISE" => cell::prise(&mut cursor)?,
+        "LACHE" => Command::Lache(spot),
+        "MARGES" => cell::marges(&mut cursor)?,
         "COINCI" => motion::coinci(&mut cursor)?,
         "ARTIC" => motion::artic(&mut cursor)?,
         "STOP" => Command::Stop,

@@ -67,8 +67,12 @@ impl<P: ControllerPort> Session<P> {
             TableKind::Mp => self.memory.mp.remove(r.number).map(|_| ()),
             TableKind::Ta => self.memory.ta.remove(r.number).map(|_| ()),
             TableKind::Tp => self.memory.tp.remove(r.number).map(|_| ()),
+            TableKind::Ob => self.memory.ob.remove(r.number).map(|_| ()),
         };
         result.map_err(|e| element_error("SUPTAB", &r.spot, &e))?;
+        if r.table == TableKind::Ob {
+            self.cell_changed();
+        }
         Ok(vec![format!("{}{:02} deleted", r.table, r.number)])
     }
 

@@ -12,6 +12,7 @@ mod coordinations;
 mod events;
 mod memory_ops;
 mod motion_ops;
+mod obstacle_ops;
 mod reach;
 pub mod report;
 mod session_ops;
@@ -108,6 +109,7 @@ impl<P: ControllerPort> Session<P> {
         };
         session.ik = IkSolver::new(&session.model).ok();
         session.send_tool();
+        session.cell_changed();
         session
     }
 
@@ -137,6 +139,7 @@ impl<P: ControllerPort> Session<P> {
         self.last_stop = 0;
         self.end_coordinations();
         self.send_tool();
+        self.cell_changed();
         old
     }
 
@@ -199,6 +202,7 @@ impl<P: ControllerPort> Session<P> {
     fn run(&mut self, command: Command) -> Result<Vec<String>, InterpretError> {
         match command {
             Command::Editab { points, absolute } => Ok(self.editab(points, absolute)),
+            Command::EditabOb => Ok(self.editab_ob()),
             Command::Suptab(r) => self.suptab(&r),
             Command::Defipt { absolute, def } => self.defipt(absolute, def),
             Command::Defitr { absolute, def } => self.defitr(absolute, &def),
@@ -220,6 +224,13 @@ impl<P: ControllerPort> Session<P> {
             Command::Charge(path, spot) => self.charge(&path, &spot),
             Command::Manche { .. } => Err(session_ops::script_only("MANCHE")),
             Command::Attend(_) => Err(session_ops::script_only("ATTEND")),
+            Command::Defiob { shape, at, trihedron, name } => {
+                self.defiob(shape, &at, trihedron.as_ref(), name)
+            }
+            Command::Modiob { target, axis, amount } => self.modiob(&target, axis, amount),
+            Command::Prise(r) => self.prise(&r),
+            Command::Lache(spot) => self.lache(&spot),
+            Command::Marges(args) => self.marges(args.as_ref()),
             Command::Help(name) => Ok(session_ops::help(name.as_deref())),
         }
     }
@@ -239,6 +250,10 @@ impl<P: ControllerPort> Session<P> {
         let point_in_ra = self.tool_m();
         let _ = self.port.send(Request::SetTool { point_in_ra });
     }
+
+    /// Tells the controller the work cell changed (the obstacles, the held one, the margins).
+    #[allow(clippy::unused_self)] // empty until the controller takes the work cell
+    pub(super) fn cell_changed(&mut self) {}
 
     fn new_id(&mut self) -> u64 {
         let id = self.next_id;

@@ -3,8 +3,8 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 
-use crate::memory::TableKind;
 use crate::memory::angles::{Angles1, Angles2};
+use crate::memory::{Margins, Obstacle, ObstacleShape, TableKind};
 
 /// `MA05 = (1200.00, -300.00, 500.00) mm`.
 #[must_use]
@@ -56,6 +56,35 @@ pub fn attitude(q: &UnitQuaternion<f64>, both: bool) -> String {
 #[must_use]
 pub fn trihedron_line(table: TableKind, n: usize, q: &UnitQuaternion<f64>) -> String {
     format!("{table}{n:02} = {}", attitude(q, false))
+}
+
+/// `OB01 TABLE: box 600.0 × 1300.0 × 650.0 mm at (1500.00, 0.00, 325.00) mm, ψθφ (…)°`; a held
+/// obstacle's centre and attitude are in R_A, and the line says so.
+#[must_use]
+pub fn obstacle_line(n: usize, o: &Obstacle) -> String {
+    let head = format!("OB{n:02} {}: {}", o.name, o.shape.describe());
+    let frame = if o.held { " in R_A" } else { "" };
+    let mut line = match o.shape {
+        ObstacleShape::Floor => return head,
+        // A sphere's attitude changes nothing.
+        ObstacleShape::Sphere { .. } => format!("{head} at ({}) mm{frame}", mm3(&o.centre)),
+        _ => format!("{head} at ({}) mm{frame}, {}", mm3(&o.centre), attitude(&o.rotation, false)),
+    };
+    if o.held {
+        line.push_str(", held");
+    }
+    line
+}
+
+/// `margins: influence 150.00 mm, stop 20.00 mm, padding 10.00 mm`.
+#[must_use]
+pub fn margins_line(m: &Margins) -> String {
+    format!(
+        "margins: influence {} mm, stop {} mm, padding {} mm",
+        fixed(m.influence_mm, 2),
+        fixed(m.stop_mm, 2),
+        fixed(m.padding_mm, 2)
+    )
 }
 
 /// What the arm is doing, in words: "coincidence under way", "holding", "stopped", …

@@ -48,6 +48,9 @@ impl<P: ControllerPort> Session<P> {
             out.extend(self.coordinations.commands().iter().map(|c| format!("  {}", c.label)));
         }
         out.push(format!("speed {} %", fixed(self.memory.speed_percent, 0)));
+        if let Some((n, held)) = self.memory.held_obstacle() {
+            out.push(format!("holding OB{n:02} {}", held.name));
+        }
         out.push(format!("arm: {}", motion_words(&s)));
         if let Some(near) = s.singularity.near {
             out.push(format!("warning: near the {} singularity", near.name()));
@@ -67,11 +70,12 @@ impl<P: ControllerPort> Session<P> {
         self.replace_memory(memory);
         let m = &self.memory;
         Ok(vec![format!(
-            "memory loaded from {path}: {} MA, {} TA, {} MP, {} TP",
+            "memory loaded from {path}: {} MA, {} TA, {} MP, {} TP, {} OB",
             m.ma.len(),
             m.ta.len(),
             m.mp.len(),
-            m.tp.len()
+            m.tp.len(),
+            m.ob.len()
         )])
     }
 }

@@ -1,11 +1,11 @@
 //! Edits the console makes in the tables directly (a coordinate or an angle typed into a cell,
 //! a new memory): the same checks as the commands (element 00 stays as it is, the active OT point
-//! goes to the controller), answered by the line the console prints.
+//! and the work cell go to the controller), answered by the line the console prints.
 
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::Session;
-use super::report::{point_line, trihedron_line};
+use super::report::{obstacle_line, point_line, trihedron_line};
 use crate::control::runtime::ControllerPort;
 use crate::memory::{MemoryError, SpaceMemory, TableKind};
 
@@ -23,7 +23,9 @@ impl<P: ControllerPort> Session<P> {
         let absolute = match table {
             TableKind::Ma => true,
             TableKind::Mp => false,
-            TableKind::Ta | TableKind::Tp => return Err(MemoryError::WrongTable(table)),
+            TableKind::Ta | TableKind::Tp | TableKind::Ob => {
+                return Err(MemoryError::WrongTable(table));
+            }
         };
         if !point_mm.iter().all(|v| v.is_finite()) {
             return Err(MemoryError::NotFinite("a coordinate"));
@@ -48,19 +50,42 @@ impl<P: ControllerPort> Session<P> {
         let absolute = match table {
             TableKind::Ta => true,
             TableKind::Tp => false,
-            TableKind::Ma | TableKind::Mp => return Err(MemoryError::WrongTable(table)),
+            TableKind::Ma | TableKind::Mp | TableKind::Ob => {
+                return Err(MemoryError::WrongTable(table));
+            }
         };
         self.memory.trihedra_mut(absolute).modify(n, q)?;
         Ok(trihedron_line(table, n, &q))
     }
 
+    /// Sets the centre of obstacle `n` of OB to `centre_mm` (in R0; in R_A while it is held).
+    ///
+    /// # Errors
+    /// [`MemoryError`] for OB00, a missing obstacle or a coordinate that is not finite; nothing
+    /// changes.
+    pub fn set_obstacle_centre(
+        &mut self,
+        n: usize,
+        centre_mm: Vector3<f64>,
+    ) -> Result<String, MemoryError> {
+        if !centre_mm.iter().all(|v| v.is_finite()) {
+            return Err(MemoryError::NotFinite("a coordinate"));
+        }
+        let mut o = self.memory.ob.get(n)?.clone();
+        o.centre = centre_mm;
+        self.memory.ob.modify(n, o.clone())?;
+        self.cell_changed();
+        Ok(obstacle_line(n, &o))
+    }
+
     /// Replaces the whole memory (New, Open, CHARGE): the remembered pairs of COINCI and the
-    /// rotation centre are forgotten, the active OT point goes to the controller.
+    /// rotation centre are forgotten, the active OT point and the work cell go to the controller.
     pub fn replace_memory(&mut self, memory: SpaceMemory) {
         self.memory = memory;
         self.last_points = None;
         self.last_trihedra = None;
         self.last_centre = None;
         self.send_tool();
+        self.cell_changed();
     }
 }

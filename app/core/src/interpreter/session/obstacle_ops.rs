@@ -1,0 +1,164 @@
+//! The work cell's commands (SPEC §7): list the obstacles, define one (a box, a cylinder, a
+//! sphere, centred by coordinates or on a point of MA, turned by a trihedron of TA), shift one,
+//! take one in the gripper and set it down, set the margins. Each computes the new element
+//! completely before it touches the table, and tells the controller the cell changed.
+//!
+//! PRISE and LACHE convert the obstacle's pose between R0 and R_A with the arm's present pose
+//! (the controller's latest snapshot, as DEFIPT PI AP does): held, it moves with the gripper.
+
+use nalgebra::{Isometry3, UnitQuaternion, Vector3};
+
+use super::report::{margins_line, obstacle_line};
+use super::{Session, element_error};
+use crate::control::runtime::ControllerPort;
+use crate::interpreter::ast::{Axis, MarginsArgs, ObstacleAt, Ref};
+use crate::interpreter::error::{InterpretError, Spot};
+use crate::memory::{Margins, Obstacle, ObstacleShape};
+
+type Answer = Result<Vec<String>, InterpretError>;
+
+/// A point of R0 (mm) in R_A at `world_from_ra` (metres).
+fn in_ra(world_from_ra: &Isometry3<f64>, p_mm: &Vector3<f64>) -> Vector3<f64> {
+    world_from_ra
+        .rotation
+        .inverse_transform_vector(&(p_mm - world_from_ra.translation.vector * 1e3))
+}
+
+/// A point of R_A (mm) in R0 at `world_from_ra` (metres).
+fn in_world(world_from_ra: &Isometry3<f64>, p_mm: &Vector3<f64>) -> Vector3<f64> {
+    world_from_ra.rotation * p_mm + world_from_ra.translation.vector * 1e3
+}
+
+fn whole_line(command: &str) -> Spot {
+    Spot { word: command.to_owned(), column: 1 }
+}
+
+impl<P: ControllerPort> Session<P> {
+    pub(super) fn editab_ob(&self) -> Vec<String> {
+        let ob = &self.memory.ob;
+        let count =
+            if ob.len() == 1 { "1 element".to_owned() } else { format!("{} elements", ob.len()) };
+        let mut out = vec![format!("OB — obstacles, mm and degrees ({count})")];
+        out.extend(ob.iter().map(|(n, o)| obstacle_line(n, o)));
+        out.push(margins_line(&self.memory.margins));
+        out
+    }
+
+    pub(super) fn defiob(
+        &mut self,
+        shape: ObstacleShape,
+        at: &ObstacleAt,
+        trihedron: Option<&Ref>,
+        name: Option<String>,
+    ) -> Answer {
+        let centre = match at {
+            ObstacleAt::Coordinates([x, y, z]) => Vector3::new(*x, *y, *z),
+            ObstacleAt::Point(r) => {
+                *self.memory.ma.get(r.number).map_err(|e| element_error("DEFIOB", &r.spot, &e))?
+            }
+        };
+        let rotation = match trihedron {
+            Some(r) => {
+                *self.memory.ta.get(r.number).map_err(|e| element_error("DEFIOB", &r.spot, &e))?
+            }
+            None => self.memory.ta.get(0).copied().unwrap_or_else(|_| UnitQuaternion::identity()),
+        };
+        let n = self.memory.ob.next_number();
+        let name = name.unwrap_or_else(|| format!("OB{n:02}"));
+        let obstacle = Obstacle { name, shape, centre, rotation, held: false };
+        let n = self
+            .memory
+            .ob
+            .add(obstacle.clone())
+            .map_err(|e| whole_line("DEFIOB").error("DEFIOB", e.to_string()))?;
+        self.cell_changed();
+        Ok(vec![obstacle_line(n, &obstacle)])
+    }
+
+    pub(super) fn modiob(&mut self, target: &Ref, axis: Axis, amount: f64) -> Answer {
+        let error = |e| element_error("MODIOB", &target.spot, &e);
+        let mut o = self.memory.ob.get(target.number).map_err(error)?.clone();
+        let mut shift = Vector3::zeros();
+        shift[axis.index()] = amount;
+        if o.held {
+            // Along X, Y or Z of R0 at the present pose, the centre being in R_A.
+            shift = self.pose().rotation().inverse_transform_vector(&shift);
+        }
+        o.centre += shift;
+        self.memory.ob.modify(target.number, o.clone()).map_err(error)?;
+        self.cell_changed();
+        Ok(vec![obstacle_line(target.number, &o)])
+    }
+
+    pub(super) fn prise(&mut self, r: &Ref) -> Answer {
+        if r.number == 0 {
+            return Err(r.spot.error("PRISE", "OB00 is the floor: it cannot be taken"));
+        }
+        let o = self.memory.ob.get(r.number).map_err(|e| element_error("PRISE", &r.spot, &e))?;
+        if let Some((n, held)) = self.memory.held_obstacle() {
+            return Err(r.spot.error(
+                "PRISE",
+                format!("OB{n:02} {} is held already (LACHE sets it down)", held.name),
+            ));
+        }
+        let mut taken = o.clone();
+        let world_from_ra = self.pose().world_from_ra;
+        taken.centre = in_ra(&world_from_ra, &taken.centre);
+        taken.rotation = world_from_ra.rotation.inverse() * taken.rotation;
+        taken.held = true;
+        self.memory
+            .ob
+            .modify(r.number, taken.clone())
+            .map_err(|e| element_error("PRISE", &r.spot, &e))?;
+        self.cell_changed();
+        Ok(vec![
+            format!("OB{:02} {} taken: it moves with the gripper", r.number, taken.name),
+            obstacle_line(r.number, &taken),
+        ])
+    }
+
+    pub(super) fn lache(&mut self, spot: &Spot) -> Answer {
+        let Some((n, held)) = self.memory.held_obstacle() else {
+            return Err(spot.error("LACHE", "nothing is held (PRISE OB ij takes an obstacle)"));
+        };
+        let mut set = held.clone();
+        let world_from_ra = self.pose().world_from_ra;
+        set.centre = in_world(&world_from_ra, &set.centre);
+        set.rotation = world_from_ra.rotation * set.rotation;
+        set.held = false;
+        self.memory.ob.modify(n, set.clone()).map_err(|e| spot.error("LACHE", e.to_string()))?;
+        self.cell_changed();
+        Ok(vec![format!("OB{n:02} {} set down where it is", set.name), obstacle_line(n, &set)])
+    }
+
+    pub(super) fn marges(&mut self, args: Option<&MarginsArgs>) -> Answer {
+        let Some(args) = args else { return Ok(vec![margins_line(&self.memory.margins)]) };
+        let (influence, di_spot) = &args.influence;
+        let (stop, ds_spot) = &args.stop;
+        let padding = args.padding.as_ref().map_or(self.memory.margins.padding_mm, |p| p.0);
+        if let Some((pad, spot)) = &args.padding
+            && *pad < 0.0
+        {
+            return Err(spot.error("MARGES", "the padding is 0 mm or more"));
+        }
+        if *stop <= 0.0 {
+            return Err(ds_spot.error("MARGES", "the stop distance is more than 0 mm"));
+        }
+        if stop >= influence {
+            return Err(ds_spot.error(
+                "MARGES",
+                format!(
+                    "the stop distance must be less than the influence distance ({} mm)",
+                    super::report::fixed(*influence, 2)
+                ),
+            ));
+        }
+        let margins = Margins { influence_mm: *influence, stop_mm: *stop, padding_mm: padding };
+        if !margins.is_valid() {
+            return Err(di_spot.error("MARGES", "these margins make no sense"));
+        }
+        self.memory.margins = margins;
+        self.cell_changed();
+        Ok(vec![margins_line(&margins)])
+    }
+}
