@@ -4,7 +4,7 @@
 
 use nalgebra::{UnitQuaternion, Vector3};
 
-use crate::memory::{Margins, ObstacleShape};
+use crate::memory::{Margins, ObstacleShape, SpaceMemory};
 
 /// One obstacle as the controller gets it.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -33,6 +33,24 @@ pub struct CellModel {
 }
 
 impl CellModel {
+    /// The cell of the memory's OB table and margins (millimetres to metres).
+    #[must_use]
+    pub fn from_memory(memory: &SpaceMemory) -> Self {
+        let obstacles = memory
+            .ob
+            .iter()
+            .map(|(number, o)| CellObstacle {
+                number,
+                name: o.name.clone(),
+                shape: o.shape.clone(),
+                centre: o.centre / 1e3,
+                rotation: o.rotation,
+                held: o.held,
+            })
+            .collect();
+        Self { obstacles, margins: memory.margins }
+    }
+
     /// Whether every number is finite and every size and margin valid: a cell that is not is
     /// refused at the port.
     #[must_use]

@@ -3,7 +3,8 @@
 //! both points and the normal along which the distance grows. Computed with parry3d between the
 //! body's convex pieces and the obstacles' shapes; the arm's shapes are padded by subtracting the
 //! padding from the distances. Pairs that cannot be apart are skipped, as MoveIt's setup does:
-//! neighbours in the chain, pairs already within the stop distance at the arm's home pose, the
+//! neighbours in the chain, the three bodies of the spherical wrist among themselves, pairs
+//! already within the stop distance at the arm's home pose, the
 //! base and the turret against the floor they stand on, and the held part against the gripper.
 
 // parry3d computes in f32: at the cell's scale (metres) that keeps a fraction of a micrometre.
@@ -21,6 +22,9 @@ use crate::robot::{ArmModel, ArmPose, Joints};
 
 /// The body index of the part the gripper holds (it moves with link 6).
 pub const HELD: usize = BODIES;
+
+/// The first body of the spherical wrist (links 4, 5, 6 turn about P).
+const WRIST: usize = 4;
 
 /// What a body is near.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -184,6 +188,10 @@ impl Monitor {
         let placed = monitor.placed(&home);
         for i in 0..BODIES {
             for j in i + 2..BODIES {
+                // The wrist's three bodies turn about one point: their proxies overlap in use.
+                if i >= WRIST {
+                    continue;
+                }
                 let near = Self::nearest(&placed[i], &placed[j], 2.0 * monitor.padding);
                 if near.is_none_or(|(d, ..)| d - 2.0 * monitor.padding > monitor.stop) {
                     monitor.self_pairs.push((i, j));

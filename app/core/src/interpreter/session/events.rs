@@ -221,7 +221,7 @@ impl<P: ControllerPort> Session<P> {
             ),
             Event::CellStop(p) => {
                 self.end_coordinations();
-                let words = super::report::proximity_words(&p, Self::obstacle_label);
+                let words = super::report::proximity_words(&p, |n| self.obstacle_label(n));
                 Notice::Warn(format!(
                     "STOP: stopped {words}; the arm is held by a protective stop (REPRISE, then \
                      move away: a motion that opens the distance is allowed)"

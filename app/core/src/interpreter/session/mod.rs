@@ -27,6 +27,7 @@ pub use events::{MotionOutcome, Notice};
 use super::ast::Command;
 use super::error::{InterpretError, Spot};
 use super::parse::parse_line;
+use crate::cell::{CellModel, Monitor};
 use crate::control::runtime::{ControllerConfig, ControllerPort, Request};
 use crate::memory::{MemoryError, SpaceMemory};
 use crate::robot::{ArmModel, ArmPose, IkSolver};
@@ -81,6 +82,8 @@ pub struct Session<P: ControllerPort> {
     stop_latency: Option<f64>,
     /// The number of the last stop asked for (REPRISE names it).
     last_stop: u64,
+    /// The work cell as the admission checks a motion's path against it.
+    monitor: Option<Monitor>,
 }
 
 impl<P: ControllerPort> Session<P> {
@@ -106,6 +109,7 @@ impl<P: ControllerPort> Session<P> {
             stop_wait: None,
             stop_latency: None,
             last_stop: 0,
+            monitor: None,
         };
         session.ik = IkSolver::new(&session.model).ok();
         session.send_tool();
@@ -251,7 +255,7 @@ impl<P: ControllerPort> Session<P> {
         let _ = self.port.send(Request::SetTool { point_in_ra });
     }
 
-/// Obstacle `number` as the operator reads it: "TABLE (OB01)".
+    /// Obstacle `number` as the operator reads it: "TABLE (OB01)".
     #[must_use]
     pub fn obstacle_label(&self, number: usize) -> String {
         match self.memory.ob.get(number) {

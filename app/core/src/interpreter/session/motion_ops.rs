@@ -6,8 +6,9 @@
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
 use super::events::{Commit, Sent};
-use super::report::fixed;
+use super::report::{fixed, proximity_words};
 use super::{Session, Waiting, element_error};
+use crate::cell::check_path;
 use crate::control::runtime::{ControllerPort, Event, Motion, Refusal, Request, admit};
 use crate::control::strategy::{CoincideGoal, JointGoal};
 use crate::interpreter::ast::{Direction, Options, Ref};
@@ -252,9 +253,27 @@ impl<P: ControllerPort> Session<P> {
         } else {
             admit(&self.model, self.ik.as_ref(), motion).err()
         };
-        match refusal {
-            Some(r) => Err(spot.error(command, r.to_string())),
+        if let Some(r) = refusal {
+            return Err(spot.error(command, r.to_string()));
+        }
+        // The work cell: a path that would come within the stop distance is refused.
+        let (Some(monitor), Some(ik)) = (self.monitor.as_ref(), self.ik.as_ref()) else {
+            return Ok(());
+        };
+        let clash = check_path(monitor, &self.model, ik, &s.joints_reference, motion).err();
+        match clash {
             None => Ok(()),
+            Some(c) => {
+                let words = proximity_words(&c.near, |n| self.obstacle_label(n));
+                Err(spot.error(
+                    command,
+                    format!(
+                        "its path would come {words}, {} % of the way (the stop distance is {} mm)",
+                        fixed(c.along * 100.0, 0),
+                        fixed(self.memory.margins.stop_mm, 0)
+                    ),
+                ))
+            }
         }
     }
 

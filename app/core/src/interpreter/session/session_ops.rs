@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use super::Session;
-use super::report::{attitude, deg, fixed, mm3, motion_words};
+use super::report::{attitude, deg, fixed, mm3, motion_words, proximity_words};
 use crate::control::runtime::ControllerPort;
 use crate::interpreter::error::{InterpretError, Spot};
 use crate::interpreter::help;
@@ -52,6 +52,12 @@ impl<P: ControllerPort> Session<P> {
             out.push(format!("holding OB{n:02} {}", held.name));
         }
         out.push(format!("arm: {}", motion_words(&s)));
+        out.push(match s.nearest {
+            Some(p) => format!("nearest: {}", proximity_words(&p, |n| self.obstacle_label(n))),
+            None => {
+                format!("nearest: nothing within {} mm", fixed(self.memory.margins.influence_mm, 0))
+            }
+        });
         if let Some(near) = s.singularity.near {
             out.push(format!("warning: near the {} singularity", near.name()));
         }
