@@ -7,9 +7,9 @@
 use nalgebra::{UnitQuaternion, Vector3};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
-use teleassist::memory::SpaceMemory;
 use teleassist::memory::angles::{Angles1, Angles2};
 use teleassist::memory::file::{self, Staged};
+use teleassist::memory::{Margins, Obstacle, ObstacleShape, SpaceMemory};
 use teleassist_tests::{run_lines, script_session};
 
 fn temp_dir(name: &str) -> std::path::PathBuf {
@@ -39,6 +39,36 @@ fn busy_memory() -> SpaceMemory {
         m.ta.add(UnitQuaternion::from_euler_angles(angles.0, angles.1, angles.2)).unwrap();
         m.tp.add(UnitQuaternion::from_euler_angles(angles.2, angles.0 / 2.0, angles.1)).unwrap();
     }
+    for i in 0..40 {
+        let centre = Vector3::new(
+            rng.random_range(-2000.0..2000.0),
+            rng.random_range(-2000.0..2000.0),
+            rng.random_range(0.0..2500.0),
+        );
+        let shape = match i % 3 {
+            0 => ObstacleShape::Box {
+                size: Vector3::new(
+                    rng.random_range(1.0..900.0),
+                    rng.random_range(1.0..900.0),
+                    rng.random_range(1.0..900.0),
+                ),
+            },
+            1 => ObstacleShape::Cylinder {
+                radius: rng.random_range(1.0..300.0),
+                height: rng.random_range(1.0..3000.0),
+            },
+            _ => ObstacleShape::Sphere { radius: rng.random_range(1.0..300.0) },
+        };
+        let rotation = UnitQuaternion::from_euler_angles(
+            rng.random_range(-3.2..3.2),
+            rng.random_range(-1.6..1.6),
+            rng.random_range(-3.2..3.2),
+        );
+        let name = format!("OBSTACLE_{i}");
+        m.ob.add(Obstacle { name, shape, centre, rotation, held: i == 7 }).unwrap();
+    }
+    m.ob.remove(12).unwrap();
+    m.margins = Margins { influence_mm: 212.25, stop_mm: 17.5, padding_mm: 4.0 };
     m.ma.remove(17).unwrap();
     m.tp.remove(3).unwrap();
     m.active_tool = 4;
@@ -58,6 +88,46 @@ fn save_then_load_gives_back_identical_tables() {
     let first = std::fs::read(&path).unwrap();
     file::save(&back, &path).unwrap();
     assert_eq!(std::fs::read(&path).unwrap(), first);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_version_1_file_still_loads_with_the_floor_alone() {
+    let v1 = r#"{
+  "format": "teleassist-memory",
+  "version": 1,
+  "active_tool": 1,
+  "speed_percent": 20.0,
+  "ma": [{ "n": 0, "mm": [0.0, 0.0, 0.0] }, { "n": 1, "mm": [1500.0, -300.0, 700.0] }],
+  "ta": [{ "n": 0, "quaternion_wxyz": [1.0, 0.0, 0.0, 0.0] }],
+  "mp": [{ "n": 0, "mm": [0.0, 0.0, 0.0] }, { "n": 1, "mm": [0.0, 0.0, 260.0] }],
+  "tp": [{ "n": 0, "quaternion_wxyz": [1.0, 0.0, 0.0, 0.0] }]
+}"#;
+    let m = file::from_json(v1, None).unwrap();
+    assert_eq!(m.ma.len(), 2);
+    assert_eq!(m.ob.len(), 1);
+    assert_eq!(m.ob.get(0).unwrap(), &Obstacle::floor());
+    assert_eq!(m.margins, Margins::default());
+    // It is written back as version 2, which reads back the same.
+    let text = file::to_json(&m);
+    assert!(text.contains("\"version\": 2"));
+    assert_eq!(file::from_json(&text, None).unwrap(), m);
+}
+
+#[test]
+fn a_file_with_a_bad_obstacle_is_refused_and_the_memory_in_use_stays() {
+    let dir = temp_dir("bad-obstacle");
+    let path = dir.join("cell.json");
+    let text = file::to_json(&busy_memory());
+    let bad = text.replacen("\"radius_mm\": ", "\"radius_mm\": -", 1);
+    assert_ne!(bad, text);
+    std::fs::write(&path, bad).unwrap();
+    let mut s = script_session();
+    run_lines(&mut s, &["DEFIOB BOITE CO 1500 0 325 600 1300 650 NOM TABLE"]);
+    let before = s.memory().clone();
+    let err = s.execute(&format!("CHARGE {}", path.display())).unwrap_err().to_string();
+    assert!(err.contains("sizes must be positive and finite"), "{err}");
+    assert_eq!(s.memory(), &before);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -131,6 +201,7 @@ fn the_shipped_demonstration_memory_is_what_its_script_makes() {
     );
     assert_eq!(shipped.ma.len(), 9);
     assert_eq!(shipped.ta.len(), 4);
+    assert_eq!(shipped.ob.len(), 4, "the floor, the table, the part, the column");
 }
 
 #[test]

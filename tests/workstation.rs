@@ -227,6 +227,37 @@ fn a_coordinate_edited_in_its_table_changes_the_memory_and_teach_stores_the_pose
 }
 
 #[test]
+fn an_obstacle_edited_in_the_ob_tab_changes_the_memory_and_the_floor_stays() {
+    let _one = one_at_a_time();
+    let mut h = harness();
+    h.step();
+    h.get_by_label("OB (4)").click();
+    h.step();
+    assert!(h.query_by_label("OB00 x").is_none(), "the floor has no cells");
+    // The table's z: drag it up by 20 points (1 mm a point).
+    let z_of_table = h.get_by_label("OB01 z").rect();
+    h.drag_at(z_of_table.center());
+    h.step();
+    for dx in [5.0, 10.0, 15.0, 20.0] {
+        h.hover_at(z_of_table.center() + egui::vec2(dx, 0.0));
+        h.step();
+    }
+    h.drop_at(z_of_table.center() + egui::vec2(20.0, 0.0));
+    h.step();
+    let table = h.state().memory().ob.get(1).unwrap().centre;
+    assert!(table.z > 330.0, "OB01 = {table}");
+    assert_eq!((table.x, table.y), (1500.0, 0.0), "only z was edited");
+    assert!(said(&h, "edited: OB01 TABLE"), "{:?}", h.state().console_lines());
+    // The last row's × deletes the column; the floor has no ×.
+    let deletes = h.get_all_by_label("×").count();
+    assert_eq!(deletes, 3, "a delete button for each obstacle but the floor");
+    h.get_all_by_label("×").nth(2).expect("the column's ×").click();
+    h.step();
+    assert_eq!(h.state().memory().ob.len(), 3);
+    assert!(said(&h, "OB03 deleted"), "{:?}", h.state().console_lines());
+}
+
+#[test]
 fn a_shipped_script_runs_from_the_menu_to_its_end() {
     let _one = one_at_a_time();
     let mut h = harness();
