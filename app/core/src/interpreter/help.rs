@@ -83,7 +83,7 @@ Example: DEFIOB BOITE CO 1500 0 325 600 1300 650 NOM TABLE"
             "REPRISE\n  Resume after a STOP or a fault: clears the protective stop, and the fault once its cause is gone\n  (the controller says if it is not). The arm stays where it is until the next command moves it."
         }
         "ETAT" => {
-            "ETAT\n  Print the joints, P and the active OT point in R0, the attitude in both angle systems, the active\n  coordinations with their sticks, the speed."
+            "ETAT\n  Print the joints, P and the active OT point in R0, the attitude in both angle systems, the active\n  coordinations with their sticks, the speed, the obstacle held (PRISE)."
         }
         "SAUVE" => {
             "SAUVE file\n  Save the memory of space (the five tables, the margins, the active OT point, the speed) to a file,\n  atomically."
