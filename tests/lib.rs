@@ -135,7 +135,8 @@ pub fn view_scene(
 ) -> teleassist_render::Scene {
     use teleassist::control::runtime::ControllerPort as _;
     let meshes = teleassist::console::arm_meshes::rv80_meshes().expect("the shipped meshes load");
-    let joints = session.port().latest().joints;
+    let latest = session.port().latest();
+    let joints = latest.joints;
     let trace: Vec<_> = session.port().trace().iter().map(|t| t.tool).collect();
     let model = session.model().clone();
     let inputs = teleassist::console::scene::ViewInputs {
@@ -148,6 +149,8 @@ pub fn view_scene(
         trace: &trace,
         hovered,
         selected,
+        nearest: latest.nearest,
+        cell_stop: latest.cell_stop,
     };
     inputs.scene(view, width as f32 / height as f32)
 }

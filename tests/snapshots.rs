@@ -151,3 +151,14 @@ fn a_non_srgb_target_gets_the_same_colours_encoded_by_the_shaders() {
         |img: &Image| img.rgba.iter().map(|&v| f64::from(v)).sum::<f64>() / img.rgba.len() as f64;
     assert!((mean(&srgb) - mean(&unorm)).abs() < 1.0, "{} vs {}", mean(&srgb), mean(&unorm));
 }
+
+#[test]
+fn the_demonstration_cell_with_the_gripper_near_the_part() {
+    // The table, the part, the column; the gripper tinted and the nearest pair drawn with its
+    // distance, 80 mm over the grasp point.
+    let mut s = script_session();
+    s.replace_memory(teleassist::console::scripts::demo_memory().unwrap());
+    run_lines(&mut s, &["COINCI MP 01 MA 02 TP 00 TA 02 V 60", "TRADRO Z P 00 A +120 V 30"]);
+    let image = render(&view_scene(&mut s, View::Iso, (None, None), (W, H)));
+    snapshot_support::check("cell_near_part", &image, snapshot_support::VIEW);
+}

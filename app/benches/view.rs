@@ -28,6 +28,8 @@ fn scene(model: &ArmModel, memory: &SpaceMemory) -> Scene {
         trace: &[],
         hovered: None,
         selected: None,
+        nearest: None,
+        cell_stop: None,
     };
     inputs.scene(View::Iso, W as f32 / H as f32)
 }

@@ -32,7 +32,8 @@ pub(super) fn snapshot(
     answers: &mut dyn Write,
 ) -> anyhow::Result<()> {
     let meshes = arm_meshes::rv80_meshes()?;
-    let joints = session.port().latest().joints;
+    let latest = session.port().latest();
+    let joints = latest.joints;
     let trace: Vec<_> = session.port().trace().iter().map(|t| t.tool).collect();
     let target = session.motion_target();
     let inputs = ViewInputs {
@@ -45,6 +46,8 @@ pub(super) fn snapshot(
         trace: &trace,
         hovered: None,
         selected: None,
+        nearest: latest.nearest,
+        cell_stop: latest.cell_stop,
     };
     let (w, h) = args.size;
     let view = View::parse(&args.view).ok_or_else(|| {

@@ -6,7 +6,7 @@
 //! coordinations ([`scene`]), which the command line also renders to PNG ([`snapshot`]) — lives
 //! in crate `teleassist-view`, without a GUI, and is re-exported here.
 
-pub use teleassist_view::{arm_meshes, convert, scene, snapshot};
+pub use teleassist_view::{arm_meshes, cell_scene, convert, scene, snapshot};
 pub mod completion;
 mod console_ui;
 pub mod gamepad;

@@ -49,12 +49,8 @@ impl Workstation {
                 self.restart_controller();
             }
         }
-        if let Some(near) = s.singularity.near {
-            ui.colored_label(
-                egui::Color32::from_rgb(255, 200, 60),
-                format!("near the {} singularity", near.name()),
-            );
-        }
+        singularity_status(ui, &s);
+        self.cell_status(ui, &s);
         ui.separator();
         ui.label(egui::RichText::new("Joints").strong());
         for (i, joint) in self.model.joints.iter().enumerate() {
@@ -134,5 +130,57 @@ impl Workstation {
             }
             Err(e) => self.console.say(format!("the controller could not restart: {e}"), true),
         }
+    }
+}
+
+impl Workstation {
+    /// The work cell's line: the nearest pair, its distance, the speed the damper left, and the
+    /// stop it took.
+    fn cell_status(&self, ui: &mut egui::Ui, s: &crate::control::runtime::Snapshot) {
+        let words = |p: &crate::cell::Proximity| {
+            crate::interpreter::report::proximity_words(p, |n| self.session.obstacle_label(n))
+        };
+        if let Some(p) = s.cell_stop.filter(|_| s.stopped) {
+            ui.colored_label(
+                egui::Color32::from_rgb(255, 90, 80),
+                format!("stopped {}", words(&p)),
+            );
+        }
+        match s.nearest {
+            Some(p) => {
+                let t = super::cell_scene::nearness(p.distance, &self.session.memory().margins);
+                let colour = egui::Color32::from_rgb(255, 220, 120)
+                    .lerp_to_gamma(egui::Color32::from_rgb(255, 70, 20), t);
+                let scale = if s.cell_scale < 0.999 {
+                    format!(" · speed {} %", fixed(s.cell_scale * 100.0, 0))
+                } else {
+                    String::new()
+                };
+                ui.colored_label(colour, format!("nearest: {}{scale}", words(&p)));
+            }
+            None => {
+                ui.label(format!(
+                    "nearest: nothing within {} mm",
+                    fixed(self.session.memory().margins.influence_mm, 0)
+                ));
+            }
+        }
+    }
+}
+
+/// The singularity near, with its measure and whether the inversion is damped.
+fn singularity_status(ui: &mut egui::Ui, s: &crate::control::runtime::Snapshot) {
+    if let Some(near) = s.singularity.near {
+        let r = &s.singularity;
+        let measure = match near {
+            crate::robot::Singularity::Shoulder => format!("{} mm", fixed(r.shoulder_mm, 0)),
+            crate::robot::Singularity::Elbow => format!("{}°", fixed(r.elbow_deg, 1)),
+            crate::robot::Singularity::Wrist => format!("{}°", fixed(r.wrist_deg, 1)),
+        };
+        let damping = if s.damped { ", damped" } else { "" };
+        ui.colored_label(
+            egui::Color32::from_rgb(255, 200, 60),
+            format!("near the {} singularity ({measure}{damping})", near.name()),
+        );
     }
 }

@@ -253,3 +253,16 @@ impl Workstation {
         }
     }
 }
+
+impl Workstation {
+    /// Sensation feedback: the gamepad rumbles as the arm nears the cell, and pulses once when
+    /// the cell takes a protective stop.
+    pub(super) fn feel_the_cell(&mut self) {
+        let margins = self.session.memory().margins;
+        let strength = super::rumble::strength(self.snapshot.nearest.map(|p| p.distance), &margins);
+        let stopped = self.snapshot.cell_stop.is_some() && self.snapshot.stopped;
+        let pulse = stopped && !self.stop_felt;
+        self.stop_felt = stopped;
+        self.sticks.gamepad.feel(strength, pulse);
+    }
+}

@@ -100,6 +100,8 @@ impl Workstation {
             trace: &trace,
             hovered: self.view.hovered,
             selected: self.view.selected,
+            nearest: self.snapshot.nearest,
+            cell_stop: self.snapshot.cell_stop,
         };
         let mut scene = inputs.scene(View::Iso, aspect);
         if std::mem::take(&mut self.view.fit_pending) {

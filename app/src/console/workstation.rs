@@ -67,6 +67,8 @@ pub struct Workstation {
     pub(super) tables: TablesState,
     pub(super) sticks: SticksState,
     pub(super) script: Option<(ScriptRun, RealTime)>,
+    /// The cell's protective stop the gamepad has pulsed for (pulsed once).
+    pub(super) stop_felt: bool,
     /// The file the memory was last opened from or saved to.
     pub(super) file: Option<PathBuf>,
     pub(super) dialog: Option<PendingDialog>,
@@ -143,6 +145,7 @@ impl Workstation {
             tables: TablesState::default(),
             sticks: SticksState::new(PadMapping::default()),
             script: None,
+            stop_felt: false,
             file: None,
             dialog: None,
             pick_cache: PickCache::default(),
@@ -283,6 +286,7 @@ impl eframe::App for Workstation {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.poll();
         self.poll_dialog();
+        self.feel_the_cell();
         // Escape and the gamepad's STOP button, whatever has the focus.
         let pad_stop = self.sticks.gamepad.take_stop();
         if ui.input(|i| i.key_pressed(egui::Key::Escape)) || pad_stop {

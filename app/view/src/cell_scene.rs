@@ -61,30 +61,33 @@ pub fn add_cell(scene: &mut Scene, cell: &CellInputs<'_>) {
     if memory.ob.iter().any(|(_, o)| o.shape != ObstacleShape::Floor) {
         scene.meshes.extend(primitives().iter().cloned());
     }
-    let near_of = |n: usize| {
-        cell.nearest
-            .filter(|p| p.other == Other::Obstacle(n))
-            .map_or(0.0, |p| nearness(p.distance, &memory.margins))
-    };
     for (n, o) in memory.ob.iter() {
+        // Tinted when it is the nearest pair's obstacle, or the held part that is near.
+        let near = cell
+            .nearest
+            .filter(|p| p.other == Other::Obstacle(n) || (o.held && p.body == crate::cell::HELD));
+        let t = near.map_or(0.0, |p| nearness(p.distance, &memory.margins));
         let (mesh, shape) = match &o.shape {
             ObstacleShape::Floor => continue,
-            ObstacleShape::Box { size } => (
-                0,
-                Mat4::from_scale(convert::vector(&(size / 2000.0))),
-            ),
+            ObstacleShape::Box { size } => (0, Mat4::from_scale(convert::vector(&(size / 2000.0)))),
             ObstacleShape::Cylinder { radius, height } => {
                 let (r, h) = (convert::scalar(radius / 1e3), convert::scalar(height / 1e3));
-                (1, Mat4::from_translation(Vec3::new(0.0, 0.0, -h / 2.0)) * Mat4::from_scale(Vec3::new(r, r, h)))
+                (
+                    1,
+                    Mat4::from_translation(Vec3::new(0.0, 0.0, -h / 2.0))
+                        * Mat4::from_scale(Vec3::new(r, r, h)),
+                )
             }
-            ObstacleShape::Sphere { radius } => (2, Mat4::from_scale(Vec3::splat(convert::scalar(radius / 1e3)))),
+            ObstacleShape::Sphere { radius } => {
+                (2, Mat4::from_scale(Vec3::splat(convert::scalar(radius / 1e3))))
+            }
         };
         let at = Isometry3::from_parts((o.centre / 1e3).into(), o.rotation);
         let world = if o.held { cell.world_from_ra * at } else { at };
         scene.instances.push(MeshInstance {
             mesh: first + mesh,
             transform: convert::transform(&world) * shape,
-            colour: tint(OBSTACLE, NEAR, near_of(n)),
+            colour: tint(OBSTACLE, NEAR, t),
             id: None,
             emphasis: Emphasis::Normal,
         });

@@ -15,7 +15,9 @@ use teleassist_render::{
     TrihedronMarker, View,
 };
 
+use super::cell_scene::{CellInputs, add_cell, nearness, tint};
 use super::convert::{self, mm, point as g, rotation as gq, vector as gv};
+use crate::cell::Proximity;
 use crate::interpreter::{CoordinationSet, Group};
 use crate::memory::{SpaceMemory, TableKind};
 use crate::robot::{ArmModel, Joints};
@@ -95,6 +97,10 @@ pub struct ViewInputs<'a> {
     pub hovered: Option<ViewElement>,
     /// The element selected.
     pub selected: Option<ViewElement>,
+    /// The work cell's nearest pair within the influence distance.
+    pub nearest: Option<Proximity>,
+    /// The pair that took the protective stop in force, if the cell took it.
+    pub cell_stop: Option<Proximity>,
 }
 
 // Linear colours (the target is sRGB): an industrial orange, a dark grey.
@@ -123,22 +129,7 @@ impl ViewInputs<'_> {
     pub fn scene(&self, view: View, aspect: f32) -> Scene {
         let mut scene = Scene { meshes: self.meshes.to_vec(), ..Scene::default() };
         let pose = self.model.forward(&self.joints);
-        for k in 0..7 {
-            let transform = if k == 0 {
-                glam::Mat4::IDENTITY
-            } else {
-                convert::transform(&pose.world_from_link[k - 1])
-            };
-            let colour = if matches!(k, 0 | 5 | 6) { DARK } else { ARM };
-            let e = ViewElement::Link(k);
-            scene.instances.push(MeshInstance {
-                mesh: k,
-                transform,
-                colour,
-                id: Some(e.id()),
-                emphasis: self.emphasis(e),
-            });
-        }
+        self.arm(&mut scene, &pose);
         for (n, p) in self.memory.ma.iter() {
             let e = ViewElement::Point(TableKind::Ma, n);
             let position = mm(p);
@@ -215,7 +206,42 @@ impl ViewInputs<'_> {
         camera.set_view(view);
         frame(&mut camera, &scene, aspect);
         scene.camera = camera;
+        // Framed on the arm and the memory; the cell's obstacles may reach beyond.
+        add_cell(
+            &mut scene,
+            &CellInputs {
+                memory: self.memory,
+                world_from_ra: self.model.world_from_ra(&self.joints),
+                nearest: self.nearest,
+                cell_stop: self.cell_stop,
+            },
+        );
         scene
+    }
+
+    /// The arm's seven bodies, the one nearest the cell tinted.
+    fn arm(&self, scene: &mut Scene, pose: &crate::robot::ArmPose) {
+        for k in 0..7 {
+            let transform = if k == 0 {
+                glam::Mat4::IDENTITY
+            } else {
+                convert::transform(&pose.world_from_link[k - 1])
+            };
+            let base = if matches!(k, 0 | 5 | 6) { DARK } else { ARM };
+            // The link nearest the cell turns red as it nears.
+            let near = self.nearest.filter(|p| p.body == k);
+            let colour = near.map_or(base, |p| {
+                tint(base, [0.95, 0.08, 0.04, 1.0], nearness(p.distance, &self.memory.margins))
+            });
+            let e = ViewElement::Link(k);
+            scene.instances.push(MeshInstance {
+                mesh: k,
+                transform,
+                colour,
+                id: Some(e.id()),
+                emphasis: self.emphasis(e),
+            });
+        }
     }
 
     fn coordination_geometry(&self, scene: &mut Scene, pose: &crate::robot::ArmPose) {
