@@ -302,3 +302,30 @@ fn a_menu_script_holds_its_stick_in_real_time_and_releases_it() {
     let still = (h.state().snapshot().tool - after).norm() * 1e3;
     assert!(still < 0.5, "released, the point still moved {still:.2} mm");
 }
+
+#[test]
+fn the_stick_resists_as_the_gripper_nears_a_table() {
+    // A table under the gripper; a script's MANCHE drives it down. The stick's downward travel
+    // is shaded as the damper cuts the speed, and its knob reddens as the distance shrinks.
+    let _one = one_at_a_time();
+    let mut h = fresh();
+    h.step();
+    type_command(&mut h, "DEFIOB BOITE CO 1080 0 1150 800 800 200 NOM TABLE");
+    wait(&mut h, 0.2);
+    let text = "TRADRO Z A 00 V V 100\nMANCHE 1 -1 T 3\n";
+    h.state_mut().start_script(teleassist::interpreter::script::ScriptRun::new("down", text));
+    let end = Instant::now() + Duration::from_secs(3);
+    let mut felt = teleassist::console::stick_feel::StickFeel::default();
+    while Instant::now() < end {
+        h.step();
+        let f = h.state().stick_feel(0);
+        if f.resist[0] < felt.resist[0] {
+            felt = f;
+        }
+        std::thread::sleep(Duration::from_millis(15));
+    }
+    assert!(felt.resist[0] < -0.2, "the downward (−x) travel is shaded: {felt:?}");
+    assert!(felt.nearness > 0.5, "the knob turned toward red: {felt:?}");
+    let near = h.state().snapshot().nearest.expect("the table is near");
+    assert!(near.distance >= 0.019, "held short of the stop distance: {near:?}");
+}

@@ -20,6 +20,7 @@ mod script_steps;
 
 pub mod scripts;
 mod status_ui;
+pub mod stick_feel;
 pub mod stick_inputs;
 mod sticks_ui;
 mod tables_ui;

@@ -56,11 +56,13 @@ struct Control<'a> {
     vertical: bool,
     /// Some coordination reads it.
     live: bool,
+    /// How it feels the cell: the resistance of its two drawn axes, and the nearness.
+    feel: ([f32; 2], f32),
 }
 
 /// Draws a control; returns its deflection while the pointer holds it down.
 fn deflect(ui: &mut egui::Ui, c: &Control<'_>) -> Option<[f64; 2]> {
-    let Control { size, label, shown, horizontal, vertical, live } = *c;
+    let Control { size, label, shown, horizontal, vertical, live, feel } = *c;
     let (rect, response) = ui.allocate_exact_size(size, egui::Sense::drag());
     response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Slider, live, label));
     let visuals = ui.visuals();
@@ -68,6 +70,20 @@ fn deflect(ui: &mut egui::Ui, c: &Control<'_>) -> Option<[f64; 2]> {
     let centre = rect.center();
     let fill = if live { visuals.extreme_bg_color } else { visuals.faint_bg_color };
     painter.rect_filled(rect, 6.0, fill);
+    // The travel toward the cell, shaded as much as the damper cuts it.
+    let shade =
+        |r: f32| egui::Color32::from_rgb(230, 40, 30).gamma_multiply(r.abs().clamp(0.0, 1.0) * 0.6);
+    let (rx, ry) = (feel.0[0], feel.0[1]);
+    if horizontal && rx != 0.0 {
+        let (l, r) = if rx > 0.0 { (centre.x, rect.right()) } else { (rect.left(), centre.x) };
+        let half = egui::Rect::from_x_y_ranges(l..=r, rect.y_range());
+        painter.rect_filled(half, 6.0, shade(rx));
+    }
+    if vertical && ry != 0.0 {
+        let (t, b) = if ry > 0.0 { (rect.top(), centre.y) } else { (centre.y, rect.bottom()) };
+        let half = egui::Rect::from_x_y_ranges(rect.x_range(), t..=b);
+        painter.rect_filled(half, 6.0, shade(ry));
+    }
     let line = egui::Stroke::new(1.0, visuals.weak_text_color());
     if horizontal {
         painter.line_segment([rect.left_center(), rect.right_center()], line);
@@ -82,8 +98,13 @@ fn deflect(ui: &mut egui::Ui, c: &Control<'_>) -> Option<[f64; 2]> {
             if horizontal { shown[0] as f32 * half.x } else { 0.0 },
             if vertical { -(shown[1] as f32) * half.y } else { 0.0 },
         );
-    let colour =
-        if live { egui::Color32::from_rgb(240, 150, 40) } else { visuals.weak_text_color() };
+    // From its neutral orange to red as the cell nears.
+    let colour = if live {
+        egui::Color32::from_rgb(240, 150, 40)
+            .lerp_to_gamma(egui::Color32::from_rgb(255, 30, 20), feel.1)
+    } else {
+        visuals.weak_text_color()
+    };
     painter.circle_filled(knob, 7.0, colour);
     if !response.is_pointer_button_down_on() {
         return None;
@@ -135,6 +156,7 @@ impl Workstation {
         let live = used.iter().any(|u| *u);
         let name = format!("stick {}", stick + 1);
         let name_z = format!("stick {} z", stick + 1);
+        let feel = self.stick_feel(stick);
         ui.horizontal(|ui| {
             // Two axes (or none yet): a pad; x alone: a slider.
             let two = used[1] || !live;
@@ -146,6 +168,7 @@ impl Workstation {
                     horizontal: true,
                     vertical: two,
                     live,
+                    feel: ([feel.resist[0], if two { feel.resist[1] } else { 0.0 }], feel.nearness),
                 };
                 if let Some([x, y]) = deflect(ui, &pad) {
                     drag[0] = x;
@@ -159,6 +182,7 @@ impl Workstation {
                 horizontal: false,
                 vertical: true,
                 live,
+                feel: ([0.0, feel.resist[2]], feel.nearness),
             };
             if used[2]
                 && let Some([_, z]) = deflect(ui, &bar)
