@@ -89,6 +89,16 @@ fn the_workstation_runs_in_chromium_with_its_controller_in_a_worker() {
         d < 1.0 && s["motion_state"] == "holding (the last motion reached its goal)"
     });
     assert!(moved["ticks"].as_u64() > s["ticks"].as_u64(), "the worker's ticks went on");
+
+    // An obstacle 100 mm under the gripper: the worker measures it (the cell crossed to it).
+    let obstacles = moved["ob_count"].as_u64().unwrap();
+    page.type_line("DEFIOB BOITE CO 1300 200 950 300 300 100 NOM CRATE", at);
+    let near = page.wait_for("the worker to measure the crate", 10, |s| {
+        s["ob_count"].as_u64() == Some(obstacles + 1)
+            && s["nearest_mm"].as_f64().is_some_and(|d| d > 20.0 && d < 150.0)
+            && s["nearest"].as_str().is_some_and(|w| w.contains("CRATE"))
+    });
+    eprintln!("by the worker: {}", near["nearest"]);
     std::thread::sleep(Duration::from_millis(500));
     let (_, _, after) = page.screenshot();
     let changed =

@@ -49,6 +49,12 @@ pub struct PageStatus {
     pub command_line_focused: bool,
     /// The console's last lines.
     pub console_tail: Vec<String>,
+    /// The work cell's nearest pair as the worker measured it, mm, if one is in range.
+    pub nearest_mm: Option<f64>,
+    /// That pair in words ("90.0 mm from CRATE (OB04) by link 6").
+    pub nearest: Option<String>,
+    /// How many obstacles OB holds (the floor included).
+    pub ob_count: usize,
 }
 
 thread_local! {
@@ -86,6 +92,13 @@ pub fn publish(w: &Workstation, view_drawn: bool) {
         w.command_line().clone_into(&mut s.command_line_text);
         s.command_line_focused = w.command_line_focused();
         s.console_tail = w.console_tail(8);
+        s.nearest_mm = snapshot.nearest.map(|p| p.distance * 1e3);
+        let label = |n: usize| {
+            w.memory().ob.get(n).map_or(format!("OB{n:02}"), |o| format!("{} (OB{n:02})", o.name))
+        };
+        s.nearest =
+            snapshot.nearest.map(|p| crate::interpreter::report::proximity_words(&p, label));
+        s.ob_count = w.memory().ob.len();
     });
 }
 
