@@ -200,3 +200,30 @@ fn a_joint_move_folding_the_arm_onto_its_base_is_refused() {
     assert_eq!(clash.near.other, Other::Body(0), "the wrist meets the base: {clash:?}");
     assert!(clash.along < 1.0, "before the end: {clash:?}");
 }
+
+#[test]
+fn a_fast_coincidence_past_the_column_keeps_its_distance_and_ends() {
+    // At V 100 the gripper passes the column some 60 mm off: the damper slows the approach, the
+    // arm stays within its joint speeds (no fault), never comes within the stop distance, and
+    // the motion reaches its goal.
+    let mut s = script_session();
+    let c = cell(vec![floor(), column(1.30, 0.3)]);
+    s.port().set_cell(c.clone()).unwrap();
+    run_lines(&mut s, &["DEFIPT AB CO 1080 600 1460", "COINCI MP 01 MA 01 V 100"]);
+    let trace = s.port().take_trace();
+    let end = s.port().latest();
+    assert_eq!(end.fault, None);
+    assert!(!end.stopped, "no protective stop");
+    let nearest = nearest_over(&trace, &c, 3);
+    assert!(nearest >= STOP_M - 1e-3, "{:.1} mm from the column", nearest * 1e3);
+    assert!(nearest < 0.15, "it did pass near the column: {:.1} mm", nearest * 1e3);
+    let model = rv80();
+    let limits = model.speed_limits();
+    for w in trace.windows(2) {
+        let dt = w[1].time_secs - w[0].time_secs;
+        let rates = (w[1].joints - w[0].joints) / dt;
+        for j in 0..6 {
+            assert!(rates[j].abs() <= limits[j] * 1.02, "joint {} at {} rad/s", j + 1, rates[j]);
+        }
+    }
+}

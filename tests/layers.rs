@@ -33,10 +33,15 @@ const GUI: [&str; 6] = ["eframe", "egui", "egui-wgpu", "winit", "gilrs", "rfd"];
 
 #[test]
 fn the_core_the_command_line_and_the_worker_link_no_gui_and_no_renderer() {
-    let banned: Vec<&str> = GUI.iter().copied().chain(["wgpu", "teleassist-render"]).collect();
+    let banned: Vec<&str> =
+        GUI.iter().copied().chain(["wgpu", "wgpu-core", "wgpu-hal", "teleassist-render"]).collect();
     assert_without("teleassist-core", &[], &banned);
     assert_without("teleassist-worker", &[], &banned);
     assert_without("teleassist-cli", &["--no-default-features"], &banned);
+    // The browser's worker module as it is built.
+    let wasm = ["--target", "wasm32-unknown-unknown"];
+    assert_without("teleassist-worker", &wasm, &banned);
+    assert_without("teleassist-core", &wasm, &banned);
 }
 
 #[test]

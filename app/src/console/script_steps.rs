@@ -8,14 +8,23 @@ use crate::interpreter::script::{RealTime, ScriptRun, ScriptStep};
 
 impl Workstation {
     /// Starts running a script (replacing one under way).
-    pub fn start_script(&mut self, run: ScriptRun) {
+    pub fn start_script(&mut self, mut run: ScriptRun) {
         self.console.say(format!("script {}: started", run.name()), false);
+        // The workstation sends the sticks, the script's MANCHE among them (see `send_sticks`).
+        run.leave_sticks_to_host();
         self.script = Some((run, RealTime::default()));
     }
 
     /// Ends the script under way, saying why.
     pub(super) fn end_script(&mut self, why: &str) {
         if let Some((run, _)) = self.script.take() {
+            // A stick the script held is let go as the operator would: a zero.
+            if let Some((stick, _)) = run.held_stick() {
+                let _ = self
+                    .session
+                    .port()
+                    .stick(stick, crate::control::sticks::StickSample::default());
+            }
             self.console.say(format!("script {}: {why}", run.name()), false);
         }
     }
@@ -48,8 +57,7 @@ impl Workstation {
                     }
                 }
                 ScriptStep::Line(n, line) => {
-                    self.execute(&line);
-                    if self.console.last_was_error() {
+                    if !self.carry_out(&line) {
                         self.console.say(format!("script stopped at line {n}"), true);
                         self.end_script("stopped");
                         return;

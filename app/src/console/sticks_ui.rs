@@ -268,6 +268,14 @@ impl Workstation {
             self.sticks.dragged = [[0.0; 3]; STICKS];
             [[0.0; 3]; STICKS]
         };
+        let script_holds = self.script().and_then(ScriptRun::held_stick).is_some();
+        if !focused && script_holds {
+            // The window away, a script's MANCHE still holds its stick (the others at rest).
+            for (stick, axes) in script.iter().enumerate() {
+                let _ = self.session.port().stick(stick, StickSample { axes: *axes });
+            }
+            return;
+        }
         if !focused || self.session.coordinations().is_empty() {
             return;
         }

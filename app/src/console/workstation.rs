@@ -228,14 +228,31 @@ impl Workstation {
 
     /// Carries out one command line as the console does.
     pub fn execute(&mut self, line: &str) {
-        self.console.echo(line);
-        match self.session.execute(line) {
-            Ok(lines) => lines.into_iter().for_each(|l| self.console.say(l, false)),
-            Err(e) => self.console.fault(&e),
+        // The operator's STOP ends the script under way too (a script's own STOP does not).
+        let code = line.split('#').next().unwrap_or_default().trim();
+        if code.eq_ignore_ascii_case("STOP") && self.script.is_some() {
+            self.end_script("stopped by STOP");
         }
+        self.carry_out(line);
+    }
+
+    /// Carries out a line as typed, whoever typed it; true if it was carried out.
+    pub(super) fn carry_out(&mut self, line: &str) -> bool {
+        self.console.echo(line);
+        let done = match self.session.execute(line) {
+            Ok(lines) => {
+                lines.into_iter().for_each(|l| self.console.say(l, false));
+                true
+            }
+            Err(e) => {
+                self.console.fault(&e);
+                false
+            }
+        };
         for notice in self.session.poll() {
             self.console.notice(notice);
         }
+        done
     }
 
     /// Stops every coordination at once, and the script under way.

@@ -55,11 +55,20 @@ impl CellModel {
     /// refused at the port.
     #[must_use]
     pub fn is_valid(&self) -> bool {
+        // Within 1 km and sizes under 1 km: nothing that f32 distances cannot hold.
+        let size_ok = |o: &CellObstacle| match &o.shape {
+            ObstacleShape::Floor => true,
+            ObstacleShape::Box { size } => size.iter().all(|v| *v < 1e6),
+            ObstacleShape::Cylinder { radius, height } => *radius < 1e6 && *height < 1e6,
+            ObstacleShape::Sphere { radius } => *radius < 1e6,
+        };
         self.margins.is_valid()
             && self.obstacles.iter().all(|o| {
                 o.shape.is_valid()
-                    && o.centre.iter().all(|v| v.is_finite())
+                    && size_ok(o)
+                    && o.centre.iter().all(|v| v.is_finite() && v.abs() < 1e3)
                     && o.rotation.coords.iter().all(|v| v.is_finite())
+                    && (o.rotation.coords.norm() - 1.0).abs() < 1e-6
             })
     }
 

@@ -12,10 +12,10 @@ use crate::robot::{ArmModel, IkSolver, Joints};
 
 /// The longest step between two samples of a path: of the guided point, metres; of a joint,
 /// radians.
-const STEP_M: f64 = 0.01;
-const STEP_RAD: f64 = 0.02;
+const STEP_M: f64 = 0.005;
+const STEP_RAD: f64 = 0.01;
 /// The most samples of a path.
-const MOST_SAMPLES: usize = 400;
+const MOST_SAMPLES: usize = 800;
 /// A pair inside the stop distance may come this much closer (measurement noise), metres.
 const SLACK_M: f64 = 1e-3;
 

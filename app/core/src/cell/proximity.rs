@@ -23,6 +23,9 @@ use crate::robot::{ArmModel, ArmPose, Joints};
 /// The body index of the part the gripper holds (it moves with link 6).
 pub const HELD: usize = BODIES;
 
+/// A pair of the arm with itself within this of its distance at home is resting, metres.
+const RESTING_SLACK_M: f64 = 0.005;
+
 /// The first body of the spherical wrist (links 4, 5, 6 turn about P).
 const WRIST: usize = 4;
 
@@ -50,6 +53,10 @@ pub struct Proximity {
     pub other_point: Point3<f64>,
     /// The unit direction, from the other toward the body, along which the distance grows.
     pub normal: Vector3<f64>,
+    /// A pair of the arm with itself no nearer than at the home pose (the upper arm over the
+    /// base): checked like any other, but not worth the operator's eye.
+    #[serde(default)]
+    pub resting: bool,
 }
 
 /// A nearest pair between two shapes, raw (unpadded): the distance, the point of the first, the
@@ -65,8 +72,9 @@ pub struct Monitor {
     bodies: Vec<Vec<(SharedShape, Isometry3<f64>)>>,
     /// The obstacles: number, shape, pose (in R0, or in R_A when held), held.
     obstacles: Vec<(usize, SharedShape, Isometry3<f64>, bool)>,
-    /// The pairs of bodies checked against each other.
-    self_pairs: Vec<(usize, usize)>,
+    /// The pairs of bodies checked against each other, with their raw distance at home if it
+    /// is in range there.
+    self_pairs: Vec<(usize, usize, Option<f64>)>,
     /// The padding, the influence and the stop distances, metres.
     padding: f64,
     influence: f64,
@@ -184,17 +192,22 @@ impl Monitor {
             influence: m.influence_mm / 1e3,
             stop: m.stop_mm / 1e3,
         };
+        // Which pairs are checked does not depend on the margins in force: decided with the
+        // default ones, pairs within their stop distance (raw, both padded) at home are left out.
         let home = model.forward(&model.home);
         let placed = monitor.placed(&home);
+        let m = crate::memory::Margins::default();
+        let (pads, stop) = (2.0 * m.padding_mm / 1e3, m.stop_mm / 1e3);
         for i in 0..BODIES {
             for j in i + 2..BODIES {
                 // The wrist's three bodies turn about one point: their proxies overlap in use.
                 if i >= WRIST {
                     continue;
                 }
-                let near = Self::nearest(&placed[i], &placed[j], 2.0 * monitor.padding);
-                if near.is_none_or(|(d, ..)| d - 2.0 * monitor.padding > monitor.stop) {
-                    monitor.self_pairs.push((i, j));
+                let range = m.influence_mm / 1e3 + pads;
+                let near = Self::nearest(&placed[i], &placed[j], range);
+                if near.is_none_or(|(d, ..)| d - pads > stop) {
+                    monitor.self_pairs.push((i, j, near.map(|(d, ..)| d)));
                 }
             }
         }
@@ -278,11 +291,20 @@ impl Monitor {
         }
         let range = self.influence + self.padding;
         let mut out = Vec::new();
-        let mut push = |body: usize, other: Other, near: Option<Near>, pads: f64| {
+        let mut push = |body: usize, other: Other, near: Option<Near>, pads: f64, home: f64| {
             if let Some((d, point, other_point, normal)) = near {
                 let distance = d - pads;
+                let resting = d >= home - RESTING_SLACK_M;
                 if distance <= self.influence {
-                    out.push(Proximity { body, other, distance, point, other_point, normal });
+                    out.push(Proximity {
+                        body,
+                        other,
+                        distance,
+                        point,
+                        other_point,
+                        normal,
+                        resting,
+                    });
                 }
             }
         };
@@ -298,17 +320,18 @@ impl Monitor {
                     Other::Obstacle(*number),
                     Self::nearest(shapes, obstacle, range),
                     self.padding,
+                    f64::INFINITY,
                 );
             }
         }
-        for &(i, j) in &self.self_pairs {
+        for &(i, j, home) in &self.self_pairs {
             let near = Self::nearest(&placed[j], &placed[i], range + self.padding);
-            push(j, Other::Body(i), near, 2.0 * self.padding);
+            push(j, Other::Body(i), near, 2.0 * self.padding, home.unwrap_or(f64::INFINITY));
         }
         if placed.len() > HELD {
-            for i in 0..5 {
+            for i in 0..6 {
                 let near = Self::nearest(&placed[HELD], &placed[i], range + self.padding);
-                push(HELD, Other::Body(i), near, 2.0 * self.padding);
+                push(HELD, Other::Body(i), near, 2.0 * self.padding, f64::INFINITY);
             }
         }
         out.sort_by(|a, b| a.distance.total_cmp(&b.distance));

@@ -93,6 +93,8 @@ pub struct ScriptRun {
     /// The sticks a MANCHE has moved: released, they read zero while the script runs, as a real
     /// stick left alone does (silence would hold a mode-P axis where it is).
     touched: [bool; STICKS],
+    /// The engine sends the sticks itself (false: its host does, from [`ScriptRun::held_stick`]).
+    sends_sticks: bool,
 }
 
 impl ScriptRun {
@@ -106,6 +108,7 @@ impl ScriptRun {
             wait: Wait::Nothing,
             handed: None,
             touched: [false; STICKS],
+            sends_sticks: true,
         }
     }
 
@@ -119,6 +122,12 @@ impl ScriptRun {
     #[must_use]
     pub fn progress(&self) -> (usize, usize) {
         (self.next, self.lines.len())
+    }
+
+    /// Leaves the sticks to the host, which sends [`ScriptRun::held_stick`] with its own inputs
+    /// (the console: two writers of one stick would fight).
+    pub fn leave_sticks_to_host(&mut self) {
+        self.sends_sticks = false;
     }
 
     /// The stick a `MANCHE` holds now (numbered from 0) and its deflection.
@@ -151,7 +160,8 @@ impl ScriptRun {
             }
         }
         let held = self.held_stick().map(|(stick, _)| stick);
-        for stick in (0..STICKS).filter(|s| self.touched[*s] && Some(*s) != held) {
+        let sends = self.sends_sticks;
+        for stick in (0..STICKS).filter(|s| sends && self.touched[*s] && Some(*s) != held) {
             let _ = session.port().stick(stick, StickSample::default());
         }
         match self.wait {
@@ -175,7 +185,9 @@ impl ScriptRun {
                 let still = now < until;
                 let sample = if still { StickSample { axes } } else { StickSample::default() };
                 // Refused only for a stick that does not exist, which the parser rules out.
-                let _ = session.port().stick(stick, sample);
+                if self.sends_sticks {
+                    let _ = session.port().stick(stick, sample);
+                }
                 if still {
                     return ScriptStep::Waiting;
                 }
@@ -192,8 +204,10 @@ impl ScriptRun {
             let n = self.next + 1;
             self.next += 1;
             let line = self.lines[n - 1].clone();
-            // The answer to `COORDONNEE ?` is three numbers, not a command.
-            if session.prompt().is_some() {
+            // The answer to `COORDONNEE ?` is three numbers, not a command (a comment or a blank
+            // line before it is not the answer).
+            let code = line.split('#').next().unwrap_or_default().trim();
+            if session.prompt().is_some() && !code.is_empty() {
                 self.handed = Some((n, session.last_motion_id()));
                 return ScriptStep::Line(n, line);
             }
@@ -209,7 +223,9 @@ impl ScriptRun {
                     let secs = secs.unwrap_or(1.0).max(0.0);
                     self.wait = Wait::Stick { stick: stick - 1, axes, until: now + secs };
                     self.touched[stick - 1] = true;
-                    let _ = session.port().stick(stick - 1, StickSample { axes });
+                    if self.sends_sticks {
+                        let _ = session.port().stick(stick - 1, StickSample { axes });
+                    }
                     let answer = format!(
                         "MANCHE {stick} ({}, {}, {}) for {} s",
                         fixed(axes[0], 2),

@@ -108,6 +108,9 @@ impl Element for Obstacle {
     }
 }
 
+/// The least distance between di and ds, mm.
+pub const MIN_BAND_MM: f64 = 50.0;
+
 /// The distances the controller keeps from the obstacles (`MARGES di ds pad`), mm.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Margins {
@@ -126,11 +129,17 @@ impl Default for Margins {
 }
 
 impl Margins {
-    /// Whether they make sense: finite, 0 ≤ pad, 0 < ds < di.
+    /// Whether they make sense: finite, 0 ≤ pad, 0 < ds, and di at least [`MIN_BAND_MM`]
+    /// beyond ds (at most 2 m), so that a pair always crosses the band where the approach is
+    /// slowed before it reaches ds: the arm moves at most 30 mm in a strategy period.
     #[must_use]
     pub fn is_valid(&self) -> bool {
         let finite =
             [self.influence_mm, self.stop_mm, self.padding_mm].iter().all(|v| v.is_finite());
-        finite && self.padding_mm >= 0.0 && self.stop_mm > 0.0 && self.stop_mm < self.influence_mm
+        finite
+            && self.padding_mm >= 0.0
+            && self.stop_mm > 0.0
+            && self.influence_mm - self.stop_mm >= MIN_BAND_MM
+            && self.influence_mm <= 2000.0
     }
 }

@@ -126,7 +126,22 @@ fn the_arm_at_home_is_clear_of_itself_and_of_the_floor() {
     let floor = obstacle(0, ObstacleShape::Floor, [0.0, 0.0, 0.0]);
     let cell = CellModel { obstacles: vec![floor], margins: Margins::default() };
     let m = Monitor::new(&model, &cell);
-    assert!(m.self_pairs.len() >= 10, "only {:?} are checked", m.self_pairs);
+    // The gripper and the wrist against the base, the turret, the upper arm and the forearm
+    // are checked whatever the margins; the wrist's own bodies among themselves are not.
+    let checked = |i: usize, j: usize| m.self_pairs.iter().any(|p| (p.0, p.1) == (i, j));
+    for (i, j) in [(0, 5), (0, 6), (1, 5), (1, 6), (2, 5), (2, 6), (3, 6), (0, 3), (0, 4)] {
+        assert!(checked(i, j), "({i}, {j}) is not checked: {:?}", m.self_pairs);
+    }
+    assert!(!checked(4, 6), "the wrist's bodies among themselves");
+    let fine = Monitor::new(
+        &model,
+        &CellModel {
+            obstacles: Vec::new(),
+            margins: Margins { influence_mm: 150.0, stop_mm: 5.0, padding_mm: 2.0 },
+        },
+    );
+    assert_eq!(fine.self_pairs.len(), m.self_pairs.len(), "MARGES changes no pair");
     let near = m.proximities(&model, &model.home);
     assert!(near.iter().all(|p| p.distance > m.stop_distance()), "{near:?}");
+    assert!(near.iter().all(|p| p.resting), "at home every pair is at rest: {near:?}");
 }

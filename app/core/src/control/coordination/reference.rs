@@ -258,6 +258,9 @@ impl Coordination {
             if !self.limits.is_empty() {
                 let damped = damped(&rate, &self.limits);
                 if damped != rate {
+                    // Back within every joint's speed limit: a uniform scale keeps the limits
+                    // met (each allows no approach beyond a bound that is never positive).
+                    let damped = damped * speed_limit_scale(&damped, &self.speed);
                     if rate.norm() > 1e-9 {
                         report.cell_scale = report.cell_scale.min(damped.norm() / rate.norm());
                     }

@@ -252,12 +252,20 @@ impl<P: ControllerPort> Session<P> {
         if sent.sticks {
             return false;
         }
+        let failed = matches!(outcome, MotionOutcome::Failed(_));
+        self.record_outcome(sent, outcome);
+        failed && self.waiting == Waiting::Script
+    }
+
+    /// Keeps how automatic motion `sent` ended, for a script waiting for it.
+    pub(super) fn record_outcome(&mut self, sent: &Sent, outcome: MotionOutcome) {
+        if sent.sticks {
+            return;
+        }
         if self.outcomes.len() == OUTCOMES_KEPT {
             self.outcomes.remove(0);
         }
-        let failed = matches!(outcome, MotionOutcome::Failed(_));
         self.outcomes.push((sent.id, outcome));
-        failed && self.waiting == Waiting::Script
     }
 
     /// The stick coordinations of the newest stick command sent and not yet answered.

@@ -138,7 +138,11 @@ impl<P: ControllerPort> Session<P> {
     /// sent to the old one is forgotten, the coordinations end, the active OT point is told.
     pub fn replace_port(&mut self, port: P) -> P {
         let old = std::mem::replace(&mut self.port, port);
-        self.sent.clear();
+        // What was under way on the old controller did not reach its goal.
+        for sent in std::mem::take(&mut self.sent) {
+            let why = "the controller was restarted before it ended";
+            self.record_outcome(&sent, MotionOutcome::Failed(sent.spot.error(&sent.command, why)));
+        }
         self.stop_wait = None;
         self.last_stop = 0;
         self.end_coordinations();

@@ -144,14 +144,19 @@ impl<P: ControllerPort> Session<P> {
         if *stop <= 0.0 {
             return Err(ds_spot.error("MARGES", "the stop distance is more than 0 mm"));
         }
-        if stop >= influence {
+        if *stop + crate::memory::MIN_BAND_MM > *influence {
             return Err(ds_spot.error(
                 "MARGES",
                 format!(
-                    "the stop distance must be less than the influence distance ({} mm)",
+                    "the stop distance must be at least {} mm less than the influence distance \
+                     ({} mm), so that the approach is slowed before the stop",
+                    super::report::fixed(crate::memory::MIN_BAND_MM, 0),
                     super::report::fixed(*influence, 2)
                 ),
             ));
+        }
+        if *influence > 2000.0 {
+            return Err(di_spot.error("MARGES", "the influence distance is 2000 mm at most"));
         }
         let margins = Margins { influence_mm: *influence, stop_mm: *stop, padding_mm: padding };
         if !margins.is_valid() {

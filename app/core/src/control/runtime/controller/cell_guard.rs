@@ -50,7 +50,8 @@ impl<H: JointHardware> Controller<H> {
         let (stop, influence) = (guard.monitor.stop_distance(), guard.monitor.influence_distance());
         let pose = self.model.forward(&q);
         self.coordination.set_limits(&damper::limits(&pose, &near, stop, influence));
-        self.snapshot.nearest = near.first().copied();
+        // What the operator is shown: the nearest pair that is not at rest (sorted nearest first).
+        self.snapshot.nearest = near.iter().find(|p| !p.resting).copied();
         self.snapshot.cell_scale = guard.scale;
         guard.scale = 1.0;
         let closing = near.iter().find(|p| {
