@@ -241,7 +241,9 @@ impl Workstation {
         self.console.echo(line);
         let done = match self.session.execute(line) {
             Ok(lines) => {
-                lines.into_iter().for_each(|l| self.console.say(l, false));
+                for l in lines {
+                    self.console.say(l, false);
+                }
                 true
             }
             Err(e) => {
