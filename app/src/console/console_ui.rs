@@ -96,12 +96,6 @@ impl ConsoleState {
         self.say(e.to_string(), true);
     }
 
-    /// Whether the last line is an error.
-    #[must_use]
-    pub fn last_was_error(&self) -> bool {
-        self.lines.last().is_some_and(|l| l.error)
-    }
-
     /// The lines shown.
     pub fn lines(&self) -> impl Iterator<Item = &str> {
         self.lines.iter().map(|l| l.text.as_str())

@@ -230,14 +230,12 @@ impl Workstation {
     fn answer_path(&mut self, purpose: DialogPurpose, path: PathBuf) {
         match purpose {
             DialogPurpose::Open => {
-                self.execute(&format!("CHARGE {}", path.display()));
-                if !self.console.last_was_error() {
+                if self.carry_out(&format!("CHARGE {}", path.display())) {
                     self.file = Some(path);
                 }
             }
             DialogPurpose::SaveAs => {
-                self.execute(&format!("SAUVE {}", path.display()));
-                if !self.console.last_was_error() {
+                if self.carry_out(&format!("SAUVE {}", path.display())) {
                     self.file = Some(path);
                 }
             }
