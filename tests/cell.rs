@@ -227,3 +227,50 @@ fn a_fast_coincidence_past_the_column_keeps_its_distance_and_ends() {
         }
     }
 }
+
+#[test]
+fn on_the_thread_too_the_table_holds_the_gripper_and_an_obstacle_brought_on_stops_it() {
+    use teleassist::control::execution::SimulatedArm;
+    use teleassist::control::runtime::{
+        Clock, Controller, ControllerConfig, ControllerThread, Request,
+    };
+    use teleassist::control::sticks::StickSample;
+    let model = rv80();
+    let arm = SimulatedArm::new(&model, model.home);
+    let controller = Controller::new(model.clone(), ControllerConfig::default(), arm).unwrap();
+    let mut port = ControllerThread::spawn(controller, Clock::Simulated, 100_000).unwrap();
+    let c = cell(vec![floor(), table(1.2)]);
+    port.set_cell(c.clone()).unwrap();
+    let memory = teleassist::memory::SpaceMemory::new(model.gripper_centre_in_ra * 1e3);
+    let mut s = teleassist::interpreter::Session::new(
+        model.clone(),
+        memory,
+        port,
+        teleassist::interpreter::Waiting::Console,
+    );
+    // The session sends its own cell (the floor alone) at start: the table again, after it.
+    s.port().set_cell(c.clone()).unwrap();
+    s.execute("TRADRO Z A 00 V V 100").unwrap();
+    for _ in 0..200 {
+        s.port().stick(0, StickSample { axes: [-1.0, 0.0, 0.0] }).unwrap();
+        s.port().send(Request::Advance { secs: 0.02 }).unwrap();
+        let _ = s.poll();
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    let trace = s.port().drain_trace();
+    assert!(trace.len() > 100, "{} samples", trace.len());
+    let nearest = nearest_over(&trace, &c, 1);
+    assert!(nearest >= STOP_M - 1e-3, "{:.1} mm from the table", nearest * 1e3);
+    assert!(nearest < 0.05, "it came down to the table: {:.1} mm", nearest * 1e3);
+    // The table rises onto the gripper: the thread's controller takes the stop.
+    let mut top = 1.2;
+    while !s.port().latest().stopped && top < 1.5 {
+        top += 0.01;
+        s.port().set_cell(cell(vec![floor(), table(top)])).unwrap();
+        s.port().send(Request::Advance { secs: 0.02 }).unwrap();
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    let snapshot = s.port().latest();
+    assert!(snapshot.stopped, "no stop with the table at {top} m");
+    assert!(snapshot.cell_stop.is_some_and(|p| p.other == Other::Obstacle(1)), "{snapshot:?}");
+}

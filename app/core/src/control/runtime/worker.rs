@@ -22,10 +22,11 @@ use super::{
     Controller, ControllerPort, Event, Fault, PortError, Request, Snapshot, TimingStats,
     TraceSample,
 };
-use crate::cell::CellModel;
+use crate::cell::{CellModel, Monitor};
 use crate::control::execution::JointHardware;
 use crate::control::periods::periods_in;
 use crate::control::sticks::{STICKS, StickSample};
+use crate::robot::ArmModel;
 
 /// How the worker's time runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -44,7 +45,9 @@ const EVENT_CAPACITY: usize = 1024;
 /// The handle to a controller running in its own thread.
 pub struct ControllerThread {
     stops: Arc<AtomicU64>,
-    cell: Arc<Mutex<Option<CellModel>>>,
+    cell: Arc<Mutex<Option<(CellModel, Monitor)>>>,
+    /// The arm, to build a new cell's monitor here rather than in the real-time loop.
+    model: ArmModel,
     sticks: triple_buffer::Input<StickSlots>,
     stick_slots: StickSlots,
     requests: SyncSender<Request>,
@@ -72,6 +75,7 @@ impl ControllerThread {
         let (sticks, stick_rx) = triple_buffer::triple_buffer(&StickSlots::default());
         let stops = Arc::new(AtomicU64::new(controller.snapshot().stop_seq));
         let cell = Arc::new(Mutex::new(None));
+        let model = controller.model().clone();
         let worker = Worker {
             controller,
             input,
@@ -89,6 +93,7 @@ impl ControllerThread {
         Ok(Self {
             stops,
             cell,
+            model,
             sticks,
             stick_slots: StickSlots::default(),
             requests,
@@ -172,8 +177,10 @@ impl ControllerPort for ControllerThread {
         if !self.alive() {
             return Err(PortError::Disconnected);
         }
+        let monitor = Monitor::new(&self.model, &cell);
         // The worker only ever holds the lock to take what is there.
-        *self.cell.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some(cell);
+        *self.cell.lock().unwrap_or_else(std::sync::PoisonError::into_inner) =
+            Some((cell, monitor));
         Ok(())
     }
 }
@@ -182,7 +189,7 @@ struct Worker<H: JointHardware> {
     controller: Controller<H>,
     input: triple_buffer::Input<Snapshot>,
     stops: Arc<AtomicU64>,
-    cell: Arc<Mutex<Option<CellModel>>>,
+    cell: Arc<Mutex<Option<(CellModel, Monitor)>>>,
     sticks: triple_buffer::Output<StickSlots>,
     sticks_seen: [u64; STICKS],
     requests: Receiver<Request>,
@@ -274,8 +281,9 @@ impl<H: JointHardware> Worker<H> {
         }
         // Never waits: a console writing the slot now is read at the next tick.
         let new_cell = self.cell.try_lock().ok().and_then(|mut slot| slot.take());
-        if let Some(cell) = new_cell {
-            self.guarded(|c| c.set_cell(cell))?;
+        if let Some((cell, monitor)) = new_cell {
+            // The old cell is dropped here, a few hundred bytes: the new one was built outside.
+            self.guarded(|c| c.set_monitored_cell(cell, monitor))?;
         }
         if self.sticks.update() {
             let slots = *self.sticks.output_buffer();

@@ -30,10 +30,15 @@ impl<H: JointHardware> Controller<H> {
             return false;
         }
         let monitor = Monitor::new(&self.model, &cell);
+        self.set_monitored_cell(cell, monitor);
+        true
+    }
+
+    /// The same, with its monitor built already (off the real-time loop, by the thread's port).
+    pub fn set_monitored_cell(&mut self, cell: CellModel, monitor: Monitor) {
         // The distances seen stay: an obstacle moved toward the arm closes its pair.
         let previous = self.cell.take().map(|g| g.previous).unwrap_or_default();
         self.cell = Some(CellGuard { cell, monitor, previous, scale: 1.0 });
-        true
     }
 
     /// The cell in force.
