@@ -131,7 +131,7 @@ fn random_lines_never_panic_and_refusals_change_nothing() {
         let _ = session.poll();
         // Keep the tables small: a fresh memory now and then.
         let m = session.memory();
-        if m.ma.len() > 200 || m.mp.len() > 200 || m.ob.len() > 200 {
+        if m.ma.len() > 200 || m.mp.len() > 200 || m.ob.len() > 20 {
             session.replace_memory(SpaceMemory::new(model.gripper_centre_in_ra * 1e3));
         }
     }

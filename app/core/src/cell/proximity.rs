@@ -175,14 +175,7 @@ impl Monitor {
             .iter()
             .map(|pieces| pieces.iter().filter_map(piece_shape).collect())
             .collect();
-        let obstacles = cell
-            .obstacles
-            .iter()
-            .map(|o| {
-                let (shape, at) = obstacle_shape(o);
-                (o.number, shape, at, o.held)
-            })
-            .collect();
+        let obstacles = Self::obstacles_of(cell);
         let m = cell.margins;
         let mut monitor = Self {
             bodies,
@@ -212,6 +205,31 @@ impl Monitor {
             }
         }
         monitor
+    }
+
+    /// The monitor of another cell for the same arm: the arm's shapes and the pairs it checks
+    /// against itself are kept (they depend on the arm alone), the obstacles and margins replaced.
+    #[must_use]
+    pub fn with_cell(&self, cell: &CellModel) -> Self {
+        let m = cell.margins;
+        Self {
+            bodies: self.bodies.clone(),
+            obstacles: Self::obstacles_of(cell),
+            self_pairs: self.self_pairs.clone(),
+            padding: m.padding_mm / 1e3,
+            influence: m.influence_mm / 1e3,
+            stop: m.stop_mm / 1e3,
+        }
+    }
+
+    fn obstacles_of(cell: &CellModel) -> Vec<(usize, SharedShape, Isometry3<f64>, bool)> {
+        cell.obstacles
+            .iter()
+            .map(|o| {
+                let (shape, at) = obstacle_shape(o);
+                (o.number, shape, at, o.held)
+            })
+            .collect()
     }
 
     /// The stop distance, metres.

@@ -49,7 +49,7 @@ impl ObstacleShape {
     /// Whether its sizes are finite and positive.
     #[must_use]
     pub fn is_valid(&self) -> bool {
-        let ok = |v: f64| v.is_finite() && v > 0.0;
+        let ok = |v: f64| v.is_finite() && v > 0.0 && v <= MAX_EXTENT_MM;
         match self {
             Self::Floor => true,
             Self::Box { size } => size.iter().all(|v| ok(*v)),
@@ -104,9 +104,15 @@ impl Obstacle {
 impl Element for Obstacle {
     const WHAT: &'static str = "an obstacle's size or place";
     fn is_valid(&self) -> bool {
-        self.shape.is_valid() && self.centre.is_valid() && self.rotation.is_valid()
+        self.shape.is_valid()
+            && self.centre.is_valid()
+            && self.centre.iter().all(|v| v.abs() <= MAX_EXTENT_MM)
+            && self.rotation.is_valid()
     }
 }
+
+/// The largest size and the farthest centre of an obstacle, mm (100 m: a work cell).
+pub const MAX_EXTENT_MM: f64 = 100_000.0;
 
 /// The least distance between di and ds, mm.
 pub const MIN_BAND_MM: f64 = 50.0;

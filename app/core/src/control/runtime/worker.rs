@@ -48,6 +48,8 @@ pub struct ControllerThread {
     cell: Arc<Mutex<Option<(CellModel, Monitor)>>>,
     /// The arm, to build a new cell's monitor here rather than in the real-time loop.
     model: ArmModel,
+    /// The last monitor built (its arm's shapes and pairs are kept for the next).
+    monitor: Option<Monitor>,
     sticks: triple_buffer::Input<StickSlots>,
     stick_slots: StickSlots,
     requests: SyncSender<Request>,
@@ -94,6 +96,7 @@ impl ControllerThread {
             stops,
             cell,
             model,
+            monitor: None,
             sticks,
             stick_slots: StickSlots::default(),
             requests,
@@ -177,7 +180,11 @@ impl ControllerPort for ControllerThread {
         if !self.alive() {
             return Err(PortError::Disconnected);
         }
-        let monitor = Monitor::new(&self.model, &cell);
+        let monitor = match &self.monitor {
+            Some(m) => m.with_cell(&cell),
+            None => Monitor::new(&self.model, &cell),
+        };
+        self.monitor = Some(monitor.with_cell(&cell));
         // The worker only ever holds the lock to take what is there.
         *self.cell.lock().unwrap_or_else(std::sync::PoisonError::into_inner) =
             Some((cell, monitor));

@@ -272,7 +272,10 @@ impl<P: ControllerPort> Session<P> {
     /// and keeps the same cell for the session's own admission of automatic motions.
     pub(super) fn cell_changed(&mut self) {
         let cell = CellModel::from_memory(&self.memory);
-        self.monitor = Some(Monitor::new(&self.model, &cell));
+        self.monitor = Some(match &self.monitor {
+            Some(m) => m.with_cell(&cell),
+            None => Monitor::new(&self.model, &cell),
+        });
         // A controller gone says so through its snapshot; an invalid cell cannot come from a
         // memory whose every element was checked.
         let _ = self.port.set_cell(cell);

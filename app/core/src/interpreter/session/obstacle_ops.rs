@@ -44,6 +44,44 @@ impl<P: ControllerPort> Session<P> {
         out
     }
 
+    /// An obstacle put within the stop distance of the arm, where nothing would be allowed to
+    /// move toward it and no stop would come, is refused.
+    fn clear_of_arm(
+        &mut self,
+        n: usize,
+        o: &Obstacle,
+        command: &str,
+    ) -> Result<(), InterpretError> {
+        let cell = crate::cell::CellModel {
+            obstacles: vec![crate::cell::CellObstacle {
+                number: n,
+                name: o.name.clone(),
+                shape: o.shape.clone(),
+                centre: o.centre / 1e3,
+                rotation: o.rotation,
+                held: false,
+            }],
+            margins: self.memory.margins,
+        };
+        let q = self.port.latest().joints_reference;
+        let monitor = match &self.monitor {
+            Some(m) => m.with_cell(&cell),
+            None => crate::cell::Monitor::new(&self.model, &cell),
+        };
+        let near = monitor.proximities(&self.model, &q);
+        let Some(p) = near.iter().find(|p| p.distance < monitor.stop_distance()) else {
+            return Ok(());
+        };
+        let words = super::report::proximity_words(p, |_| format!("{} (OB{n:02})", o.name));
+        Err(whole_line(command).error(
+            command,
+            format!(
+                "the arm would be {words}, within the stop distance ({} mm)",
+                super::report::fixed(self.memory.margins.stop_mm, 0)
+            ),
+        ))
+    }
+
     pub(super) fn defiob(
         &mut self,
         shape: ObstacleShape,
@@ -66,6 +104,7 @@ impl<P: ControllerPort> Session<P> {
         let n = self.memory.ob.next_number();
         let name = name.unwrap_or_else(|| format!("OB{n:02}"));
         let obstacle = Obstacle { name, shape, centre, rotation, held: false };
+        self.clear_of_arm(n, &obstacle, "DEFIOB")?;
         let n = self
             .memory
             .ob
@@ -85,6 +124,9 @@ impl<P: ControllerPort> Session<P> {
             shift = self.pose().rotation().inverse_transform_vector(&shift);
         }
         o.centre += shift;
+        if !o.held {
+            self.clear_of_arm(target.number, &o, "MODIOB")?;
+        }
         self.memory.ob.modify(target.number, o.clone()).map_err(error)?;
         self.cell_changed();
         Ok(vec![obstacle_line(target.number, &o)])

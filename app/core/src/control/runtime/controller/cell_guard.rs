@@ -29,7 +29,10 @@ impl<H: JointHardware> Controller<H> {
         if !cell.is_valid() {
             return false;
         }
-        let monitor = Monitor::new(&self.model, &cell);
+        let monitor = match &self.cell {
+            Some(g) => g.monitor.with_cell(&cell),
+            None => Monitor::new(&self.model, &cell),
+        };
         self.set_monitored_cell(cell, monitor);
         true
     }
