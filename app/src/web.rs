@@ -93,11 +93,9 @@ pub fn publish(w: &Workstation, view_drawn: bool) {
         s.command_line_focused = w.command_line_focused();
         s.console_tail = w.console_tail(8);
         s.nearest_mm = snapshot.nearest.map(|p| p.distance * 1e3);
-        let label = |n: usize| {
-            w.memory().ob.get(n).map_or(format!("OB{n:02}"), |o| format!("{} (OB{n:02})", o.name))
-        };
-        s.nearest =
-            snapshot.nearest.map(|p| crate::interpreter::report::proximity_words(&p, label));
+        s.nearest = snapshot
+            .nearest
+            .map(|p| crate::interpreter::report::proximity_words(&p, |n| w.obstacle_label(n)));
         s.ob_count = w.memory().ob.len();
     });
 }

@@ -8,6 +8,12 @@ use crate::control::runtime::Snapshot;
 use crate::memory::SpaceMemory;
 
 impl Workstation {
+    /// Obstacle `number` as the operator reads it: "TABLE (OB01)".
+    #[must_use]
+    pub fn obstacle_label(&self, number: usize) -> String {
+        self.session.obstacle_label(number)
+    }
+
     /// The latest state of the controller.
     #[must_use]
     pub fn snapshot(&self) -> &Snapshot {

@@ -71,14 +71,4 @@ impl CellModel {
                     && (o.rotation.coords.norm() - 1.0).abs() < 1e-6
             })
     }
-
-    /// The name of obstacle `number` as the operator reads it: "TABLE (OB01)".
-    #[must_use]
-    pub fn label(&self, number: usize) -> String {
-        let name = self.obstacles.iter().find(|o| o.number == number).map(|o| o.name.as_str());
-        match name {
-            Some(name) => format!("{name} (OB{number:02})"),
-            None => format!("OB{number:02}"),
-        }
-    }
 }

@@ -206,6 +206,18 @@ impl WorkerPort {
     }
 }
 
+impl WorkerPort {
+    /// Posts a message behind everything sent before it (kept until the worker's hello).
+    fn in_order(&mut self, text: String) -> Result<(), PortError> {
+        if !self.heard_hello() {
+            self.waiting.push(text);
+            return Ok(());
+        }
+        self.flush()?;
+        self.post(&text)
+    }
+}
+
 impl ControllerPort for WorkerPort {
     fn set_cell(&mut self, cell: CellModel) -> Result<(), PortError> {
         if !cell.is_valid() {
@@ -214,13 +226,7 @@ impl ControllerPort for WorkerPort {
         if self.dead() {
             return Err(PortError::Disconnected);
         }
-        let text = web_messages::encode_request(&ToWorker::Cell(cell));
-        if !self.heard_hello() {
-            self.waiting.push(text);
-            return Ok(());
-        }
-        self.flush()?;
-        self.post(&text)
+        self.in_order(web_messages::encode_request(&ToWorker::Cell(cell)))
     }
 
     fn stop(&mut self) -> Result<u64, PortError> {
@@ -252,13 +258,7 @@ impl ControllerPort for WorkerPort {
         if self.dead() {
             return Err(PortError::Disconnected);
         }
-        let text = web_messages::encode_request(&ToWorker::Request(request));
-        if !self.heard_hello() {
-            self.waiting.push(text);
-            return Ok(());
-        }
-        self.flush()?;
-        self.post(&text)
+        self.in_order(web_messages::encode_request(&ToWorker::Request(request)))
     }
 
     fn latest(&mut self) -> Snapshot {
