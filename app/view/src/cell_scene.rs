@@ -1,4 +1,4 @@
-//! The work cell in the 3D view: each obstacle of OB (boxes, cylinders, spheres; the floor is the
+//! The work cell in the 3D view: each obstacle of OB (boxes, cylinders, spheres, the convex pieces of meshes; the floor is the
 //! view's own grid), tinted from neutral to red as the arm nears it, the held one moving with the
 //! gripper; the nearest pair as a line with its distance; and a protective stop taken by the
 //! cell, marked where the pair met.
@@ -80,6 +80,10 @@ pub fn add_cell(scene: &mut Scene, cell: &CellInputs<'_>) {
             }
             ObstacleShape::Sphere { radius } => {
                 (2, Mat4::from_scale(Vec3::splat(convert::scalar(radius / 1e3))))
+            }
+            ObstacleShape::Mesh { pieces, .. } => {
+                scene.meshes.push(super::mesh_obstacle::mesh_of(pieces));
+                (scene.meshes.len() - 1 - first, Mat4::IDENTITY)
             }
         };
         let at = Isometry3::from_parts((o.centre / 1e3).into(), o.rotation);

@@ -4,6 +4,7 @@
 
 pub mod body;
 pub mod damper;
+pub mod mesh;
 pub mod model;
 pub mod path;
 pub mod proximity;

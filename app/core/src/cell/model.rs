@@ -57,7 +57,8 @@ impl CellModel {
     pub fn is_valid(&self) -> bool {
         // Within 1 km and sizes under 1 km: nothing that f32 distances cannot hold.
         let size_ok = |o: &CellObstacle| match &o.shape {
-            ObstacleShape::Floor => true,
+            // A mesh's vertices are within 100 m ([`ObstacleShape::is_valid`]).
+            ObstacleShape::Floor | ObstacleShape::Mesh { .. } => true,
             ObstacleShape::Box { size } => size.iter().all(|v| *v < 1e6),
             ObstacleShape::Cylinder { radius, height } => *radius < 1e6 && *height < 1e6,
             ObstacleShape::Sphere { radius } => *radius < 1e6,

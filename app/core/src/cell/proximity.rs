@@ -66,12 +66,15 @@ type Near = (f64, Point3<f64>, Point3<f64>, Vector3<f64>);
 /// Shapes placed in R0.
 type Placed = Vec<(SharedShape, Pose)>;
 
+/// An obstacle's convex pieces, each with its pose (in R0, or in R_A when held).
+type Pieces = Vec<(SharedShape, Isometry3<f64>)>;
+
 /// The shapes of the arm and of the cell, ready for the distance queries.
 pub struct Monitor {
     /// Each body's pieces, in its link's frame (the base's in R0).
     bodies: Vec<Vec<(SharedShape, Isometry3<f64>)>>,
-    /// The obstacles: number, shape, pose (in R0, or in R_A when held), held.
-    obstacles: Vec<(usize, SharedShape, Isometry3<f64>, bool)>,
+    /// The obstacles: number, convex pieces with their poses (in R0, or in R_A when held), held.
+    obstacles: Vec<(usize, Pieces, bool)>,
     /// The pairs of bodies checked against each other, with their raw distance at home if it
     /// is in range there.
     self_pairs: Vec<(usize, usize, Option<f64>)>,
@@ -133,21 +136,43 @@ fn piece_shape(piece: &Piece) -> Option<(SharedShape, Isometry3<f64>)> {
     }
 }
 
-/// An obstacle as a parry shape and its pose (metres).
-fn obstacle_shape(o: &CellObstacle) -> (SharedShape, Isometry3<f64>) {
+/// An obstacle's convex pieces as parry shapes, each with its pose (metres, in R0 or in R_A
+/// when held).
+fn obstacle_shapes(o: &CellObstacle) -> Pieces {
     let at = Isometry3::from_parts(o.centre.into(), o.rotation);
     match &o.shape {
-        ObstacleShape::Floor => (SharedShape::halfspace(Vector::Z), at),
+        ObstacleShape::Floor => vec![(SharedShape::halfspace(Vector::Z), at)],
         ObstacleShape::Box { size } => {
             let h = size / 2000.0;
-            (SharedShape::cuboid(h.x as f32, h.y as f32, h.z as f32), at)
+            vec![(SharedShape::cuboid(h.x as f32, h.y as f32, h.z as f32), at)]
         }
         ObstacleShape::Cylinder { radius, height } => {
             let shape = SharedShape::cylinder((height / 2000.0) as f32, (radius / 1000.0) as f32);
-            (shape, at * arc(&Vector3::y(), &Vector3::z()))
+            vec![(shape, at * arc(&Vector3::y(), &Vector3::z()))]
         }
-        ObstacleShape::Sphere { radius } => (SharedShape::ball((radius / 1000.0) as f32), at),
+        ObstacleShape::Sphere { radius } => {
+            vec![(SharedShape::ball((radius / 1000.0) as f32), at)]
+        }
+        ObstacleShape::Mesh { pieces, .. } => {
+            pieces.iter().map(|p| hull(p)).map(|(shape, local)| (shape, at * local)).collect()
+        }
     }
+}
+
+/// The convex hull of a mesh piece's vertices (mm) in metres; should they be flat after all,
+/// the ball that holds them, so that nothing of the obstacle goes unchecked.
+fn hull(points_mm: &[Vector3<f64>]) -> (SharedShape, Isometry3<f64>) {
+    let points: Vec<Vector> = points_mm
+        .iter()
+        .map(|v| Vector::new((v.x / 1e3) as f32, (v.y / 1e3) as f32, (v.z / 1e3) as f32))
+        .collect();
+    if let Some(shape) = SharedShape::convex_hull(&points) {
+        return (shape, Isometry3::identity());
+    }
+    let n = points_mm.len().max(1) as f64;
+    let centre = points_mm.iter().sum::<Vector3<f64>>() / n / 1e3;
+    let radius = points_mm.iter().map(|p| (p / 1e3 - centre).norm()).fold(1e-4, f64::max);
+    (SharedShape::ball(radius as f32), Isometry3::translation(centre.x, centre.y, centre.z))
 }
 
 /// The nearest pair between a convex shape and a half-space (parry's general contact query
@@ -222,14 +247,8 @@ impl Monitor {
         }
     }
 
-    fn obstacles_of(cell: &CellModel) -> Vec<(usize, SharedShape, Isometry3<f64>, bool)> {
-        cell.obstacles
-            .iter()
-            .map(|o| {
-                let (shape, at) = obstacle_shape(o);
-                (o.number, shape, at, o.held)
-            })
-            .collect()
+    fn obstacles_of(cell: &CellModel) -> Vec<(usize, Pieces, bool)> {
+        cell.obstacles.iter().map(|o| (o.number, obstacle_shapes(o), o.held)).collect()
     }
 
     /// The stop distance, metres.
@@ -297,14 +316,16 @@ impl Monitor {
         let mut placed = self.placed(&pose);
         let world_from_ra = model.world_from_ra(q);
         let mut fixed = Vec::new();
-        for (number, shape, at, held) in &self.obstacles {
+        for (number, shapes, held) in &self.obstacles {
             if *held {
                 while placed.len() <= HELD {
                     placed.push(Vec::new());
                 }
-                placed[HELD].push((shape.clone(), self::pose(&(world_from_ra * at))));
+                let world = |at| self::pose(&(world_from_ra * at));
+                placed[HELD].extend(shapes.iter().map(|(s, at)| (s.clone(), world(at))));
             } else {
-                fixed.push((*number, vec![(shape.clone(), self::pose(at))]));
+                let pieces = shapes.iter().map(|(s, at)| (s.clone(), self::pose(at)));
+                fixed.push((*number, pieces.collect::<Vec<_>>()));
             }
         }
         let range = self.influence + self.padding;

@@ -190,6 +190,15 @@ pub enum Command {
     Attend(f64),
     /// `DEFIOB {BOITE|CYLIND|SPHERE} {CO x y z | MA ij} sizes [TA kl] [NOM name]`.
     Defiob { shape: ObstacleShape, at: ObstacleAt, trihedron: Option<Ref>, name: Option<String> },
+    /// `DEFIOB MAILLE file.obj [{CO x y z | MA ij}] [TA kl] [NOM name]`: the file as written,
+    /// where it stands, and the placement of the mesh's own frame (R0 itself when none).
+    DefiobMesh {
+        file: String,
+        file_spot: Spot,
+        at: Option<ObstacleAt>,
+        trihedron: Option<Ref>,
+        name: Option<String>,
+    },
     /// `MODIOB {X|Y|Z} ij ±uvw`: a shift along X, Y or Z of R0, mm.
     Modiob { target: Ref, axis: Axis, amount: f64 },
     /// `PRISE OB ij`.

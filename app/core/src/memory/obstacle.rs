@@ -29,7 +29,17 @@ pub enum ObstacleShape {
         /// Radius, mm.
         radius: f64,
     },
+    /// A mesh read from an OBJ file (`DEFIOB MAILLE`), as the convex pieces it decomposes into.
+    Mesh {
+        /// The file it was read from, as given (for the operator; the pieces are what counts).
+        source: String,
+        /// Each piece's vertices, mm, in the obstacle's frame: the piece is their convex hull.
+        pieces: Vec<Vec<Vector3<f64>>>,
+    },
 }
+
+/// The longest file name a mesh obstacle keeps, characters.
+pub const MAX_SOURCE_CHARS: usize = 200;
 
 impl ObstacleShape {
     /// What the shape is, in words, with its sizes.
@@ -43,6 +53,16 @@ impl ObstacleShape {
                 format!("cylinder r {} mm, h {} mm", f(*radius), f(*height))
             }
             Self::Sphere { radius } => format!("sphere r {} mm", f(*radius)),
+            Self::Mesh { source, pieces } => {
+                let (lo, hi) = extent(pieces);
+                let size = hi - lo;
+                let count = if pieces.len() == 1 {
+                    "1 convex piece".to_owned()
+                } else {
+                    format!("{} convex pieces", pieces.len())
+                };
+                format!("mesh {source}, {count}, {} × {} × {} mm", f(size.x), f(size.y), f(size.z))
+            }
         }
     }
 
@@ -55,8 +75,29 @@ impl ObstacleShape {
             Self::Box { size } => size.iter().all(|v| ok(*v)),
             Self::Cylinder { radius, height } => ok(*radius) && ok(*height),
             Self::Sphere { radius } => ok(*radius),
+            Self::Mesh { source, pieces } => {
+                let total: usize = pieces.iter().map(Vec::len).sum();
+                source.chars().count() <= MAX_SOURCE_CHARS
+                    && !source.chars().any(char::is_control)
+                    && !pieces.is_empty()
+                    && pieces.len() <= crate::cell::mesh::MAX_PIECES
+                    && total <= crate::cell::mesh::MAX_PIECE_VERTICES
+                    && pieces.iter().all(|p| p.len() >= 4)
+                    && pieces
+                        .iter()
+                        .flatten()
+                        .all(|v| v.iter().all(|c| c.is_finite() && c.abs() <= MAX_EXTENT_MM))
+            }
         }
     }
+}
+
+/// The corners of the box that holds every piece's vertices, mm (zero for none).
+#[must_use]
+pub fn extent(pieces: &[Vec<Vector3<f64>>]) -> (Vector3<f64>, Vector3<f64>) {
+    let mut points = pieces.iter().flatten();
+    let Some(first) = points.next() else { return (Vector3::zeros(), Vector3::zeros()) };
+    points.fold((*first, *first), |(lo, hi), v| (lo.inf(v), hi.sup(v)))
 }
 
 /// The longest name an obstacle may have, characters.

@@ -26,8 +26,7 @@ fn placed_piece(piece: &Piece) -> Vec<(SharedShape, Pose)> {
 }
 
 fn placed_obstacle(o: &CellObstacle) -> Vec<(SharedShape, Pose)> {
-    let (shape, at) = obstacle_shape(o);
-    vec![(shape, pose(&at))]
+    obstacle_shapes(o).into_iter().map(|(shape, at)| (shape, pose(&at))).collect()
 }
 
 fn distance(piece: &Piece, o: &CellObstacle) -> (f64, Vector3<f64>) {
@@ -144,4 +143,28 @@ fn the_arm_at_home_is_clear_of_itself_and_of_the_floor() {
     let near = m.proximities(&model, &model.home);
     assert!(near.iter().all(|p| p.distance > m.stop_distance()), "{near:?}");
     assert!(near.iter().all(|p| p.resting), "at home every pair is at rest: {near:?}");
+}
+
+#[test]
+fn a_rod_in_the_notch_of_a_mesh_bracket() {
+    // The L-shaped bracket (a foot 100 mm high, an upright at x 0–100 mm), turned a quarter
+    // about Z and set at (1, 0, 0) m: the rod stands over the foot, 170 mm from the upright.
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/cell/bracket.obj");
+    let mesh = crate::cell::mesh::read_obj(&path).unwrap();
+    let pieces = crate::cell::mesh::decompose(&mesh, "bracket.obj").unwrap();
+    let mut bracket =
+        obstacle(1, ObstacleShape::Mesh { source: "bracket.obj".into(), pieces }, [1.0, 0.0, 0.0]);
+    bracket.rotation =
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2);
+    // The bracket's x is the world's y: the notch is over y 0.1–0.4 m.
+    let (d, n) = distance(&rod([1.0, 0.32, 0.25], [1.0, 0.32, 0.35], 0.05), &bracket);
+    assert!((d - 0.15).abs() < 1e-4, "{d}");
+    assert!((n - Vector3::z()).norm() < 1e-3, "{n}");
+    // Beside the upright, near its top: 60 mm from its face at y = 0.1 m. Where two pieces
+    // meet the decomposition may take a voxel of one into the other (the bracket's 400 mm in 48
+    // voxels): never farther than the surface, never more than a voxel nearer.
+    let (d, n) = distance(&rod([1.0, 0.21, 0.3], [1.0, 0.21, 0.38], 0.05), &bracket);
+    assert!(d <= 0.06 + 1e-4 && d > 0.06 - 0.4 / 48.0, "{d}");
+    assert!(n.y > 0.99, "{n}");
 }

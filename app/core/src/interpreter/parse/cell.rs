@@ -30,22 +30,19 @@ fn coordinate(c: &mut Cursor<'_>, what: &str) -> Result<f64, InterpretError> {
 
 /// `DEFIOB BOITE {CO x y z | MA ij} dx dy dz [TA kl] [NOM name]`,
 /// `DEFIOB CYLIND {CO x y z | MA ij} r h [TA kl] [NOM name]`,
-/// `DEFIOB SPHERE {CO x y z | MA ij} r [NOM name]`.
+/// `DEFIOB SPHERE {CO x y z | MA ij} r [NOM name]`,
+/// `DEFIOB MAILLE file.obj [{CO x y z | MA ij}] [TA kl] [NOM name]`.
 pub fn defiob(c: &mut Cursor<'_>) -> Parsed {
-    if c.peek_word() == Some("MAILLE") {
-        return Err(c.error("meshes (MAILLE) are not in this version: BOITE, CYLIND or SPHERE"));
+    let (kind, _) = c.choice(&["BOITE", "CYLIND", "SPHERE", "MAILLE"])?;
+    if kind == "MAILLE" {
+        let (_, spot) = c.name("the OBJ file")?;
+        // The file's name as written: paths keep their case.
+        let file = spot.word.clone();
+        let at = placement(c)?;
+        let (trihedron, name) = options(c, false)?;
+        return Ok(Command::DefiobMesh { file, file_spot: spot, at, trihedron, name });
     }
-    let (kind, _) = c.choice(&["BOITE", "CYLIND", "SPHERE"])?;
-    let at = if c.accept("CO") {
-        let x = coordinate(c, "x (mm)")?;
-        let y = coordinate(c, "y (mm)")?;
-        let z = coordinate(c, "z (mm)")?;
-        ObstacleAt::Coordinates([x, y, z])
-    } else if c.peek_word() == Some("MA") {
-        ObstacleAt::Point(c.reference(&["MA"])?)
-    } else {
-        return Err(c.expected("CO x y z or MA ij"));
-    };
+    let Some(at) = placement(c)? else { return Err(c.expected("CO x y z or MA ij")) };
     let shape = match kind.as_str() {
         "BOITE" => {
             let dx = size(c, "dx (mm)")?;
@@ -61,6 +58,29 @@ pub fn defiob(c: &mut Cursor<'_>) -> Parsed {
         _ => ObstacleShape::Sphere { radius: size(c, "r (mm)")? },
     };
     let sphere = matches!(shape, ObstacleShape::Sphere { .. });
+    let (trihedron, name) = options(c, sphere)?;
+    Ok(Command::Defiob { shape, at, trihedron, name })
+}
+
+/// `CO x y z` or `MA ij`, if one is next.
+fn placement(c: &mut Cursor<'_>) -> Result<Option<ObstacleAt>, InterpretError> {
+    if c.accept("CO") {
+        let x = coordinate(c, "x (mm)")?;
+        let y = coordinate(c, "y (mm)")?;
+        let z = coordinate(c, "z (mm)")?;
+        Ok(Some(ObstacleAt::Coordinates([x, y, z])))
+    } else if c.peek_word() == Some("MA") {
+        Ok(Some(ObstacleAt::Point(c.reference(&["MA"])?)))
+    } else {
+        Ok(None)
+    }
+}
+
+/// `[TA kl] [NOM name]`, in either order, each once (no TA for a sphere).
+fn options(
+    c: &mut Cursor<'_>,
+    sphere: bool,
+) -> Result<(Option<crate::interpreter::ast::Ref>, Option<String>), InterpretError> {
     let (mut trihedron, mut name) = (None, None);
     loop {
         let spot = c.spot();
@@ -84,7 +104,7 @@ pub fn defiob(c: &mut Cursor<'_>) -> Parsed {
             _ => break,
         }
     }
-    Ok(Command::Defiob { shape, at, trihedron, name })
+    Ok((trihedron, name))
 }
 
 /// An obstacle's name after NOM.

@@ -233,7 +233,10 @@ impl<P: ControllerPort> Session<P> {
             Command::Manche { .. } => Err(session_ops::script_only("MANCHE")),
             Command::Attend(_) => Err(session_ops::script_only("ATTEND")),
             Command::Defiob { shape, at, trihedron, name } => {
-                self.defiob(shape, &at, trihedron.as_ref(), name)
+                self.defiob(shape, Some(&at), trihedron.as_ref(), name)
+            }
+            Command::DefiobMesh { file, file_spot, at, trihedron, name } => {
+                self.defiob_mesh(&file, &file_spot, at.as_ref(), trihedron.as_ref(), name)
             }
             Command::Modiob { target, axis, amount } => self.modiob(&target, axis, amount),
             Command::Prise(r) => self.prise(&r),
@@ -259,11 +262,12 @@ impl<P: ControllerPort> Session<P> {
         let _ = self.port.send(Request::SetTool { point_in_ra });
     }
 
-    /// Obstacle `number` as the operator reads it: "TABLE (OB01)".
+    /// Obstacle `number` as the operator reads it: "TABLE (OB01)", or "OB04" when that is its
+    /// name too.
     #[must_use]
     pub fn obstacle_label(&self, number: usize) -> String {
         match self.memory.ob.get(number) {
-            Ok(o) => format!("{} (OB{number:02})", o.name),
+            Ok(o) => report::obstacle_label(number, &o.name),
             Err(_) => format!("OB{number:02}"),
         }
     }

@@ -13,7 +13,7 @@ use super::{Session, element_error};
 use crate::control::runtime::ControllerPort;
 use crate::interpreter::ast::{Axis, MarginsArgs, ObstacleAt, Ref};
 use crate::interpreter::error::{InterpretError, Spot};
-use crate::memory::{Margins, Obstacle, ObstacleShape};
+use crate::memory::{Element, Margins, Obstacle, ObstacleShape};
 
 type Answer = Result<Vec<String>, InterpretError>;
 
@@ -72,7 +72,8 @@ impl<P: ControllerPort> Session<P> {
         let Some(p) = near.iter().find(|p| p.distance < monitor.stop_distance()) else {
             return Ok(());
         };
-        let words = super::report::proximity_words(p, |_| format!("{} (OB{n:02})", o.name));
+        let words =
+            super::report::proximity_words(p, |_| super::report::obstacle_label(n, &o.name));
         Err(whole_line(command).error(
             command,
             format!(
@@ -85,13 +86,14 @@ impl<P: ControllerPort> Session<P> {
     pub(super) fn defiob(
         &mut self,
         shape: ObstacleShape,
-        at: &ObstacleAt,
+        at: Option<&ObstacleAt>,
         trihedron: Option<&Ref>,
         name: Option<String>,
     ) -> Answer {
         let centre = match at {
-            ObstacleAt::Coordinates([x, y, z]) => Vector3::new(*x, *y, *z),
-            ObstacleAt::Point(r) => {
+            None => Vector3::zeros(),
+            Some(ObstacleAt::Coordinates([x, y, z])) => Vector3::new(*x, *y, *z),
+            Some(ObstacleAt::Point(r)) => {
                 *self.memory.ma.get(r.number).map_err(|e| element_error("DEFIOB", &r.spot, &e))?
             }
         };
@@ -104,6 +106,12 @@ impl<P: ControllerPort> Session<P> {
         let n = self.memory.ob.next_number();
         let name = name.unwrap_or_else(|| format!("OB{n:02}"));
         let obstacle = Obstacle { name, shape, centre, rotation, held: false };
+        if !obstacle.is_valid() {
+            return Err(whole_line("DEFIOB").error(
+                "DEFIOB",
+                "the obstacle would lie more than 100 m out or be larger than 100 m",
+            ));
+        }
         self.clear_of_arm(n, &obstacle, "DEFIOB")?;
         let n = self
             .memory
@@ -112,6 +120,26 @@ impl<P: ControllerPort> Session<P> {
             .map_err(|e| whole_line("DEFIOB").error("DEFIOB", e.to_string()))?;
         self.cell_changed();
         Ok(vec![obstacle_line(n, &obstacle)])
+    }
+
+    /// `DEFIOB MAILLE`: the OBJ file read (relative to the working directory) and decomposed
+    /// into convex pieces, then placed as any obstacle.
+    pub(super) fn defiob_mesh(
+        &mut self,
+        file: &str,
+        file_spot: &Spot,
+        at: Option<&ObstacleAt>,
+        trihedron: Option<&Ref>,
+        name: Option<String>,
+    ) -> Answer {
+        let error = |e: crate::cell::mesh::MeshError| file_spot.error("DEFIOB", e.to_string());
+        if file.chars().count() > crate::memory::MAX_SOURCE_CHARS {
+            return Err(file_spot.error("DEFIOB", "a file name of at most 200 characters"));
+        }
+        let mesh = crate::cell::mesh::read_obj(std::path::Path::new(file)).map_err(error)?;
+        let pieces = crate::cell::mesh::decompose(&mesh, file).map_err(error)?;
+        let shape = ObstacleShape::Mesh { source: file.to_owned(), pieces };
+        self.defiob(shape, at, trihedron, name)
     }
 
     pub(super) fn modiob(&mut self, target: &Ref, axis: Axis, amount: f64) -> Answer {

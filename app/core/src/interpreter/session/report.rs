@@ -76,6 +76,14 @@ pub fn obstacle_line(n: usize, o: &Obstacle) -> String {
     line
 }
 
+/// Obstacle `n` named `name` as the operator reads it: "TABLE (OB01)", or "OB04" when that is
+/// its name too.
+#[must_use]
+pub fn obstacle_label(n: usize, name: &str) -> String {
+    let number = format!("OB{n:02}");
+    if name == number { number } else { format!("{name} ({number})") }
+}
+
 /// `margins: influence 150.00 mm, stop 20.00 mm, padding 10.00 mm`.
 #[must_use]
 pub fn margins_line(m: &Margins) -> String {

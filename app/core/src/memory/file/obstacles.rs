@@ -27,9 +27,21 @@ pub(super) struct ObstacleForm {
 #[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
 enum ShapeForm {
     Floor,
-    Box { size_mm: [f64; 3] },
-    Cylinder { radius_mm: f64, height_mm: f64 },
-    Sphere { radius_mm: f64 },
+    Box {
+        size_mm: [f64; 3],
+    },
+    Cylinder {
+        radius_mm: f64,
+        height_mm: f64,
+    },
+    Sphere {
+        radius_mm: f64,
+    },
+    /// The convex pieces of a mesh: each its vertices, mm, in the obstacle's frame.
+    Mesh {
+        source: String,
+        pieces_mm: Vec<Vec<[f64; 3]>>,
+    },
 }
 
 /// The margins as the file writes them.
@@ -69,6 +81,13 @@ impl ObstacleForm {
                 ShapeForm::Cylinder { radius_mm: *radius, height_mm: *height }
             }
             ObstacleShape::Sphere { radius } => ShapeForm::Sphere { radius_mm: *radius },
+            ObstacleShape::Mesh { source, pieces } => ShapeForm::Mesh {
+                source: source.clone(),
+                pieces_mm: pieces
+                    .iter()
+                    .map(|p| p.iter().map(|v| [v.x, v.y, v.z]).collect())
+                    .collect(),
+            },
         };
         let q = o.rotation;
         Self {
@@ -92,18 +111,34 @@ impl ObstacleForm {
                 "name must be one word (a letter, then letters, digits, _ or -), at most 24 characters",
             );
         }
-        let shape = match self.shape {
+        let shape = match &self.shape {
             ShapeForm::Floor if self.n == 0 => ObstacleShape::Floor,
             ShapeForm::Floor => return Err("only OB00 is the floor"),
             ShapeForm::Box { size_mm: [x, y, z] } => {
-                ObstacleShape::Box { size: Vector3::new(x, y, z) }
+                ObstacleShape::Box { size: Vector3::new(*x, *y, *z) }
             }
             ShapeForm::Cylinder { radius_mm, height_mm } => {
-                ObstacleShape::Cylinder { radius: radius_mm, height: height_mm }
+                ObstacleShape::Cylinder { radius: *radius_mm, height: *height_mm }
             }
-            ShapeForm::Sphere { radius_mm } => ObstacleShape::Sphere { radius: radius_mm },
+            ShapeForm::Sphere { radius_mm } => ObstacleShape::Sphere { radius: *radius_mm },
+            ShapeForm::Mesh { source, pieces_mm } => ObstacleShape::Mesh {
+                source: source.clone(),
+                pieces: pieces_mm
+                    .iter()
+                    .map(|p| p.iter().map(|&[x, y, z]| Vector3::new(x, y, z)).collect())
+                    .collect(),
+            },
         };
-        if !shape.is_valid() {
+        if let ObstacleShape::Mesh { pieces, .. } = &shape {
+            if !shape.is_valid() {
+                return Err(
+                    "a mesh has 1 to 32 pieces of at least 4 vertices each, 4096 in all, within 100 m",
+                );
+            }
+            if !pieces.iter().all(|p| crate::cell::mesh::encloses_volume(p)) {
+                return Err("a mesh's piece encloses no volume (its vertices are flat)");
+            }
+        } else if !shape.is_valid() {
             return Err("sizes must be positive and finite");
         }
         if !self.centre_mm.iter().all(|v| v.is_finite()) {
@@ -177,6 +212,26 @@ mod tests {
             true,
         ))
         .unwrap();
+        // A mesh: two blocks, one at the origin, one beside it.
+        let block = |x0: f64| -> Vec<Vector3<f64>> {
+            (0..8)
+                .map(|i| {
+                    let bit = |k: u32| f64::from((i >> k) & 1);
+                    Vector3::new(x0 + 100.0 * bit(0), 50.0 * bit(1), 40.0 * bit(2))
+                })
+                .collect()
+        };
+        m.ob.add(obstacle(
+            "FIXTURE",
+            ObstacleShape::Mesh {
+                source: "cell/fixture.obj".into(),
+                pieces: vec![block(0.0), block(100.0)],
+            },
+            Vector3::new(1400.0, 300.0, 650.0),
+            UnitQuaternion::from_euler_angles(0.0, 0.0, 0.5),
+            false,
+        ))
+        .unwrap();
         m.margins = Margins { influence_mm: 120.5, stop_mm: 15.0, padding_mm: 0.0 };
         m
     }
@@ -190,6 +245,10 @@ mod tests {
         let m = cell();
         let text = to_json(&m);
         assert!(text.contains("\"version\": 2") && text.contains("\"kind\": \"cylinder\""));
+        assert!(
+            text.contains("\"kind\": \"mesh\"")
+                && text.contains("\"source\": \"cell/fixture.obj\"")
+        );
         let back = from_json(&text, None).unwrap();
         assert_eq!(back, m);
         assert_eq!(to_json(&back), text);
@@ -268,6 +327,38 @@ mod tests {
             let err = refused(&text.replacen(from, to, 1));
             assert!(err.starts_with("line "), "{err}");
         }
+    }
+
+    #[test]
+    fn meshes_with_flat_or_too_few_vertices_are_refused_with_their_line() {
+        let m = cell();
+        let text = to_json(&m);
+        let mut value: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let pieces = |v: &mut serde_json::Value| -> serde_json::Value {
+            v["ob"][4]["shape"]["pieces_mm"].take()
+        };
+        let good = pieces(&mut value);
+        let cases = [
+            // A piece flattened onto z = 0.
+            (
+                serde_json::json!([[[0, 0, 0], [100, 0, 0], [0, 50, 0], [100, 50, 0]]]),
+                "a mesh's piece encloses no volume",
+            ),
+            // A piece of three vertices.
+            (
+                serde_json::json!([[[0, 0, 0], [100, 0, 0], [0, 50, 10]]]),
+                "a mesh has 1 to 32 pieces",
+            ),
+            // No piece at all.
+            (serde_json::json!([]), "a mesh has 1 to 32 pieces"),
+        ];
+        for (bad, why) in cases {
+            value["ob"][4]["shape"]["pieces_mm"] = bad;
+            let err = refused(&serde_json::to_string_pretty(&value).unwrap());
+            assert!(err.contains(&format!("OB04: {why}")), "{err}");
+        }
+        value["ob"][4]["shape"]["pieces_mm"] = good;
+        assert_eq!(from_json(&serde_json::to_string_pretty(&value).unwrap(), None).unwrap(), m);
     }
 
     #[test]
