@@ -121,12 +121,14 @@ fn an_obstacle_brought_onto_the_arm_stops_it_and_backing_away_works() {
     let p = snapshot.cell_stop.expect("a protective stop taken by the cell");
     assert!(snapshot.stopped);
     assert_eq!((p.body, p.other), (6, Other::Obstacle(1)), "{p:?}");
-    assert!(p.distance <= STOP_M, "{p:?}");
+    // Closing 10 mm a tick, its braking distance (two ticks) no longer fits from 40 mm on: the
+    // stop comes before the pair is within the stop distance.
+    assert!(p.distance > STOP_M && p.distance <= STOP_M + 0.02 + 1e-6, "{p:?}");
     assert!(
         notices.iter().any(|n| n.contains("mm from OB01 by link 6")),
         "the console names the pair: {notices:?}"
     );
-    // REPRISE, then up: the distance opens; down again: it does not close.
+    // REPRISE, then up: the distance opens; down again: it is held short of the stop distance.
     let before = s.port().latest().tool.z;
     run_lines(&mut s, &["REPRISE", "TRADRO Z A 00 V V 100", "MANCHE 1 0.5 T 1"]);
     let up = s.port().latest().tool.z;
@@ -136,7 +138,7 @@ fn an_obstacle_brought_onto_the_arm_stops_it_and_backing_away_works() {
     let fixed = cell(vec![floor(), table(top - 0.01)]);
     let tail: Vec<_> = trace.iter().rev().take(100).copied().collect();
     let nearest = nearest_over(&tail, &fixed, 1);
-    assert!(nearest >= p.distance - 1e-3, "closing in again came to {:.1} mm", nearest * 1e3);
+    assert!(nearest >= STOP_M - 1e-3, "closing in again came to {:.1} mm", nearest * 1e3);
 }
 
 fn column(x: f64, y: f64) -> CellObstacle {

@@ -1,16 +1,26 @@
 //! The work cell in the controller, every strategy tick and never decimated: the distances of
 //! every pair in range at the joint reference (where the arm is going: the measured arm lags
 //! it), the velocity damper's limits handed to the coordination level for the period, and the
-//! protective stop when a pair that is still closing comes within the stop distance. A pair
-//! already within it may open again: motion that increases the distance leaves it.
+//! protective stop, taken when
+//! - a pair that is still closing comes within the stop distance;
+//! - a pair is found within it that was not there at the last tick (an obstacle put onto the arm,
+//!   a stop distance raised past a pair, a number reused for another obstacle);
+//! - a pair closes so fast that its braking distance no longer fits: at its speed it would be
+//!   within the stop distance before the next tick and the servo's lag after it have passed.
+//!
+//! A pair already within it may open again: motion that increases the distance leaves it.
 
 use super::Controller;
 use crate::cell::{CellModel, Monitor, Other, Proximity, damper};
 use crate::control::execution::JointHardware;
 use crate::control::runtime::Event;
+use crate::memory::ObstacleShape;
 
 /// A pair closes when its distance falls by more than this between two ticks, metres.
 const CLOSING_M: f64 = 1e-5;
+
+/// The periods a pair's braking takes at its closing speed: the next tick's and the servo's lag.
+const BRAKING_PERIODS: f64 = 2.0;
 
 /// The controller's side of the work cell.
 pub(in crate::control::runtime) struct CellGuard {
@@ -18,6 +28,8 @@ pub(in crate::control::runtime) struct CellGuard {
     monitor: Monitor,
     /// Each pair's distance at the last tick.
     previous: Vec<(usize, Other, f64)>,
+    /// The stop distance at the last tick, metres.
+    previous_stop: f64,
     /// The smallest share of the rates the damper left this period.
     pub(super) scale: f64,
 }
@@ -39,9 +51,28 @@ impl<H: JointHardware> Controller<H> {
 
     /// The same, with its monitor built already (off the real-time loop, by the thread's port).
     pub fn set_monitored_cell(&mut self, cell: CellModel, monitor: Monitor) {
-        // The distances seen stay: an obstacle moved toward the arm closes its pair.
-        let previous = self.cell.take().map(|g| g.previous).unwrap_or_default();
-        self.cell = Some(CellGuard { cell, monitor, previous, scale: 1.0 });
+        // The distances seen stay, so that an obstacle moved toward the arm closes its pair; but
+        // not those of an obstacle whose number now names another (a new name or shape).
+        let (mut previous, previous_stop) = match self.cell.take() {
+            Some(g) => {
+                fn of(c: &CellModel, n: usize) -> Option<(&String, &ObstacleShape)> {
+                    c.obstacles.iter().find(|o| o.number == n).map(|o| (&o.name, &o.shape))
+                }
+                let same = |n: usize| of(&g.cell, n).is_some_and(|old| of(&cell, n) == Some(old));
+                let kept = g
+                    .previous
+                    .into_iter()
+                    .filter(|(_, other, _)| match other {
+                        Other::Obstacle(n) => same(*n),
+                        Other::Body(_) => true,
+                    })
+                    .collect();
+                (kept, g.monitor.stop_distance())
+            }
+            None => (Vec::new(), monitor.stop_distance()),
+        };
+        previous.shrink_to_fit();
+        self.cell = Some(CellGuard { cell, monitor, previous, previous_stop, scale: 1.0 });
     }
 
     /// The cell in force.
@@ -62,17 +93,31 @@ impl<H: JointHardware> Controller<H> {
         self.snapshot.nearest = near.iter().find(|p| !p.resting).copied();
         self.snapshot.cell_scale = guard.scale;
         guard.scale = 1.0;
-        let closing = near.iter().find(|p| {
-            p.distance <= stop
-                && guard
+        let stop_at: Option<Proximity> = near
+            .iter()
+            .find(|p| {
+                let before = guard
                     .previous
                     .iter()
                     .find(|(b, o, _)| *b == p.body && *o == p.other)
-                    .is_some_and(|(_, _, d)| p.distance < d - CLOSING_M)
-        });
-        let stop_at: Option<Proximity> = closing.copied();
+                    .map(|(_, _, d)| *d);
+                match before {
+                    // In range and within the stop distance at once: put there, not driven.
+                    None => p.distance <= stop && !p.resting,
+                    Some(d) => {
+                        let closing = d - p.distance;
+                        let newly_within = d > guard.previous_stop && !p.resting;
+                        // Closing at closing / period, it covers this before it can be held.
+                        let braking = closing * BRAKING_PERIODS;
+                        (p.distance <= stop && (closing > CLOSING_M || newly_within))
+                            || (closing > CLOSING_M && p.distance - braking < stop)
+                    }
+                }
+            })
+            .copied();
         guard.previous.clear();
         guard.previous.extend(near.iter().map(|p| (p.body, p.other, p.distance)));
+        guard.previous_stop = stop;
         if let Some(p) = stop_at
             && !self.snapshot.stopped
         {
