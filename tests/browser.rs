@@ -99,6 +99,7 @@ fn the_workstation_runs_in_chromium_with_its_controller_in_a_worker() {
             && s["nearest"].as_str().is_some_and(|w| w.contains("CRATE"))
     });
     eprintln!("by the worker: {}", near["nearest"]);
+    worker_takes_the_cells_stop(&mut page, at);
     std::thread::sleep(Duration::from_millis(500));
     let (_, _, after) = page.screenshot();
     let changed =
@@ -174,6 +175,28 @@ fn keys_over_the_view_leave_the_worker_alive(page: &mut Page, first: &Value, at:
             .any(|l| l.as_str().is_some_and(|l| l.starts_with("STOP: every coordination ended")))),
         "{stopped}"
     );
+}
+
+/// The cell's protective stop, taken in the worker: the stop distance raised past the crate's
+/// pair (90 mm padded under the fingertips) stops the arm, naming the crate, in the page's
+/// console; REPRISE and the margins put back resume.
+fn worker_takes_the_cells_stop(page: &mut Page, at: (f64, f64)) {
+    page.type_line("MARGES 200 120", at);
+    let stopped = page.wait_for("the worker's cell stop", 10, |s| {
+        s["motion_state"].as_str().is_some_and(|m| m.starts_with("stopped"))
+            && s["console_tail"].as_array().is_some_and(|t| {
+                t.iter().any(|l| {
+                    l.as_str()
+                        .is_some_and(|l| l.starts_with("STOP: stopped") && l.contains("CRATE"))
+                })
+            })
+    });
+    eprintln!("the worker's stop: {}", stopped["motion_state"]);
+    page.type_line("REPRISE", at);
+    page.type_line("MARGES 150 20", at);
+    page.wait_for("the arm resumed", 10, |s| {
+        s["motion_state"].as_str().is_some_and(|m| !m.starts_with("stopped"))
+    });
 }
 
 /// A dead worker restarted from the status panel: a new worker ticks.
