@@ -1,6 +1,7 @@
 //! Benchmarks of the work cell (`cargo bench -p teleassist --bench cell`): the distances of every
 //! pair in range for one strategy tick, for the demonstration-sized cell (the floor, a table, a
-//! part, a column) and for it plus 50 more obstacles, at random poses; and one strategy period of
+//! part, a column), for it plus 50 more obstacles and for it plus the bracket read from its OBJ
+//! file, at random poses; the decomposition of that file; and one strategy period of
 //! the controller (four execution ticks, one strategy tick) following a stick, with the cell's
 //! checks on and off, side by side. Results and the machine are in BENCHMARKS.md.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)] // a benchmark: failures abort it
@@ -79,13 +80,26 @@ fn poses(model: &ArmModel) -> Vec<Joints> {
         .collect()
 }
 
+/// The demonstration cell and the shipped bracket (an OBJ mesh, decomposed) on its table.
+fn cell_with_bracket() -> CellModel {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cell/bracket.obj");
+    let mesh = teleassist::cell::mesh::read_obj(&path).unwrap();
+    let pieces = teleassist::cell::mesh::decompose(&mesh, "bracket.obj").unwrap();
+    let mut c = cell(0);
+    let source = "bracket.obj".to_owned();
+    c.obstacles.push(obstacle(4, ObstacleShape::Mesh { source, pieces }, [1.3, 0.3, 0.65]));
+    c
+}
+
 fn distances(c: &mut Criterion) {
     let model = ArmModel::rv80().unwrap();
     let q = poses(&model);
-    for (name, extra) in
-        [("the demonstration cell", 0), ("the demonstration cell + 50 obstacles", 50)]
-    {
-        let monitor = Monitor::new(&model, &cell(extra));
+    for (name, cell) in [
+        ("the demonstration cell", cell(0)),
+        ("the demonstration cell + 50 obstacles", cell(50)),
+        ("the demonstration cell + the bracket mesh", cell_with_bracket()),
+    ] {
+        let monitor = Monitor::new(&model, &cell);
         let mut i = 0;
         c.bench_function(&format!("cell distances, one tick: {name}"), |b| {
             b.iter(|| {
@@ -125,5 +139,13 @@ fn strategy_period(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, distances, strategy_period);
+fn decomposition(c: &mut Criterion) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cell/bracket.obj");
+    let mesh = teleassist::cell::mesh::read_obj(&path).unwrap();
+    c.bench_function("DEFIOB MAILLE: the bracket's OBJ decomposed into convex pieces", |b| {
+        b.iter(|| black_box(teleassist::cell::mesh::decompose(&mesh, "bracket.obj").unwrap()));
+    });
+}
+
+criterion_group!(benches, distances, decomposition, strategy_period);
 criterion_main!(benches);

@@ -55,6 +55,9 @@ pub struct PageStatus {
     pub nearest: Option<String>,
     /// How many obstacles OB holds (the floor included).
     pub ob_count: usize,
+    /// The worker's loop timing as it last reported it (its ticks, jitter, the time a tick's
+    /// computation takes).
+    pub timing: crate::control::runtime::TimingStats,
 }
 
 thread_local! {
@@ -97,6 +100,7 @@ pub fn publish(w: &Workstation, view_drawn: bool) {
             .nearest
             .map(|p| crate::interpreter::report::proximity_words(&p, |n| w.obstacle_label(n)));
         s.ob_count = w.memory().ob.len();
+        s.timing = snapshot.timing;
     });
 }
 
