@@ -2,7 +2,8 @@
 //! through the session: an obstacle dragged onto the arm in the tables panel (found within the
 //! stop distance at once), a stop distance raised past a pair, and an obstacle number reused for
 //! another obstacle within the stop distance. Each takes the stop naming the pair; after REPRISE,
-//! motion that opens the distance is free and closing in again is held short of it.
+//! motion that opens the distance is free and closing in again is held short of it. And a part
+//! held in the gripper (PRISE) is checked against the cell like the arm's own bodies.
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
 
 use nalgebra::{UnitQuaternion, Vector3};
@@ -142,4 +143,40 @@ fn a_number_reused_for_another_obstacle_within_the_stop_distance_takes_the_stop(
     let snapshot = s.port().latest();
     assert!(snapshot.stopped);
     assert_eq!(snapshot.cell_stop.map(|p| p.other), Some(Other::Obstacle(1)));
+}
+
+#[test]
+fn a_held_part_is_checked_against_the_cell() {
+    let mut s = script_session();
+    // A rod 300 mm long hanging 40 mm under the fingertips (z 1460 mm at home), taken in the
+    // gripper; a table 400 mm under its end.
+    run_lines(
+        &mut s,
+        &[
+            "DEFIOB BOITE CO 1080 0 1270 40 40 300 NOM ROD",
+            "PRISE OB 01",
+            "DEFIOB BOITE CO 1080 0 620 800 800 100 NOM TABLE",
+            "TRADRO Z A 00 V V 100",
+        ],
+    );
+    s.port().take_trace();
+    run_lines(&mut s, &["MANCHE 1 -1 T 4"]);
+    let trace = s.port().take_trace();
+    let cell = CellModel::from_memory(s.memory());
+    let model = rv80();
+    let monitor = Monitor::new(&model, &cell);
+    let near = |body: usize| {
+        trace
+            .iter()
+            .flat_map(|t| monitor.proximities(&model, &t.joints))
+            .filter(|p| p.body == body && p.other == Other::Obstacle(2))
+            .map(|p| p.distance)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (part, gripper) = (near(teleassist::cell::HELD), near(6));
+    // The part came down to the table and was held short of it; the gripper, above the part,
+    // never came near enough for its own pair to matter.
+    assert!((0.02 - 1e-3..0.04).contains(&part), "the part came {:.1} mm from it", part * 1e3);
+    assert!(gripper > 0.3, "the gripper came {:.1} mm from it", gripper * 1e3);
+    assert!(!s.port().latest().stopped, "the damper held it without a stop");
 }
