@@ -4,7 +4,8 @@
 //! protective stop, taken when
 //! - a pair that is still closing comes within the stop distance;
 //! - a pair is found within it that was not there at the last tick (an obstacle put onto the arm,
-//!   a stop distance raised past a pair, a number reused for another obstacle);
+//!   a stop distance raised past a pair, a number reused for another obstacle), other than the
+//!   pairs of a part the gripper has just taken or set down, which nothing moved;
 //! - a pair closes so fast that its braking distance no longer fits: at its speed it would be
 //!   within the stop distance before the next tick and the servo's lag after it have passed.
 //!
@@ -30,6 +31,10 @@ pub(in crate::control::runtime) struct CellGuard {
     previous: Vec<(usize, Other, f64)>,
     /// The stop distance at the last tick, metres.
     previous_stop: f64,
+    /// The obstacle the gripper took or let go of with this cell, until the next tick: its
+    /// pairs (and the held part's) are new without anything having moved, a part taken off the
+    /// table it rests on, fingers round a part set down.
+    handed_over: Option<usize>,
     /// The smallest share of the rates the damper left this period.
     pub(super) scale: f64,
 }
@@ -53,8 +58,11 @@ impl<H: JointHardware> Controller<H> {
     pub fn set_monitored_cell(&mut self, cell: CellModel, monitor: Monitor) {
         // The distances seen stay, so that an obstacle moved toward the arm closes its pair; but
         // not those of an obstacle whose number now names another (a new name or shape).
-        let (mut previous, previous_stop) = match self.cell.take() {
+        let held = |c: &CellModel| c.obstacles.iter().find(|o| o.held).map(|o| o.number);
+        let (mut previous, previous_stop, handed_over) = match self.cell.take() {
             Some(g) => {
+                let handed_over =
+                    (held(&g.cell) != held(&cell)).then(|| held(&g.cell).or(held(&cell)));
                 fn of(c: &CellModel, n: usize) -> Option<(&String, &ObstacleShape)> {
                     c.obstacles.iter().find(|o| o.number == n).map(|o| (&o.name, &o.shape))
                 }
@@ -67,12 +75,13 @@ impl<H: JointHardware> Controller<H> {
                         Other::Body(_) => true,
                     })
                     .collect();
-                (kept, g.monitor.stop_distance())
+                (kept, g.monitor.stop_distance(), handed_over.flatten())
             }
-            None => (Vec::new(), monitor.stop_distance()),
+            None => (Vec::new(), monitor.stop_distance(), None),
         };
         previous.shrink_to_fit();
-        self.cell = Some(CellGuard { cell, monitor, previous, previous_stop, scale: 1.0 });
+        self.cell =
+            Some(CellGuard { cell, monitor, previous, previous_stop, handed_over, scale: 1.0 });
     }
 
     /// The cell in force.
@@ -93,9 +102,14 @@ impl<H: JointHardware> Controller<H> {
         self.snapshot.nearest = near.iter().find(|p| !p.resting).copied();
         self.snapshot.cell_scale = guard.scale;
         guard.scale = 1.0;
+        let handed_over = guard.handed_over.take();
         let stop_at: Option<Proximity> = near
             .iter()
             .find(|p| {
+                // A part just taken or set down: its pairs are new, nothing moved.
+                let taken_or_set_down = handed_over.is_some()
+                    && (p.body == crate::cell::HELD
+                        || Some(p.other) == handed_over.map(Other::Obstacle));
                 let before = guard
                     .previous
                     .iter()
@@ -103,10 +117,11 @@ impl<H: JointHardware> Controller<H> {
                     .map(|(_, _, d)| *d);
                 match before {
                     // In range and within the stop distance at once: put there, not driven.
-                    None => p.distance <= stop && !p.resting,
+                    None => p.distance <= stop && !p.resting && !taken_or_set_down,
                     Some(d) => {
                         let closing = d - p.distance;
-                        let newly_within = d > guard.previous_stop && !p.resting;
+                        let newly_within =
+                            d > guard.previous_stop && !p.resting && !taken_or_set_down;
                         // Closing at closing / period, it covers this before it can be held.
                         let braking = closing * BRAKING_PERIODS;
                         (p.distance <= stop && (closing > CLOSING_M || newly_within))
