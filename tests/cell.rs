@@ -121,9 +121,9 @@ fn an_obstacle_brought_onto_the_arm_stops_it_and_backing_away_works() {
     let p = snapshot.cell_stop.expect("a protective stop taken by the cell");
     assert!(snapshot.stopped);
     assert_eq!((p.body, p.other), (6, Other::Obstacle(1)), "{p:?}");
-    // Closing 10 mm a tick, its braking distance (two ticks) no longer fits from 40 mm on: the
-    // stop comes before the pair is within the stop distance.
-    assert!(p.distance > STOP_M && p.distance <= STOP_M + 0.02 + 1e-6, "{p:?}");
+    // Each tick's new cell is an edit, not a speed: the stop comes as the pair closes within
+    // the stop distance.
+    assert!(p.distance <= STOP_M && p.distance > STOP_M - 0.011, "{p:?}");
     assert!(
         notices.iter().any(|n| n.contains("mm from OB01 by link 6")),
         "the console names the pair: {notices:?}"

@@ -113,3 +113,15 @@ fn the_memory_file_keeps_the_pieces_without_the_obj() {
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(text.contains("\"kind\": \"mesh\"") && text.contains("\"pieces_mm\""), "{text}");
 }
+
+#[test]
+fn a_mesh_is_read_only_with_the_arm_still() {
+    let mut s = script_session();
+    run_lines(&mut s, &["TRADRO Z A 00 V V 100"]);
+    let before = s.memory().clone();
+    let refusal =
+        script_line(&mut s, &format!("DEFIOB MAILLE {BRACKET} CO 1400 300 650")).unwrap_err();
+    assert!(refusal.message.contains("a mesh is read with the arm still"), "{}", refusal.message);
+    assert_eq!(s.memory(), &before);
+    run_lines(&mut s, &["STOP", "REPRISE", &format!("DEFIOB MAILLE {BRACKET} CO 1400 300 650")]);
+}

@@ -60,6 +60,19 @@ fn an_obstacle_dragged_onto_the_arm_in_the_tables_takes_the_stop() {
 }
 
 #[test]
+fn a_shift_of_an_obstacle_toward_the_arm_that_stays_clear_is_no_stop() {
+    let mut s = script_session();
+    // The crate's top 110 mm under the fingertips (100 mm padded), then 30 mm nearer in one step.
+    run_lines(&mut s, &["DEFIOB BOITE CO 1080 0 1300 300 300 100 NOM CRATE"]);
+    advance(&mut s, 3);
+    run_lines(&mut s, &["MODIOB Z 01 +30"]);
+    let notices = advance(&mut s, 5);
+    assert!(!s.port().latest().stopped, "{notices:?}");
+    let d = s.port().latest().nearest.map(|p| p.distance).unwrap();
+    assert!((0.065..0.075).contains(&d), "{d}");
+}
+
+#[test]
 fn raising_the_stop_distance_past_a_pair_takes_the_stop_and_backing_away_works() {
     let mut s = script_session();
     // The crate's top 60 mm under the fingertips: 50 mm padded, between ds and di.

@@ -139,12 +139,46 @@ fn strategy_period(c: &mut Criterion) {
     }
 }
 
+/// A sphere of 300 mm of `rings` × `segments` quads, fanned: 2 × rings × segments triangles.
+fn sphere_mesh(rings: u32, segments: u32) -> teleassist::cell::mesh::TriangleMesh {
+    let mut m = teleassist::cell::mesh::TriangleMesh::default();
+    for i in 0..=rings {
+        let t = std::f64::consts::PI * f64::from(i) / f64::from(rings);
+        for j in 0..segments {
+            let p = std::f64::consts::TAU * f64::from(j) / f64::from(segments);
+            m.vertices.push(Vector3::new(t.sin() * p.cos(), t.sin() * p.sin(), t.cos()) * 300.0);
+        }
+    }
+    for i in 0..rings {
+        for j in 0..segments {
+            let (a, b) = (i * segments + j, i * segments + (j + 1) % segments);
+            let (c, d) = (a + segments, b + segments);
+            m.triangles.push([a, c, b]);
+            m.triangles.push([b, c, d]);
+        }
+    }
+    m
+}
+
 fn decomposition(c: &mut Criterion) {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/cell/bracket.obj");
     let mesh = teleassist::cell::mesh::read_obj(&path).unwrap();
     c.bench_function("DEFIOB MAILLE: the bracket's OBJ decomposed into convex pieces", |b| {
         b.iter(|| black_box(teleassist::cell::mesh::decompose(&mesh, "bracket.obj").unwrap()));
     });
+    // At the most triangles a file may bring.
+    let sphere = sphere_mesh(100, 100);
+    assert_eq!(sphere.triangles.len(), 20_000);
+    if let Err(e) = teleassist::cell::mesh::decompose(&sphere, "sphere.obj") {
+        eprintln!("the sphere: {e}");
+    }
+    let mut group = c.benchmark_group("DEFIOB MAILLE at the limit");
+    group.sample_size(10);
+    group.bench_function("a 20 000-triangle sphere decomposed into convex pieces", |b| {
+        // Refused or not (its pieces may have too many vertices), the time is the wait.
+        b.iter(|| black_box(teleassist::cell::mesh::decompose(&sphere, "sphere.obj").err()));
+    });
+    group.finish();
 }
 
 criterion_group!(benches, distances, decomposition, strategy_period);

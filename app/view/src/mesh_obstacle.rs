@@ -15,8 +15,9 @@ use crate::cell::mesh::hull_triangles;
 /// Pieces (mm) and the mesh made of them.
 type Cached = (Vec<Vec<Vector3<f64>>>, Arc<Mesh>);
 
-/// How many meshes are kept: more than a cell shows at once, few enough to scan.
-const KEPT: usize = 16;
+/// How many meshes are kept: more than a cell holds (its meshes have 16 384 vertices in all, most
+/// of them many to a mesh), few enough to scan.
+const KEPT: usize = 256;
 
 /// The mesh of `pieces` (mm, in the obstacle's frame), in metres.
 #[must_use]

@@ -16,8 +16,12 @@ use thiserror::Error;
 
 use crate::memory::MAX_EXTENT_MM;
 
-/// The most triangles an OBJ file may bring.
-pub const MAX_TRIANGLES: usize = 200_000;
+/// The most triangles an OBJ file may bring (the decomposition runs in the session, while the
+/// console waits: BENCHMARKS.md has its time at this size).
+pub const MAX_TRIANGLES: usize = 20_000;
+
+/// The largest OBJ file read, bytes (a mesh at [`MAX_TRIANGLES`] in text is a few MB).
+pub const MAX_FILE_BYTES: u64 = 16 << 20;
 
 /// The most convex pieces a mesh is decomposed into.
 pub const MAX_PIECES: usize = 32;
@@ -25,6 +29,10 @@ pub const MAX_PIECES: usize = 32;
 /// The most vertices all of a mesh's pieces may have together (each is scanned in every
 /// distance query: this keeps a mesh within a fraction of a millisecond a tick).
 pub const MAX_PIECE_VERTICES: usize = 4096;
+
+/// The most vertices the meshes of one cell may have together: the distances stay within a
+/// fraction of a millisecond a tick, and a cell crosses to the controller in a few hundred kB.
+pub const MAX_CELL_VERTICES: usize = 16_384;
 
 /// What goes wrong with a mesh, in words for the operator.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
@@ -42,6 +50,16 @@ pub enum MeshError {
     Empty {
         /// The file.
         path: String,
+    },
+    /// Too large a file.
+    #[error(
+        "{path} is {mb} MB, more than an OBJ of {MAX_TRIANGLES} triangles needs: simplify it first"
+    )]
+    FileTooLarge {
+        /// The file.
+        path: String,
+        /// Its size, MB.
+        mb: u64,
     },
     /// Too many triangles.
     #[error("{path} has {count} triangles, more than {MAX_TRIANGLES}: simplify it first")]
@@ -90,19 +108,37 @@ pub struct TriangleMesh {
 /// [`MeshError`] when the file cannot be read or parsed, has no faces, too many, or a vertex out
 /// of range.
 pub fn read_obj(path: &Path) -> Result<TriangleMesh, MeshError> {
+    use std::io::Read as _;
     let name = path.display().to_string();
+    let read_error = |why: String| MeshError::Read { path: name.clone(), why };
+    // A plain file of a sane size: not a device, a pipe or a folder, which would never end.
+    let meta = std::fs::metadata(path).map_err(|e| read_error(io_words(&e)))?;
+    if !meta.is_file() {
+        return Err(read_error("it is not a plain file".to_owned()));
+    }
+    if meta.len() > MAX_FILE_BYTES {
+        return Err(MeshError::FileTooLarge { path: name, mb: meta.len() >> 20 });
+    }
+    let mut text = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_FILE_BYTES).read_to_end(&mut text))
+        .map_err(|e| read_error(io_words(&e)))?;
     let options = tobj::LoadOptions {
         triangulate: true,
         ignore_points: true,
         ignore_lines: true,
         ..Default::default()
     };
-    let (models, _) = tobj::load_obj(path, &options)
-        .map_err(|e| MeshError::Read { path: name.clone(), why: obj_error(e, path) })?;
+    // Materials are not read: an obstacle has no colour of its own, and `mtllib` could name
+    // any file.
+    let no_materials = |_: &Path| Ok((Vec::new(), std::collections::HashMap::new()));
+    let (models, _) = tobj::load_obj_buf(&mut text.as_slice(), &options, no_materials)
+        .map_err(|e| read_error(obj_error(e)))?;
     let mut mesh = TriangleMesh::default();
     for model in models {
         let m = model.mesh;
         let base = u32::try_from(mesh.vertices.len()).unwrap_or(u32::MAX);
+        let index = |i: u32| base.checked_add(i).unwrap_or(u32::MAX);
         if m.positions.iter().any(|v| !v.is_finite() || f64::from(v.abs()) > MAX_EXTENT_MM) {
             return Err(MeshError::OutOfRange { path: name });
         }
@@ -112,7 +148,7 @@ pub fn read_obj(path: &Path) -> Result<TriangleMesh, MeshError> {
                 .map(|p| Vector3::new(f64::from(p[0]), f64::from(p[1]), f64::from(p[2]))),
         );
         for t in m.indices.chunks_exact(3) {
-            mesh.triangles.push([base + t[0], base + t[1], base + t[2]]);
+            mesh.triangles.push([index(t[0]), index(t[1]), index(t[2])]);
         }
         if mesh.triangles.len() > MAX_TRIANGLES {
             return Err(MeshError::TooLarge { path: name, count: mesh.triangles.len() });
@@ -124,20 +160,22 @@ pub fn read_obj(path: &Path) -> Result<TriangleMesh, MeshError> {
     Ok(mesh)
 }
 
+/// A system error in words.
+fn io_words(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::NotFound => "there is no such file".to_owned(),
+        std::io::ErrorKind::PermissionDenied => "permission denied".to_owned(),
+        std::io::ErrorKind::Unsupported => {
+            "files cannot be read by name here (in the browser, open a memory file that holds the mesh)"
+                .to_owned()
+        }
+        _ => format!("it could not be read ({e})"),
+    }
+}
+
 /// The reader's error in words.
-fn obj_error(e: tobj::LoadError, path: &Path) -> String {
+fn obj_error(e: tobj::LoadError) -> String {
     match e {
-        tobj::LoadError::OpenFileFailed => match std::fs::metadata(path).map_err(|io| io.kind()) {
-            Err(std::io::ErrorKind::NotFound) => "there is no such file".to_owned(),
-            Err(std::io::ErrorKind::PermissionDenied) => "permission denied".to_owned(),
-            Err(std::io::ErrorKind::Unsupported) => {
-                "files cannot be read by name here (in the browser, open a memory file that holds the mesh)"
-                    .to_owned()
-            }
-            Ok(m) if m.is_dir() => "it is a folder".to_owned(),
-            _ => "it could not be opened".to_owned(),
-        },
-        tobj::LoadError::ReadError => "it could not be read through".to_owned(),
         tobj::LoadError::PositionParseError => "a vertex (v line) does not parse".to_owned(),
         tobj::LoadError::FaceParseError | tobj::LoadError::InvalidPolygon => {
             "a face (f line) does not parse".to_owned()
@@ -199,8 +237,8 @@ pub fn decompose(mesh: &TriangleMesh, path: &str) -> Result<Vec<Vec<Vector3<f64>
     Ok(pieces)
 }
 
-/// Whether the hull of `points` (mm) has some thickness (a tenth of a millimetre) in every
-/// direction: parry makes a convex polyhedron only of those.
+/// Whether the hull of `points` (mm) encloses a volume of a cubic millimetre at least: parry
+/// makes a convex polyhedron only of those, and the view draws them.
 #[must_use]
 pub fn encloses_volume(points: &[Vector3<f64>]) -> bool {
     hull_triangles(points).is_some_and(|TriangleMesh { vertices: v, triangles: t }| {
@@ -208,17 +246,31 @@ pub fn encloses_volume(points: &[Vector3<f64>]) -> bool {
             .iter()
             .map(|[a, b, c]| v[*a as usize].dot(&v[*b as usize].cross(&v[*c as usize])))
             .sum();
-        volume.abs() / 6.0 > 1e-3 && v.len() >= 4
+        volume.abs() / 6.0 >= 1.0 && v.len() >= 4
     })
 }
 
 /// The hull of `points` (mm) as vertices and outward triangles, for drawing and for the
-/// distance queries; `None` when the points are too few or flat.
+/// distance queries; `None` when the points are too few or flat. The points are snapped to a
+/// hundredth of a millimetre and their duplicates dropped first, and the hull's own checks are
+/// caught where the platform can (parry's hull asserts on some degenerate sets): a bad piece is
+/// an answer, not a crash.
 #[must_use]
 pub fn hull_triangles(points: &[Vector3<f64>]) -> Option<TriangleMesh> {
-    let p: Vec<Vector> =
-        points.iter().map(|v| Vector::new(v.x as f32, v.y as f32, v.z as f32)).collect();
-    let (vertices, triangles) = parry3d::transformation::try_convex_hull(&p).ok()?;
+    let mut p: Vec<Vector> = points
+        .iter()
+        .map(|v| (v * 100.0).map(f64::round) / 100.0)
+        .map(|v| Vector::new(v.x as f32, v.y as f32, v.z as f32))
+        .collect();
+    p.sort_by(|a, b| a.to_array().partial_cmp(&b.to_array()).unwrap_or(std::cmp::Ordering::Equal));
+    p.dedup();
+    if p.len() < 4 || !p.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    let (vertices, triangles) =
+        std::panic::catch_unwind(|| parry3d::transformation::try_convex_hull(&p).ok())
+            .ok()
+            .flatten()?;
     (triangles.len() >= 4).then(|| TriangleMesh {
         vertices: vertices
             .iter()

@@ -63,13 +63,22 @@ impl CellModel {
             ObstacleShape::Cylinder { radius, height } => *radius < 1e6 && *height < 1e6,
             ObstacleShape::Sphere { radius } => *radius < 1e6,
         };
+        let mesh_ok = |o: &CellObstacle| match &o.shape {
+            ObstacleShape::Mesh { pieces, .. } => {
+                pieces.iter().all(|p| super::mesh::encloses_volume(p))
+            }
+            _ => true,
+        };
+        let vertices: usize = self.obstacles.iter().map(|o| o.shape.mesh_vertices()).sum();
         self.margins.is_valid()
+            && vertices <= super::mesh::MAX_CELL_VERTICES
             && self.obstacles.iter().all(|o| {
                 o.shape.is_valid()
                     && size_ok(o)
                     && o.centre.iter().all(|v| v.is_finite() && v.abs() < 1e3)
                     && o.rotation.coords.iter().all(|v| v.is_finite())
                     && (o.rotation.coords.norm() - 1.0).abs() < 1e-6
+                    && mesh_ok(o)
             })
     }
 }

@@ -160,13 +160,18 @@ fn obstacle_shapes(o: &CellObstacle) -> Pieces {
 }
 
 /// The convex hull of a mesh piece's vertices (mm) in metres; should they be flat after all,
-/// the ball that holds them, so that nothing of the obstacle goes unchecked.
+/// the ball that holds them, so that nothing of the obstacle goes unchecked (a valid cell has no
+/// flat piece: [`CellModel::is_valid`]).
 fn hull(points_mm: &[Vector3<f64>]) -> (SharedShape, Isometry3<f64>) {
-    let points: Vec<Vector> = points_mm
-        .iter()
-        .map(|v| Vector::new((v.x / 1e3) as f32, (v.y / 1e3) as f32, (v.z / 1e3) as f32))
-        .collect();
-    if let Some(shape) = SharedShape::convex_hull(&points) {
+    let polyhedron = super::mesh::hull_triangles(points_mm).and_then(|h| {
+        let v: Vec<Vector> = h
+            .vertices
+            .iter()
+            .map(|v| Vector::new((v.x / 1e3) as f32, (v.y / 1e3) as f32, (v.z / 1e3) as f32))
+            .collect();
+        SharedShape::convex_mesh(v, &h.triangles)
+    });
+    if let Some(shape) = polyhedron {
         return (shape, Isometry3::identity());
     }
     let n = points_mm.len().max(1) as f64;

@@ -66,6 +66,15 @@ impl ObstacleShape {
         }
     }
 
+    /// How many vertices its convex pieces have (none but a mesh's).
+    #[must_use]
+    pub fn mesh_vertices(&self) -> usize {
+        match self {
+            Self::Mesh { pieces, .. } => pieces.iter().map(Vec::len).sum(),
+            _ => 0,
+        }
+    }
+
     /// Whether its sizes are finite and positive.
     #[must_use]
     pub fn is_valid(&self) -> bool {

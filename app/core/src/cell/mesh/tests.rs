@@ -76,6 +76,19 @@ fn files_that_are_not_meshes_are_refused_in_words() {
         assert!(err.contains(why), "{name}: {err}");
         assert!(err.contains(name), "{name}: {err}");
     }
+    // Not plain files: a device that never ends, a folder.
+    #[cfg(unix)]
+    {
+        let dev = read_obj(Path::new("/dev/zero")).unwrap_err().to_string();
+        assert!(dev.contains("it is not a plain file"), "{dev}");
+    }
+    let folder = read_obj(&std::env::temp_dir()).unwrap_err().to_string();
+    assert!(folder.contains("it is not a plain file"), "{folder}");
+    // A material library is not followed, wherever it points.
+    let tetra = "mtllib /dev/zero\nv 0 0 0\nv 100 0 0\nv 0 100 0\nv 0 0 100\nusemtl steel\n\
+                 f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+    let mesh = read_obj(&write("tetra.obj", tetra)).unwrap();
+    assert_eq!((mesh.vertices.len(), mesh.triangles.len()), (4, 4));
     // A single flat triangle reads, and encloses nothing.
     let flat = read_obj(&write("flat.obj", "v 0 0 0\nv 100 0 0\nv 0 100 0\nf 1 2 3\n")).unwrap();
     let err = decompose(&flat, "flat.obj").unwrap_err();

@@ -133,12 +133,32 @@ impl<P: ControllerPort> Session<P> {
         name: Option<String>,
     ) -> Answer {
         let error = |e: crate::cell::mesh::MeshError| file_spot.error("DEFIOB", e.to_string());
+        // The decomposition takes up to a few tenths of a second, in which the console (and its
+        // STOP button) waits: only with the arm still.
+        let s = self.port.latest();
+        if s.motion != crate::control::runtime::MotionKind::Idle {
+            return Err(whole_line("DEFIOB").error(
+                "DEFIOB",
+                "a mesh is read with the arm still: end the motion or the stick coordinations first (STOP, or let them end)",
+            ));
+        }
         if file.chars().count() > crate::memory::MAX_SOURCE_CHARS {
             return Err(file_spot.error("DEFIOB", "a file name of at most 200 characters"));
         }
         let mesh = crate::cell::mesh::read_obj(std::path::Path::new(file)).map_err(error)?;
         let pieces = crate::cell::mesh::decompose(&mesh, file).map_err(error)?;
         let shape = ObstacleShape::Mesh { source: file.to_owned(), pieces };
+        let held: usize = self.memory.ob.iter().map(|(_, o)| o.shape.mesh_vertices()).sum();
+        let budget = crate::cell::mesh::MAX_CELL_VERTICES;
+        if held + shape.mesh_vertices() > budget {
+            return Err(file_spot.error(
+                "DEFIOB",
+                format!(
+                    "its {} vertices would take the cell's meshes past {budget} in all: simplify it, or delete another",
+                    shape.mesh_vertices()
+                ),
+            ));
+        }
         self.defiob(shape, at, trihedron, name)
     }
 

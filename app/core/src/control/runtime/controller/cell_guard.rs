@@ -6,8 +6,10 @@
 //! - a pair is found within it that was not there at the last tick (an obstacle put onto the arm,
 //!   a stop distance raised past a pair, a number reused for another obstacle), other than the
 //!   pairs of a part the gripper has just taken or set down, which nothing moved;
-//! - a pair closes so fast that its braking distance no longer fits: at its speed it would be
-//!   within the stop distance before the next tick and the servo's lag after it have passed.
+//! - a pair closes faster than the damper lets it, by the arm's own motion, so fast that its
+//!   braking distance no longer fits: at its speed it would be within the stop distance before
+//!   the next tick and the servo's lag after it have passed (an edit of the cell is not a
+//!   speed: on the tick after one, only the two rules above apply).
 //!
 //! A pair already within it may open again: motion that increases the distance leaves it.
 
@@ -23,6 +25,11 @@ const CLOSING_M: f64 = 1e-5;
 /// The periods a pair's braking takes at its closing speed: the next tick's and the servo's lag.
 const BRAKING_PERIODS: f64 = 2.0;
 
+/// How much faster than the damper allows a pair must close, metres a tick, before its braking
+/// is judged: the damper's own limit, held at the reference, leaves the measured geometry's
+/// noise (curvature of a slide, f32) well under this.
+const BRAKING_SLACK_M: f64 = 5e-4;
+
 /// The controller's side of the work cell.
 pub(in crate::control::runtime) struct CellGuard {
     cell: CellModel,
@@ -35,6 +42,8 @@ pub(in crate::control::runtime) struct CellGuard {
     /// pairs (and the held part's) are new without anything having moved, a part taken off the
     /// table it rests on, fingers round a part set down.
     handed_over: Option<usize>,
+    /// The cell came since the last tick: a pair's change of distance is an edit, not a speed.
+    changed: bool,
     /// The smallest share of the rates the damper left this period.
     pub(super) scale: f64,
 }
@@ -57,22 +66,28 @@ impl<H: JointHardware> Controller<H> {
     /// The same, with its monitor built already (off the real-time loop, by the thread's port).
     pub fn set_monitored_cell(&mut self, cell: CellModel, monitor: Monitor) {
         // The distances seen stay, so that an obstacle moved toward the arm closes its pair; but
-        // not those of an obstacle whose number now names another (a new name or shape).
+        // not those of an obstacle whose number now names another (a new name or kind of
+        // shape), nor the held part's when what is held changed.
         let held = |c: &CellModel| c.obstacles.iter().find(|o| o.held).map(|o| o.number);
         let (mut previous, previous_stop, handed_over) = match self.cell.take() {
             Some(g) => {
                 let handed_over =
                     (held(&g.cell) != held(&cell)).then(|| held(&g.cell).or(held(&cell)));
-                fn of(c: &CellModel, n: usize) -> Option<(&String, &ObstacleShape)> {
-                    c.obstacles.iter().find(|o| o.number == n).map(|o| (&o.name, &o.shape))
+                type Kind = std::mem::Discriminant<ObstacleShape>;
+                fn of(c: &CellModel, n: usize) -> Option<(&String, Kind)> {
+                    let o = c.obstacles.iter().find(|o| o.number == n)?;
+                    Some((&o.name, std::mem::discriminant(&o.shape)))
                 }
                 let same = |n: usize| of(&g.cell, n).is_some_and(|old| of(&cell, n) == Some(old));
                 let kept = g
                     .previous
                     .into_iter()
-                    .filter(|(_, other, _)| match other {
-                        Other::Obstacle(n) => same(*n),
-                        Other::Body(_) => true,
+                    .filter(|(body, other, _)| {
+                        (*body != crate::cell::HELD || handed_over.is_none())
+                            && match other {
+                                Other::Obstacle(n) => same(*n),
+                                Other::Body(_) => true,
+                            }
                     })
                     .collect();
                 (kept, g.monitor.stop_distance(), handed_over.flatten())
@@ -80,8 +95,15 @@ impl<H: JointHardware> Controller<H> {
             None => (Vec::new(), monitor.stop_distance(), None),
         };
         previous.shrink_to_fit();
-        self.cell =
-            Some(CellGuard { cell, monitor, previous, previous_stop, handed_over, scale: 1.0 });
+        self.cell = Some(CellGuard {
+            cell,
+            monitor,
+            previous,
+            previous_stop,
+            handed_over,
+            changed: true,
+            scale: 1.0,
+        });
     }
 
     /// The cell in force.
@@ -103,6 +125,8 @@ impl<H: JointHardware> Controller<H> {
         self.snapshot.cell_scale = guard.scale;
         guard.scale = 1.0;
         let handed_over = guard.handed_over.take();
+        let changed = std::mem::take(&mut guard.changed);
+        let period = self.config.strategy_period_secs;
         let stop_at: Option<Proximity> = near
             .iter()
             .find(|p| {
@@ -120,12 +144,19 @@ impl<H: JointHardware> Controller<H> {
                     None => p.distance <= stop && !p.resting && !taken_or_set_down,
                     Some(d) => {
                         let closing = d - p.distance;
+                        // Put within the stop distance by the cell's change (an obstacle moved
+                        // onto the arm, the distance raised past the pair).
                         let newly_within =
-                            d > guard.previous_stop && !p.resting && !taken_or_set_down;
-                        // Closing at closing / period, it covers this before it can be held.
+                            changed && d > guard.previous_stop && !p.resting && !taken_or_set_down;
+                        // Closing faster than the damper lets it, by the arm's own motion: at
+                        // that speed it covers this before it can be held.
+                        let allowed = damper::APPROACH_SPEED_M_S * (d - stop).max(0.0)
+                            / (influence - stop)
+                            * period;
+                        let outrunning = !changed && closing > allowed + BRAKING_SLACK_M;
                         let braking = closing * BRAKING_PERIODS;
                         (p.distance <= stop && (closing > CLOSING_M || newly_within))
-                            || (closing > CLOSING_M && p.distance - braking < stop)
+                            || (outrunning && p.distance - braking < stop)
                     }
                 }
             })
@@ -141,5 +172,86 @@ impl<H: JointHardware> Controller<H> {
             self.snapshot.cell_stop = Some(p);
             self.push(Event::CellStop(p));
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{UnitQuaternion, Vector3};
+
+    use super::*;
+    use crate::cell::CellObstacle;
+    use crate::control::execution::SimulatedArm;
+    use crate::control::runtime::ControllerConfig;
+    use crate::memory::Margins;
+    use crate::robot::ArmModel;
+
+    /// The controller at home over a table 25 mm (padded) under the fingertips, past the tick
+    /// that follows the cell's arrival.
+    fn over_a_table() -> Controller<SimulatedArm> {
+        let model = ArmModel::rv80().unwrap();
+        let arm = SimulatedArm::new(&model, model.home);
+        let mut c = Controller::new(model, ControllerConfig::default(), arm).unwrap();
+        let table = CellObstacle {
+            number: 1,
+            name: "TABLE".into(),
+            shape: ObstacleShape::Box { size: Vector3::new(800.0, 800.0, 200.0) },
+            centre: Vector3::new(1.08, 0.0, 1.46 - 0.035 - 0.1),
+            rotation: UnitQuaternion::identity(),
+            held: false,
+        };
+        assert!(c.set_cell(CellModel { obstacles: vec![table], margins: Margins::default() }));
+        for _ in 0..12 {
+            let _ = c.tick();
+        }
+        assert!(!c.snapshot().stopped);
+        let d = c.snapshot().nearest.unwrap().distance;
+        assert!((0.024..0.026).contains(&d), "{d}");
+        c
+    }
+
+    /// As if the pairs had been `m` farther at the last tick.
+    fn seen_farther(c: &mut Controller<SimulatedArm>, m: f64) {
+        for entry in &mut c.cell.as_mut().unwrap().previous {
+            entry.2 += m;
+        }
+    }
+
+    #[test]
+    fn a_pair_closing_faster_than_the_damper_lets_it_stops_before_the_stop_distance() {
+        let mut c = over_a_table();
+        // Closing 15 mm a tick, where the damper lets it close 0.2 mm: two ticks of it would
+        // take the pair from 25 mm to within 20.
+        seen_farther(&mut c, 0.015);
+        for _ in 0..4 {
+            let _ = c.tick();
+        }
+        let s = c.snapshot();
+        assert!(s.stopped);
+        let p = s.cell_stop.unwrap();
+        assert!(p.distance > 0.02, "stopped at {p:?}");
+    }
+
+    #[test]
+    fn the_same_closing_after_an_edit_of_the_cell_is_not_a_speed() {
+        let mut c = over_a_table();
+        let cell = c.cell().unwrap().clone();
+        c.set_monitored_cell(cell.clone(), Monitor::new(&c.model, &cell));
+        seen_farther(&mut c, 0.015);
+        for _ in 0..4 {
+            let _ = c.tick();
+        }
+        assert!(!c.snapshot().stopped);
+    }
+
+    #[test]
+    fn closing_as_fast_as_the_damper_lets_it_does_not_stop() {
+        let mut c = over_a_table();
+        // The damper's allowance at 25 mm: 0.2 m/s × 5 / 130 × 20 ms = 0.15 mm, and a little.
+        seen_farther(&mut c, 0.0004);
+        for _ in 0..4 {
+            let _ = c.tick();
+        }
+        assert!(!c.snapshot().stopped);
     }
 }
