@@ -1,6 +1,6 @@
 //! The layers keep their dependencies pointing one way: the core, the command line without its
-//! renderer, and the worker link no GUI (nor the renderer), and the view's content no GUI. Read
-//! from `cargo tree`, so that a dependency added anywhere below shows here.
+//! renderer, the worker and the controller node link no GUI (nor the renderer), and the view's
+//! content no GUI. Read from `cargo tree`, so that a dependency added anywhere below shows here.
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
 
 use std::process::Command;
@@ -32,11 +32,12 @@ fn assert_without(package: &str, extra: &[&str], banned: &[&str]) {
 const GUI: [&str; 6] = ["eframe", "egui", "egui-wgpu", "winit", "gilrs", "rfd"];
 
 #[test]
-fn the_core_the_command_line_and_the_worker_link_no_gui_and_no_renderer() {
+fn the_core_the_command_line_the_worker_and_the_node_link_no_gui_and_no_renderer() {
     let banned: Vec<&str> =
         GUI.iter().copied().chain(["wgpu", "wgpu-core", "wgpu-hal", "teleassist-render"]).collect();
     assert_without("teleassist-core", &[], &banned);
     assert_without("teleassist-worker", &[], &banned);
+    assert_without("teleassist-node", &[], &banned);
     assert_without("teleassist-cli", &["--no-default-features"], &banned);
     // The browser's worker module as it is built.
     let wasm = ["--target", "wasm32-unknown-unknown"];

@@ -138,7 +138,7 @@ pub fn read_obj(path: &Path) -> Result<TriangleMesh, MeshError> {
     for model in models {
         let m = model.mesh;
         let base = u32::try_from(mesh.vertices.len()).unwrap_or(u32::MAX);
-        let index = |i: u32| base.checked_add(i).unwrap_or(u32::MAX);
+        let index = |i: u32| base.saturating_add(i);
         if m.positions.iter().any(|v| !v.is_finite() || f64::from(v.abs()) > MAX_EXTENT_MM) {
             return Err(MeshError::OutOfRange { path: name });
         }

@@ -78,17 +78,27 @@ pub enum FromWorker {
 /// [`MessageError`] for text that is not a message, or stick values that are not finite.
 pub fn decode_request(text: &str) -> Result<ToWorker, MessageError> {
     let message: ToWorker = serde_json::from_str(text)?;
-    if let ToWorker::Sticks(slots) = &message
+    check_request(&message)?;
+    Ok(message)
+}
+
+/// The checks of a message for the controller that JSON alone does not make: finite sticks, a
+/// valid cell (wherever the message came from: the page, a remote console).
+///
+/// # Errors
+/// [`MessageError::NotFinite`] for stick values that are not finite or a cell that is not valid.
+pub fn check_request(message: &ToWorker) -> Result<(), MessageError> {
+    if let ToWorker::Sticks(slots) = message
         && !slots.samples.iter().flat_map(|s| s.axes).all(f64::is_finite)
     {
         return Err(MessageError::NotFinite);
     }
-    if let ToWorker::Cell(cell) = &message
+    if let ToWorker::Cell(cell) = message
         && !cell.is_valid()
     {
         return Err(MessageError::NotFinite);
     }
-    Ok(message)
+    Ok(())
 }
 
 /// A message as the page sends it.

@@ -48,6 +48,16 @@ pub(in crate::control::runtime) struct CellGuard {
     pub(super) scale: f64,
 }
 
+/// Obstacle `n` of `cell` as far as its pairs go: its name and the kind of its shape (a
+/// number that names another obstacle starts its pairs afresh).
+fn identity(
+    cell: &CellModel,
+    n: usize,
+) -> Option<(&String, std::mem::Discriminant<ObstacleShape>)> {
+    let o = cell.obstacles.iter().find(|o| o.number == n)?;
+    Some((&o.name, std::mem::discriminant(&o.shape)))
+}
+
 impl<H: JointHardware> Controller<H> {
     /// The work cell to keep the arm out of (the newest one replaces the last); `false` and no
     /// change if it has a number that is not finite or margins that do not make sense.
@@ -73,12 +83,9 @@ impl<H: JointHardware> Controller<H> {
             Some(g) => {
                 let handed_over =
                     (held(&g.cell) != held(&cell)).then(|| held(&g.cell).or(held(&cell)));
-                type Kind = std::mem::Discriminant<ObstacleShape>;
-                fn of(c: &CellModel, n: usize) -> Option<(&String, Kind)> {
-                    let o = c.obstacles.iter().find(|o| o.number == n)?;
-                    Some((&o.name, std::mem::discriminant(&o.shape)))
-                }
-                let same = |n: usize| of(&g.cell, n).is_some_and(|old| of(&cell, n) == Some(old));
+                let same = |n: usize| {
+                    identity(&g.cell, n).is_some_and(|old| identity(&cell, n) == Some(old))
+                };
                 let kept = g
                     .previous
                     .into_iter()

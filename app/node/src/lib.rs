@@ -1,0 +1,16 @@
+//! teleassist's controller node (issue 12, SPEC §8), without its transport yet: what consoles
+//! send the node and what it answers ([`wire`]), the lease that gives control to one console
+//! at a time and declares it lost after 200 ms of silence ([`lease`]), and the node itself over
+//! any [`ControllerPort`](teleassist_core::control::runtime::ControllerPort) ([`node`]): it
+//! admits each console's messages against the lease, takes the protective stop when the
+//! operator's link goes silent, and publishes the state with who holds control. The network
+//! (Zenoh) carries these bytes; nothing here depends on it, so every rule is tested in
+//! simulated time.
+
+pub mod lease;
+pub mod node;
+pub mod wire;
+
+pub use lease::{LINK_TIMEOUT_SECS, Lease, LeaseChange, LeaseError};
+pub use node::Node;
+pub use wire::{ConsoleId, FromNode, LeaseAsk, ToNode};

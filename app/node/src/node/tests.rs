@@ -1,0 +1,145 @@
+//! The node's rules on the stepped controller in simulated time, judged from the trace.
+
+use teleassist_core::control::execution::SimulatedArm;
+use teleassist_core::control::runtime::web_messages::ToWorker;
+use teleassist_core::control::runtime::{
+    Controller, ControllerConfig, ControllerPort, Motion, Request, SteppedController, StickSlots,
+};
+use teleassist_core::control::sticks::StickSample;
+use teleassist_core::control::strategy::JointGoal;
+use teleassist_core::robot::ArmModel;
+
+use super::Node;
+use crate::wire::{ConsoleId, FromNode, LeaseAsk, ToNode, encode_to_node};
+
+fn node() -> Node<SteppedController<SimulatedArm>> {
+    let model = ArmModel::rv80().unwrap();
+    let arm = SimulatedArm::new(&model, model.home);
+    let controller = Controller::new(model, ControllerConfig::default(), arm).unwrap();
+    Node::new(SteppedController::new(controller, true))
+}
+
+fn id(name: &str) -> ConsoleId {
+    ConsoleId(name.to_owned())
+}
+
+fn say(
+    node: &mut Node<SteppedController<SimulatedArm>>,
+    who: &ConsoleId,
+    m: &ToNode,
+    now: f64,
+) -> Option<String> {
+    node.receive(who, &encode_to_node(m), now).map(|r| match r {
+        FromNode::Refused { reason, .. } => reason,
+        FromNode::State { .. } => String::new(),
+    })
+}
+
+fn advance(node: &mut Node<SteppedController<SimulatedArm>>, secs: f64) {
+    node.port().send(Request::Advance { secs }).unwrap();
+}
+
+/// Stick 0 pushed to `x`, its `written`-th sample.
+fn sticks(x: f64, written: u64) -> ToNode {
+    let mut slots = StickSlots::default();
+    slots.samples[0] = StickSample { axes: [x, 0.0, 0.0] };
+    slots.written[0] = written;
+    ToNode::Controller(ToWorker::Sticks(slots))
+}
+
+#[test]
+fn an_observers_requests_are_refused_and_the_holders_carried_out() {
+    let mut n = node();
+    let (alice, bob) = (id("alice"), id("bob"));
+    assert_eq!(say(&mut n, &alice, &ToNode::Lease(LeaseAsk::Take), 0.0), None);
+    let mut q = n.port().latest().joints;
+    q[0] += 0.2;
+    let motion = ToNode::Controller(ToWorker::Request(Request::Motion {
+        id: 1,
+        motion: Motion::Joints(JointGoal { q, speed_fraction: 0.5 }),
+    }));
+    let refusal = say(&mut n, &bob, &motion, 0.01).expect("refused");
+    assert!(refusal.contains("this console observes"), "{refusal}");
+    advance(&mut n, 1.0);
+    assert!((n.port().latest().joints[0] - q[0]).abs() > 0.1, "the observer's motion did not run");
+    assert_eq!(say(&mut n, &alice, &motion, 1.0), None);
+    advance(&mut n, 3.0);
+    assert!((n.port().latest().joints[0] - q[0]).abs() < 1e-3, "the holder's motion ran");
+    // Bob cannot take what Alice holds; he can take it over, and then Alice observes.
+    let refusal = say(&mut n, &bob, &ToNode::Lease(LeaseAsk::Take), 4.0).unwrap();
+    assert!(refusal.contains("alice holds control"), "{refusal}");
+    assert_eq!(say(&mut n, &bob, &ToNode::Lease(LeaseAsk::TakeOver), 4.0), None);
+    let FromNode::State { lease, .. } = n.state() else { panic!() };
+    assert_eq!(lease.holder, Some(bob));
+    assert!(say(&mut n, &alice, &motion, 4.1).unwrap().contains("observes"));
+}
+
+#[test]
+fn anyone_may_stop_the_arm() {
+    let mut n = node();
+    let (alice, bob) = (id("alice"), id("bob"));
+    say(&mut n, &alice, &ToNode::Lease(LeaseAsk::Take), 0.0);
+    assert_eq!(say(&mut n, &bob, &ToNode::Controller(ToWorker::Stop { seq: 1 }), 0.1), None);
+    advance(&mut n, 0.05);
+    assert!(n.port().latest().stopped);
+}
+
+#[test]
+fn the_operators_silence_stops_the_arm_within_200_ms_and_one_period() {
+    let mut n = node();
+    let alice = id("alice");
+    say(&mut n, &alice, &ToNode::Lease(LeaseAsk::Take), 0.0);
+    // A long joint move stands for the arm moving when the link dies; the operator's sticks and
+    // heartbeats come every 20 ms until then.
+    let mut q = n.port().latest().joints;
+    q[0] += 2.0;
+    let motion = ToNode::Controller(ToWorker::Request(Request::Motion {
+        id: 1,
+        motion: Motion::Joints(JointGoal { q, speed_fraction: 0.3 }),
+    }));
+    say(&mut n, &alice, &motion, 0.0);
+    let period = 0.005;
+    let mut now = 0.0;
+    let mut written = 0;
+    // Heartbeats and sticks every 20 ms for a second: moving, never stopped.
+    while now < 1.0 {
+        written += 1;
+        say(&mut n, &alice, &sticks(0.5, written), now);
+        say(&mut n, &alice, &ToNode::Heartbeat, now);
+        advance(&mut n, 0.02);
+        now += 0.02;
+        assert_eq!(n.watch(now), None);
+    }
+    assert!(!n.port().latest().stopped);
+    let moving = n.port().latest().joint_rates.norm();
+    assert!(moving > 0.05, "the arm moves: {moving} rad/s");
+    // Then silence (the console killed): the node's own clock goes on in execution periods.
+    let last_heard = now - 0.02;
+    let mut lost_at = None;
+    while now < last_heard + 1.0 {
+        advance(&mut n, period);
+        now += period;
+        if let Some(change) = n.watch(now) {
+            assert!(matches!(change, crate::LeaseChange::Lost(ref c) if c == &alice));
+            lost_at = Some(now);
+        }
+    }
+    let lost_at = lost_at.expect("the lease was lost");
+    assert!(
+        lost_at - last_heard <= 0.2 + period + 1e-9,
+        "lost after {:.3} s",
+        lost_at - last_heard
+    );
+    // From the trace: the arm came to rest, latched, and did not move after.
+    let s = n.port().latest();
+    assert!(s.stopped, "a latched protective stop");
+    let trace = n.port().take_trace();
+    // A category 2 stop: braked on the joints' acceleration limits, then held.
+    let after: Vec<_> = trace.iter().filter(|t| t.time_secs > lost_at + 0.3).collect();
+    let end = after.last().unwrap().joints;
+    let drift = after.iter().map(|t| (t.joints - end).norm()).fold(0.0, f64::max);
+    assert!(!after.is_empty() && drift < 1e-4, "the arm holds: {drift} rad");
+    // The lost console's messages do not drive it: it observes until it takes control again.
+    let refusal = say(&mut n, &alice, &sticks(0.5, written + 1), now).unwrap();
+    assert!(refusal.contains("observes"), "{refusal}");
+}

@@ -1,0 +1,115 @@
+//! What crosses between a console and the node, as JSON text: [`ToNode`] carries a console's
+//! identity, the number of its message and either a controller message (the same
+//! [`ToWorker`] the browser's worker reads: a stop, the sticks' latest values, a queued
+//! request, the cell), a heartbeat, or a question about the lease; [`FromNode`] carries the
+//! controller's state, its events and the lease as it stands, or the answer to one console.
+//! Numbers that are not finite are refused on both sides, as the worker's messages are.
+
+use teleassist_core::control::runtime::web_messages::{self, MessageError, ToWorker};
+use teleassist_core::control::runtime::{Event, Snapshot};
+
+/// Who a console is, as the transport authenticated it (a user name, a certificate's name).
+#[derive(
+    Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
+pub struct ConsoleId(pub String);
+
+impl std::fmt::Display for ConsoleId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// What a console asks of the lease.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum LeaseAsk {
+    /// Take control if nobody holds it.
+    Take,
+    /// Hand control back.
+    HandBack,
+    /// Take control from whoever holds it (they are told).
+    TakeOver,
+}
+
+/// A message from a console to the node.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[allow(clippy::large_enum_variant)] // made, serialised and dropped at once
+pub enum ToNode {
+    /// For the controller, as the worker reads it.
+    Controller(ToWorker),
+    /// The console is alive (at least every 50 ms from the operator's).
+    Heartbeat,
+    /// About the lease.
+    Lease(LeaseAsk),
+}
+
+/// The lease as every console sees it.
+#[derive(Debug, Clone, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+pub struct LeaseState {
+    /// Who holds control, if anyone.
+    pub holder: Option<ConsoleId>,
+    /// How many times control changed hands (a console sees a take-over by the number moving).
+    pub generation: u64,
+}
+
+/// A message from the node to the consoles.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[allow(clippy::large_enum_variant)] // made, serialised and dropped at once
+pub enum FromNode {
+    /// The controller's latest state and events since the last, and the lease.
+    State {
+        /// The snapshot.
+        snapshot: Snapshot,
+        /// The events, in order.
+        events: Vec<Event>,
+        /// Who holds control.
+        lease: LeaseState,
+    },
+    /// A console's message was refused, in words (to that console).
+    Refused {
+        /// To whom.
+        console: ConsoleId,
+        /// Why.
+        reason: String,
+    },
+}
+
+/// A console's message as the node reads it.
+///
+/// # Errors
+/// [`MessageError`] for text that is not such a message, or numbers that are not finite.
+pub fn decode_to_node(text: &str) -> Result<ToNode, MessageError> {
+    let message: ToNode = serde_json::from_str(text)?;
+    if let ToNode::Controller(inner) = &message {
+        // The worker's own checks: finite sticks, a valid cell.
+        web_messages::check_request(inner)?;
+    }
+    Ok(message)
+}
+
+/// A console's message as the console sends it.
+#[must_use]
+pub fn encode_to_node(message: &ToNode) -> String {
+    serde_json::to_string(message).unwrap_or_default()
+}
+
+/// A node's message as a console reads it.
+///
+/// # Errors
+/// [`MessageError`] for text that is not such a message, or a snapshot with a number that is not
+/// finite.
+pub fn decode_from_node(text: &str) -> Result<FromNode, MessageError> {
+    let message: FromNode = serde_json::from_str(text)?;
+    if let FromNode::State { snapshot, .. } = &message
+        && !web_messages::snapshot_is_finite(snapshot)
+    {
+        return Err(MessageError::NotFinite);
+    }
+    Ok(message)
+}
+
+/// A node's message as the node sends it.
+#[must_use]
+pub fn encode_from_node(message: &FromNode) -> String {
+    serde_json::to_string(message).unwrap_or_default()
+}
