@@ -10,7 +10,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 use teleassist::cell::{CellModel, CellObstacle, Monitor, Other};
 use teleassist::control::runtime::{ControllerPort, TraceSample};
 use teleassist::memory::{Margins, ObstacleShape};
-use teleassist_tests::{run_lines, rv80, script_session};
+use teleassist_tests::{floor, run_lines, rv80, script_session};
 
 const STOP_M: f64 = 0.020;
 
@@ -21,17 +21,6 @@ fn table(top_z: f64) -> CellObstacle {
         name: "TABLE".into(),
         shape: ObstacleShape::Box { size: Vector3::new(800.0, 800.0, 200.0) },
         centre: Vector3::new(1.08, 0.0, top_z - 0.1),
-        rotation: UnitQuaternion::identity(),
-        held: false,
-    }
-}
-
-fn floor() -> CellObstacle {
-    CellObstacle {
-        number: 0,
-        name: "FLOOR".into(),
-        shape: ObstacleShape::Floor,
-        centre: Vector3::zeros(),
         rotation: UnitQuaternion::identity(),
         held: false,
     }

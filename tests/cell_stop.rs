@@ -11,7 +11,7 @@ use teleassist::cell::{CellModel, CellObstacle, Monitor, Other};
 use teleassist::control::runtime::{ControllerPort, Request};
 use teleassist::interpreter::Notice;
 use teleassist::memory::{Margins, ObstacleShape};
-use teleassist_tests::{run_lines, rv80, script_session};
+use teleassist_tests::{floor, run_lines, rv80, script_session};
 
 type Session = teleassist::interpreter::Session<
     teleassist::control::runtime::SteppedController<teleassist::control::execution::SimulatedArm>,
@@ -109,14 +109,6 @@ fn raising_the_stop_distance_past_a_pair_takes_the_stop_and_backing_away_works()
 }
 
 fn obstacle(name: &str, shape: ObstacleShape, centre: [f64; 3]) -> CellModel {
-    let floor = CellObstacle {
-        number: 0,
-        name: "FLOOR".into(),
-        shape: ObstacleShape::Floor,
-        centre: Vector3::zeros(),
-        rotation: UnitQuaternion::identity(),
-        held: false,
-    };
     let o = CellObstacle {
         number: 1,
         name: name.into(),
@@ -125,7 +117,7 @@ fn obstacle(name: &str, shape: ObstacleShape, centre: [f64; 3]) -> CellModel {
         rotation: UnitQuaternion::identity(),
         held: false,
     };
-    CellModel { obstacles: vec![floor, o], margins: Margins::default() }
+    CellModel { obstacles: vec![floor(), o], margins: Margins::default() }
 }
 
 #[test]

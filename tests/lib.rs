@@ -12,6 +12,19 @@ use teleassist::control::runtime::{Controller, ControllerConfig, SteppedControll
 use teleassist::control::strategy::CoincideGoal;
 use teleassist::robot::{ArmModel, Joints};
 
+/// The floor as the controller gets it, OB00.
+#[must_use]
+pub fn floor() -> teleassist::cell::CellObstacle {
+    teleassist::cell::CellObstacle {
+        number: 0,
+        name: "FLOOR".into(),
+        shape: teleassist::memory::ObstacleShape::Floor,
+        centre: Vector3::zeros(),
+        rotation: UnitQuaternion::identity(),
+        held: false,
+    }
+}
+
 /// The shipped RV80.
 #[must_use]
 pub fn rv80() -> ArmModel {
