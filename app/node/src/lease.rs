@@ -116,9 +116,14 @@ impl Lease {
         Ok(Some(change))
     }
 
-    /// At `now`: the holder silent for longer than [`LINK_TIMEOUT_SECS`] loses control.
+    /// At `now`: the holder silent for longer than [`LINK_TIMEOUT_SECS`] loses control (and so
+    /// does one last heard later than `now`: the clock went back).
     pub fn expire(&mut self, now: f64) -> Option<LeaseChange> {
-        let silent = self.holder.as_ref().is_some_and(|(_, last)| now - last > LINK_TIMEOUT_SECS);
+        // A clock that went back cannot prove the holder alive: lost as well.
+        let silent = self
+            .holder
+            .as_ref()
+            .is_some_and(|(_, last)| now - last > LINK_TIMEOUT_SECS || now < *last);
         if !silent {
             return None;
         }
@@ -177,6 +182,8 @@ mod tests {
         // A message from the lost console does not give it back: it takes it again.
         lease.heard(&a, 5.0);
         assert!(!lease.holds(&a));
-        assert_eq!(lease.ask(&a, LeaseAsk::Take, 5.0), Ok(Some(LeaseChange::Taken(a))));
+        assert_eq!(lease.ask(&a, LeaseAsk::Take, 5.0), Ok(Some(LeaseChange::Taken(a.clone()))));
+        // A clock that goes back loses it too.
+        assert_eq!(lease.expire(4.9), Some(LeaseChange::Lost(a)));
     }
 }

@@ -4,10 +4,13 @@
 //! silence past [`LINK_TIMEOUT_SECS`](crate::LINK_TIMEOUT_SECS) loses the lease and takes a
 //! latched protective stop, and the state every console is sent carries who holds control.
 //! A console that loses control, hands it back or is taken over stops driving the sticks:
-//! they fall silent, and the controller's stick timeout holds the arm where it is.
+//! they fall silent, and the controller's stick timeout holds the arm where it is; handed back
+//! while a motion runs, the arm takes the protective stop, as nobody would watch it. Stop
+//! numbers are the node's: a console's REPRISE names the last stop it saw in the node's state,
+//! so that a stop from any console that it had not seen is never undone by it.
 
 use teleassist_core::control::runtime::web_messages::ToWorker;
-use teleassist_core::control::runtime::{ControllerPort, PortError};
+use teleassist_core::control::runtime::{ControllerPort, MotionKind, PortError, Request};
 use teleassist_core::control::sticks::STICKS;
 
 use crate::lease::{Lease, LeaseChange};
@@ -46,6 +49,8 @@ impl<P: ControllerPort> Node<P> {
             Ok(m) => m,
             Err(e) => return refuse(format!("the node could not read the message: {e}")),
         };
+        // A holder silent too long has lost control before its late message counts.
+        self.watch(now);
         self.lease.heard(console, now);
         match message {
             ToNode::Heartbeat => None,
@@ -54,10 +59,23 @@ impl<P: ControllerPort> Node<P> {
                     if change.is_some() {
                         self.sticks_seen = [0; STICKS];
                     }
+                    // Handed back while the arm moves: nobody would watch it.
+                    if matches!(change, Some(LeaseChange::HandedBack(_)))
+                        && self.port.latest().motion != MotionKind::Idle
+                    {
+                        let _ = self.port.stop();
+                    }
                     None
                 }
                 Err(e) => refuse(e.to_string()),
             },
+            // What runs the controller's clock and life is the node's, not a console's.
+            ToNode::Controller(ToWorker::Request(Request::Advance { .. } | Request::Shutdown)) => {
+                refuse(
+                    "the node runs its controller in real time: no console can advance or end it"
+                        .to_owned(),
+                )
+            }
             // Anyone may stop the arm.
             ToNode::Controller(ToWorker::Stop { .. }) => {
                 self.port.stop().err().and_then(|e| refuse(port_words(e)))

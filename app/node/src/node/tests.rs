@@ -39,6 +39,19 @@ fn advance(node: &mut Node<SteppedController<SimulatedArm>>, secs: f64) {
     node.port().send(Request::Advance { secs }).unwrap();
 }
 
+/// Runs `secs` from `now` in 20 ms steps, `who` sending a heartbeat each, the node watching;
+/// the time at the end.
+fn run(n: &mut Node<SteppedController<SimulatedArm>>, who: &ConsoleId, now: f64, secs: f64) -> f64 {
+    let mut t = now;
+    while t < now + secs - 1e-9 {
+        say(n, who, &ToNode::Heartbeat, t);
+        advance(n, 0.02);
+        t += 0.02;
+        n.watch(t);
+    }
+    t
+}
+
 /// Stick 0 pushed to `x`, its `written`-th sample.
 fn sticks(x: f64, written: u64) -> ToNode {
     let mut slots = StickSlots::default();
@@ -60,18 +73,37 @@ fn an_observers_requests_are_refused_and_the_holders_carried_out() {
     }));
     let refusal = say(&mut n, &bob, &motion, 0.01).expect("refused");
     assert!(refusal.contains("this console observes"), "{refusal}");
-    advance(&mut n, 1.0);
+    let now = run(&mut n, &alice, 0.0, 1.0);
     assert!((n.port().latest().joints[0] - q[0]).abs() > 0.1, "the observer's motion did not run");
-    assert_eq!(say(&mut n, &alice, &motion, 1.0), None);
-    advance(&mut n, 3.0);
+    assert_eq!(say(&mut n, &alice, &motion, now), None);
+    let now = run(&mut n, &alice, now, 3.0);
     assert!((n.port().latest().joints[0] - q[0]).abs() < 1e-3, "the holder's motion ran");
     // Bob cannot take what Alice holds; he can take it over, and then Alice observes.
-    let refusal = say(&mut n, &bob, &ToNode::Lease(LeaseAsk::Take), 4.0).unwrap();
+    let refusal = say(&mut n, &bob, &ToNode::Lease(LeaseAsk::Take), now).unwrap();
     assert!(refusal.contains("alice holds control"), "{refusal}");
-    assert_eq!(say(&mut n, &bob, &ToNode::Lease(LeaseAsk::TakeOver), 4.0), None);
+    assert_eq!(say(&mut n, &bob, &ToNode::Lease(LeaseAsk::TakeOver), now), None);
     let FromNode::State { lease, .. } = n.state() else { panic!() };
     assert_eq!(lease.holder, Some(bob));
-    assert!(say(&mut n, &alice, &motion, 4.1).unwrap().contains("observes"));
+    assert!(say(&mut n, &alice, &motion, now).unwrap().contains("observes"));
+}
+
+/// A long joint move from `who`, which holds control.
+fn long_move(n: &mut Node<SteppedController<SimulatedArm>>, who: &ConsoleId, now: f64) {
+    let mut q = n.port().latest().joints;
+    q[0] += 2.0;
+    let motion = ToNode::Controller(ToWorker::Request(Request::Motion {
+        id: 1,
+        motion: Motion::Joints(JointGoal { q, speed_fraction: 0.3 }),
+    }));
+    assert_eq!(say(n, who, &motion, now), None);
+}
+
+/// Whether the arm holds still over the trace's samples after `from`, seconds.
+fn holds_after(n: &mut Node<SteppedController<SimulatedArm>>, from: f64) -> bool {
+    let trace = n.port().take_trace();
+    let after: Vec<_> = trace.iter().filter(|t| t.time_secs > from).collect();
+    let Some(end) = after.last().map(|t| t.joints) else { return false };
+    after.iter().all(|t| (t.joints - end).norm() < 1e-4)
 }
 
 #[test]
@@ -79,9 +111,48 @@ fn anyone_may_stop_the_arm() {
     let mut n = node();
     let (alice, bob) = (id("alice"), id("bob"));
     say(&mut n, &alice, &ToNode::Lease(LeaseAsk::Take), 0.0);
-    assert_eq!(say(&mut n, &bob, &ToNode::Controller(ToWorker::Stop { seq: 1 }), 0.1), None);
-    advance(&mut n, 0.05);
+    long_move(&mut n, &alice, 0.0);
+    let now = run(&mut n, &alice, 0.0, 0.5);
+    assert!(n.port().latest().joint_rates.norm() > 0.05, "moving");
+    assert_eq!(say(&mut n, &bob, &ToNode::Controller(ToWorker::Stop { seq: 1 }), now), None);
+    run(&mut n, &alice, now, 1.0);
+    let s = n.port().latest();
+    assert!(s.stopped && n.lease().holds(&alice), "stopped by the observer, the lease kept");
+    assert!(holds_after(&mut n, now + 0.4), "the observer's STOP stopped the arm");
+}
+
+#[test]
+fn handing_back_while_the_arm_moves_stops_it_and_no_console_runs_the_clock() {
+    let mut n = node();
+    let alice = id("alice");
+    say(&mut n, &alice, &ToNode::Lease(LeaseAsk::Take), 0.0);
+    long_move(&mut n, &alice, 0.0);
+    let now = run(&mut n, &alice, 0.0, 0.3);
+    assert_eq!(say(&mut n, &alice, &ToNode::Lease(LeaseAsk::HandBack), now), None);
+    advance(&mut n, 1.0);
     assert!(n.port().latest().stopped);
+    assert!(holds_after(&mut n, 0.8));
+    say(&mut n, &alice, &ToNode::Lease(LeaseAsk::Take), 1.3);
+    for request in [Request::Advance { secs: 10.0 }, Request::Shutdown] {
+        let refusal = say(&mut n, &alice, &ToNode::Controller(ToWorker::Request(request)), 1.3);
+        assert!(refusal.unwrap().contains("real time"));
+    }
+    assert!(n.port().latest().time_secs < 2.0, "no console advanced the clock");
+}
+
+#[test]
+fn a_silent_holders_late_message_finds_its_control_lost() {
+    let mut n = node();
+    let alice = id("alice");
+    say(&mut n, &alice, &ToNode::Lease(LeaseAsk::Take), 0.0);
+    long_move(&mut n, &alice, 0.0);
+    advance(&mut n, 0.1);
+    // Five seconds of silence, nothing watching in between; then its queued sticks arrive.
+    let refusal = say(&mut n, &alice, &sticks(0.5, 1), 5.2).expect("refused");
+    assert!(refusal.contains("observes"), "{refusal}");
+    assert!(n.lease().state().holder.is_none());
+    advance(&mut n, 1.0);
+    assert!(n.port().latest().stopped, "the lost lease took the stop");
 }
 
 #[test]

@@ -42,10 +42,49 @@ pub(in crate::control::runtime) struct CellGuard {
     /// pairs (and the held part's) are new without anything having moved, a part taken off the
     /// table it rests on, fingers round a part set down.
     handed_over: Option<usize>,
-    /// The cell came since the last tick: a pair's change of distance is an edit, not a speed.
-    changed: bool,
+    /// What the cells since the last tick changed: for those pairs a change of distance is an
+    /// edit, not a speed.
+    changed: Changed,
     /// The smallest share of the rates the damper left this period.
     pub(super) scale: f64,
+}
+
+/// What new cells changed since the last tick.
+#[derive(Debug, Clone, Default)]
+struct Changed {
+    /// The margins (every pair's distances and stop distance).
+    margins: bool,
+    /// The obstacles new, moved, turned or reshaped.
+    obstacles: Vec<usize>,
+}
+
+impl Changed {
+    /// What `new` changes from `old` (everything when there was none).
+    fn between(old: Option<&CellModel>, new: &CellModel) -> Self {
+        let Some(old) = old else { return Self { margins: true, obstacles: Vec::new() } };
+        let obstacles = new
+            .obstacles
+            .iter()
+            .filter(|o| !old.obstacles.iter().any(|p| p == *o))
+            .map(|o| o.number)
+            .collect();
+        Self { margins: old.margins != new.margins, obstacles }
+    }
+
+    /// Both: cells that came before a tick add up.
+    fn and(mut self, later: Self) -> Self {
+        self.margins |= later.margins;
+        self.obstacles.extend(later.obstacles);
+        self
+    }
+
+    /// Whether `p`'s distance changed by an edit: its obstacle, or the held part if it moved.
+    fn covers(&self, p: &Proximity, held: Option<usize>) -> bool {
+        let moved = |n: usize| self.obstacles.contains(&n);
+        self.margins
+            || matches!(p.other, Other::Obstacle(n) if moved(n))
+            || (p.body == crate::cell::HELD && held.is_some_and(moved))
+    }
 }
 
 /// Obstacle `n` of `cell` as far as its pairs go: its name and the kind of its shape (a
@@ -79,10 +118,15 @@ impl<H: JointHardware> Controller<H> {
         // not those of an obstacle whose number now names another (a new name or kind of
         // shape), nor the held part's when what is held changed.
         let held = |c: &CellModel| c.obstacles.iter().find(|o| o.held).map(|o| o.number);
-        let (mut previous, previous_stop, handed_over) = match self.cell.take() {
+        let change = Changed::between(self.cell.as_ref().map(|g| &g.cell), &cell);
+        let (mut previous, previous_stop, handed_over, changed) = match self.cell.take() {
             Some(g) => {
-                let handed_over =
-                    (held(&g.cell) != held(&cell)).then(|| held(&g.cell).or(held(&cell)));
+                // Cells that come before a tick add up: the stop distance and the exemptions are
+                // those since the last tick.
+                let handed_over = (held(&g.cell) != held(&cell))
+                    .then(|| held(&g.cell).or(held(&cell)))
+                    .flatten()
+                    .or(g.handed_over);
                 let same = |n: usize| {
                     identity(&g.cell, n).is_some_and(|old| identity(&cell, n) == Some(old))
                 };
@@ -90,16 +134,16 @@ impl<H: JointHardware> Controller<H> {
                     .previous
                     .into_iter()
                     .filter(|(body, other, _)| {
-                        (*body != crate::cell::HELD || handed_over.is_none())
+                        (*body != crate::cell::HELD || held(&g.cell) == held(&cell))
                             && match other {
                                 Other::Obstacle(n) => same(*n),
                                 Other::Body(_) => true,
                             }
                     })
                     .collect();
-                (kept, g.monitor.stop_distance(), handed_over.flatten())
+                (kept, g.previous_stop, handed_over, g.changed.and(change))
             }
-            None => (Vec::new(), monitor.stop_distance(), None),
+            None => (Vec::new(), monitor.stop_distance(), None, change),
         };
         previous.shrink_to_fit();
         self.cell = Some(CellGuard {
@@ -108,7 +152,7 @@ impl<H: JointHardware> Controller<H> {
             previous,
             previous_stop,
             handed_over,
-            changed: true,
+            changed,
             scale: 1.0,
         });
     }
@@ -133,6 +177,7 @@ impl<H: JointHardware> Controller<H> {
         guard.scale = 1.0;
         let handed_over = guard.handed_over.take();
         let changed = std::mem::take(&mut guard.changed);
+        let held = guard.cell.obstacles.iter().find(|o| o.held).map(|o| o.number);
         let period = self.config.strategy_period_secs;
         let stop_at: Option<Proximity> = near
             .iter()
@@ -153,14 +198,17 @@ impl<H: JointHardware> Controller<H> {
                         let closing = d - p.distance;
                         // Put within the stop distance by the cell's change (an obstacle moved
                         // onto the arm, the distance raised past the pair).
-                        let newly_within =
-                            changed && d > guard.previous_stop && !p.resting && !taken_or_set_down;
+                        let edited = changed.covers(p, held);
+                        let newly_within = edited
+                            && d > guard.previous_stop + CLOSING_M
+                            && !p.resting
+                            && !taken_or_set_down;
                         // Closing faster than the damper lets it, by the arm's own motion: at
                         // that speed it covers this before it can be held.
                         let allowed = damper::APPROACH_SPEED_M_S * (d - stop).max(0.0)
                             / (influence - stop)
                             * period;
-                        let outrunning = !changed && closing > allowed + BRAKING_SLACK_M;
+                        let outrunning = !edited && closing > allowed + BRAKING_SLACK_M;
                         let braking = closing * BRAKING_PERIODS;
                         (p.distance <= stop && (closing > CLOSING_M || newly_within))
                             || (outrunning && p.distance - braking < stop)
@@ -183,82 +231,4 @@ impl<H: JointHardware> Controller<H> {
 }
 
 #[cfg(test)]
-mod tests {
-    use nalgebra::{UnitQuaternion, Vector3};
-
-    use super::*;
-    use crate::cell::CellObstacle;
-    use crate::control::execution::SimulatedArm;
-    use crate::control::runtime::ControllerConfig;
-    use crate::memory::Margins;
-    use crate::robot::ArmModel;
-
-    /// The controller at home over a table 25 mm (padded) under the fingertips, past the tick
-    /// that follows the cell's arrival.
-    fn over_a_table() -> Controller<SimulatedArm> {
-        let model = ArmModel::rv80().unwrap();
-        let arm = SimulatedArm::new(&model, model.home);
-        let mut c = Controller::new(model, ControllerConfig::default(), arm).unwrap();
-        let table = CellObstacle {
-            number: 1,
-            name: "TABLE".into(),
-            shape: ObstacleShape::Box { size: Vector3::new(800.0, 800.0, 200.0) },
-            centre: Vector3::new(1.08, 0.0, 1.46 - 0.035 - 0.1),
-            rotation: UnitQuaternion::identity(),
-            held: false,
-        };
-        assert!(c.set_cell(CellModel { obstacles: vec![table], margins: Margins::default() }));
-        for _ in 0..12 {
-            let _ = c.tick();
-        }
-        assert!(!c.snapshot().stopped);
-        let d = c.snapshot().nearest.unwrap().distance;
-        assert!((0.024..0.026).contains(&d), "{d}");
-        c
-    }
-
-    /// As if the pairs had been `m` farther at the last tick.
-    fn seen_farther(c: &mut Controller<SimulatedArm>, m: f64) {
-        for entry in &mut c.cell.as_mut().unwrap().previous {
-            entry.2 += m;
-        }
-    }
-
-    #[test]
-    fn a_pair_closing_faster_than_the_damper_lets_it_stops_before_the_stop_distance() {
-        let mut c = over_a_table();
-        // Closing 15 mm a tick, where the damper lets it close 0.2 mm: two ticks of it would
-        // take the pair from 25 mm to within 20.
-        seen_farther(&mut c, 0.015);
-        for _ in 0..4 {
-            let _ = c.tick();
-        }
-        let s = c.snapshot();
-        assert!(s.stopped);
-        let p = s.cell_stop.unwrap();
-        assert!(p.distance > 0.02, "stopped at {p:?}");
-    }
-
-    #[test]
-    fn the_same_closing_after_an_edit_of_the_cell_is_not_a_speed() {
-        let mut c = over_a_table();
-        let cell = c.cell().unwrap().clone();
-        c.set_monitored_cell(cell.clone(), Monitor::new(&c.model, &cell));
-        seen_farther(&mut c, 0.015);
-        for _ in 0..4 {
-            let _ = c.tick();
-        }
-        assert!(!c.snapshot().stopped);
-    }
-
-    #[test]
-    fn closing_as_fast_as_the_damper_lets_it_does_not_stop() {
-        let mut c = over_a_table();
-        // The damper's allowance at 25 mm: 0.2 m/s × 5 / 130 × 20 ms = 0.15 mm, and a little.
-        seen_farther(&mut c, 0.0004);
-        for _ in 0..4 {
-            let _ = c.tick();
-        }
-        assert!(!c.snapshot().stopped);
-    }
-}
+mod tests;

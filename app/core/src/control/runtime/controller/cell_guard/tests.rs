@@ -1,0 +1,105 @@
+//! The stop's rules on the controller itself, the distances of the last tick set by hand where
+//! a rule is about speed: each test fails if its rule is taken out.
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+use super::*;
+use crate::cell::CellObstacle;
+use crate::control::execution::SimulatedArm;
+use crate::control::runtime::ControllerConfig;
+use crate::memory::Margins;
+use crate::robot::ArmModel;
+
+/// A table `gap` (padded) under the fingertips (z 1460 mm at home).
+fn table(gap: f64) -> CellObstacle {
+    CellObstacle {
+        number: 1,
+        name: "TABLE".into(),
+        shape: ObstacleShape::Box { size: Vector3::new(800.0, 800.0, 200.0) },
+        centre: Vector3::new(1.08, 0.0, 1.46 - gap - 0.01 - 0.1),
+        rotation: UnitQuaternion::identity(),
+        held: false,
+    }
+}
+
+fn cell(obstacles: Vec<CellObstacle>, stop_mm: f64) -> CellModel {
+    CellModel { obstacles, margins: Margins { stop_mm, ..Margins::default() } }
+}
+
+fn ticks(c: &mut Controller<SimulatedArm>, n: u32) {
+    for _ in 0..n {
+        let _ = c.tick();
+    }
+}
+
+/// The controller at home over a table `gap` under the fingertips, past the tick that follows
+/// the cell's arrival.
+fn over_a_table(gap: f64) -> Controller<SimulatedArm> {
+    let model = ArmModel::rv80().unwrap();
+    let arm = SimulatedArm::new(&model, model.home);
+    let mut c = Controller::new(model, ControllerConfig::default(), arm).unwrap();
+    assert!(c.set_cell(cell(vec![table(gap)], 20.0)));
+    ticks(&mut c, 12);
+    assert!(!c.snapshot().stopped);
+    let d = c.snapshot().nearest.unwrap().distance;
+    assert!((d - gap).abs() < 1e-3, "{d}");
+    c
+}
+
+/// As if the pairs had been `m` farther at the last tick.
+fn seen_farther(c: &mut Controller<SimulatedArm>, m: f64) {
+    for entry in &mut c.cell.as_mut().unwrap().previous {
+        entry.2 += m;
+    }
+}
+
+#[test]
+fn a_pair_closing_faster_than_the_damper_lets_it_stops_before_the_stop_distance() {
+    let mut c = over_a_table(0.025);
+    // Closing 15 mm a tick, where the damper lets it close 0.2 mm: two ticks of it would take
+    // the pair from 25 mm to within 20.
+    seen_farther(&mut c, 0.015);
+    ticks(&mut c, 4);
+    let s = c.snapshot();
+    assert!(s.stopped);
+    assert!(s.cell_stop.unwrap().distance > 0.02);
+}
+
+#[test]
+fn closing_within_the_dampers_allowance_and_its_slack_does_not_stop() {
+    // From 21 mm the damper lets the pair close 0.03 mm a tick; 0.5 mm a tick, twice over from
+    // 20.5 mm, would reach 19.5 mm: within the slack, not a stop (without it, one).
+    let mut c = over_a_table(0.0205);
+    seen_farther(&mut c, 0.0005);
+    ticks(&mut c, 4);
+    assert!(!c.snapshot().stopped);
+}
+
+#[test]
+fn a_shift_of_the_obstacle_is_an_edit_not_a_speed() {
+    // 4 mm nearer in one edit, to 21 mm: as a speed it would be a stop (two ticks of it reach
+    // 13 mm); as an edit the pair is clear of the stop distance, and the damper has it.
+    let mut c = over_a_table(0.025);
+    assert!(c.set_cell(cell(vec![table(0.021)], 20.0)));
+    ticks(&mut c, 4);
+    assert!(!c.snapshot().stopped);
+    // Another obstacle's edit does not cover the table's pair: seen closing fast, it stops.
+    let far = CellObstacle { number: 2, centre: Vector3::new(-1.5, 0.0, 0.5), ..table(0.0) };
+    assert!(c.set_cell(cell(vec![table(0.021), far], 20.0)));
+    seen_farther(&mut c, 0.005);
+    ticks(&mut c, 4);
+    assert!(c.snapshot().stopped);
+}
+
+#[test]
+fn a_stop_distance_raised_past_a_pair_stops_even_if_another_cell_comes_before_the_tick() {
+    let mut c = over_a_table(0.025);
+    assert!(c.set_cell(cell(vec![table(0.025)], 30.0)));
+    // A second edit before any tick (the stepped port and the worker apply each at once).
+    let far = CellObstacle { number: 2, centre: Vector3::new(-1.5, 0.0, 0.5), ..table(0.0) };
+    assert!(c.set_cell(cell(vec![table(0.025), far], 30.0)));
+    ticks(&mut c, 4);
+    let s = c.snapshot();
+    assert!(s.stopped, "the pair at 25 mm is within the new 30 mm");
+    assert_eq!(s.cell_stop.unwrap().other, Other::Obstacle(1));
+}
