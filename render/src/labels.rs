@@ -38,7 +38,13 @@ impl Labels {
         samples: u32,
         depth_format: wgpu::TextureFormat,
     ) -> Self {
-        let fonts = FontSystem::new_with_fonts([glyphon::fontdb::Source::Binary(Arc::new(FONT))]);
+        // The embedded font alone: `FontSystem::new_with_fonts` loads the system's fonts too
+        // (and names another monospace family), so labels would change with what a machine has
+        // installed.
+        let mut db = glyphon::fontdb::Database::new();
+        db.load_font_source(glyphon::fontdb::Source::Binary(Arc::new(FONT)));
+        db.set_monospace_family("DejaVu Sans Mono");
+        let fonts = FontSystem::new_with_locale_and_db("en-US".to_owned(), db);
         let cache = Cache::new(device);
         let viewport = Viewport::new(device, &cache);
         // Web mode keeps the colours sRGB-coded, as a non-sRGB target wants them.
