@@ -11,7 +11,9 @@
 //!   the next tick and the servo's lag after it have passed (an edit of the cell is not a
 //!   speed: on the tick after one, only the two rules above apply).
 //!
-//! A pair already within it may open again: motion that increases the distance leaves it.
+//! A pair already within it may open again: motion that increases the distance leaves it; a
+//! pair within it that creeps nearer, however slowly, takes the stop once it has crept
+//! [`CREEP_M`] in all.
 
 use super::Controller;
 use crate::cell::{CellModel, Monitor, Other, Proximity, damper};
@@ -34,8 +36,8 @@ const BRAKING_SLACK_M: f64 = 5e-4;
 pub(in crate::control::runtime) struct CellGuard {
     cell: CellModel,
     monitor: Monitor,
-    /// Each pair's distance at the last tick.
-    previous: Vec<(usize, Other, f64)>,
+    /// Each pair as the last tick saw it.
+    previous: Vec<Seen>,
     /// The stop distance at the last tick, metres.
     previous_stop: f64,
     /// The obstacle the gripper took or let go of with this cell, until the next tick: its
@@ -47,6 +49,20 @@ pub(in crate::control::runtime) struct CellGuard {
     changed: Changed,
     /// The smallest share of the rates the damper left this period.
     pub(super) scale: f64,
+}
+
+/// How much a pair within the stop distance may creep nearer in all, however slowly, metres.
+const CREEP_M: f64 = 5e-4;
+
+/// A pair as a tick saw it.
+#[derive(Debug, Clone, Copy)]
+struct Seen {
+    body: usize,
+    other: Other,
+    distance: f64,
+    /// While within the stop distance, the farthest it has been since it came within (so that
+    /// a creep too slow for any one tick adds up); infinite outside.
+    open: f64,
 }
 
 /// What new cells changed since the last tick.
@@ -133,9 +149,9 @@ impl<H: JointHardware> Controller<H> {
                 let kept = g
                     .previous
                     .into_iter()
-                    .filter(|(body, other, _)| {
-                        (*body != crate::cell::HELD || held(&g.cell) == held(&cell))
-                            && match other {
+                    .filter(|seen| {
+                        (seen.body != crate::cell::HELD || held(&g.cell) == held(&cell))
+                            && match &seen.other {
                                 Other::Obstacle(n) => same(*n),
                                 Other::Body(_) => true,
                             }
@@ -186,12 +202,10 @@ impl<H: JointHardware> Controller<H> {
                 let taken_or_set_down = handed_over.is_some()
                     && (p.body == crate::cell::HELD
                         || Some(p.other) == handed_over.map(Other::Obstacle));
-                let before = guard
-                    .previous
-                    .iter()
-                    .find(|(b, o, _)| *b == p.body && *o == p.other)
-                    .map(|(_, _, d)| *d);
-                match before {
+                let seen = guard.previous.iter().find(|s| s.body == p.body && s.other == p.other);
+                // Within the stop distance and nearer in all than its farthest since: a creep.
+                let creeping = seen.is_some_and(|s| p.distance < s.open - CREEP_M);
+                match seen.map(|s| s.distance) {
                     // In range and within the stop distance at once: put there, not driven.
                     None => p.distance <= stop && !p.resting && !taken_or_set_down,
                     Some(d) => {
@@ -210,14 +224,27 @@ impl<H: JointHardware> Controller<H> {
                             * period;
                         let outrunning = !edited && closing > allowed + BRAKING_SLACK_M;
                         let braking = closing * BRAKING_PERIODS;
-                        (p.distance <= stop && (closing > CLOSING_M || newly_within))
+                        (p.distance <= stop && (closing > CLOSING_M || newly_within || creeping))
                             || (outrunning && p.distance - braking < stop)
                     }
                 }
             })
             .copied();
-        guard.previous.clear();
-        guard.previous.extend(near.iter().map(|p| (p.body, p.other, p.distance)));
+        let seen: Vec<Seen> = near
+            .iter()
+            .map(|p| {
+                let before = guard.previous.iter().find(|s| s.body == p.body && s.other == p.other);
+                let open = if p.distance > stop {
+                    f64::INFINITY
+                } else {
+                    before.map_or(p.distance, |s| {
+                        if s.open.is_finite() { s.open.max(p.distance) } else { p.distance }
+                    })
+                };
+                Seen { body: p.body, other: p.other, distance: p.distance, open }
+            })
+            .collect();
+        guard.previous = seen;
         guard.previous_stop = stop;
         if let Some(p) = stop_at
             && !self.snapshot.stopped

@@ -49,7 +49,7 @@ fn over_a_table(gap: f64) -> Controller<SimulatedArm> {
 /// As if the pairs had been `m` farther at the last tick.
 fn seen_farther(c: &mut Controller<SimulatedArm>, m: f64) {
     for entry in &mut c.cell.as_mut().unwrap().previous {
-        entry.2 += m;
+        entry.distance += m;
     }
 }
 
@@ -102,4 +102,37 @@ fn a_stop_distance_raised_past_a_pair_stops_even_if_another_cell_comes_before_th
     let s = c.snapshot();
     assert!(s.stopped, "the pair at 25 mm is within the new 30 mm");
     assert_eq!(s.cell_stop.unwrap().other, Other::Obstacle(1));
+}
+
+#[test]
+fn a_pair_within_the_stop_distance_creeping_nearer_too_slowly_for_any_tick_stops() {
+    // Resting 15 mm from a table after a stop and REPRISE: within ds, opening is free.
+    let model = ArmModel::rv80().unwrap();
+    let arm = SimulatedArm::new(&model, model.home);
+    let mut c = Controller::new(model, ControllerConfig::default(), arm).unwrap();
+    assert!(c.set_cell(cell(vec![table(0.015)], 20.0)));
+    ticks(&mut c, 8);
+    assert!(c.snapshot().stopped, "found within ds at once");
+    let seq = c.snapshot().stop_seq;
+    c.handle(&crate::control::runtime::Request::Resume { after_stop: seq });
+    ticks(&mut c, 8);
+    assert!(!c.snapshot().stopped);
+    // As if the arm crept 8 µm nearer every tick (under the 10 µm a tick that counts as
+    // closing): each tick the pair was seen 8 µm farther, and its farthest since it came within
+    // ds grows by as much.
+    let mut crept = 0.0;
+    while crept < 0.001 && !c.snapshot().stopped {
+        seen_farther(&mut c, 0.000_008);
+        if let Some(g) = c.cell.as_mut() {
+            for s in &mut g.previous {
+                if s.open.is_finite() {
+                    s.open += 0.000_008;
+                }
+            }
+        }
+        crept += 0.000_008;
+        ticks(&mut c, 4);
+    }
+    assert!(c.snapshot().stopped, "crept {:.3} mm without a stop", crept * 1e3);
+    assert!(crept <= 0.0006, "stopped after {:.3} mm", crept * 1e3);
 }
