@@ -107,6 +107,15 @@ fn distances(c: &mut Criterion) {
                 black_box(monitor.proximities(&model, &q[i]))
             });
         });
+        // As the controller asks: into buffers it keeps.
+        let (mut scratch, mut out) = (teleassist::cell::Scratch::default(), Vec::new());
+        c.bench_function(&format!("cell distances, one tick, kept buffers: {name}"), |b| {
+            b.iter(|| {
+                i = (i + 1) % q.len();
+                monitor.proximities_into(&model, &q[i], &mut scratch, &mut out);
+                black_box(out.len())
+            });
+        });
     }
 }
 

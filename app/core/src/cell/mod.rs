@@ -11,4 +11,4 @@ pub mod proximity;
 
 pub use model::{CellModel, CellObstacle};
 pub use path::{PathClash, check_path};
-pub use proximity::{HELD, Monitor, Other, Proximity};
+pub use proximity::{HELD, Monitor, Other, Proximity, Scratch};

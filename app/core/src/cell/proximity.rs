@@ -18,7 +18,7 @@ use parry3d::shape::SharedShape;
 use super::body::{self, BODIES, Piece};
 use super::model::{CellModel, CellObstacle};
 use crate::memory::ObstacleShape;
-use crate::robot::{ArmModel, ArmPose, Joints};
+use crate::robot::ArmModel;
 
 /// The body index of the part the gripper holds (it moves with link 6).
 pub const HELD: usize = BODIES;
@@ -75,6 +75,8 @@ pub struct Monitor {
     bodies: Vec<Vec<(SharedShape, Isometry3<f64>)>>,
     /// The obstacles: number, convex pieces with their poses (in R0, or in R_A when held), held.
     obstacles: Vec<(usize, Pieces, bool)>,
+    /// The obstacles not held, placed in R0 once: they move only with a new cell.
+    fixed: Vec<(usize, Placed)>,
     /// The pairs of bodies checked against each other, with their raw distance at home if it
     /// is in range there.
     self_pairs: Vec<(usize, usize, Option<f64>)>,
@@ -206,10 +208,12 @@ impl Monitor {
             .map(|pieces| pieces.iter().filter_map(piece_shape).collect())
             .collect();
         let obstacles = Self::obstacles_of(cell);
+        let fixed = Self::fixed_of(&obstacles);
         let m = cell.margins;
         let mut monitor = Self {
             bodies,
             obstacles,
+            fixed,
             self_pairs: Vec::new(),
             padding: m.padding_mm / 1e3,
             influence: m.influence_mm / 1e3,
@@ -218,7 +222,8 @@ impl Monitor {
         // Which pairs are checked does not depend on the margins in force: decided with the
         // default ones, pairs within their stop distance (raw, both padded) at home are left out.
         let home = model.forward(&model.home);
-        let placed = monitor.placed(&home);
+        let mut placed = Vec::new();
+        monitor.place_bodies(&home, &mut placed);
         let m = crate::memory::Margins::default();
         let (pads, stop) = (2.0 * m.padding_mm / 1e3, m.stop_mm / 1e3);
         for i in 0..BODIES {
@@ -242,9 +247,11 @@ impl Monitor {
     #[must_use]
     pub fn with_cell(&self, cell: &CellModel) -> Self {
         let m = cell.margins;
+        let obstacles = Self::obstacles_of(cell);
         Self {
             bodies: self.bodies.clone(),
-            obstacles: Self::obstacles_of(cell),
+            fixed: Self::fixed_of(&obstacles),
+            obstacles,
             self_pairs: self.self_pairs.clone(),
             padding: m.padding_mm / 1e3,
             influence: m.influence_mm / 1e3,
@@ -254,6 +261,16 @@ impl Monitor {
 
     fn obstacles_of(cell: &CellModel) -> Vec<(usize, Pieces, bool)> {
         cell.obstacles.iter().map(|o| (o.number, obstacle_shapes(o), o.held)).collect()
+    }
+
+    fn fixed_of(obstacles: &[(usize, Pieces, bool)]) -> Vec<(usize, Placed)> {
+        obstacles
+            .iter()
+            .filter(|(_, _, held)| !held)
+            .map(|(n, pieces, _)| {
+                (*n, pieces.iter().map(|(s, at)| (s.clone(), pose(at))).collect())
+            })
+            .collect()
     }
 
     /// The stop distance, metres.
@@ -266,19 +283,6 @@ impl Monitor {
     #[must_use]
     pub fn influence_distance(&self) -> f64 {
         self.influence
-    }
-
-    /// Each body's pieces placed in R0 for `pose`.
-    fn placed(&self, pose: &ArmPose) -> Vec<Placed> {
-        self.bodies
-            .iter()
-            .enumerate()
-            .map(|(k, pieces)| {
-                let frame =
-                    if k == 0 { Isometry3::identity() } else { pose.world_from_link[k - 1] };
-                pieces.iter().map(|(s, at)| (s.clone(), self::pose(&(frame * at)))).collect()
-            })
-            .collect()
     }
 
     /// The nearest pair between two sets of placed shapes within `range` (raw, unpadded):
@@ -313,75 +317,10 @@ impl Monitor {
         }
         best
     }
-
-    /// Every pair within the influence distance at joints `q`, nearest first.
-    #[must_use]
-    pub fn proximities(&self, model: &ArmModel, q: &Joints) -> Vec<Proximity> {
-        let pose = model.forward(q);
-        let mut placed = self.placed(&pose);
-        let world_from_ra = model.world_from_ra(q);
-        let mut fixed = Vec::new();
-        for (number, shapes, held) in &self.obstacles {
-            if *held {
-                while placed.len() <= HELD {
-                    placed.push(Vec::new());
-                }
-                let world = |at| self::pose(&(world_from_ra * at));
-                placed[HELD].extend(shapes.iter().map(|(s, at)| (s.clone(), world(at))));
-            } else {
-                let pieces = shapes.iter().map(|(s, at)| (s.clone(), self::pose(at)));
-                fixed.push((*number, pieces.collect::<Vec<_>>()));
-            }
-        }
-        let range = self.influence + self.padding;
-        let mut out = Vec::new();
-        let mut push = |body: usize, other: Other, near: Option<Near>, pads: f64, home: f64| {
-            if let Some((d, point, other_point, normal)) = near {
-                let distance = d - pads;
-                let resting = d >= home - RESTING_SLACK_M;
-                if distance <= self.influence {
-                    out.push(Proximity {
-                        body,
-                        other,
-                        distance,
-                        point,
-                        other_point,
-                        normal,
-                        resting,
-                    });
-                }
-            }
-        };
-        for (body, shapes) in placed.iter().enumerate() {
-            for (number, obstacle) in &fixed {
-                // The base stands on the floor and the turret turns above it.
-                let on_floor = *number == 0 && body <= 1;
-                if on_floor || body == 0 {
-                    continue;
-                }
-                push(
-                    body,
-                    Other::Obstacle(*number),
-                    Self::nearest(shapes, obstacle, range),
-                    self.padding,
-                    f64::INFINITY,
-                );
-            }
-        }
-        for &(i, j, home) in &self.self_pairs {
-            let near = Self::nearest(&placed[j], &placed[i], range + self.padding);
-            push(j, Other::Body(i), near, 2.0 * self.padding, home.unwrap_or(f64::INFINITY));
-        }
-        if placed.len() > HELD {
-            for i in 0..6 {
-                let near = Self::nearest(&placed[HELD], &placed[i], range + self.padding);
-                push(HELD, Other::Body(i), near, 2.0 * self.padding, f64::INFINITY);
-            }
-        }
-        out.sort_by(|a, b| a.distance.total_cmp(&b.distance));
-        out
-    }
 }
+
+mod tick;
+pub use tick::Scratch;
 
 #[cfg(test)]
 mod tests;

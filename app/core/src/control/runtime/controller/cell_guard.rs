@@ -38,6 +38,11 @@ pub(in crate::control::runtime) struct CellGuard {
     monitor: Monitor,
     /// Each pair as the last tick saw it.
     previous: Vec<Seen>,
+    /// This tick's pairs and what they were seen with: kept, so that a tick allocates nothing
+    /// once they have grown.
+    near: Vec<Proximity>,
+    seen: Vec<Seen>,
+    scratch: crate::cell::Scratch,
     /// The stop distance at the last tick, metres.
     previous_stop: f64,
     /// The obstacle the gripper took or let go of with this cell, until the next tick: its
@@ -169,6 +174,9 @@ impl<H: JointHardware> Controller<H> {
             previous_stop,
             handed_over,
             changed,
+            near: Vec::new(),
+            seen: Vec::new(),
+            scratch: crate::cell::Scratch::default(),
             scale: 1.0,
         });
     }
@@ -183,7 +191,8 @@ impl<H: JointHardware> Controller<H> {
     pub(super) fn guard_cell(&mut self) {
         let Some(guard) = self.cell.as_mut() else { return };
         let q = self.coordination.reference();
-        let near = guard.monitor.proximities(&self.model, &q);
+        let mut near = std::mem::take(&mut guard.near);
+        guard.monitor.proximities_into(&self.model, &q, &mut guard.scratch, &mut near);
         let (stop, influence) = (guard.monitor.stop_distance(), guard.monitor.influence_distance());
         let pose = self.model.forward(&q);
         self.coordination.set_limits(&damper::limits(&pose, &near, stop, influence));
@@ -230,21 +239,22 @@ impl<H: JointHardware> Controller<H> {
                 }
             })
             .copied();
-        let seen: Vec<Seen> = near
-            .iter()
-            .map(|p| {
-                let before = guard.previous.iter().find(|s| s.body == p.body && s.other == p.other);
-                let open = if p.distance > stop {
-                    f64::INFINITY
-                } else {
-                    before.map_or(p.distance, |s| {
-                        if s.open.is_finite() { s.open.max(p.distance) } else { p.distance }
-                    })
-                };
-                Seen { body: p.body, other: p.other, distance: p.distance, open }
-            })
-            .collect();
-        guard.previous = seen;
+        let mut seen = std::mem::take(&mut guard.seen);
+        seen.clear();
+        seen.extend(near.iter().map(|p| {
+            let before = guard.previous.iter().find(|s| s.body == p.body && s.other == p.other);
+            let open = if p.distance > stop {
+                f64::INFINITY
+            } else {
+                before.map_or(p.distance, |s| {
+                    if s.open.is_finite() { s.open.max(p.distance) } else { p.distance }
+                })
+            };
+            Seen { body: p.body, other: p.other, distance: p.distance, open }
+        }));
+        // The last tick's buffer becomes the next one's.
+        guard.seen = std::mem::replace(&mut guard.previous, seen);
+        guard.near = near;
         guard.previous_stop = stop;
         if let Some(p) = stop_at
             && !self.snapshot.stopped

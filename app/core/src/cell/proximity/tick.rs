@@ -1,0 +1,102 @@
+//! The distances of one tick, into buffers the caller keeps: the controller's real-time loop
+//! asks every strategy tick and allocates nothing once its buffers have grown (the obstacles
+//! not held are placed once, with their cell).
+
+use nalgebra::Isometry3;
+
+use super::{HELD, Monitor, Near, Other, Placed, Proximity, RESTING_SLACK_M, pose};
+use crate::cell::body::BODIES;
+use crate::robot::{ArmModel, ArmPose, Joints};
+
+/// The shapes of one tick, kept between ticks: each body's pieces placed, and the held part's.
+#[derive(Default)]
+pub struct Scratch {
+    placed: Vec<Placed>,
+}
+
+impl Monitor {
+    /// Each body's pieces placed in R0 for `pose`, into `placed` (the held part's left empty).
+    pub(super) fn place_bodies(&self, pose: &ArmPose, placed: &mut Vec<Placed>) {
+        placed.resize_with(BODIES + 1, Vec::new);
+        for (k, slot) in placed.iter_mut().enumerate() {
+            slot.clear();
+            let Some(pieces) = self.bodies.get(k) else { continue };
+            let frame = if k == 0 { Isometry3::identity() } else { pose.world_from_link[k - 1] };
+            slot.extend(pieces.iter().map(|(s, at)| (s.clone(), self::pose(&(frame * at)))));
+        }
+    }
+
+    /// Every pair within the influence distance at joints `q`, nearest first.
+    #[must_use]
+    pub fn proximities(&self, model: &ArmModel, q: &Joints) -> Vec<Proximity> {
+        let mut out = Vec::new();
+        self.proximities_into(model, q, &mut Scratch::default(), &mut out);
+        out
+    }
+
+    /// The same into `out` (cleared first), with the shapes placed in `scratch`.
+    pub fn proximities_into(
+        &self,
+        model: &ArmModel,
+        q: &Joints,
+        scratch: &mut Scratch,
+        out: &mut Vec<Proximity>,
+    ) {
+        let pose = model.forward(q);
+        let placed = &mut scratch.placed;
+        self.place_bodies(&pose, placed);
+        let world_from_ra = model.world_from_ra(q);
+        for (_, shapes, held) in &self.obstacles {
+            if *held {
+                let world = |at| self::pose(&(world_from_ra * at));
+                placed[HELD].extend(shapes.iter().map(|(s, at)| (s.clone(), world(at))));
+            }
+        }
+        let range = self.influence + self.padding;
+        out.clear();
+        let mut push = |body: usize, other: Other, near: Option<Near>, pads: f64, home: f64| {
+            if let Some((d, point, other_point, normal)) = near {
+                let distance = d - pads;
+                let resting = d >= home - RESTING_SLACK_M;
+                if distance <= self.influence {
+                    out.push(Proximity {
+                        body,
+                        other,
+                        distance,
+                        point,
+                        other_point,
+                        normal,
+                        resting,
+                    });
+                }
+            }
+        };
+        for (body, shapes) in placed.iter().enumerate() {
+            for (number, obstacle) in &self.fixed {
+                // The base stands on the floor and the turret turns above it.
+                let on_floor = *number == 0 && body <= 1;
+                if on_floor || body == 0 {
+                    continue;
+                }
+                push(
+                    body,
+                    Other::Obstacle(*number),
+                    Self::nearest(shapes, obstacle, range),
+                    self.padding,
+                    f64::INFINITY,
+                );
+            }
+        }
+        for &(i, j, home) in &self.self_pairs {
+            let near = Self::nearest(&placed[j], &placed[i], range + self.padding);
+            push(j, Other::Body(i), near, 2.0 * self.padding, home.unwrap_or(f64::INFINITY));
+        }
+        if !placed[HELD].is_empty() {
+            for i in 0..6 {
+                let near = Self::nearest(&placed[HELD], &placed[i], range + self.padding);
+                push(HELD, Other::Body(i), near, 2.0 * self.padding, f64::INFINITY);
+            }
+        }
+        out.sort_unstable_by(|a, b| a.distance.total_cmp(&b.distance));
+    }
+}
