@@ -76,14 +76,15 @@ impl<P: ControllerPort> Node<P> {
                         .to_owned(),
                 )
             }
-            // Anyone may stop the arm.
-            ToNode::Controller(ToWorker::Stop { .. }) => {
-                self.port.stop().err().and_then(|e| refuse(port_words(e)))
+            // Anyone may stop the arm; the rest is the holder's.
+            ToNode::Controller(m)
+                if !matches!(m, ToWorker::Stop { .. }) && !self.lease.holds(console) =>
+            {
+                refuse(
+                    "this console observes: take control first (another console may hold it)"
+                        .to_owned(),
+                )
             }
-            ToNode::Controller(_) if !self.lease.holds(console) => refuse(
-                "this console observes: take control first (another console may hold it)"
-                    .to_owned(),
-            ),
             ToNode::Controller(m) => self.forward(m).err().and_then(|e| refuse(port_words(e))),
         }
     }

@@ -51,6 +51,12 @@ impl CellModel {
         Self { obstacles, margins: memory.margins }
     }
 
+    /// The number of the obstacle the gripper holds, if any.
+    #[must_use]
+    pub fn held(&self) -> Option<usize> {
+        self.obstacles.iter().find(|o| o.held).map(|o| o.number)
+    }
+
     /// Whether every number is finite and every size and margin valid: a cell that is not is
     /// refused at the port.
     #[must_use]

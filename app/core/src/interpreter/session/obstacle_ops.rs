@@ -143,7 +143,10 @@ impl<P: ControllerPort> Session<P> {
             ));
         }
         if file.chars().count() > crate::memory::MAX_SOURCE_CHARS {
-            return Err(file_spot.error("DEFIOB", "a file name of at most 200 characters"));
+            return Err(file_spot.error(
+                "DEFIOB",
+                format!("a file name of at most {} characters", crate::memory::MAX_SOURCE_CHARS),
+            ));
         }
         let mesh = crate::cell::mesh::read_obj(std::path::Path::new(file)).map_err(error)?;
         let pieces = crate::cell::mesh::decompose(&mesh, file).map_err(error)?;

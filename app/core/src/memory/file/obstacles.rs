@@ -156,6 +156,10 @@ impl ObstacleForm {
     }
 }
 
+// The refusal of a mesh below says these numbers in words.
+const _: () =
+    assert!(crate::cell::mesh::MAX_PIECES == 32 && crate::cell::mesh::MAX_PIECE_VERTICES == 4096);
+
 /// Refuses a second held obstacle: the gripper holds one at most.
 pub(super) fn check_held(ob: &Table<Obstacle>, at: &LineOf<'_>) -> Result<(), FileError> {
     let mut held = ob.iter().filter(|(_, o)| o.held).map(|(n, _)| n);

@@ -138,14 +138,13 @@ impl<H: JointHardware> Controller<H> {
         // The distances seen stay, so that an obstacle moved toward the arm closes its pair; but
         // not those of an obstacle whose number now names another (a new name or kind of
         // shape), nor the held part's when what is held changed.
-        let held = |c: &CellModel| c.obstacles.iter().find(|o| o.held).map(|o| o.number);
         let change = Changed::between(self.cell.as_ref().map(|g| &g.cell), &cell);
         let (mut previous, previous_stop, handed_over, changed) = match self.cell.take() {
             Some(g) => {
                 // Cells that come before a tick add up: the stop distance and the exemptions are
                 // those since the last tick.
-                let handed_over = (held(&g.cell) != held(&cell))
-                    .then(|| held(&g.cell).or(held(&cell)))
+                let handed_over = (g.cell.held() != cell.held())
+                    .then(|| g.cell.held().or(cell.held()))
                     .flatten()
                     .or(g.handed_over);
                 let same = |n: usize| {
@@ -155,7 +154,7 @@ impl<H: JointHardware> Controller<H> {
                     .previous
                     .into_iter()
                     .filter(|seen| {
-                        (seen.body != crate::cell::HELD || held(&g.cell) == held(&cell))
+                        (seen.body != crate::cell::HELD || g.cell.held() == cell.held())
                             && match &seen.other {
                                 Other::Obstacle(n) => same(*n),
                                 Other::Body(_) => true,
@@ -202,7 +201,7 @@ impl<H: JointHardware> Controller<H> {
         guard.scale = 1.0;
         let handed_over = guard.handed_over.take();
         let changed = std::mem::take(&mut guard.changed);
-        let held = guard.cell.obstacles.iter().find(|o| o.held).map(|o| o.number);
+        let held = guard.cell.held();
         let period = self.config.strategy_period_secs;
         let stop_at: Option<Proximity> = near
             .iter()
