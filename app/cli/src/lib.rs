@@ -6,7 +6,9 @@
 
 mod kin;
 mod pose_json;
+mod remote_run;
 mod run;
+mod serve;
 mod snapshot;
 
 use std::ffi::OsString;
@@ -43,8 +45,12 @@ enum Command {
         #[command(subcommand)]
         which: kin::Kin,
     },
-    /// Run a command script against the simulated arm, in simulated time.
+    /// Run a command script against the simulated arm, in simulated time (or against a
+    /// controller node with --connect, in real time).
     Run(run::RunArgs),
+    /// Run the controller and the arm (simulated for now) as a node on the network, headless,
+    /// in real time: consoles connect to it (`--connect`).
+    Serve(serve::ServeArgs),
     /// The arm model itself.
     Robot {
         #[command(subcommand)]
@@ -103,6 +109,7 @@ fn execute(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Resul
     let model = load_model(cli.robot.as_ref())?;
     match &cli.command {
         Command::Run(args) => run::run(args, &model, out, err),
+        Command::Serve(args) => serve::run(args, &model, err),
         Command::Kin { which } => kin::run(which, &model, out),
         Command::Robot { which: RobotCommand::Urdf } => {
             write!(out, "{}", urdf::to_urdf(&model))?;

@@ -47,6 +47,10 @@ pub(super) struct RunArgs {
     /// The snapshot's size, WIDTHxHEIGHT in pixels.
     #[arg(long, default_value = "1280x720", value_parser = parse_size)]
     pub(super) size: (u32, u32),
+    /// Run the script against a controller node at this endpoint (real time), instead of the
+    /// simulated arm in simulated time.
+    #[command(flatten)]
+    pub(super) remote: super::remote_run::RemoteArgs,
 }
 
 /// The snapshot's views (the renderer's `View::parse` reads them).
@@ -88,6 +92,9 @@ pub(super) fn run(
 ) -> anyhow::Result<u8> {
     let text = std::fs::read_to_string(&args.script)
         .map_err(|e| super::UsageError(format!("cannot read {}: {e}", args.script.display())))?;
+    if !args.remote.connect.is_empty() {
+        return super::remote_run::run(args, &text, model, out, err);
+    }
     let memory = match &args.memory {
         Some(path) => file::load(path).map_err(|e| super::UsageError(format!("--memory: {e}")))?,
         None => SpaceMemory::new(model.gripper_centre_in_ra * 1e3),
@@ -133,19 +140,24 @@ pub(super) fn run(
     Ok(0)
 }
 
+/// One row of the trace (without its line end).
+pub(super) fn trace_row(s: &TraceSample) -> String {
+    let a = Angles1::from_rotation(&s.rotation);
+    let q = s.rotation.coords;
+    let mut row: Vec<String> = vec![format!("{:.3}", s.time_secs)];
+    row.extend(s.joints.iter().map(|v| format!("{:.6}", v.to_degrees())));
+    row.extend(s.tool.coords.iter().map(|v| format!("{:.4}", v * 1e3)));
+    row.extend([a.psi, a.theta, a.phi].iter().map(|v| format!("{:.6}", v.to_degrees())));
+    row.extend([q.w, q.x, q.y, q.z].iter().map(|v| format!("{v:.9}")));
+    row.join(",")
+}
+
 fn write_trace(path: &Path, samples: &[TraceSample]) -> anyhow::Result<()> {
     let mut text = String::with_capacity(samples.len() * 160);
     text.push_str(TRACE_HEADER);
     text.push('\n');
     for s in samples {
-        let a = Angles1::from_rotation(&s.rotation);
-        let q = s.rotation.coords;
-        let mut row: Vec<String> = vec![format!("{:.3}", s.time_secs)];
-        row.extend(s.joints.iter().map(|v| format!("{:.6}", v.to_degrees())));
-        row.extend(s.tool.coords.iter().map(|v| format!("{:.4}", v * 1e3)));
-        row.extend([a.psi, a.theta, a.phi].iter().map(|v| format!("{:.6}", v.to_degrees())));
-        row.extend([q.w, q.x, q.y, q.z].iter().map(|v| format!("{v:.9}")));
-        text.push_str(&row.join(","));
+        text.push_str(&trace_row(s));
         text.push('\n');
     }
     std::fs::write(path, text)

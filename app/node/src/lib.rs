@@ -8,9 +8,14 @@
 //! (Zenoh) carries these bytes; nothing here depends on it, so every rule is tested in
 //! simulated time.
 
+pub mod keys;
 pub mod lease;
+pub mod link;
 pub mod node;
+pub mod remote;
 pub mod ros2;
+pub mod ros2_link;
+pub mod serve;
 pub mod wire;
 
 pub use lease::{LINK_TIMEOUT_SECS, Lease, LeaseChange, LeaseError};

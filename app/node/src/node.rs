@@ -9,12 +9,22 @@
 //! numbers are the node's: a console's REPRISE names the last stop it saw in the node's state,
 //! so that a stop from any console that it had not seen is never undone by it.
 
+use std::collections::VecDeque;
+
 use teleassist_core::control::runtime::web_messages::ToWorker;
-use teleassist_core::control::runtime::{ControllerPort, MotionKind, PortError, Request};
+use teleassist_core::control::runtime::{ControllerPort, Event, MotionKind, PortError, Request};
 use teleassist_core::control::sticks::STICKS;
+use teleassist_core::memory::file;
 
 use crate::lease::{Lease, LeaseChange};
 use crate::wire::{ConsoleId, FromNode, ToNode, decode_to_node};
+
+/// How many of the latest events every state message carries again.
+pub const EVENTS_KEPT: usize = 32;
+/// The largest memory of space the node keeps, bytes of JSON.
+pub const MEMORY_MAX_BYTES: usize = 16 << 20;
+/// The most lines one message may carry.
+pub const LINES_MAX: usize = 256;
 
 /// The node: the controller's port, the lease, and what the consoles are sent.
 pub struct Node<P: ControllerPort> {
@@ -22,12 +32,48 @@ pub struct Node<P: ControllerPort> {
     lease: Lease,
     /// The holder's stick counters already forwarded (reset when control changes hands).
     sticks_seen: [u64; STICKS],
+    /// The latest events and their numbers.
+    events: VecDeque<(u64, Event)>,
+    events_numbered: u64,
+    /// The memory of space the node keeps: its number and its JSON.
+    memory: Option<(u64, String)>,
+    /// Which run of the node this is.
+    run: u64,
 }
 
 impl<P: ControllerPort> Node<P> {
     /// A node over `port`, nobody holding control.
     pub fn new(port: P) -> Self {
-        Self { port, lease: Lease::new(), sticks_seen: [0; STICKS] }
+        Self {
+            port,
+            lease: Lease::new(),
+            sticks_seen: [0; STICKS],
+            events: VecDeque::with_capacity(EVENTS_KEPT),
+            events_numbered: 0,
+            memory: None,
+            run: 0,
+        }
+    }
+
+    /// A node that tells its consoles which run it is (its start time, ns since the epoch).
+    #[must_use]
+    pub fn with_run(mut self, run: u64) -> Self {
+        self.run = run;
+        self
+    }
+
+    /// A node that starts with this memory of space (a memory file's JSON, checked by the
+    /// caller).
+    #[must_use]
+    pub fn with_memory(mut self, json: String) -> Self {
+        self.memory = Some((1, json));
+        self
+    }
+
+    /// The memory of space the node keeps, and its number.
+    #[must_use]
+    pub fn memory(&self) -> Option<(u64, &str)> {
+        self.memory.as_ref().map(|(v, j)| (*v, j.as_str()))
     }
 
     /// The controller's port (for the node's own reading of the state).
@@ -42,7 +88,8 @@ impl<P: ControllerPort> Node<P> {
     }
 
     /// A message `text` from `console` (as the transport authenticated it) at `now`, seconds of
-    /// the node's clock; the refusal to send back to it, if any.
+    /// the node's clock; what to send: a refusal (to that console), or the memory of space or
+    /// the operator's lines (to every console).
     pub fn receive(&mut self, console: &ConsoleId, text: &str, now: f64) -> Option<FromNode> {
         let refuse = |reason: String| Some(FromNode::Refused { console: console.clone(), reason });
         let message = match decode_to_node(text) {
@@ -76,6 +123,14 @@ impl<P: ControllerPort> Node<P> {
                         .to_owned(),
                 )
             }
+            ToNode::Memory(_) | ToNode::Lines(_) if !self.lease.holds(console) => refuse(
+                "this console observes: only the operator's memory and lines are kept".to_owned(),
+            ),
+            ToNode::Memory(json) => self.keep_memory(json).err().and_then(refuse),
+            ToNode::Lines(lines) if lines.len() > LINES_MAX => {
+                refuse(format!("at most {LINES_MAX} lines a message"))
+            }
+            ToNode::Lines(lines) => Some(FromNode::Lines { from: console.clone(), lines }),
             // Anyone may stop the arm; the rest is the holder's.
             ToNode::Controller(m)
                 if !matches!(m, ToWorker::Stop { .. }) && !self.lease.holds(console) =>
@@ -87,6 +142,21 @@ impl<P: ControllerPort> Node<P> {
             }
             ToNode::Controller(m) => self.forward(m).err().and_then(|e| refuse(port_words(e))),
         }
+    }
+
+    /// Keeps the operator's memory of space if it reads as a memory file.
+    fn keep_memory(&mut self, json: String) -> Result<(), String> {
+        if json.len() > MEMORY_MAX_BYTES {
+            return Err(format!(
+                "a memory of space over {} MB is not kept",
+                MEMORY_MAX_BYTES >> 20
+            ));
+        }
+        file::from_json(&json, None)
+            .map_err(|e| format!("the memory of space was not kept: {e}"))?;
+        let version = self.memory.as_ref().map_or(1, |(v, _)| v + 1);
+        self.memory = Some((version, json));
+        Ok(())
     }
 
     fn forward(&mut self, message: ToWorker) -> Result<(), PortError> {
@@ -114,12 +184,32 @@ impl<P: ControllerPort> Node<P> {
         Some(change)
     }
 
-    /// The state every console is sent: the latest snapshot, the events since the last, the
-    /// lease.
+    /// The state every console is sent: the latest snapshot, the latest [`EVENTS_KEPT`] events
+    /// with their numbers, the lease, the memory's number.
     pub fn state(&mut self) -> FromNode {
         let snapshot = self.port.latest();
-        let events = std::iter::from_fn(|| self.port.poll_event()).collect();
-        FromNode::State { snapshot, events, lease: self.lease.state() }
+        while let Some(event) = self.port.poll_event() {
+            if self.events.len() == EVENTS_KEPT {
+                self.events.pop_front();
+            }
+            self.events_numbered += 1;
+            self.events.push_back((self.events_numbered, event));
+        }
+        FromNode::State {
+            run: self.run,
+            snapshot,
+            events: self.events.iter().copied().collect(),
+            lease: self.lease.state(),
+            memory_version: self.memory.as_ref().map_or(0, |(v, _)| *v),
+        }
+    }
+
+    /// The memory of space as sent to every console, if the node keeps one.
+    #[must_use]
+    pub fn memory_message(&self) -> Option<FromNode> {
+        self.memory
+            .as_ref()
+            .map(|(version, json)| FromNode::Memory { version: *version, json: json.clone() })
     }
 }
 

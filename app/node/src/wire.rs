@@ -1,9 +1,12 @@
-//! What crosses between a console and the node, as JSON text: [`ToNode`] carries a console's
-//! identity, the number of its message and either a controller message (the same
-//! [`ToWorker`] the browser's worker reads: a stop, the sticks' latest values, a queued
-//! request, the cell), a heartbeat, or a question about the lease; [`FromNode`] carries the
-//! controller's state, its events and the lease as it stands, or the answer to one console.
-//! Numbers that are not finite are refused on both sides, as the worker's messages are.
+//! What crosses between a console and the node, as JSON text: [`ToNode`] carries either a
+//! controller message (the same [`ToWorker`] the browser's worker reads: a stop, the sticks'
+//! latest values, a queued request, the cell), a heartbeat, a question about the lease, the
+//! operator's memory of space or console lines; [`FromNode`] carries the controller's state,
+//! its recent events (numbered, so that a console that missed a state message misses no event)
+//! and the lease as it stands, the memory of space, the operator's lines, or the answer to one
+//! console. Who sent a message is not in it: the transport says (the key it was put on, which
+//! access control ties to an authenticated user). Numbers that are not finite are refused on
+//! both sides, as the worker's messages are.
 
 use teleassist_core::control::runtime::web_messages::{self, MessageError, ToWorker};
 use teleassist_core::control::runtime::{Event, Snapshot};
@@ -41,6 +44,11 @@ pub enum ToNode {
     Heartbeat,
     /// About the lease.
     Lease(LeaseAsk),
+    /// The operator's memory of space, whole (a memory file's JSON), after it changed: the node
+    /// keeps it for the observers and for a console that reconnects.
+    Memory(String),
+    /// What the operator's console printed, for the observers.
+    Lines(Vec<String>),
 }
 
 /// The lease as every console sees it.
@@ -58,12 +66,33 @@ pub struct LeaseState {
 pub enum FromNode {
     /// The controller's latest state and events since the last, and the lease.
     State {
+        /// Which run of the node this is (its start time, ns since the epoch): a node that
+        /// restarted numbers its events from 1 again.
+        run: u64,
         /// The snapshot.
         snapshot: Snapshot,
-        /// The events, in order.
-        events: Vec<Event>,
+        /// The latest events, in order, each with its number (from 1): the same event comes
+        /// in several messages, so that one message lost loses none.
+        events: Vec<(u64, Event)>,
         /// Who holds control.
         lease: LeaseState,
+        /// The number of the memory of space the node keeps (0: none yet); a console that
+        /// has not read this one asks for it.
+        memory_version: u64,
+    },
+    /// The memory of space the node keeps (a memory file's JSON) and its number.
+    Memory {
+        /// Its number, as in [`FromNode::State`].
+        version: u64,
+        /// The memory file's text.
+        json: String,
+    },
+    /// Lines the operator's console printed.
+    Lines {
+        /// Whose console.
+        from: ConsoleId,
+        /// The lines.
+        lines: Vec<String>,
     },
     /// A console's message was refused, in words (to that console).
     Refused {

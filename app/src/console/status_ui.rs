@@ -10,8 +10,10 @@ use crate::interpreter::report::{attitude, deg, fixed, mm3, motion_words};
 impl Workstation {
     pub(super) fn status_ui(&mut self, ui: &mut egui::Ui) {
         let s = self.snapshot;
-        let down =
-            matches!(s.fault, Some(Fault::Panicked | Fault::WorkerGone | Fault::WorkerSilent));
+        let down = matches!(
+            s.fault,
+            Some(Fault::Panicked | Fault::WorkerGone | Fault::WorkerSilent | Fault::NodeSilent)
+        );
         ui.horizontal(|ui| {
             let resume_width = 96.0;
             let stop = egui::Button::new(

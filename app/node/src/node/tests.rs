@@ -31,7 +31,7 @@ fn say(
 ) -> Option<String> {
     node.receive(who, &encode_to_node(m), now).map(|r| match r {
         FromNode::Refused { reason, .. } => reason,
-        FromNode::State { .. } => String::new(),
+        _ => String::new(),
     })
 }
 

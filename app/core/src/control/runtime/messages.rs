@@ -164,6 +164,11 @@ pub enum Fault {
     /// cleared by its next message.
     #[error("the controller worker has not answered for 4 s")]
     WorkerSilent,
+    /// The controller node (over the network) has not been heard from for half a second: the
+    /// link may be down; cleared by its next state. The node itself stops the arm when it no
+    /// longer hears the operator.
+    #[error("the controller node has not been heard for 0.5 s (is the link down?)")]
+    NodeSilent,
     /// A number inside the controller was not finite; the arm was held.
     #[error("a non-finite number in the {0}; the arm was held")]
     NonFinite(Level),

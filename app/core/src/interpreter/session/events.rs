@@ -110,7 +110,8 @@ impl<P: ControllerPort> Session<P> {
         let Some(id) = self.sticks_id else { return };
         let s = self.port.latest();
         // A snapshot older than the stick motion's start says nothing of it yet.
-        let current = s.motion_id >= id && s.fault != Some(Fault::WorkerSilent);
+        let current =
+            s.motion_id >= id && !matches!(s.fault, Some(Fault::WorkerSilent | Fault::NodeSilent));
         if current && s.motion != MotionKind::Sticks {
             self.end_coordinations();
             self.notices.push(Notice::Warn(
@@ -200,7 +201,7 @@ impl<P: ControllerPort> Session<P> {
             }
             Event::Faulted(fault) => {
                 // A worker not heard from may well be running them still: its next word says.
-                if fault == Fault::WorkerSilent {
+                if matches!(fault, Fault::WorkerSilent | Fault::NodeSilent) {
                     Notice::Warn(format!(
                         "FAULT: {fault}; what is shown of the arm is old until it answers"
                     ))

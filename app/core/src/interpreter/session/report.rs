@@ -103,6 +103,7 @@ pub fn motion_words(s: &crate::control::runtime::Snapshot) -> String {
         return match fault {
             Fault::Panicked | Fault::WorkerGone => "controller down".to_owned(),
             Fault::WorkerSilent => "controller not answering".to_owned(),
+            Fault::NodeSilent => "controller node not heard (link down?)".to_owned(),
             _ => "held by a fault (REPRISE once it is cleared)".to_owned(),
         };
     }

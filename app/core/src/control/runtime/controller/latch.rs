@@ -71,7 +71,10 @@ impl<H: JointHardware> Controller<H> {
     }
 
     fn clear_fault(&mut self, fault: Fault) -> Result<(), Fault> {
-        if matches!(fault, Fault::Panicked | Fault::WorkerGone | Fault::WorkerSilent) {
+        if matches!(
+            fault,
+            Fault::Panicked | Fault::WorkerGone | Fault::WorkerSilent | Fault::NodeSilent
+        ) {
             return Err(fault);
         }
         self.hardware.clear_fault().map_err(Fault::Hardware)?;

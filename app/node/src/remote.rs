@@ -1,0 +1,448 @@
+//! A console's side of the node: [`RemotePort`] is a [`ControllerPort`] over Zenoh, so that
+//! nothing above the port knows the controller is remote, and [`RemoteLink`] is what the
+//! console shows and does about the link itself (connected or not, round trip, age of the last
+//! state, who holds control; take, hand back, take over; the memory of space and the
+//! operator's lines). Two publishers on the console's own key: STOP, the requests, the cell and
+//! the lease go at Zenoh's real-time priority and are never dropped; the sticks and the
+//! heartbeat go below it and may be dropped under congestion (a lost heartbeat errs towards the
+//! stop). A link thread beats every [`HEARTBEAT_SECS`], measures the round trip and fetches the
+//! memory when the node's is newer. A node not heard for [`NODE_SILENT_SECS`] shows as
+//! [`Fault::NodeSilent`] until its next state; the session reconnects by itself.
+
+use std::collections::VecDeque;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use teleassist_core::cell::CellModel;
+use teleassist_core::control::runtime::web_messages::ToWorker;
+use teleassist_core::control::runtime::{
+    ControllerPort, Event, Fault, PortError, Request, Snapshot, StickSlots, check_stick,
+};
+use teleassist_core::control::sticks::StickSample;
+use zenoh::Wait as _;
+use zenoh::pubsub::{Publisher, Subscriber};
+use zenoh::qos::{CongestionControl, Priority};
+use zenoh::sample::Sample;
+
+use crate::keys::CellKeys;
+use crate::link::{self, LinkError, Role};
+use crate::wire::{
+    ConsoleId, FromNode, LeaseAsk, LeaseState, ToNode, decode_from_node, encode_to_node,
+};
+
+/// How often the console proves it is alive, seconds (the node waits 200 ms).
+pub const HEARTBEAT_SECS: f64 = 0.025;
+/// A node not heard for this long is shown as silent, seconds.
+pub const NODE_SILENT_SECS: f64 = 0.5;
+/// How often the round trip is measured, seconds.
+const PING_SECS: f64 = 0.5;
+/// The most refusals and line messages kept until read.
+const KEPT: usize = 256;
+
+/// Where and who.
+#[derive(Debug, Clone)]
+pub struct RemoteOptions {
+    /// The node's endpoints.
+    pub endpoints: Vec<String>,
+    /// Zenoh's own configuration file (TLS, user and password).
+    pub zenoh_config: Option<std::path::PathBuf>,
+    /// The cell's keys.
+    pub keys: CellKeys,
+    /// Who this console is (the user it authenticates as).
+    pub user: ConsoleId,
+}
+
+/// The link as the console shows it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkStatus {
+    /// Who this console is.
+    pub me: ConsoleId,
+    /// A state came within [`NODE_SILENT_SECS`].
+    pub connected: bool,
+    /// The last round trip measured, seconds.
+    pub round_trip_secs: Option<f64>,
+    /// Since the last state, seconds (none yet: `None`).
+    pub state_age_secs: Option<f64>,
+    /// The lease as the node last said.
+    pub lease: LeaseState,
+    /// State messages received.
+    pub states: u64,
+    /// Events the console knows it missed (more were lost than a state message repeats).
+    pub events_missed: u64,
+    /// The number of the memory of space the node keeps (0: none).
+    pub memory_version: u64,
+}
+
+impl LinkStatus {
+    /// This console holds control.
+    #[must_use]
+    pub fn holds(&self) -> bool {
+        self.lease.holder.as_ref() == Some(&self.me)
+    }
+}
+
+struct Inbox {
+    latest: Snapshot,
+    events: VecDeque<Event>,
+    run: Option<u64>,
+    seen_event: u64,
+    events_missed: u64,
+    lease: LeaseState,
+    heard: Option<Instant>,
+    states: u64,
+    silent_told: bool,
+    refusals: VecDeque<String>,
+    lines: VecDeque<(ConsoleId, Vec<String>)>,
+    memory: Option<(u64, String)>,
+    node_memory_version: u64,
+    round_trip: Option<Duration>,
+}
+
+impl Inbox {
+    fn on_message(&mut self, me: &ConsoleId, message: FromNode) {
+        match message {
+            FromNode::State { run, snapshot, events, lease, memory_version } => {
+                if self.run != Some(run) {
+                    // A node (re)started: its numbers start again.
+                    self.run = Some(run);
+                    self.seen_event = 0;
+                    self.memory = None;
+                }
+                if let Some((first, _)) = events.first()
+                    && self.seen_event > 0
+                    && *first > self.seen_event + 1
+                {
+                    self.events_missed += first - self.seen_event - 1;
+                }
+                for (n, event) in events {
+                    if n > self.seen_event {
+                        self.seen_event = n;
+                        self.events.push_back(event);
+                    }
+                }
+                self.latest = snapshot;
+                self.lease = lease;
+                self.node_memory_version = memory_version;
+                self.heard = Some(Instant::now());
+                self.states += 1;
+                self.silent_told = false;
+            }
+            FromNode::Refused { console, reason } if &console == me => {
+                push_bounded(&mut self.refusals, reason);
+            }
+            FromNode::Refused { .. } => {}
+            FromNode::Memory { version, json } => {
+                if self.memory.as_ref().is_none_or(|(v, _)| *v < version) {
+                    self.memory = Some((version, json));
+                }
+            }
+            FromNode::Lines { from, lines } => push_bounded(&mut self.lines, (from, lines)),
+        }
+    }
+}
+
+fn push_bounded<T>(queue: &mut VecDeque<T>, item: T) {
+    if queue.len() == KEPT {
+        queue.pop_front();
+    }
+    queue.push_back(item);
+}
+
+struct Shared {
+    session: zenoh::Session,
+    keys: CellKeys,
+    me: ConsoleId,
+    urgent: Publisher<'static>,
+    droppable: Publisher<'static>,
+    inbox: Mutex<Inbox>,
+    running: AtomicBool,
+}
+
+impl Shared {
+    fn inbox(&self) -> MutexGuard<'_, Inbox> {
+        // A panic elsewhere while holding it leaves data that is still whole.
+        self.inbox.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+
+    fn put_urgent(&self, message: &ToNode) -> Result<(), PortError> {
+        self.urgent.put(encode_to_node(message)).wait().map_err(|_| PortError::Disconnected)
+    }
+
+    fn put_droppable(&self, message: &ToNode) -> Result<(), PortError> {
+        self.droppable.put(encode_to_node(message)).wait().map_err(|_| PortError::Disconnected)
+    }
+
+    fn receive(&self, sample: &Sample) {
+        let Ok(text) = sample.payload().try_to_string() else { return };
+        if let Ok(message) = decode_from_node(&text) {
+            self.inbox().on_message(&self.me, message);
+        }
+    }
+}
+
+/// The controller on a remote node, as the console's port.
+pub struct RemotePort {
+    shared: Arc<Shared>,
+    sticks: StickSlots,
+    _subscribers: Vec<Subscriber<()>>,
+    link_thread: Option<JoinHandle<()>>,
+}
+
+/// The link itself, for the console to show and act on (a handle beside the port).
+#[derive(Clone)]
+pub struct RemoteLink {
+    shared: Arc<Shared>,
+}
+
+impl RemotePort {
+    /// Connects to the node; `initial` stands for the state until the first comes.
+    ///
+    /// # Errors
+    /// [`LinkError`] when the node cannot be reached or the session refuses to open.
+    pub fn connect(
+        options: &RemoteOptions,
+        initial: Snapshot,
+    ) -> Result<(Self, RemoteLink), LinkError> {
+        let session =
+            link::open(Role::Console, options.zenoh_config.as_deref(), &options.endpoints)?;
+        let zenoh = |e: zenoh::Error| LinkError::Open(e.to_string());
+        let keys = options.keys.clone();
+        let request_key = keys.request(&options.user);
+        let urgent = session
+            .declare_publisher(request_key.clone())
+            .congestion_control(CongestionControl::Block)
+            .priority(Priority::RealTime)
+            .express(true)
+            .wait()
+            .map_err(zenoh)?;
+        let droppable = session
+            .declare_publisher(request_key)
+            .congestion_control(CongestionControl::Drop)
+            .priority(Priority::InteractiveHigh)
+            .express(true)
+            .wait()
+            .map_err(zenoh)?;
+        let shared = Arc::new(Shared {
+            session: session.clone(),
+            keys: keys.clone(),
+            me: options.user.clone(),
+            urgent,
+            droppable,
+            inbox: Mutex::new(Inbox {
+                latest: initial,
+                events: VecDeque::new(),
+                run: None,
+                seen_event: 0,
+                events_missed: 0,
+                lease: LeaseState::default(),
+                heard: None,
+                states: 0,
+                silent_told: false,
+                refusals: VecDeque::new(),
+                lines: VecDeque::new(),
+                memory: None,
+                node_memory_version: 0,
+                round_trip: None,
+            }),
+            running: AtomicBool::new(true),
+        });
+        let mut subscribers = Vec::new();
+        for key in [keys.state(), keys.reply(&options.user), keys.lines(), keys.memory()] {
+            let shared = Arc::clone(&shared);
+            let subscriber = session
+                .declare_subscriber(key)
+                .callback(move |sample| shared.receive(&sample))
+                .wait()
+                .map_err(zenoh)?;
+            subscribers.push(subscriber);
+        }
+        let link_thread = {
+            let shared = Arc::clone(&shared);
+            std::thread::Builder::new()
+                .name("teleassist-link".to_owned())
+                .spawn(move || link_loop(&shared))
+                .map_err(|e| LinkError::Open(format!("the link thread: {e}")))?
+        };
+        let link = RemoteLink { shared: Arc::clone(&shared) };
+        Ok((
+            Self {
+                shared,
+                sticks: StickSlots::default(),
+                _subscribers: subscribers,
+                link_thread: Some(link_thread),
+            },
+            link,
+        ))
+    }
+}
+
+/// Beats, measures the round trip, fetches a newer memory.
+fn link_loop(shared: &Arc<Shared>) {
+    let mut last_ping: Option<Instant> = None;
+    let mut memory_asked = 0;
+    while shared.running.load(Ordering::Relaxed) {
+        let _ = shared.put_droppable(&ToNode::Heartbeat);
+        if last_ping.is_none_or(|t| t.elapsed().as_secs_f64() >= PING_SECS) {
+            let sent = Instant::now();
+            last_ping = Some(sent);
+            let answer = Arc::clone(shared);
+            let _ = shared
+                .session
+                .get(shared.keys.ping())
+                .timeout(Duration::from_secs_f64(PING_SECS))
+                .callback(move |_reply| answer.inbox().round_trip = Some(sent.elapsed()))
+                .wait();
+        }
+        let (wanted, have) = {
+            let inbox = shared.inbox();
+            (inbox.node_memory_version, inbox.memory.as_ref().map_or(0, |(v, _)| *v))
+        };
+        if wanted > have && wanted != memory_asked {
+            memory_asked = wanted;
+            let answer = Arc::clone(shared);
+            let _ = shared
+                .session
+                .get(shared.keys.memory())
+                .callback(move |reply| {
+                    if let Ok(sample) = reply.result() {
+                        answer.receive(sample);
+                    }
+                })
+                .wait();
+        }
+        std::thread::sleep(Duration::from_secs_f64(HEARTBEAT_SECS));
+    }
+}
+
+impl RemoteLink {
+    /// The link as it stands.
+    #[must_use]
+    pub fn status(&self) -> LinkStatus {
+        let inbox = self.shared.inbox();
+        let age = inbox.heard.map(|t| t.elapsed().as_secs_f64());
+        LinkStatus {
+            me: self.shared.me.clone(),
+            connected: age.is_some_and(|a| a < NODE_SILENT_SECS),
+            round_trip_secs: inbox.round_trip.map(|d| d.as_secs_f64()),
+            state_age_secs: age,
+            lease: inbox.lease.clone(),
+            states: inbox.states,
+            events_missed: inbox.events_missed,
+            memory_version: inbox.node_memory_version,
+        }
+    }
+
+    /// Asks the node for control (`Take`), gives it back, or takes it over.
+    ///
+    /// # Errors
+    /// [`PortError::Disconnected`] when the message cannot leave.
+    pub fn ask(&self, ask: LeaseAsk) -> Result<(), PortError> {
+        self.shared.put_urgent(&ToNode::Lease(ask))
+    }
+
+    /// Sends the operator's memory of space (a memory file's JSON) for the node to keep.
+    ///
+    /// # Errors
+    /// [`PortError::Disconnected`] when the message cannot leave.
+    pub fn send_memory(&self, json: String) -> Result<(), PortError> {
+        self.shared.put_urgent(&ToNode::Memory(json))
+    }
+
+    /// Sends lines the operator's console printed, for the observers.
+    ///
+    /// # Errors
+    /// [`PortError::Disconnected`] when the message cannot leave.
+    pub fn send_lines(&self, lines: Vec<String>) -> Result<(), PortError> {
+        self.shared.put_urgent(&ToNode::Lines(lines))
+    }
+
+    /// The memory of space the node keeps, once fetched, and its number.
+    #[must_use]
+    pub fn memory(&self) -> Option<(u64, String)> {
+        self.shared.inbox().memory.clone()
+    }
+
+    /// The refusals the node sent this console since the last call, in words.
+    #[must_use]
+    pub fn refusals(&self) -> Vec<String> {
+        self.shared.inbox().refusals.drain(..).collect()
+    }
+
+    /// The operator's lines relayed since the last call, with whose console.
+    #[must_use]
+    pub fn lines(&self) -> Vec<(ConsoleId, Vec<String>)> {
+        self.shared.inbox().lines.drain(..).collect()
+    }
+
+    /// Waits up to `timeout` until `ready` holds of the link's status; whether it did.
+    pub fn wait_for(&self, timeout: Duration, ready: impl Fn(&LinkStatus) -> bool) -> bool {
+        let start = Instant::now();
+        loop {
+            if ready(&self.status()) {
+                return true;
+            }
+            if start.elapsed() >= timeout {
+                return false;
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+    }
+}
+
+impl ControllerPort for RemotePort {
+    fn stop(&mut self) -> Result<u64, PortError> {
+        let seq = self.shared.inbox().latest.stop_seq + 1;
+        self.shared.put_urgent(&ToNode::Controller(ToWorker::Stop { seq }))?;
+        Ok(seq)
+    }
+
+    fn stick(&mut self, stick: usize, sample: StickSample) -> Result<(), PortError> {
+        check_stick(stick, &sample)?;
+        self.sticks.write(stick, sample);
+        self.shared.put_droppable(&ToNode::Controller(ToWorker::Sticks(self.sticks)))
+    }
+
+    fn send(&mut self, request: Request) -> Result<(), PortError> {
+        self.shared.put_urgent(&ToNode::Controller(ToWorker::Request(request)))
+    }
+
+    fn latest(&mut self) -> Snapshot {
+        let mut inbox = self.shared.inbox();
+        let silent = inbox.heard.is_none_or(|t| t.elapsed().as_secs_f64() >= NODE_SILENT_SECS);
+        if silent && inbox.heard.is_some() {
+            if !inbox.silent_told {
+                inbox.silent_told = true;
+                inbox.events.push_back(Event::Faulted(Fault::NodeSilent));
+            }
+            // Until its next state says otherwise.
+            inbox.latest.fault = Some(Fault::NodeSilent);
+        }
+        inbox.latest
+    }
+
+    fn poll_event(&mut self) -> Option<Event> {
+        self.shared.inbox().events.pop_front()
+    }
+
+    fn set_cell(&mut self, cell: CellModel) -> Result<(), PortError> {
+        if !cell.is_valid() {
+            return Err(PortError::Invalid);
+        }
+        self.shared.put_urgent(&ToNode::Controller(ToWorker::Cell(cell)))
+    }
+}
+
+impl Drop for RemotePort {
+    fn drop(&mut self) {
+        self.shared.running.store(false, Ordering::Relaxed);
+        if let Some(thread) = self.link_thread.take() {
+            let _ = thread.join();
+        }
+        // Control handed back rather than left to time out.
+        if self.shared.inbox().lease.holder.as_ref() == Some(&self.shared.me) {
+            let _ = self.shared.put_urgent(&ToNode::Lease(LeaseAsk::HandBack));
+        }
+    }
+}
