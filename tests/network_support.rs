@@ -1,0 +1,143 @@
+//! What the network tests share: the node and consoles as separate processes on 127.0.0.1
+//! (killed when the test ends, whatever happens), consoles in the test's own process through
+//! the same `RemotePort` the command line uses, a free port, and waiting for a condition.
+
+#![allow(clippy::unwrap_used)] // test helpers: a failure is a test failure
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use teleassist::control::execution::SimulatedArm;
+use teleassist::control::runtime::{Controller, ControllerConfig};
+use teleassist::robot::ArmModel;
+use teleassist_node::keys::{CellKeys, console_id};
+use teleassist_node::remote::{RemoteLink, RemoteOptions, RemotePort};
+
+/// The command line as a process: this package's `teleassist-process`, which cargo builds
+/// beside the test executables (in the folder above theirs).
+#[must_use]
+pub fn teleassist() -> Command {
+    let exe = std::env::current_exe().unwrap();
+    let deps = exe.parent().unwrap();
+    let bin =
+        deps.parent().unwrap().join(format!("teleassist-process{}", std::env::consts::EXE_SUFFIX));
+    assert!(bin.exists(), "{} is built with the tests", bin.display());
+    Command::new(bin)
+}
+
+/// A process killed when dropped.
+pub struct Process {
+    /// The process.
+    pub child: Child,
+    /// Where its stderr goes.
+    pub log: PathBuf,
+}
+
+impl Process {
+    /// Its stderr so far.
+    #[must_use]
+    pub fn log_text(&self) -> String {
+        std::fs::read_to_string(&self.log).unwrap_or_default()
+    }
+
+    /// Kills it at once (SIGKILL), as a crash would.
+    pub fn kill(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+impl Drop for Process {
+    fn drop(&mut self) {
+        self.kill();
+    }
+}
+
+/// Starts `command` with stdout to `dir/<name>.out` and stderr to `dir/<name>.log`.
+#[must_use]
+pub fn start(mut command: Command, dir: &Path, name: &str) -> Process {
+    let log = dir.join(format!("{name}.log"));
+    let out = std::fs::File::create(dir.join(format!("{name}.out"))).unwrap();
+    let err = std::fs::File::create(&log).unwrap();
+    let child = command.stdin(Stdio::null()).stdout(out).stderr(err).spawn().unwrap();
+    Process { child, log }
+}
+
+/// A folder of its own for one test.
+#[must_use]
+pub fn test_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("teleassist-net-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A TCP port nobody listens on now, on 127.0.0.1.
+#[must_use]
+pub fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0").unwrap().local_addr().unwrap().port()
+}
+
+/// Waits up to `secs` for `ready`; whether it came.
+pub fn wait_until(secs: f64, mut ready: impl FnMut() -> bool) -> bool {
+    let start = Instant::now();
+    while start.elapsed().as_secs_f64() < secs {
+        if ready() {
+            return true;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    ready()
+}
+
+/// Starts a node of cell `cell` listening on `endpoint`, with `extra` arguments, and waits
+/// until it serves.
+#[must_use]
+pub fn serve(dir: &Path, name: &str, endpoint: &str, cell: &str, extra: &[&str]) -> Process {
+    let mut command = teleassist();
+    command.args(["serve", "--listen", endpoint, "--cell", cell]).args(extra);
+    let node = start(command, dir, name);
+    assert!(
+        wait_until(30.0, || node.log_text().contains("serving cell")),
+        "the node did not start: {}",
+        node.log_text()
+    );
+    node
+}
+
+/// A console in this process, as `user`, on the node at `endpoint`, with Zenoh's
+/// configuration `config` if given.
+///
+/// # Errors
+/// The link's error when the session does not open.
+pub fn console(
+    endpoint: &str,
+    cell: &str,
+    user: &str,
+    config: Option<&Path>,
+) -> Result<(RemotePort, RemoteLink), teleassist_node::link::LinkError> {
+    let model = ArmModel::rv80().unwrap();
+    let arm = SimulatedArm::new(&model, model.home);
+    let initial = Controller::new(model, ControllerConfig::default(), arm).unwrap().snapshot();
+    let options = RemoteOptions {
+        endpoints: vec![endpoint.to_owned()],
+        zenoh_config: config.map(Path::to_path_buf),
+        keys: CellKeys::new(cell).unwrap(),
+        user: console_id(user).unwrap(),
+    };
+    RemotePort::connect(&options, initial)
+}
+
+/// The rows of a trace CSV: time (s) and the six joints (degrees).
+#[must_use]
+pub fn trace_rows(path: &Path) -> Vec<(f64, [f64; 6])> {
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    text.lines()
+        .skip(1)
+        .filter_map(|line| {
+            let v: Vec<f64> = line.split(',').take(7).filter_map(|x| x.parse().ok()).collect();
+            (v.len() == 7).then(|| (v[0], [v[1], v[2], v[3], v[4], v[5], v[6]]))
+        })
+        .collect()
+}
