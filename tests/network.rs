@@ -4,6 +4,7 @@
 //! console killed while it holds a stick stops the arm within 200 ms and one strategy period
 //! (from the node's own log and trace); a node killed is noticed within half a second, and
 //! rejoined when it comes back.
+#![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
 
 use std::time::Duration;
 
