@@ -3,11 +3,22 @@
 
 use std::process::ExitCode;
 
+use teleassist::console::remote::ConnectForm;
 use teleassist::console::workstation::Workstation;
 
 fn main() -> ExitCode {
     if std::env::args_os().len() <= 1 {
-        return workstation();
+        return workstation(None);
+    }
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.first().is_some_and(|a| a == "--connect") {
+        return match ConnectForm::from_args(&args) {
+            Ok(form) => workstation(Some(form)),
+            Err(e) => {
+                eprintln!("teleassist: {e}");
+                ExitCode::from(teleassist::cli::USAGE_ERROR)
+            }
+        };
     }
     let code = teleassist::cli::run(
         std::env::args_os(),
@@ -17,8 +28,9 @@ fn main() -> ExitCode {
     ExitCode::from(code)
 }
 
-/// Opens the workstation window; returns when it is closed.
-fn workstation() -> ExitCode {
+/// Opens the workstation window, on the node `connect` names if any; returns when it is
+/// closed.
+fn workstation(connect: Option<ConnectForm>) -> ExitCode {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1280.0, 800.0])
@@ -29,8 +41,15 @@ fn workstation() -> ExitCode {
     let started = eframe::run_native(
         "teleassist",
         options,
-        Box::new(|cc| match Workstation::from_creation(cc) {
-            Ok(w) => Ok(Box::new(w) as Box<dyn eframe::App>),
+        Box::new(move |cc| match Workstation::from_creation(cc) {
+            Ok(mut w) => {
+                if let Some(form) = &connect
+                    && let Err(e) = w.connect(form)
+                {
+                    w.say_error(&format!("could not connect to {}: {e}", form.endpoint));
+                }
+                Ok(Box::new(w) as Box<dyn eframe::App>)
+            }
             Err(e) => Err(Box::new(e)),
         }),
     );

@@ -7,7 +7,9 @@
 //! heartbeat go below it and may be dropped under congestion (a lost heartbeat errs towards the
 //! stop). A link thread beats every [`HEARTBEAT_SECS`], measures the round trip and fetches the
 //! memory when the node's is newer. A node not heard for [`NODE_SILENT_SECS`] shows as
-//! [`Fault::NodeSilent`] until its next state; the session reconnects by itself.
+//! [`Fault::NodeSilent`] until its next state; the session reconnects by itself. A console that
+//! observes keeps its tool and cell to itself (the operator's are the node's); they go when
+//! it gains control.
 
 use std::collections::VecDeque;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -278,6 +280,12 @@ impl RemotePort {
     }
 }
 
+impl RemotePort {
+    fn holds(&self) -> bool {
+        self.shared.inbox().lease.holder.as_ref() == Some(&self.shared.me)
+    }
+}
+
 /// Beats, measures the round trip, fetches a newer memory.
 fn link_loop(shared: &Arc<Shared>) {
     let mut last_ping: Option<Instant> = None;
@@ -405,6 +413,10 @@ impl ControllerPort for RemotePort {
     }
 
     fn send(&mut self, request: Request) -> Result<(), PortError> {
+        // An observer's tool is its own business: the operator's is the node's.
+        if matches!(request, Request::SetTool { .. }) && !self.holds() {
+            return Ok(());
+        }
         self.shared.put_urgent(&ToNode::Controller(ToWorker::Request(request)))
     }
 
@@ -429,6 +441,10 @@ impl ControllerPort for RemotePort {
     fn set_cell(&mut self, cell: CellModel) -> Result<(), PortError> {
         if !cell.is_valid() {
             return Err(PortError::Invalid);
+        }
+        // As the tool: the operator's cell is the node's.
+        if !self.holds() {
+            return Ok(());
         }
         self.shared.put_urgent(&ToNode::Controller(ToWorker::Cell(cell)))
     }

@@ -19,6 +19,8 @@ struct Line {
 #[derive(Debug)]
 pub struct ConsoleState {
     lines: Vec<Line>,
+    /// Lines ever added (the relay to the observers counts from it).
+    said: u64,
     input: String,
     history: Vec<String>,
     recalled: Option<usize>,
@@ -34,6 +36,7 @@ impl Default for ConsoleState {
     fn default() -> Self {
         Self {
             lines: Vec::new(),
+            said: 0,
             input: String::new(),
             history: Vec::new(),
             recalled: None,
@@ -56,6 +59,21 @@ impl ConsoleState {
             self.lines.remove(0);
         }
         self.lines.push(Line { text, error, fault: None });
+        self.said += 1;
+    }
+
+    /// How many lines were ever added.
+    #[must_use]
+    pub fn said(&self) -> u64 {
+        self.said
+    }
+
+    /// The lines added since `said` was [`ConsoleState::said`] (as many as are still kept).
+    #[must_use]
+    pub fn since(&self, said: u64) -> Vec<String> {
+        let new = usize::try_from(self.said.saturating_sub(said)).unwrap_or(usize::MAX);
+        let skip = self.lines.len().saturating_sub(new);
+        self.lines[skip..].iter().map(|l| l.text.clone()).collect()
     }
 
     /// Shows what the session says of the controller's events.

@@ -109,6 +109,11 @@ impl Workstation {
                     }
                 }
                 self.file_items(ui);
+                #[cfg(not(target_arch = "wasm32"))]
+                {
+                    ui.separator();
+                    self.connect_items(ui);
+                }
             });
             ui.menu_button("Scripts", |ui| {
                 for script in &SCRIPTS {

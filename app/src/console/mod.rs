@@ -15,6 +15,8 @@ mod menu_ui;
 mod pick_cache;
 
 mod readout;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod remote;
 pub mod rumble;
 mod script_steps;
 

@@ -44,7 +44,8 @@ impl Workstation {
             ui.colored_label(egui::Color32::from_rgb(255, 90, 80), format!("FAULT: {fault}"));
         }
         self.restart_rect = None;
-        if down {
+        // A remote node is not restarted from here: the link comes back by itself.
+        if down && self.restart.is_some() {
             let restart = ui.button("Restart the controller");
             self.restart_rect = Some(restart.rect);
             if restart.clicked() {
@@ -53,6 +54,8 @@ impl Workstation {
         }
         singularity_status(ui, &s);
         self.cell_status(ui, &s);
+        #[cfg(not(target_arch = "wasm32"))]
+        self.link_ui(ui);
         ui.separator();
         ui.label(egui::RichText::new("Joints").strong());
         for (i, joint) in self.model.joints.iter().enumerate() {

@@ -81,6 +81,12 @@ pub struct Workstation {
     pub(super) restart: Option<Restart>,
     /// Where the restart button was drawn in the last frame, when it was.
     pub(super) restart_rect: Option<egui::Rect>,
+    /// The link, while on a remote node.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub(super) remote: Option<super::remote::RemoteState>,
+    /// File > Connect…'s form, while open.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub(super) connect_form: Option<super::remote::ConnectForm>,
 }
 
 /// How the workstation starts a new controller after the one running died.
@@ -105,8 +111,7 @@ impl Workstation {
     pub fn new(memory: SpaceMemory) -> Result<Self, StartError> {
         let model = ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))?;
         let mut w = Self::with_controller(memory, simulated_arm_thread(model.home)?)?;
-        w.restart =
-            Some(Box::new(|q: &Joints| simulated_arm_thread(*q).map_err(|e| e.to_string())));
+        w.restart = Some(local_restart());
         Ok(w)
     }
 
@@ -153,6 +158,10 @@ impl Workstation {
             autosave_error: None,
             restart: None,
             restart_rect: None,
+            #[cfg(not(target_arch = "wasm32"))]
+            remote: None,
+            #[cfg(not(target_arch = "wasm32"))]
+            connect_form: None,
         })
     }
 
@@ -164,8 +173,7 @@ impl Workstation {
     pub fn from_creation(cc: &eframe::CreationContext<'_>) -> Result<Self, StartError> {
         let model = ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))?;
         let mut w = Self::open(cc, simulated_arm_thread(model.home)?)?;
-        w.restart =
-            Some(Box::new(|q: &Joints| simulated_arm_thread(*q).map_err(|e| e.to_string())));
+        w.restart = Some(local_restart());
         Ok(w)
     }
 
@@ -290,8 +298,13 @@ impl Workstation {
     }
 }
 
+/// Restarts the local simulated arm where the last one stood.
+pub(super) fn local_restart() -> Restart {
+    Box::new(|q: &Joints| simulated_arm_thread(*q).map_err(|e| e.to_string()))
+}
+
 /// The simulated arm's controller in a real-time thread, the arm at rest at `q`.
-fn simulated_arm_thread(q: Joints) -> Result<Box<dyn ControllerPort>, StartError> {
+pub(super) fn simulated_arm_thread(q: Joints) -> Result<Box<dyn ControllerPort>, StartError> {
     let model = ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))?;
     let arm = SimulatedArm::new(&model, q);
     let controller = Controller::new(model, ControllerConfig::default(), arm)
@@ -304,6 +317,8 @@ fn simulated_arm_thread(q: Joints) -> Result<Box<dyn ControllerPort>, StartError
 impl eframe::App for Workstation {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         self.poll();
+        #[cfg(not(target_arch = "wasm32"))]
+        self.remote_poll();
         self.poll_dialog();
         self.feel_the_cell();
         // Escape and the gamepad's STOP button, whatever has the focus.
@@ -326,6 +341,8 @@ impl eframe::App for Workstation {
             .resizable(true)
             .show(ui, |ui| self.tables_ui(ui));
         egui::CentralPanel::default().show(ui, |ui| self.view_ui(ui, frame));
+        #[cfg(not(target_arch = "wasm32"))]
+        self.connect_window(ui.ctx());
         self.send_sticks(ui.ctx());
         #[cfg(target_arch = "wasm32")]
         crate::web::publish(self, self.view.texture.is_some());

@@ -1,0 +1,310 @@
+//! The workstation on a remote controller node (`teleassist --connect ENDPOINT`, File >
+//! Connect…): the session's port becomes a [`RemotePort`], so that the console, the view and
+//! the sticks work as on the local arm, and this file adds what only a link has. Each frame:
+//! the operator's new console lines go to the node for the observers, and its memory of space
+//! (checked twice a second) when it changed; an observer shows the operator's lines and takes
+//! the node's memory whenever the node has a newer one; a console that gains control sends its
+//! tool and cell again. The status panel's link line and its buttons (take control, hand it
+//! back, take it over) are here too. Disconnect goes back to the local simulated arm, where the
+//! remote one stood.
+
+use std::time::{Duration, Instant};
+
+use teleassist_node::LeaseAsk;
+use teleassist_node::keys::{CellKeys, console_id};
+use teleassist_node::remote::{LinkStatus, RemoteLink, RemoteOptions, RemotePort};
+
+use super::workstation::Workstation;
+use crate::interpreter::report::fixed;
+use crate::memory::file;
+
+/// How often the operator's memory is compared with what the node has.
+const MEMORY_CHECK: Duration = Duration::from_millis(500);
+
+/// Where to connect, as typed in File > Connect… or given on the command line.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ConnectForm {
+    /// The node's endpoint.
+    pub endpoint: String,
+    /// The cell's name.
+    pub cell: String,
+    /// Who this console is.
+    pub user: String,
+    /// Zenoh's configuration file (security), if any.
+    pub zenoh: String,
+}
+
+impl Default for ConnectForm {
+    fn default() -> Self {
+        Self {
+            endpoint: "tcp/127.0.0.1:7447".to_owned(),
+            cell: "rv80".to_owned(),
+            user: "operator".to_owned(),
+            zenoh: String::new(),
+        }
+    }
+}
+
+impl ConnectForm {
+    /// The form from the workstation's arguments: `--connect ENDPOINT [--cell NAME] [--user
+    /// NAME] [--zenoh CONFIG.json5]`.
+    ///
+    /// # Errors
+    /// In words, for an argument that is not one of these or lacks its value.
+    pub fn from_args(args: &[String]) -> Result<Self, String> {
+        let mut form = Self::default();
+        let mut endpoint = None;
+        let mut it = args.iter();
+        while let Some(flag) = it.next() {
+            let field = match flag.as_str() {
+                "--connect" => endpoint.insert(String::new()),
+                "--cell" => &mut form.cell,
+                "--user" => &mut form.user,
+                "--zenoh" => &mut form.zenoh,
+                other => {
+                    return Err(format!(
+                        "{other}: the workstation takes --connect ENDPOINT [--cell NAME] [--user NAME] [--zenoh CONFIG.json5]"
+                    ));
+                }
+            };
+            *field = it.next().ok_or_else(|| format!("{flag} needs a value"))?.clone();
+        }
+        form.endpoint = endpoint.ok_or("--connect ENDPOINT is needed")?;
+        Ok(form)
+    }
+}
+
+/// The link, while the workstation is on a node.
+pub struct RemoteState {
+    link: RemoteLink,
+    endpoint: String,
+    /// Console lines already relayed.
+    relayed: u64,
+    /// The memory as last sent, and when it was last compared.
+    memory_sent: Option<String>,
+    memory_checked: Instant,
+    /// The node's memory number last taken in.
+    memory_taken: u64,
+    /// Whether this console held control in the last frame.
+    held: bool,
+}
+
+impl Workstation {
+    /// Puts the workstation on the node `form` names; the local controller is given up.
+    ///
+    /// # Errors
+    /// In words, when the form or the link fails.
+    pub fn connect(&mut self, form: &ConnectForm) -> Result<(), String> {
+        let keys = CellKeys::new(form.cell.trim()).map_err(|e| e.to_string())?;
+        let user = console_id(form.user.trim()).map_err(|e| e.to_string())?;
+        let zenoh = form.zenoh.trim();
+        let options = RemoteOptions {
+            endpoints: vec![form.endpoint.trim().to_owned()],
+            zenoh_config: (!zenoh.is_empty()).then(|| zenoh.into()),
+            keys,
+            user,
+        };
+        let (port, link) =
+            RemotePort::connect(&options, self.snapshot).map_err(|e| e.to_string())?;
+        drop(self.session.replace_port(Box::new(port)));
+        self.restart = None;
+        self.remote = Some(RemoteState {
+            link,
+            endpoint: options.endpoints.join(", "),
+            relayed: self.console.said(),
+            memory_sent: None,
+            memory_checked: Instant::now(),
+            memory_taken: 0,
+            held: false,
+        });
+        self.console.say(
+            format!(
+                "connected to {} as {}: observing (Take control in the status panel to drive)",
+                form.endpoint.trim(),
+                form.user.trim()
+            ),
+            false,
+        );
+        Ok(())
+    }
+
+    /// Back to the local simulated arm, from where the remote one stood.
+    pub fn disconnect(&mut self) {
+        if self.remote.take().is_none() {
+            return;
+        }
+        let joints = self.snapshot.joints;
+        match super::workstation::simulated_arm_thread(joints) {
+            Ok(port) => {
+                drop(self.session.replace_port(port));
+                self.restart = Some(super::workstation::local_restart());
+                self.snapshot = self.session.port().latest();
+                self.console.say("disconnected: the local simulated arm again".to_owned(), false);
+            }
+            Err(e) => self.console.say(format!("the local controller could not start: {e}"), true),
+        }
+    }
+
+    /// Says something wrong in the console (what the command line could not do at start).
+    pub fn say_error(&mut self, text: &str) {
+        self.console.say(text.to_owned(), true);
+    }
+
+    /// The link's status, when on a node.
+    #[must_use]
+    pub fn link_status(&self) -> Option<LinkStatus> {
+        self.remote.as_ref().map(|r| r.link.status())
+    }
+
+    /// Once a frame on a node: lines and memory to and from it, refusals shown.
+    pub(super) fn remote_poll(&mut self) {
+        let Some(remote) = self.remote.as_mut() else { return };
+        let status = remote.link.status();
+        let holds = status.holds();
+        let gained = holds && !remote.held;
+        remote.held = holds;
+        let refusals = remote.link.refusals();
+        let relayed_lines = remote.link.lines();
+        let (said, relayed) = (self.console.said(), remote.relayed);
+        remote.relayed = said;
+        let mut send_lines = Vec::new();
+        if holds && said > relayed {
+            send_lines = self.console.since(relayed);
+        }
+        for why in refusals {
+            self.console.say(format!("the node refused: {why}"), true);
+        }
+        if !holds {
+            for (from, lines) in relayed_lines {
+                for line in lines {
+                    self.console.say(format!("{from}: {line}"), false);
+                }
+            }
+        }
+        let Some(remote) = self.remote.as_mut() else { return };
+        if !send_lines.is_empty() {
+            let _ = remote.link.send_lines(send_lines);
+        }
+        remote.relayed = self.console.said();
+        if holds {
+            if remote.memory_checked.elapsed() >= MEMORY_CHECK {
+                remote.memory_checked = Instant::now();
+                let json = file::to_json(self.session.memory());
+                if remote.memory_sent.as_ref() != Some(&json) {
+                    let _ = remote.link.send_memory(json.clone());
+                    remote.memory_sent = Some(json);
+                }
+            }
+        } else if let Some((version, json)) = remote.link.memory()
+            && version > remote.memory_taken
+        {
+            remote.memory_taken = version;
+            match file::from_json(&json, None) {
+                Ok(memory) => {
+                    remote.memory_sent = Some(json);
+                    self.session.replace_memory(memory);
+                }
+                Err(e) => self.console.say(format!("the node's memory of space: {e}"), true),
+            }
+        }
+        if gained {
+            // The node's controller gets this console's tool and cell.
+            let memory = self.session.memory().clone();
+            self.session.replace_memory(memory);
+            self.console.say("you hold control".to_owned(), false);
+        }
+    }
+
+    /// The link's line and buttons in the status panel.
+    pub(super) fn link_ui(&mut self, ui: &mut egui::Ui) {
+        let Some(remote) = self.remote.as_ref() else { return };
+        let s = remote.link.status();
+        let link = remote.link.clone();
+        let endpoint = remote.endpoint.clone();
+        ui.separator();
+        let (colour, state) = if s.connected {
+            (egui::Color32::from_rgb(120, 220, 120), "connected")
+        } else {
+            (egui::Color32::from_rgb(255, 90, 80), "NOT CONNECTED")
+        };
+        ui.colored_label(colour, format!("node {endpoint}: {state}"));
+        ui.monospace(link_words(&s));
+        ui.horizontal(|ui| {
+            let holds = s.holds();
+            if !holds && s.lease.holder.is_none() && ui.button("Take control").clicked() {
+                let _ = link.ask(LeaseAsk::Take);
+            }
+            if !holds && s.lease.holder.is_some() && ui.button("Take over").clicked() {
+                let _ = link.ask(LeaseAsk::TakeOver);
+            }
+            if holds && ui.button("Hand back").clicked() {
+                let _ = link.ask(LeaseAsk::HandBack);
+            }
+            if ui.button("Disconnect").clicked() {
+                self.disconnect();
+            }
+        });
+    }
+}
+
+impl Workstation {
+    /// File > Connect… and File > Disconnect.
+    pub(super) fn connect_items(&mut self, ui: &mut egui::Ui) {
+        if ui
+            .button("Connect to a node…")
+            .on_hover_text("a controller node on the network")
+            .clicked()
+        {
+            self.connect_form = Some(ConnectForm::default());
+        }
+        if self.remote.is_some()
+            && ui.button("Disconnect").on_hover_text("back to the local simulated arm").clicked()
+        {
+            self.disconnect();
+        }
+    }
+
+    /// The Connect… window, while open.
+    pub(super) fn connect_window(&mut self, ctx: &egui::Context) {
+        let Some(mut form) = self.connect_form.take() else { return };
+        let (mut open, mut go) = (true, false);
+        egui::Window::new("Connect to a controller node").open(&mut open).show(ctx, |ui| {
+            egui::Grid::new("connect").num_columns(2).show(ui, |ui| {
+                for (label, value) in [
+                    ("endpoint", &mut form.endpoint),
+                    ("cell", &mut form.cell),
+                    ("user", &mut form.user),
+                    ("Zenoh config (optional)", &mut form.zenoh),
+                ] {
+                    ui.label(label);
+                    ui.text_edit_singleline(value);
+                    ui.end_row();
+                }
+            });
+            go = ui.button("Connect").clicked();
+        });
+        if go {
+            match self.connect(&form) {
+                Ok(()) => return,
+                Err(e) => self.console.say(format!("could not connect: {e}"), true),
+            }
+        }
+        if open {
+            self.connect_form = Some(form);
+        }
+    }
+}
+
+/// The link in words: round trip, age of the last state, who holds control.
+#[must_use]
+pub fn link_words(s: &LinkStatus) -> String {
+    let ms = |secs: f64| format!("{} ms", fixed(secs * 1e3, 1));
+    let rtt = s.round_trip_secs.map_or_else(|| "–".to_owned(), ms);
+    let age = s.state_age_secs.map_or_else(|| "none yet".to_owned(), ms);
+    let control = match &s.lease.holder {
+        Some(h) if *h == s.me => format!("{h} (this console)"),
+        Some(h) => format!("{h}; this console observes"),
+        None => "nobody".to_owned(),
+    };
+    format!("round trip {rtt} · last state {age}\ncontrol: {control}")
+}
