@@ -39,6 +39,9 @@ fn the_core_the_command_line_the_worker_and_the_node_link_no_gui_and_no_renderer
     assert_without("teleassist-worker", &[], &banned);
     assert_without("teleassist-node", &[], &banned);
     assert_without("teleassist-cli", &["--no-default-features"], &banned);
+    // `teleassist serve` next to the arm: the executable built headless.
+    assert_without("teleassist", &["--no-default-features"], &banned);
+    assert!(linked("teleassist", &["--no-default-features"]).iter().any(|c| c == "zenoh"));
     // The browser's worker module as it is built.
     let wasm = ["--target", "wasm32-unknown-unknown"];
     assert_without("teleassist-worker", &wasm, &banned);

@@ -8,7 +8,8 @@
 
 #[cfg(not(target_arch = "wasm32"))]
 pub use teleassist_cli as cli;
+#[cfg(feature = "workstation")]
 pub mod console;
 pub use teleassist_core::{cell, control, interpreter, memory, robot};
-#[cfg(target_arch = "wasm32")]
+#[cfg(all(target_arch = "wasm32", feature = "workstation"))]
 pub mod web;

@@ -1,24 +1,19 @@
-//! The `teleassist` executable: with no arguments the workstation (a desktop window), else the
-//! command line (see `cli`).
+//! The `teleassist` executable: with no arguments the workstation (a desktop window), with
+//! `--connect ENDPOINT …` the workstation on a remote node, else the command line (see `cli`).
+//! Built without the `workstation` feature it is the command line alone (headless: a node
+//! next to the arm).
 
 use std::process::ExitCode;
 
+#[cfg(feature = "workstation")]
 use teleassist::console::remote::ConnectForm;
+#[cfg(feature = "workstation")]
 use teleassist::console::workstation::Workstation;
 
 fn main() -> ExitCode {
-    if std::env::args_os().len() <= 1 {
-        return workstation(None);
-    }
     let args: Vec<String> = std::env::args().skip(1).collect();
-    if args.first().is_some_and(|a| a == "--connect") {
-        return match ConnectForm::from_args(&args) {
-            Ok(form) => workstation(Some(form)),
-            Err(e) => {
-                eprintln!("teleassist: {e}");
-                ExitCode::from(teleassist::cli::USAGE_ERROR)
-            }
-        };
+    if args.is_empty() || args.first().is_some_and(|a| a == "--connect") {
+        return workstation(&args);
     }
     let code = teleassist::cli::run(
         std::env::args_os(),
@@ -28,9 +23,30 @@ fn main() -> ExitCode {
     ExitCode::from(code)
 }
 
-/// Opens the workstation window, on the node `connect` names if any; returns when it is
+/// A build without the workstation says so.
+#[cfg(not(feature = "workstation"))]
+fn workstation(_args: &[String]) -> ExitCode {
+    eprintln!(
+        "teleassist: this build is headless (without the workstation feature): teleassist serve, run, kin or robot; --help lists them"
+    );
+    ExitCode::from(teleassist::cli::USAGE_ERROR)
+}
+
+/// Opens the workstation window, on the node the arguments name if any; returns when it is
 /// closed.
-fn workstation(connect: Option<ConnectForm>) -> ExitCode {
+#[cfg(feature = "workstation")]
+fn workstation(args: &[String]) -> ExitCode {
+    let connect = if args.is_empty() {
+        None
+    } else {
+        match ConnectForm::from_args(args) {
+            Ok(form) => Some(form),
+            Err(e) => {
+                eprintln!("teleassist: {e}");
+                return ExitCode::from(teleassist::cli::USAGE_ERROR);
+            }
+        }
+    };
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1280.0, 800.0])

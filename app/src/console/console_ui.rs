@@ -63,12 +63,14 @@ impl ConsoleState {
     }
 
     /// How many lines were ever added.
+    #[cfg(not(target_arch = "wasm32"))]
     #[must_use]
     pub fn said(&self) -> u64 {
         self.said
     }
 
     /// The lines added since `said` was [`ConsoleState::said`] (as many as are still kept).
+    #[cfg(not(target_arch = "wasm32"))]
     #[must_use]
     pub fn since(&self, said: u64) -> Vec<String> {
         let new = usize::try_from(self.said.saturating_sub(said)).unwrap_or(usize::MAX);

@@ -67,7 +67,7 @@ impl ConnectForm {
                     ));
                 }
             };
-            *field = it.next().ok_or_else(|| format!("{flag} needs a value"))?.clone();
+            field.clone_from(it.next().ok_or_else(|| format!("{flag} needs a value"))?);
         }
         form.endpoint = endpoint.ok_or("--connect ENDPOINT is needed")?;
         Ok(form)
