@@ -2,6 +2,7 @@
 //! and building and serving the browser version ([`web_build`]), for the tests and `cargo web`.
 #![allow(clippy::missing_panics_doc, clippy::expect_used)] // test helpers: a failure is a test failure
 
+pub mod network_proxy;
 pub mod network_support;
 pub mod web_build;
 

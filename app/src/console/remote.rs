@@ -163,6 +163,13 @@ impl Workstation {
         let holds = status.holds();
         let gained = holds && !remote.held;
         remote.held = holds;
+        if gained {
+            // What the node refused while this console did not hold control (a memory sent
+            // as control was lost) goes again now.
+            remote.memory_sent = None;
+            remote.memory_checked =
+                Instant::now().checked_sub(MEMORY_CHECK).unwrap_or_else(Instant::now);
+        }
         let refusals = remote.link.refusals();
         let relayed_lines = remote.link.lines();
         let (said, relayed) = (self.console.said(), remote.relayed);
