@@ -11,12 +11,12 @@
 use std::collections::BTreeMap;
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{Receiver, RecvTimeoutError, sync_channel};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
 use teleassist_core::control::runtime::{ControllerPort, ControllerThread, TraceSample};
 use zenoh::Wait as _;
-use zenoh::handlers::FifoChannelHandler;
 use zenoh::pubsub::{Publisher, Subscriber};
 use zenoh::qos::{CongestionControl, Priority};
 use zenoh::query::Queryable;
@@ -32,6 +32,8 @@ use crate::{LeaseChange, Node};
 pub const STATE_PERIOD_SECS: f64 = 0.02;
 /// The longest the loop sleeps between two looks at the lease, seconds.
 pub const WATCH_SECS: f64 = 0.002;
+/// How many consoles' messages wait for the loop at most.
+const REQUESTS_KEPT: usize = 1024;
 
 /// What the node serves.
 #[derive(Debug, Clone)]
@@ -95,14 +97,27 @@ pub fn serve(
     log.flush()?;
     let start = Instant::now();
     let mut next_state = 0.0;
+    let mut last_came = 0.0_f64;
     while running.load(Ordering::Relaxed) {
         let now = start.elapsed().as_secs_f64();
         let wait = (next_state - now).clamp(0.0, WATCH_SECS);
-        let sample =
-            served.requests.recv_timeout(Duration::from_secs_f64(wait)).map_err(zenoh_error)?;
+        let sample = match served.requests.recv_timeout(Duration::from_secs_f64(wait)) {
+            Ok(s) => Some(s),
+            Err(RecvTimeoutError::Timeout) => None,
+            Err(RecvTimeoutError::Disconnected) => {
+                return Err(ServeError::Zenoh("the subscription to the consoles ended".to_owned()));
+            }
+        };
         let now = start.elapsed().as_secs_f64();
-        if let Some(sample) = sample {
-            served.receive(&sample, now)?;
+        // The silence first, so that a lost lease is logged even when another console's
+        // message comes at the moment it is lost (the node would find it lost then too).
+        served.watch(now, log)?;
+        if let Some((came, sample)) = sample {
+            // When it came, not when the loop got to it: a late loop does not prolong a lease.
+            // Kept in order, so that two consoles' messages never read as the clock going back.
+            let came = came.saturating_duration_since(start).as_secs_f64().max(last_came).min(now);
+            last_came = came;
+            served.receive(&sample, came)?;
         }
         served.watch(now, log)?;
         served.put_memory()?;
@@ -121,7 +136,9 @@ struct Served {
     session: zenoh::Session,
     keys: CellKeys,
     node: Node<ControllerThread>,
-    requests: Subscriber<FifoChannelHandler<Sample>>,
+    /// Every console's messages, with when each came.
+    requests: Receiver<(Instant, Sample)>,
+    _subscriber: Subscriber<()>,
     state: Publisher<'static>,
     ros2: Ros2Publisher,
     /// The memory as last put, for whoever asks, and its number.
@@ -145,7 +162,16 @@ impl Served {
         if let Some(json) = &options.memory_json {
             node = node.with_memory(json.clone());
         }
-        let requests = session.declare_subscriber(keys.requests()).wait().map_err(zenoh_error)?;
+        // Bounded: a loop that falls far behind holds the consoles back (down to their
+        // publishers) rather than dropping a STOP.
+        let (came, requests) = sync_channel(REQUESTS_KEPT);
+        let subscriber = session
+            .declare_subscriber(keys.requests())
+            .callback(move |sample| {
+                let _ = came.send((Instant::now(), sample));
+            })
+            .wait()
+            .map_err(zenoh_error)?;
         let state = session
             .declare_publisher(keys.state())
             .congestion_control(CongestionControl::Drop)
@@ -183,6 +209,7 @@ impl Served {
             keys,
             node,
             requests,
+            _subscriber: subscriber,
             state,
             ros2,
             kept,
