@@ -39,6 +39,9 @@ pub struct Node<P: ControllerPort> {
     memory: Option<(u64, String)>,
     /// Which run of the node this is.
     run: u64,
+    /// A stop or a request went to the controller since the last state: the consoles should
+    /// see its effect soon rather than at the next state period.
+    hurry: bool,
 }
 
 impl<P: ControllerPort> Node<P> {
@@ -52,7 +55,13 @@ impl<P: ControllerPort> Node<P> {
             events_numbered: 0,
             memory: None,
             run: 0,
+            hurry: false,
         }
+    }
+
+    /// Whether a stop or a request went to the controller since the last call.
+    pub fn take_hurry(&mut self) -> bool {
+        std::mem::take(&mut self.hurry)
     }
 
     /// A node that tells its consoles which run it is (its start time, ns since the epoch).
@@ -160,6 +169,7 @@ impl<P: ControllerPort> Node<P> {
     }
 
     fn forward(&mut self, message: ToWorker) -> Result<(), PortError> {
+        self.hurry |= matches!(message, ToWorker::Stop { .. } | ToWorker::Request(_));
         match message {
             ToWorker::Stop { .. } => self.port.stop().map(|_| ()),
             ToWorker::Sticks(slots) => {

@@ -75,6 +75,8 @@ pub struct LinkStatus {
     pub events_missed: u64,
     /// The number of the memory of space the node keeps (0: none).
     pub memory_version: u64,
+    /// Bytes received from the node (payloads).
+    pub bytes_received: u64,
 }
 
 impl LinkStatus {
@@ -100,6 +102,7 @@ struct Inbox {
     memory: Option<(u64, String)>,
     node_memory_version: u64,
     round_trip: Option<Duration>,
+    bytes: u64,
 }
 
 impl Inbox {
@@ -178,8 +181,11 @@ impl Shared {
 
     fn receive(&self, sample: &Sample) {
         let Ok(text) = sample.payload().try_to_string() else { return };
-        if let Ok(message) = decode_from_node(&text) {
-            self.inbox().on_message(&self.me, message);
+        let message = decode_from_node(&text);
+        let mut inbox = self.inbox();
+        inbox.bytes += text.len() as u64;
+        if let Ok(message) = message {
+            inbox.on_message(&self.me, message);
         }
     }
 }
@@ -247,6 +253,7 @@ impl RemotePort {
                 memory: None,
                 node_memory_version: 0,
                 round_trip: None,
+                bytes: 0,
             }),
             running: AtomicBool::new(true),
         });
@@ -339,6 +346,7 @@ impl RemoteLink {
             states: inbox.states,
             events_missed: inbox.events_missed,
             memory_version: inbox.node_memory_version,
+            bytes_received: inbox.bytes,
         }
     }
 

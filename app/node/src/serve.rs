@@ -32,6 +32,9 @@ use crate::{LeaseChange, Node};
 pub const STATE_PERIOD_SECS: f64 = 0.02;
 /// The longest the loop sleeps between two looks at the lease, seconds.
 pub const WATCH_SECS: f64 = 0.002;
+/// How soon after a stop or a request the state goes, seconds: the controller's execution
+/// period (it takes them at its next tick) and a millisecond.
+pub const HURRY_SECS: f64 = 0.006;
 /// How many consoles' messages wait for the loop at most.
 const REQUESTS_KEPT: usize = 1024;
 
@@ -118,6 +121,11 @@ pub fn serve(
             let came = came.saturating_duration_since(start).as_secs_f64().max(last_came).min(now);
             last_came = came;
             served.receive(&sample, came)?;
+            if served.node.take_hurry() {
+                // The state that shows a stop or a request taken goes as soon as the
+                // controller has had a tick for it, not at the next period.
+                next_state = next_state.min(now + HURRY_SECS);
+            }
         }
         served.watch(now, log)?;
         served.put_memory()?;
