@@ -12,7 +12,9 @@ use teleassist::control::runtime::{ControllerPort, Motion, Request};
 use teleassist::control::strategy::JointGoal;
 use teleassist_node::LeaseAsk;
 use teleassist_node::remote::RemoteLink;
-use teleassist_tests::network_support::{console, free_port, serve, test_dir, wait_until};
+use teleassist_tests::network_support::{
+    KeepAlive, console, free_port, serve, test_dir, wait_until,
+};
 
 /// The node's CPU time so far, seconds (utime + stime of /proc/PID/stat, in clock ticks of
 /// 1/100 s).
@@ -47,8 +49,9 @@ fn until(mut ready: impl FnMut() -> bool) {
 
 fn percentiles(mut v: Vec<f64>) -> (f64, f64, f64) {
     v.sort_by(f64::total_cmp);
-    let at = |q: f64| v[((v.len() - 1) as f64 * q).round() as usize];
-    (at(0.5), at(0.99), at(1.0))
+    // The nearest rank below, in percent.
+    let at = |percent: usize| v[(v.len() - 1) * percent / 100];
+    (at(50), at(99), at(100))
 }
 
 fn main() {
@@ -57,6 +60,7 @@ fn main() {
     let node = serve(&dir, "node", &ep, "bench", &[]);
     let pid = node.child.id();
     let (mut port, link) = console(&ep, "bench", "alice", None).unwrap();
+    let _alive = KeepAlive::new(&link);
     assert!(wait_until(5.0, || link.status().states > 0));
     link.ask(LeaseAsk::Take).unwrap();
     assert!(wait_until(5.0, || link.status().holds()));

@@ -12,7 +12,7 @@ use teleassist::control::runtime::{ControllerConfig, ControllerPort, Fault, Moti
 use teleassist::control::strategy::JointGoal;
 use teleassist_node::LeaseAsk;
 use teleassist_tests::network_support::{
-    console, free_port, serve, start, teleassist, test_dir, trace_rows, wait_until,
+    KeepAlive, console, free_port, serve, start, teleassist, test_dir, trace_rows, wait_until,
 };
 
 fn endpoint() -> String {
@@ -78,6 +78,11 @@ fn a_remote_coincidence_ends_where_the_local_one_ends_and_an_observer_watches_it
     assert!(said.iter().any(|l| l.contains("COINCI")), "the observer saw alice's lines: {said:?}");
     let why = refused.unwrap_or_default();
     assert!(why.contains("observes"), "the node refused the observer's motion: {why:?}");
+    let ended: Vec<_> = std::iter::from_fn(|| watching.poll_event()).collect();
+    assert!(
+        ended.contains(&teleassist::control::runtime::Event::Stopped(77)),
+        "the refused motion ends in the observer's port: {ended:?}"
+    );
 
     let remote = std::fs::read_to_string(dir.join("alice.out")).unwrap();
     let mut out = Vec::new();
@@ -90,8 +95,10 @@ fn a_remote_coincidence_ends_where_the_local_one_ends_and_an_observer_watches_it
     assert!(gap < 0.1, "remote {a:?} and local {b:?} end {gap} mm apart");
 
     // The memory alice left with the node reaches a console that joins later.
-    let (_late, carol) = console(&ep, "t1", "carol", None).unwrap();
+    let (mut late, carol) = console(&ep, "t1", "carol", None).unwrap();
     assert!(wait_until(5.0, || carol.memory().is_some()), "the node's memory of space");
+    let replayed: Vec<_> = std::iter::from_fn(|| late.poll_event()).collect();
+    assert!(replayed.is_empty(), "a console that joins late is not told old events: {replayed:?}");
     let (_, json) = carol.memory().unwrap();
     let memory = teleassist::memory::file::from_json(&json, None).unwrap();
     assert!(memory.points(true).len() >= 2, "MA01 and the taught point are in the node's memory");
@@ -104,6 +111,7 @@ fn a_take_over_moves_the_lease_and_the_holder_sees_it() {
     let _node = serve(&dir, "node", &ep, "t2", &[]);
     let (_a, alice) = console(&ep, "t2", "alice", None).unwrap();
     let (_b, bob) = console(&ep, "t2", "bob", None).unwrap();
+    let (_alive_a, _alive_b) = (KeepAlive::new(&alice), KeepAlive::new(&bob));
     alice.ask(LeaseAsk::Take).unwrap();
     assert!(wait_until(5.0, || alice.status().holds()), "alice takes control");
     let generation = alice.status().lease.generation;
@@ -118,6 +126,19 @@ fn a_take_over_moves_the_lease_and_the_holder_sees_it() {
         }),
         "alice sees that she lost it"
     );
+}
+
+#[test]
+fn a_console_whose_loop_stops_reading_loses_control() {
+    let dir = test_dir("hung");
+    let ep = endpoint();
+    let node = serve(&dir, "node", &ep, "t6", &[]);
+    let (_port, alice) = console(&ep, "t6", "alice", None).unwrap();
+    alice.ask(LeaseAsk::Take).unwrap();
+    assert!(wait_until(5.0, || alice.status().holds()));
+    // Its process and link thread live on, but nothing reads the state: a hung window.
+    std::thread::sleep(Duration::from_millis(600));
+    assert!(node.log_text().contains("lease lost: alice"), "{}", node.log_text());
 }
 
 #[test]
@@ -183,6 +204,7 @@ fn a_node_killed_is_noticed_within_half_a_second_and_rejoined_when_it_comes_back
     let ep = endpoint();
     let mut node = serve(&dir, "node", &ep, "t4", &[]);
     let (mut port, alice) = console(&ep, "t4", "alice", None).unwrap();
+    let _alive = KeepAlive::new(&alice);
     alice.ask(LeaseAsk::Take).unwrap();
     assert!(wait_until(5.0, || alice.status().holds()));
     node.kill();

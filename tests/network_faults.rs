@@ -14,7 +14,9 @@ use teleassist::memory::file;
 use teleassist::robot::ArmModel;
 use teleassist_node::LeaseAsk;
 use teleassist_tests::network_proxy::{Fault, Proxy};
-use teleassist_tests::network_support::{console, free_port, serve, test_dir, wait_until};
+use teleassist_tests::network_support::{
+    KeepAlive, console, free_port, serve, test_dir, wait_until,
+};
 
 /// A memory of space with `n` points, as the operator's console would send it.
 fn memory_with(n: usize) -> String {
@@ -41,6 +43,7 @@ fn delayed_stalled_and_dropped_links_leave_the_arm_held_and_the_memory_whole() {
     let proxied = format!("tcp/127.0.0.1:{}", proxy.port);
     let (mut alice_port, alice) = console(&proxied, "t5", "alice", None).unwrap();
     let (mut bob_port, bob) = console(&direct, "t5", "bob", None).unwrap();
+    let _alive = KeepAlive::new(&alice);
     assert!(wait_until(5.0, || alice.status().states > 0 && bob.status().states > 0));
     alice.ask(LeaseAsk::Take).unwrap();
     assert!(wait_until(5.0, || alice.status().holds()), "alice takes control");
@@ -61,7 +64,8 @@ fn delayed_stalled_and_dropped_links_leave_the_arm_held_and_the_memory_whole() {
     // node silent; what she sent meanwhile arrives when the link comes back.
     proxy.set(Fault::Stall);
     alice.send_memory(memory_with(4)).unwrap();
-    assert!(wait_until(1.0, || bob_port.latest().stopped), "the node takes the protective stop");
+    // 200 ms of silence, and a state period (20 ms) for bob to hear of it.
+    assert!(wait_until(0.3, || bob_port.latest().stopped), "the node takes the protective stop");
     assert!(bob.status().lease.holder.is_none(), "and control is nobody's");
     assert!(wait_until(2.0, || !alice.status().connected), "alice's console shows the link down");
     assert_eq!(alice_port.latest().fault, Some(PortFault::NodeSilent));
@@ -94,7 +98,8 @@ fn delayed_stalled_and_dropped_links_leave_the_arm_held_and_the_memory_whole() {
     assert!(wait_until(5.0, || alice.status().holds()));
     alice.send_memory(memory_with(4)).unwrap();
     assert!(wait_until(3.0, || bob.memory().is_some_and(|(_, j)| points(&j) == 5)), "nothing lost");
-    let stop = alice_port.latest().stop_seq;
-    alice_port.send(teleassist::control::runtime::Request::Resume { after_stop: stop }).unwrap();
+    // REPRISE as the session sends it: with its own last stop (none), which the port raises to
+    // the last stop it has seen in the node's state.
+    alice_port.send(teleassist::control::runtime::Request::Resume { after_stop: 0 }).unwrap();
     assert!(wait_until(3.0, || !bob_port.latest().stopped), "REPRISE by the operator resumes");
 }

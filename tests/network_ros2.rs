@@ -12,7 +12,9 @@ use teleassist::control::runtime::{ControllerPort, Motion, Request};
 use teleassist::control::strategy::JointGoal;
 use teleassist_node::LeaseAsk;
 use teleassist_node::ros2::{JOINT_STATE_TYPE, STRING_TYPE, topic_key};
-use teleassist_tests::network_support::{console, free_port, serve, test_dir, wait_until};
+use teleassist_tests::network_support::{
+    KeepAlive, console, free_port, serve, test_dir, wait_until,
+};
 use zenoh::Wait as _;
 
 /// `sensor_msgs/msg/JointState` as serde sees it.
@@ -61,6 +63,7 @@ fn joint_states_and_the_urdf_reach_a_ros2_subscriber_as_rmw_zenoh_publishes_them
 
     // Move the arm so that the joints are not the home pose's.
     let (mut port, link) = console(&ep, "ros", "alice", None).unwrap();
+    let _alive = KeepAlive::new(&link);
     assert!(wait_until(5.0, || link.status().states > 0));
     link.ask(LeaseAsk::Take).unwrap();
     assert!(wait_until(5.0, || link.status().holds()));

@@ -12,7 +12,7 @@ use std::process::Command;
 use teleassist::control::runtime::{ControllerPort, Request};
 use teleassist_node::LeaseAsk;
 use teleassist_tests::network_support::{
-    console, free_port, start, teleassist, test_dir, wait_until,
+    KeepAlive, console, free_port, start, teleassist, test_dir, wait_until,
 };
 
 fn assets() -> PathBuf {
@@ -33,11 +33,31 @@ fn make_certs(dir: &Path, folder: &str, users: &[&str]) {
 /// A console configuration from the shipped template, for `user` with `password`, using the
 /// certificates in `certs`.
 fn console_config(dir: &Path, name: &str, user: &str, password: &str, certs: &str) -> PathBuf {
+    console_config_from(dir, name, (user, password), (certs, certs, user))
+}
+
+/// The same, trusting the authority in `ca` and showing `cert_user`'s certificate from `certs`
+/// (an empty `cert_user`: no certificate at all).
+fn console_config_from(
+    dir: &Path,
+    name: &str,
+    (user, password): (&str, &str),
+    (ca, certs, cert_user): (&str, &str, &str),
+) -> PathBuf {
     let template = std::fs::read_to_string(assets().join("console.json5")).unwrap();
-    let text = template
-        .replace("certs/", &format!("{}/{certs}/", dir.display()))
-        .replace("alice", user)
+    let d = dir.display();
+    let mut text = template
+        .replace("certs/ca.pem", &format!("{d}/{ca}/ca.pem"))
+        .replace("certs/alice", &format!("{d}/{certs}/{cert_user}"))
+        .replace("user: \"alice\"", &format!("user: \"{user}\""))
         .replace("CHANGE-ME", password);
+    if cert_user.is_empty() {
+        text = text
+            .lines()
+            .filter(|l| !l.contains("connect_certificate") && !l.contains("connect_private_key"))
+            .collect::<Vec<_>>()
+            .join("\n");
+    }
     let path = dir.join(format!("{name}.json5"));
     std::fs::write(&path, text).unwrap();
     path
@@ -63,6 +83,7 @@ fn only_the_authenticated_operator_moves_the_arm_and_strangers_get_nothing() {
     // The operator: her certificate and password; she takes control and moves the arm.
     let alice = console_config(&dir, "alice", "alice", "pa55-alice", "certs");
     let (mut port_a, link_a) = console(&ep, "rv80", "alice", Some(&alice)).expect("alice gets in");
+    let _alive = KeepAlive::new(&link_a);
     assert!(wait_until(5.0, || link_a.status().states > 0), "alice sees the node");
     link_a.ask(LeaseAsk::Take).unwrap();
     assert!(wait_until(5.0, || link_a.status().holds()), "alice takes control");
@@ -96,10 +117,19 @@ fn only_the_authenticated_operator_moves_the_arm_and_strangers_get_nothing() {
 
     // Strangers: a wrong password, another authority's certificate, nothing, plain TCP.
     let wrong = console_config(&dir, "wrong", "alice", "guess", "certs");
-    let other = console_config(&dir, "other", "alice", "pa55-alice", "other");
+    // The node's side of the certificates: the console trusts the right authority, but shows
+    // another's certificate, or none.
+    let other =
+        console_config_from(&dir, "other", ("alice", "pa55-alice"), ("certs", "other", "alice"));
+    let none = console_config_from(&dir, "none", ("alice", "pa55-alice"), ("certs", "certs", ""));
+    // A real certificate with another user's name and password: the subject is both.
+    let mixed =
+        console_config_from(&dir, "mixed", ("bob", "pa55-bob"), ("certs", "certs", "alice"));
     for (what, config, endpoint) in [
         ("a wrong password", Some(wrong), ep.clone()),
-        ("another authority's certificate", Some(other), ep.clone()),
+        ("another authority's client certificate", Some(other), ep.clone()),
+        ("no client certificate", Some(none), ep.clone()),
+        ("alice's certificate with bob's user and password", Some(mixed), ep.clone()),
         ("no credentials", None, ep.clone()),
         ("plain TCP", None, format!("tcp/127.0.0.1:{port}")),
     ] {

@@ -129,6 +129,32 @@ pub fn console(
     RemotePort::connect(&options, initial)
 }
 
+/// Reads `link` every 10 ms until dropped, as a console's own loop does (a console whose loop
+/// stops reading stops proving it is alive, and loses control after 200 ms).
+pub struct KeepAlive(std::sync::Arc<std::sync::atomic::AtomicBool>);
+
+impl KeepAlive {
+    /// Starts reading `link`.
+    #[must_use]
+    pub fn new(link: &RemoteLink) -> Self {
+        let running = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(true));
+        let (r, link) = (std::sync::Arc::clone(&running), link.clone());
+        std::thread::spawn(move || {
+            while r.load(std::sync::atomic::Ordering::Relaxed) {
+                let _ = link.status();
+                std::thread::sleep(Duration::from_millis(10));
+            }
+        });
+        Self(running)
+    }
+}
+
+impl Drop for KeepAlive {
+    fn drop(&mut self) {
+        self.0.store(false, std::sync::atomic::Ordering::Relaxed);
+    }
+}
+
 /// The rows of a trace CSV: time (s) and the six joints (degrees).
 #[must_use]
 pub fn trace_rows(path: &Path) -> Vec<(f64, [f64; 6])> {

@@ -57,6 +57,7 @@ fn the_workstation_observes_takes_control_and_leaves_its_memory_with_the_node() 
         "the typed point reaches the node's memory ({got} points, {demo_points} before)"
     );
 
+    let _alive = teleassist_tests::network_support::KeepAlive::new(&bob);
     bob.ask(LeaseAsk::TakeOver).unwrap();
     wait(&mut h, 1.0);
     assert!(!h.state().link_status().unwrap().holds(), "the take-over is seen");

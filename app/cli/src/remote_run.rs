@@ -36,9 +36,10 @@ pub(super) struct RemoteArgs {
     /// With --connect: the cell's name, as the node serves it.
     #[arg(long, value_name = "NAME", default_value = "rv80")]
     pub(super) cell: String,
-    /// With --connect: who this console is (the user it authenticates as).
-    #[arg(long, value_name = "NAME", default_value = "operator")]
-    pub(super) user: String,
+    /// With --connect: who this console is (the user it authenticates as); default
+    /// console-PID, a name of its own.
+    #[arg(long, value_name = "NAME")]
+    pub(super) user: Option<String>,
     /// With --connect: Zenoh's own configuration (TLS, user and password).
     #[arg(long, value_name = "CONFIG.json5")]
     pub(super) zenoh: Option<std::path::PathBuf>,
@@ -50,7 +51,8 @@ pub(super) fn connect(
     model: &ArmModel,
 ) -> anyhow::Result<(RemotePort, RemoteLink)> {
     let keys = CellKeys::new(&remote.cell).map_err(|e| UsageError(format!("--cell: {e}")))?;
-    let user = console_id(&remote.user).map_err(|e| UsageError(format!("--user: {e}")))?;
+    let name = remote.user.clone().unwrap_or_else(|| format!("console-{}", std::process::id()));
+    let user = console_id(&name).map_err(|e| UsageError(format!("--user: {e}")))?;
     let options = RemoteOptions {
         endpoints: remote.connect.clone(),
         zenoh_config: remote.zenoh.clone(),

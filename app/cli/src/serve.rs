@@ -26,7 +26,8 @@ pub const DEFAULT_LISTEN: &str = "tcp/127.0.0.1:7447";
 #[derive(Debug, Args)]
 pub(super) struct ServeArgs {
     /// A Zenoh endpoint to listen on (repeatable), e.g. tcp/0.0.0.0:7447 or tls/0.0.0.0:7447.
-    #[arg(long, value_name = "ENDPOINT", default_value = DEFAULT_LISTEN)]
+    /// Default: the --zenoh configuration's, else tcp/127.0.0.1:7447 (this machine alone).
+    #[arg(long, value_name = "ENDPOINT")]
     listen: Vec<String>,
     /// The cell's name: every key of this node is under teleassist/NAME/.
     #[arg(long, value_name = "NAME", default_value = "rv80")]
@@ -68,7 +69,11 @@ pub(super) fn run(args: &ServeArgs, model: &ArmModel, log: &mut dyn Write) -> an
     };
     let options = ServeOptions {
         keys,
-        listen: args.listen.clone(),
+        listen: if args.listen.is_empty() && args.zenoh.is_none() {
+            vec![DEFAULT_LISTEN.to_owned()]
+        } else {
+            args.listen.clone()
+        },
         zenoh_config: args.zenoh.clone(),
         memory_json,
         urdf: urdf::to_urdf(model),

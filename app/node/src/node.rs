@@ -100,11 +100,19 @@ impl<P: ControllerPort> Node<P> {
     /// the node's clock; what to send: a refusal (to that console), or the memory of space or
     /// the operator's lines (to every console).
     pub fn receive(&mut self, console: &ConsoleId, text: &str, now: f64) -> Option<FromNode> {
-        let refuse = |reason: String| Some(FromNode::Refused { console: console.clone(), reason });
         let message = match decode_to_node(text) {
             Ok(m) => m,
-            Err(e) => return refuse(format!("the node could not read the message: {e}")),
+            Err(e) => {
+                let reason = format!("the node could not read the message: {e}");
+                return Some(FromNode::Refused { console: console.clone(), reason, motion: None });
+            }
         };
+        let motion = match &message {
+            ToNode::Controller(ToWorker::Request(Request::Motion { id, .. })) => Some(*id),
+            _ => None,
+        };
+        let refuse =
+            |reason: String| Some(FromNode::Refused { console: console.clone(), reason, motion });
         // A holder silent too long has lost control before its late message counts.
         self.watch(now);
         self.lease.heard(console, now);
@@ -115,9 +123,12 @@ impl<P: ControllerPort> Node<P> {
                     if change.is_some() {
                         self.sticks_seen = [0; STICKS];
                     }
-                    // Handed back while the arm moves: nobody would watch it.
-                    if matches!(change, Some(LeaseChange::HandedBack(_)))
-                        && self.port.latest().motion != MotionKind::Idle
+                    // Handed back while the arm moves: nobody would watch it. Taken over: the
+                    // new holder did not start what runs, and its console does not show it.
+                    if matches!(
+                        change,
+                        Some(LeaseChange::HandedBack(_) | LeaseChange::TakenOver { .. })
+                    ) && self.port.latest().motion != MotionKind::Idle
                     {
                         let _ = self.port.stop();
                     }
@@ -166,6 +177,14 @@ impl<P: ControllerPort> Node<P> {
         let version = self.memory.as_ref().map_or(1, |(v, _)| v + 1);
         self.memory = Some((version, json));
         Ok(())
+    }
+
+    /// `console`'s STOP at `now`, already taken by the transport as it came (so that it never
+    /// waits behind this node's loop): the node only hears the console.
+    pub fn stopped_by(&mut self, console: &ConsoleId, now: f64) {
+        self.watch(now);
+        self.lease.heard(console, now);
+        self.hurry = true;
     }
 
     fn forward(&mut self, message: ToWorker) -> Result<(), PortError> {

@@ -2,10 +2,11 @@
 //! nothing above the port knows the controller is remote, and [`RemoteLink`] is what the
 //! console shows and does about the link itself (connected or not, round trip, age of the last
 //! state, who holds control; take, hand back, take over; the memory of space and the
-//! operator's lines). Two publishers on the console's own key: STOP, the requests, the cell and
-//! the lease go at Zenoh's real-time priority and are never dropped; the sticks and the
+//! operator's lines). Three publishers on the console's own key: STOP, the requests, the cell
+//! and the lease go at Zenoh's real-time priority and are never dropped; the sticks and the
 //! heartbeat go below it and may be dropped under congestion (a lost heartbeat errs towards the
-//! stop). A link thread beats every [`HEARTBEAT_SECS`], measures the round trip and fetches the
+//! stop); the memory and the lines go lowest, never dropped. The heartbeat says the console is
+//! alive only while its own loop reads the state or the link (a hung window stops beating). A link thread beats every [`HEARTBEAT_SECS`], measures the round trip and fetches the
 //! memory when the node's is newer. A node not heard for [`NODE_SILENT_SECS`] shows as
 //! [`Fault::NodeSilent`] until its next state; the session reconnects by itself. A console that
 //! observes keeps its tool and cell to itself (the operator's are the node's); they go when
@@ -40,6 +41,11 @@ pub const HEARTBEAT_SECS: f64 = 0.025;
 pub const NODE_SILENT_SECS: f64 = 0.5;
 /// How often the round trip is measured, seconds.
 const PING_SECS: f64 = 0.5;
+/// The console counts as alive while its loop read the state or the link this recently,
+/// seconds.
+const ALIVE_SECS: f64 = 0.15;
+/// How long an unanswered question for the memory waits before it is asked again.
+const MEMORY_RETRY: Duration = Duration::from_secs(1);
 /// The most refusals and line messages kept until read.
 const KEPT: usize = 256;
 
@@ -99,7 +105,11 @@ struct Inbox {
     silent_told: bool,
     refusals: VecDeque<String>,
     lines: VecDeque<(ConsoleId, Vec<String>)>,
+    /// The node's memory as last received: a number of this console's (it only grows, across
+    /// the node's runs too) and the JSON.
     memory: Option<(u64, String)>,
+    /// The node's own number of that memory (0: none yet from this run).
+    memory_have: u64,
     node_memory_version: u64,
     round_trip: Option<Duration>,
     bytes: u64,
@@ -110,10 +120,11 @@ impl Inbox {
         match message {
             FromNode::State { run, snapshot, events, lease, memory_version } => {
                 if self.run != Some(run) {
-                    // A node (re)started: its numbers start again.
+                    // A node (re)started, or the first state: its numbers start again, and what
+                    // happened before this console heard it is not replayed.
                     self.run = Some(run);
-                    self.seen_event = 0;
-                    self.memory = None;
+                    self.seen_event = events.last().map_or(0, |(n, _)| *n);
+                    self.memory_have = 0;
                 }
                 if let Some((first, _)) = events.first()
                     && self.seen_event > 0
@@ -134,13 +145,19 @@ impl Inbox {
                 self.states += 1;
                 self.silent_told = false;
             }
-            FromNode::Refused { console, reason } if &console == me => {
+            FromNode::Refused { console, reason, motion } if &console == me => {
                 push_bounded(&mut self.refusals, reason);
+                // The motion refused ends here, as the session waits for its end.
+                if let Some(id) = motion {
+                    self.events.push_back(Event::Stopped(id));
+                }
             }
             FromNode::Refused { .. } => {}
             FromNode::Memory { version, json } => {
-                if self.memory.as_ref().is_none_or(|(v, _)| *v < version) {
-                    self.memory = Some((version, json));
+                if version > self.memory_have {
+                    self.memory_have = version;
+                    let serial = self.memory.as_ref().map_or(1, |(n, _)| n + 1);
+                    self.memory = Some((serial, json));
                 }
             }
             FromNode::Lines { from, lines } => push_bounded(&mut self.lines, (from, lines)),
@@ -161,8 +178,14 @@ struct Shared {
     me: ConsoleId,
     urgent: Publisher<'static>,
     droppable: Publisher<'static>,
+    /// The memory and the lines: never dropped, below the sticks' priority, so that a large
+    /// memory never holds up a STOP.
+    bulk: Publisher<'static>,
     inbox: Mutex<Inbox>,
     running: AtomicBool,
+    /// When the console's own loop last read the state or the link: the heartbeat says the
+    /// console is alive only while its loop runs.
+    alive: Mutex<Instant>,
 }
 
 impl Shared {
@@ -171,8 +194,18 @@ impl Shared {
         self.inbox.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
     }
 
+    fn mark_alive(&self) {
+        if let Ok(mut t) = self.alive.lock() {
+            *t = Instant::now();
+        }
+    }
+
     fn put_urgent(&self, message: &ToNode) -> Result<(), PortError> {
         self.urgent.put(encode_to_node(message)).wait().map_err(|_| PortError::Disconnected)
+    }
+
+    fn put_bulk(&self, message: &ToNode) -> Result<(), PortError> {
+        self.bulk.put(encode_to_node(message)).wait().map_err(|_| PortError::Disconnected)
     }
 
     fn put_droppable(&self, message: &ToNode) -> Result<(), PortError> {
@@ -225,6 +258,12 @@ impl RemotePort {
             .express(true)
             .wait()
             .map_err(zenoh)?;
+        let bulk = session
+            .declare_publisher(request_key.clone())
+            .congestion_control(CongestionControl::Block)
+            .priority(Priority::Data)
+            .wait()
+            .map_err(zenoh)?;
         let droppable = session
             .declare_publisher(request_key)
             .congestion_control(CongestionControl::Drop)
@@ -238,6 +277,7 @@ impl RemotePort {
             me: options.user.clone(),
             urgent,
             droppable,
+            bulk,
             inbox: Mutex::new(Inbox {
                 latest: initial,
                 events: VecDeque::new(),
@@ -251,11 +291,13 @@ impl RemotePort {
                 refusals: VecDeque::new(),
                 lines: VecDeque::new(),
                 memory: None,
+                memory_have: 0,
                 node_memory_version: 0,
                 round_trip: None,
                 bytes: 0,
             }),
             running: AtomicBool::new(true),
+            alive: Mutex::new(Instant::now()),
         });
         let mut subscribers = Vec::new();
         for key in [keys.state(), keys.reply(&options.user), keys.lines(), keys.memory()] {
@@ -296,9 +338,12 @@ impl RemotePort {
 /// Beats, measures the round trip, fetches a newer memory.
 fn link_loop(shared: &Arc<Shared>) {
     let mut last_ping: Option<Instant> = None;
-    let mut memory_asked = 0;
+    let mut memory_asked: Option<(u64, Instant)> = None;
     while shared.running.load(Ordering::Relaxed) {
-        let _ = shared.put_droppable(&ToNode::Heartbeat);
+        let alive = shared.alive.lock().is_ok_and(|t| t.elapsed().as_secs_f64() < ALIVE_SECS);
+        if alive {
+            let _ = shared.put_droppable(&ToNode::Heartbeat);
+        }
         if last_ping.is_none_or(|t| t.elapsed().as_secs_f64() >= PING_SECS) {
             let sent = Instant::now();
             last_ping = Some(sent);
@@ -312,10 +357,12 @@ fn link_loop(shared: &Arc<Shared>) {
         }
         let (wanted, have) = {
             let inbox = shared.inbox();
-            (inbox.node_memory_version, inbox.memory.as_ref().map_or(0, |(v, _)| *v))
+            (inbox.node_memory_version, inbox.memory_have)
         };
-        if wanted > have && wanted != memory_asked {
-            memory_asked = wanted;
+        // Asked again if the answer was lost.
+        let asked = memory_asked.is_some_and(|(v, t)| v == wanted && t.elapsed() < MEMORY_RETRY);
+        if wanted > have && !asked {
+            memory_asked = Some((wanted, Instant::now()));
             let answer = Arc::clone(shared);
             let _ = shared
                 .session
@@ -335,6 +382,7 @@ impl RemoteLink {
     /// The link as it stands.
     #[must_use]
     pub fn status(&self) -> LinkStatus {
+        self.shared.mark_alive();
         let inbox = self.shared.inbox();
         let age = inbox.heard.map(|t| t.elapsed().as_secs_f64());
         LinkStatus {
@@ -363,7 +411,7 @@ impl RemoteLink {
     /// # Errors
     /// [`PortError::Disconnected`] when the message cannot leave.
     pub fn send_memory(&self, json: String) -> Result<(), PortError> {
-        self.shared.put_urgent(&ToNode::Memory(json))
+        self.shared.put_bulk(&ToNode::Memory(json))
     }
 
     /// Sends lines the operator's console printed, for the observers.
@@ -371,7 +419,7 @@ impl RemoteLink {
     /// # Errors
     /// [`PortError::Disconnected`] when the message cannot leave.
     pub fn send_lines(&self, lines: Vec<String>) -> Result<(), PortError> {
-        self.shared.put_urgent(&ToNode::Lines(lines))
+        self.shared.put_bulk(&ToNode::Lines(lines))
     }
 
     /// The memory of space the node keeps, once fetched, and its number.
@@ -425,10 +473,20 @@ impl ControllerPort for RemotePort {
         if matches!(request, Request::SetTool { .. }) && !self.holds() {
             return Ok(());
         }
+        // Stop numbers are the node's: REPRISE undoes the stops this console has seen in the
+        // node's state (its own, another console's, the lease's), never one it has not, and
+        // never by a number from the node's previous run.
+        let request = match request {
+            Request::Resume { .. } => {
+                Request::Resume { after_stop: self.shared.inbox().latest.stop_seq }
+            }
+            other => other,
+        };
         self.shared.put_urgent(&ToNode::Controller(ToWorker::Request(request)))
     }
 
     fn latest(&mut self) -> Snapshot {
+        self.shared.mark_alive();
         let mut inbox = self.shared.inbox();
         let silent = inbox.heard.is_none_or(|t| t.elapsed().as_secs_f64() >= NODE_SILENT_SECS);
         if silent && inbox.heard.is_some() {

@@ -92,7 +92,7 @@ pub fn serve(
         served.session.zid(),
         options.keys.cell(),
         if options.listen.is_empty() {
-            "Zenoh's default endpoint".to_owned()
+            "the endpoints of its Zenoh configuration".to_owned()
         } else {
             options.listen.join(", ")
         }
@@ -115,12 +115,12 @@ pub fn serve(
         // The silence first, so that a lost lease is logged even when another console's
         // message comes at the moment it is lost (the node would find it lost then too).
         served.watch(now, log)?;
-        if let Some((came, sample)) = sample {
+        if let Some(Arrival { came, sample, stop_taken }) = sample {
             // When it came, not when the loop got to it: a late loop does not prolong a lease.
             // Kept in order, so that two consoles' messages never read as the clock going back.
             let came = came.saturating_duration_since(start).as_secs_f64().max(last_came).min(now);
             last_came = came;
-            served.receive(&sample, came)?;
+            served.receive(&sample, came, now, stop_taken)?;
             if served.node.take_hurry() {
                 // The state that shows a stop or a request taken goes as soon as the
                 // controller has had a tick for it, not at the next period.
@@ -139,13 +139,35 @@ pub fn serve(
     Ok(())
 }
 
+/// A console's message as the transport's callback hands it to the loop.
+struct Arrival {
+    came: Instant,
+    sample: Sample,
+    /// It was a STOP, and the callback took it.
+    stop_taken: bool,
+}
+
+/// Whether a console's message is a STOP (a short message: the longer ones are not read here).
+fn is_stop(sample: &Sample) -> bool {
+    let payload = sample.payload();
+    payload.len() <= 128
+        && payload.try_to_string().is_ok_and(|text| {
+            matches!(
+                crate::wire::decode_to_node(&text),
+                Ok(crate::ToNode::Controller(
+                    teleassist_core::control::runtime::web_messages::ToWorker::Stop { .. }
+                ))
+            )
+        })
+}
+
 /// The node and what it declared.
 struct Served {
     session: zenoh::Session,
     keys: CellKeys,
     node: Node<ControllerThread>,
     /// Every console's messages, with when each came.
-    requests: Receiver<(Instant, Sample)>,
+    requests: Receiver<Arrival>,
     _subscriber: Subscriber<()>,
     state: Publisher<'static>,
     ros2: Ros2Publisher,
@@ -170,13 +192,20 @@ impl Served {
         if let Some(json) = &options.memory_json {
             node = node.with_memory(json.clone());
         }
+        // A STOP is taken here, as it comes, never behind the loop; the loop hears of it after.
         // Bounded: a loop that falls far behind holds the consoles back (down to their
-        // publishers) rather than dropping a STOP.
+        // publishers) rather than dropping a message.
         let (came, requests) = sync_channel(REQUESTS_KEPT);
+        let stops = node.port().stop_handle();
         let subscriber = session
             .declare_subscriber(keys.requests())
             .callback(move |sample| {
-                let _ = came.send((Instant::now(), sample));
+                let at = Instant::now();
+                let stop_taken = is_stop(&sample);
+                if stop_taken {
+                    stops.stop();
+                }
+                let _ = came.send(Arrival { came: at, sample, stop_taken });
             })
             .wait()
             .map_err(zenoh_error)?;
@@ -228,14 +257,27 @@ impl Served {
         })
     }
 
-    /// A console's message: the sender is the key it came on.
-    fn receive(&mut self, sample: &Sample, now: f64) -> Result<(), ServeError> {
+    /// A console's message that came at `came` (now is `now`): the sender is the key it came
+    /// on.
+    fn receive(
+        &mut self,
+        sample: &Sample,
+        came: f64,
+        now: f64,
+        stop_taken: bool,
+    ) -> Result<(), ServeError> {
         let Some(console) = self.keys.console_of(sample.key_expr().as_str()) else {
             return Ok(());
         };
+        // On the controller's clock, for the log beside the trace.
+        let controller_secs = self.node.port().latest().time_secs - (now - came);
+        self.heard.insert(console.clone(), controller_secs);
+        if stop_taken {
+            self.node.stopped_by(&console, came);
+            return Ok(());
+        }
         let text = sample.payload().try_to_string().unwrap_or_default();
-        self.heard.insert(console.clone(), self.node.port().latest().time_secs);
-        match self.node.receive(&console, &text, now) {
+        match self.node.receive(&console, &text, came) {
             Some(refused @ FromNode::Refused { .. }) => {
                 let key = self.keys.reply(&console);
                 self.session.put(key, encode_from_node(&refused)).wait().map_err(zenoh_error)
@@ -281,9 +323,12 @@ impl Served {
         let Some(text) = self.node.memory_message().map(|m| encode_from_node(&m)) else {
             return Ok(());
         };
+        // Dropped rather than wait for a console that does not read: the state says which
+        // memory the node has, and a console that missed it asks.
         self.session
             .put(self.keys.memory(), text.as_str())
-            .congestion_control(CongestionControl::Block)
+            .congestion_control(CongestionControl::Drop)
+            .priority(Priority::Data)
             .wait()
             .map_err(zenoh_error)?;
         if let Ok(mut kept) = self.kept.lock() {

@@ -100,6 +100,8 @@ pub enum FromNode {
         console: ConsoleId,
         /// Why.
         reason: String,
+        /// The motion refused, if the message was one (its console ends it).
+        motion: Option<u64>,
     },
 }
 

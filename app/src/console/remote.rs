@@ -39,7 +39,8 @@ impl Default for ConnectForm {
         Self {
             endpoint: "tcp/127.0.0.1:7447".to_owned(),
             cell: "rv80".to_owned(),
-            user: "operator".to_owned(),
+            // A name of its own: two consoles of one name would be one identity.
+            user: format!("console-{}", std::process::id()),
             zenoh: String::new(),
         }
     }

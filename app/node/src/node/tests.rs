@@ -214,3 +214,24 @@ fn the_operators_silence_stops_the_arm_within_200_ms_and_one_period() {
     let refusal = say(&mut n, &alice, &sticks(0.5, written + 1), now).unwrap();
     assert!(refusal.contains("observes"), "{refusal}");
 }
+
+#[test]
+fn a_take_over_while_the_arm_moves_stops_it_and_a_refused_motion_is_named() {
+    let mut n = node();
+    let (alice, bob) = (id("alice"), id("bob"));
+    say(&mut n, &alice, &ToNode::Lease(LeaseAsk::Take), 0.0);
+    long_move(&mut n, &alice, 0.0);
+    let now = run(&mut n, &alice, 0.0, 0.3);
+    assert!(n.port().latest().joint_rates.norm() > 0.05, "moving");
+    assert_eq!(say(&mut n, &bob, &ToNode::Lease(LeaseAsk::TakeOver), now), None);
+    let now = run(&mut n, &bob, now, 1.0);
+    assert!(n.port().latest().stopped, "bob did not start what ran: it is stopped");
+    assert!(holds_after(&mut n, now - 0.5));
+    // Alice's motion, refused now that she observes, is named, so that her console ends it.
+    let motion = ToNode::Controller(ToWorker::Request(Request::Motion {
+        id: 9,
+        motion: Motion::Joints(JointGoal { q: n.port().latest().joints, speed_fraction: 0.3 }),
+    }));
+    let refused = n.receive(&alice, &encode_to_node(&motion), now);
+    assert!(matches!(refused, Some(FromNode::Refused { motion: Some(9), .. })), "{refused:?}");
+}

@@ -31,4 +31,4 @@ pub use stepped::SteppedController;
 pub use timing::TimingStats;
 #[cfg(target_arch = "wasm32")]
 pub use web_port::{WorkerPort, WorkerWatch};
-pub use worker::{Clock, ControllerThread};
+pub use worker::{Clock, ControllerThread, StopHandle};

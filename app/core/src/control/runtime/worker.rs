@@ -107,6 +107,14 @@ impl ControllerThread {
         })
     }
 
+    /// A handle that asks this controller for a protective stop from any thread, as
+    /// [`ControllerPort::stop`] does: for a host that must not let a stop wait behind its own
+    /// loop (the network node takes it in its transport's callback).
+    #[must_use]
+    pub fn stop_handle(&self) -> StopHandle {
+        StopHandle(Arc::clone(&self.stops))
+    }
+
     /// The trace samples recorded since the last call.
     pub fn drain_trace(&mut self) -> Vec<TraceSample> {
         self.trace.try_iter().collect()
@@ -122,6 +130,19 @@ impl ControllerThread {
         if let Some(thread) = self.thread.take() {
             let _ = thread.join();
         }
+    }
+}
+
+/// Asks a [`ControllerThread`] for a protective stop, from any thread.
+#[derive(Debug, Clone)]
+pub struct StopHandle(Arc<AtomicU64>);
+
+impl StopHandle {
+    /// The stop's number, as [`ControllerPort::stop`] returns it (the thread reads the
+    /// counter before every tick).
+    #[allow(clippy::must_use_candidate)] // the stop is the point; its number is for who wants it
+    pub fn stop(&self) -> u64 {
+        self.0.fetch_add(1, Ordering::SeqCst) + 1
     }
 }
 
