@@ -47,12 +47,12 @@ fn delayed_stalled_and_dropped_links_leave_the_arm_held_and_the_memory_whole() {
     assert!(wait_until(5.0, || alice.status().states > 0 && bob.status().states > 0));
     alice.ask(LeaseAsk::Take).unwrap();
     assert!(wait_until(5.0, || alice.status().holds()), "alice takes control");
-    alice.send_memory(memory_with(2)).unwrap();
+    alice.send_memory(memory_with(2));
     assert!(wait_until(5.0, || bob.memory().is_some_and(|(_, j)| points(&j) == 3)));
 
     // Delayed by 100 ms each way: control holds, the round trip shows it.
     proxy.set(Fault::Delay(Duration::from_millis(100)));
-    alice.send_memory(memory_with(3)).unwrap();
+    alice.send_memory(memory_with(3));
     std::thread::sleep(Duration::from_millis(1500));
     let s = alice.status();
     assert!(s.holds() && s.connected, "a slow link keeps control: {s:?}");
@@ -63,7 +63,7 @@ fn delayed_stalled_and_dropped_links_leave_the_arm_held_and_the_memory_whole() {
     // Stalled: the node stops the arm and gives control to nobody; the operator sees the
     // node silent; what she sent meanwhile arrives when the link comes back.
     proxy.set(Fault::Stall);
-    alice.send_memory(memory_with(4)).unwrap();
+    alice.send_memory(memory_with(4));
     // 200 ms of silence, and a state period (20 ms) for bob to hear of it.
     assert!(wait_until(0.3, || bob_port.latest().stopped), "the node takes the protective stop");
     assert!(bob.status().lease.holder.is_none(), "and control is nobody's");
@@ -96,7 +96,7 @@ fn delayed_stalled_and_dropped_links_leave_the_arm_held_and_the_memory_whole() {
     // The operator takes control again, her memory goes again, and she resumes.
     alice.ask(LeaseAsk::Take).unwrap();
     assert!(wait_until(5.0, || alice.status().holds()));
-    alice.send_memory(memory_with(4)).unwrap();
+    alice.send_memory(memory_with(4));
     assert!(wait_until(3.0, || bob.memory().is_some_and(|(_, j)| points(&j) == 5)), "nothing lost");
     // REPRISE as the session sends it: with its own last stop (none), which the port raises to
     // the last stop it has seen in the node's state.

@@ -119,17 +119,19 @@ pub(super) fn run(
         if written.is_ok() {
             written = writeln!(answers, "{line}");
         }
-        let _ = link.send_lines(vec![line]);
+        link.send_lines(vec![line]);
     });
     written?;
     // What the script made of the memory stays with the node, for the observers and the next
     // console.
-    let _ = link.send_memory(file::to_json(session.memory()));
+    link.send_memory(file::to_json(session.memory()));
+    if !link.flush(Duration::from_secs(5)) {
+        writeln!(err, "the memory of space could not reach the node within 5 s")?;
+    }
     for why in link.refusals() {
         writeln!(err, "the node refused: {why}")?;
     }
     let s = session.port().latest();
-    std::thread::sleep(Duration::from_millis(50));
     let _ = link.ask(LeaseAsk::HandBack);
     if let Err(f) = result {
         anyhow::bail!("{}:{}: {}", args.script.display(), f.line, f.message);

@@ -14,7 +14,7 @@
 
 use std::collections::VecDeque;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex, MutexGuard};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
@@ -186,12 +186,30 @@ struct Shared {
     /// When the console's own loop last read the state or the link: the heartbeat says the
     /// console is alive only while its loop runs.
     alive: Mutex<Instant>,
+    /// The memory and the lines waiting for the bulk thread, which sends them (a congested
+    /// link blocks that thread, never the console's loop).
+    outbox: Mutex<Outbox>,
+    outbox_ready: Condvar,
+}
+
+/// What waits to be sent at the bulk priority.
+#[derive(Default)]
+struct Outbox {
+    /// The newest memory (an older one not yet sent is replaced).
+    memory: Option<String>,
+    lines: VecDeque<Vec<String>>,
+    /// The bulk thread is sending something.
+    sending: bool,
 }
 
 impl Shared {
     fn inbox(&self) -> MutexGuard<'_, Inbox> {
         // A panic elsewhere while holding it leaves data that is still whole.
         self.inbox.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
+    }
+
+    fn outbox(&self) -> MutexGuard<'_, Outbox> {
+        self.outbox.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
     }
 
     fn mark_alive(&self) {
@@ -229,6 +247,7 @@ pub struct RemotePort {
     sticks: StickSlots,
     _subscribers: Vec<Subscriber<()>>,
     link_thread: Option<JoinHandle<()>>,
+    bulk_thread: Option<JoinHandle<()>>,
 }
 
 /// The link itself, for the console to show and act on (a handle beside the port).
@@ -298,6 +317,8 @@ impl RemotePort {
             }),
             running: AtomicBool::new(true),
             alive: Mutex::new(Instant::now()),
+            outbox: Mutex::new(Outbox::default()),
+            outbox_ready: Condvar::new(),
         });
         let mut subscribers = Vec::new();
         for key in [keys.state(), keys.reply(&options.user), keys.lines(), keys.memory()] {
@@ -316,6 +337,13 @@ impl RemotePort {
                 .spawn(move || link_loop(&shared))
                 .map_err(|e| LinkError::Open(format!("the link thread: {e}")))?
         };
+        let bulk_thread = {
+            let shared = Arc::clone(&shared);
+            std::thread::Builder::new()
+                .name("teleassist-bulk".to_owned())
+                .spawn(move || bulk_loop(&shared))
+                .map_err(|e| LinkError::Open(format!("the bulk thread: {e}")))?
+        };
         let link = RemoteLink { shared: Arc::clone(&shared) };
         Ok((
             Self {
@@ -323,6 +351,7 @@ impl RemotePort {
                 sticks: StickSlots::default(),
                 _subscribers: subscribers,
                 link_thread: Some(link_thread),
+                bulk_thread: Some(bulk_thread),
             },
             link,
         ))
@@ -332,6 +361,34 @@ impl RemotePort {
 impl RemotePort {
     fn holds(&self) -> bool {
         self.shared.inbox().lease.holder.as_ref() == Some(&self.shared.me)
+    }
+}
+
+/// Sends what waits in the outbox: the lines in order, then the newest memory.
+fn bulk_loop(shared: &Arc<Shared>) {
+    loop {
+        let (lines, memory) = {
+            let mut out = shared.outbox();
+            out.sending = false;
+            while out.memory.is_none() && out.lines.is_empty() {
+                if !shared.running.load(Ordering::Relaxed) {
+                    return;
+                }
+                shared.outbox_ready.notify_all();
+                out = shared
+                    .outbox_ready
+                    .wait_timeout(out, Duration::from_millis(100))
+                    .map_or_else(|e| e.into_inner().0, |(g, _)| g);
+            }
+            out.sending = true;
+            (out.lines.drain(..).collect::<Vec<_>>(), out.memory.take())
+        };
+        for l in lines {
+            let _ = shared.put_bulk(&ToNode::Lines(l));
+        }
+        if let Some(json) = memory {
+            let _ = shared.put_bulk(&ToNode::Memory(json));
+        }
     }
 }
 
@@ -406,20 +463,40 @@ impl RemoteLink {
         self.shared.put_urgent(&ToNode::Lease(ask))
     }
 
-    /// Sends the operator's memory of space (a memory file's JSON) for the node to keep.
-    ///
-    /// # Errors
-    /// [`PortError::Disconnected`] when the message cannot leave.
-    pub fn send_memory(&self, json: String) -> Result<(), PortError> {
-        self.shared.put_bulk(&ToNode::Memory(json))
+    /// Sends the operator's memory of space (a memory file's JSON) for the node to keep; never
+    /// blocks (a newer memory replaces one not yet sent).
+    pub fn send_memory(&self, json: String) {
+        self.shared.outbox().memory = Some(json);
+        self.shared.outbox_ready.notify_all();
     }
 
-    /// Sends lines the operator's console printed, for the observers.
-    ///
-    /// # Errors
-    /// [`PortError::Disconnected`] when the message cannot leave.
-    pub fn send_lines(&self, lines: Vec<String>) -> Result<(), PortError> {
-        self.shared.put_bulk(&ToNode::Lines(lines))
+    /// Sends lines the operator's console printed, for the observers; never blocks.
+    pub fn send_lines(&self, lines: Vec<String>) {
+        let mut out = self.shared.outbox();
+        if out.lines.len() < KEPT {
+            out.lines.push_back(lines);
+        }
+        drop(out);
+        self.shared.outbox_ready.notify_all();
+    }
+
+    /// Waits up to `timeout` until the memory and the lines have left; whether they did.
+    #[must_use]
+    pub fn flush(&self, timeout: Duration) -> bool {
+        let start = Instant::now();
+        let mut out = self.shared.outbox();
+        while out.sending || out.memory.is_some() || !out.lines.is_empty() {
+            let left = timeout.saturating_sub(start.elapsed());
+            if left.is_zero() {
+                return false;
+            }
+            out = self
+                .shared
+                .outbox_ready
+                .wait_timeout(out, left.min(Duration::from_millis(10)))
+                .map_or_else(|e| e.into_inner().0, |(g, _)| g);
+        }
+        true
     }
 
     /// The memory of space the node keeps, once fetched, and its number.
@@ -518,10 +595,16 @@ impl ControllerPort for RemotePort {
 
 impl Drop for RemotePort {
     fn drop(&mut self) {
+        // What the operator's console had to say leaves before it goes.
+        let _ = RemoteLink { shared: Arc::clone(&self.shared) }.flush(Duration::from_secs(1));
         self.shared.running.store(false, Ordering::Relaxed);
+        self.shared.outbox_ready.notify_all();
         if let Some(thread) = self.link_thread.take() {
             let _ = thread.join();
         }
+        // The bulk thread ends after what it is sending: a congested link does not hold up
+        // the console that lets it go.
+        drop(self.bulk_thread.take());
         // Control handed back rather than left to time out.
         if self.shared.inbox().lease.holder.as_ref() == Some(&self.shared.me) {
             let _ = self.shared.put_urgent(&ToNode::Lease(LeaseAsk::HandBack));

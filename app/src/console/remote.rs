@@ -191,7 +191,7 @@ impl Workstation {
         }
         let Some(remote) = self.remote.as_mut() else { return };
         if !send_lines.is_empty() {
-            let _ = remote.link.send_lines(send_lines);
+            remote.link.send_lines(send_lines);
         }
         remote.relayed = self.console.said();
         if holds {
@@ -199,7 +199,7 @@ impl Workstation {
                 remote.memory_checked = Instant::now();
                 let json = file::to_json(self.session.memory());
                 if remote.memory_sent.as_ref() != Some(&json) {
-                    let _ = remote.link.send_memory(json.clone());
+                    remote.link.send_memory(json.clone());
                     remote.memory_sent = Some(json);
                 }
             }
