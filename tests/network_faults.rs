@@ -47,6 +47,11 @@ fn delayed_stalled_and_dropped_links_leave_the_arm_held_and_the_memory_whole() {
     assert!(wait_until(5.0, || alice.status().states > 0 && bob.status().states > 0));
     alice.ask(LeaseAsk::Take).unwrap();
     assert!(wait_until(5.0, || alice.status().holds()), "alice takes control");
+    // A large memory (over 64 kB: the node reads it apart from its loop) and a small one.
+    let large = memory_with(3000);
+    assert!(large.len() > 64 << 10, "{} bytes", large.len());
+    alice.send_memory(large);
+    assert!(wait_until(5.0, || bob.memory().is_some_and(|(_, j)| points(&j) == 3001)));
     alice.send_memory(memory_with(2));
     assert!(wait_until(5.0, || bob.memory().is_some_and(|(_, j)| points(&j) == 3)));
 

@@ -166,17 +166,29 @@ impl<P: ControllerPort> Node<P> {
 
     /// Keeps the operator's memory of space if it reads as a memory file.
     fn keep_memory(&mut self, json: String) -> Result<(), String> {
-        if json.len() > MEMORY_MAX_BYTES {
-            return Err(format!(
-                "a memory of space over {} MB is not kept",
-                MEMORY_MAX_BYTES >> 20
-            ));
-        }
-        file::from_json(&json, None)
-            .map_err(|e| format!("the memory of space was not kept: {e}"))?;
+        check_memory(&json)?;
         let version = self.memory.as_ref().map_or(1, |(v, _)| v + 1);
         self.memory = Some((version, json));
         Ok(())
+    }
+
+    /// `console` was heard at `now` (a message the transport handles itself).
+    pub fn heard_from(&mut self, console: &ConsoleId, now: f64) {
+        self.watch(now);
+        self.lease.heard(console, now);
+    }
+
+    /// Keeps a memory of space that [`check_memory`] passed away from the node's loop, if
+    /// `console` still holds control; the refusal otherwise.
+    pub fn keep_checked_memory(&mut self, console: &ConsoleId, json: String) -> Option<FromNode> {
+        if !self.lease.holds(console) {
+            let reason =
+                "this console observes: only the operator's memory and lines are kept".to_owned();
+            return Some(FromNode::Refused { console: console.clone(), reason, motion: None });
+        }
+        let version = self.memory.as_ref().map_or(1, |(v, _)| v + 1);
+        self.memory = Some((version, json));
+        None
     }
 
     /// `console`'s STOP at `now`, already taken by the transport as it came (so that it never
@@ -240,6 +252,19 @@ impl<P: ControllerPort> Node<P> {
             .as_ref()
             .map(|(version, json)| FromNode::Memory { version: *version, json: json.clone() })
     }
+}
+
+/// Whether `json` is a memory of space the node keeps: within [`MEMORY_MAX_BYTES`], and
+/// read back as a memory file.
+///
+/// # Errors
+/// Why not, in words.
+pub fn check_memory(json: &str) -> Result<(), String> {
+    if json.len() > MEMORY_MAX_BYTES {
+        return Err(format!("a memory of space over {} MB is not kept", MEMORY_MAX_BYTES >> 20));
+    }
+    file::from_json(json, None).map_err(|e| format!("the memory of space was not kept: {e}"))?;
+    Ok(())
 }
 
 /// A port's refusal in words.

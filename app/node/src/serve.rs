@@ -11,7 +11,7 @@
 use std::collections::BTreeMap;
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{Receiver, RecvTimeoutError, sync_channel};
+use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, sync_channel};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -35,6 +35,8 @@ pub const WATCH_SECS: f64 = 0.002;
 /// How soon after a stop or a request the state goes, seconds: the controller's execution
 /// period (it takes them at its next tick) and a millisecond.
 pub const HURRY_SECS: f64 = 0.006;
+/// A memory longer than this is read apart from the loop, bytes.
+const CHECKED_APART_BYTES: usize = 64 << 10;
 /// How many consoles' messages wait for the loop at most.
 const REQUESTS_KEPT: usize = 1024;
 
@@ -128,6 +130,7 @@ pub fn serve(
             }
         }
         served.watch(now, log)?;
+        served.take_checked_memories()?;
         served.put_memory()?;
         if now >= next_state {
             next_state = now + STATE_PERIOD_SECS;
@@ -137,6 +140,34 @@ pub fn serve(
     }
     writeln!(log, "node stopped")?;
     Ok(())
+}
+
+/// The thread that reads large memories apart from the loop.
+#[allow(clippy::type_complexity)] // a pair of channels, named at their use
+fn memory_checker() -> Result<
+    (SyncSender<(ConsoleId, String)>, Receiver<(ConsoleId, Result<String, String>)>),
+    ServeError,
+> {
+    let (check, to_check) = sync_channel::<(ConsoleId, String)>(2);
+    let (checked, results) = sync_channel(2);
+    std::thread::Builder::new()
+        .name("teleassist-memory-check".to_owned())
+        .spawn(move || {
+            for (console, text) in to_check {
+                let result = match crate::wire::decode_to_node(&text) {
+                    Ok(crate::ToNode::Memory(json)) => {
+                        crate::node::check_memory(&json).map(|()| json)
+                    }
+                    Ok(_) => Err("the node could not read the message".to_owned()),
+                    Err(e) => Err(format!("the node could not read the message: {e}")),
+                };
+                if checked.send((console, result)).is_err() {
+                    return;
+                }
+            }
+        })
+        .map_err(|e| ServeError::Zenoh(format!("the memory checker: {e}")))?;
+    Ok((check, results))
 }
 
 /// A console's message as the transport's callback hands it to the loop.
@@ -168,6 +199,9 @@ struct Served {
     node: Node<ControllerThread>,
     /// Every console's messages, with when each came.
     requests: Receiver<Arrival>,
+    /// Large memories to read apart, and what came of it.
+    memory_check: SyncSender<(ConsoleId, String)>,
+    memory_checked: Receiver<(ConsoleId, Result<String, String>)>,
     _subscriber: Subscriber<()>,
     state: Publisher<'static>,
     ros2: Ros2Publisher,
@@ -241,7 +275,10 @@ impl Served {
         let ros2 = Ros2Publisher::declare(&session, options.ros_domain, &ros_name, &options.urdf)
             .map_err(zenoh_error)?;
         let memory_put = node.memory().map(|(v, _)| v);
+        let (memory_check, memory_checked) = memory_checker()?;
         Ok(Self {
+            memory_check,
+            memory_checked,
             session,
             keys,
             node,
@@ -277,6 +314,12 @@ impl Served {
             return Ok(());
         }
         let text = sample.payload().try_to_string().unwrap_or_default();
+        if text.len() > CHECKED_APART_BYTES && text.starts_with("{\"Memory\"") {
+            // A large memory is read apart, so that the loop goes on watching meanwhile.
+            self.node.heard_from(&console, came);
+            let _ = self.memory_check.send((console, text.into_owned()));
+            return Ok(());
+        }
         match self.node.receive(&console, &text, came) {
             Some(refused @ FromNode::Refused { .. }) => {
                 let key = self.keys.reply(&console);
@@ -289,6 +332,23 @@ impl Served {
                 .map_err(zenoh_error),
             _ => Ok(()),
         }
+    }
+
+    /// The memories read apart: kept if their console still holds control.
+    fn take_checked_memories(&mut self) -> Result<(), ServeError> {
+        while let Ok((console, checked)) = self.memory_checked.try_recv() {
+            let refused = match checked {
+                Ok(json) => self.node.keep_checked_memory(&console, json),
+                Err(reason) => {
+                    Some(FromNode::Refused { console: console.clone(), reason, motion: None })
+                }
+            };
+            if let Some(refused) = refused {
+                let key = self.keys.reply(&console);
+                self.session.put(key, encode_from_node(&refused)).wait().map_err(zenoh_error)?;
+            }
+        }
+        Ok(())
     }
 
     /// The operator's silence, and the lease's changes to the log.
