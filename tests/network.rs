@@ -35,13 +35,23 @@ fn a_remote_coincidence_ends_where_the_local_one_ends_and_an_observer_watches_it
     let _node = serve(&dir, "node", &ep, "t1", &[]);
     let script = dir.join("coinci.txt");
     std::fs::write(&script, COINCI).unwrap();
+    // A memory over 64 kB to start from (the node reads such a one apart from its loop), so
+    // that what the run leaves with the node is seen to arrive before it hands control back.
+    let model = teleassist::robot::ArmModel::rv80().unwrap();
+    let mut big = teleassist::memory::SpaceMemory::new(model.gripper_centre_in_ra * 1e3);
+    for i in 0..3000 {
+        let p = nalgebra::Vector3::new(1000.0 + 0.1 * f64::from(i), -600.0, 600.0);
+        big.points_mut(true).add(p).unwrap();
+    }
+    let memory_file = dir.join("big.json");
+    teleassist::memory::file::save(&big, &memory_file).unwrap();
 
     let (mut watching, bob) = console(&ep, "t1", "bob", None).unwrap();
     assert!(wait_until(5.0, || bob.status().states > 0), "the observer hears the node");
     let start_joints = watching.latest().joints;
     let mut run = teleassist();
     run.arg("run").arg(&script).args(["--connect", &ep, "--cell", "t1", "--user", "alice"]);
-    run.arg("--json");
+    run.arg("--json").arg("--memory").arg(&memory_file);
     let mut alice = start(run, &dir, "alice");
 
     // Live, from the observer's side: alice takes control, the arm moves, her lines come.
@@ -87,7 +97,14 @@ fn a_remote_coincidence_ends_where_the_local_one_ends_and_an_observer_watches_it
     let remote = std::fs::read_to_string(dir.join("alice.out")).unwrap();
     let mut out = Vec::new();
     let mut err = Vec::new();
-    let args = ["teleassist", "run", script.to_str().unwrap(), "--json"];
+    let args = [
+        "teleassist",
+        "run",
+        script.to_str().unwrap(),
+        "--json",
+        "--memory",
+        memory_file.to_str().unwrap(),
+    ];
     assert_eq!(teleassist::cli::run(args.map(Into::into), &mut out, &mut err), 0);
     let local = String::from_utf8(out).unwrap();
     let (a, b) = (tool_mm(&remote), tool_mm(&local));
@@ -101,7 +118,7 @@ fn a_remote_coincidence_ends_where_the_local_one_ends_and_an_observer_watches_it
     assert!(replayed.is_empty(), "a console that joins late is not told old events: {replayed:?}");
     let (_, json) = carol.memory().unwrap();
     let memory = teleassist::memory::file::from_json(&json, None).unwrap();
-    assert!(memory.points(true).len() >= 2, "MA01 and the taught point are in the node's memory");
+    assert_eq!(memory.points(true).len(), 3003, "MA00, the 3 000, the DEFIPT and the taught point");
 }
 
 #[test]

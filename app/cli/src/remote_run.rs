@@ -124,9 +124,13 @@ pub(super) fn run(
     written?;
     // What the script made of the memory stays with the node, for the observers and the next
     // console.
+    let kept_before = link.status().memory_version;
     link.send_memory(file::to_json(session.memory()));
-    if !link.flush(Duration::from_secs(5)) {
-        writeln!(err, "the memory of space could not reach the node within 5 s")?;
+    // Kept by the node before control is handed back (it keeps only the holder's).
+    let kept = link.flush(Duration::from_secs(5))
+        && link.wait_for(Duration::from_secs(5), |s| s.memory_version > kept_before);
+    if !kept {
+        writeln!(err, "the memory of space did not reach the node within 5 s")?;
     }
     for why in link.refusals() {
         writeln!(err, "the node refused: {why}")?;

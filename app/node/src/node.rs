@@ -179,9 +179,15 @@ impl<P: ControllerPort> Node<P> {
     }
 
     /// Keeps a memory of space that [`check_memory`] passed away from the node's loop, if
-    /// `console` still holds control; the refusal otherwise.
-    pub fn keep_checked_memory(&mut self, console: &ConsoleId, json: String) -> Option<FromNode> {
-        if !self.lease.holds(console) {
+    /// `console` held control when it sent it (the lease's `generation` then) and holds it
+    /// still; the refusal otherwise.
+    pub fn keep_checked_memory(
+        &mut self,
+        console: &ConsoleId,
+        generation: u64,
+        json: String,
+    ) -> Option<FromNode> {
+        if !self.lease.holds(console) || self.lease.state().generation != generation {
             let reason =
                 "this console observes: only the operator's memory and lines are kept".to_owned();
             return Some(FromNode::Refused { console: console.clone(), reason, motion: None });

@@ -31,9 +31,13 @@ use zenoh::sample::Sample;
 
 use crate::keys::CellKeys;
 use crate::link::{self, LinkError, Role};
-use crate::wire::{
-    ConsoleId, FromNode, LeaseAsk, LeaseState, ToNode, decode_from_node, encode_to_node,
-};
+mod handle;
+mod inbox;
+mod threads;
+
+use crate::wire::{ConsoleId, LeaseAsk, LeaseState, ToNode, decode_from_node, encode_to_node};
+use inbox::Inbox;
+use threads::{bulk_loop, link_loop};
 
 /// How often the console proves it is alive, seconds (the node waits 200 ms).
 pub const HEARTBEAT_SECS: f64 = 0.025;
@@ -91,85 +95,6 @@ impl LinkStatus {
     pub fn holds(&self) -> bool {
         self.lease.holder.as_ref() == Some(&self.me)
     }
-}
-
-struct Inbox {
-    latest: Snapshot,
-    events: VecDeque<Event>,
-    run: Option<u64>,
-    seen_event: u64,
-    events_missed: u64,
-    lease: LeaseState,
-    heard: Option<Instant>,
-    states: u64,
-    silent_told: bool,
-    refusals: VecDeque<String>,
-    lines: VecDeque<(ConsoleId, Vec<String>)>,
-    /// The node's memory as last received: a number of this console's (it only grows, across
-    /// the node's runs too) and the JSON.
-    memory: Option<(u64, String)>,
-    /// The node's own number of that memory (0: none yet from this run).
-    memory_have: u64,
-    node_memory_version: u64,
-    round_trip: Option<Duration>,
-    bytes: u64,
-}
-
-impl Inbox {
-    fn on_message(&mut self, me: &ConsoleId, message: FromNode) {
-        match message {
-            FromNode::State { run, snapshot, events, lease, memory_version } => {
-                if self.run != Some(run) {
-                    // A node (re)started, or the first state: its numbers start again, and what
-                    // happened before this console heard it is not replayed.
-                    self.run = Some(run);
-                    self.seen_event = events.last().map_or(0, |(n, _)| *n);
-                    self.memory_have = 0;
-                }
-                if let Some((first, _)) = events.first()
-                    && self.seen_event > 0
-                    && *first > self.seen_event + 1
-                {
-                    self.events_missed += first - self.seen_event - 1;
-                }
-                for (n, event) in events {
-                    if n > self.seen_event {
-                        self.seen_event = n;
-                        self.events.push_back(event);
-                    }
-                }
-                self.latest = snapshot;
-                self.lease = lease;
-                self.node_memory_version = memory_version;
-                self.heard = Some(Instant::now());
-                self.states += 1;
-                self.silent_told = false;
-            }
-            FromNode::Refused { console, reason, motion } if &console == me => {
-                push_bounded(&mut self.refusals, reason);
-                // The motion refused ends here, as the session waits for its end.
-                if let Some(id) = motion {
-                    self.events.push_back(Event::Stopped(id));
-                }
-            }
-            FromNode::Refused { .. } => {}
-            FromNode::Memory { version, json } => {
-                if version > self.memory_have {
-                    self.memory_have = version;
-                    let serial = self.memory.as_ref().map_or(1, |(n, _)| n + 1);
-                    self.memory = Some((serial, json));
-                }
-            }
-            FromNode::Lines { from, lines } => push_bounded(&mut self.lines, (from, lines)),
-        }
-    }
-}
-
-fn push_bounded<T>(queue: &mut VecDeque<T>, item: T) {
-    if queue.len() == KEPT {
-        queue.pop_front();
-    }
-    queue.push_back(item);
 }
 
 struct Shared {
@@ -248,6 +173,8 @@ pub struct RemotePort {
     _subscribers: Vec<Subscriber<()>>,
     link_thread: Option<JoinHandle<()>>,
     bulk_thread: Option<JoinHandle<()>>,
+    /// The last stop this port asked for, and in which run of the node.
+    own_stop: Option<(Option<u64>, u64)>,
 }
 
 /// The link itself, for the console to show and act on (a handle beside the port).
@@ -352,6 +279,7 @@ impl RemotePort {
                 _subscribers: subscribers,
                 link_thread: Some(link_thread),
                 bulk_thread: Some(bulk_thread),
+                own_stop: None,
             },
             link,
         ))
@@ -364,178 +292,14 @@ impl RemotePort {
     }
 }
 
-/// Sends what waits in the outbox: the lines in order, then the newest memory.
-fn bulk_loop(shared: &Arc<Shared>) {
-    loop {
-        let (lines, memory) = {
-            let mut out = shared.outbox();
-            out.sending = false;
-            while out.memory.is_none() && out.lines.is_empty() {
-                if !shared.running.load(Ordering::Relaxed) {
-                    return;
-                }
-                shared.outbox_ready.notify_all();
-                out = shared
-                    .outbox_ready
-                    .wait_timeout(out, Duration::from_millis(100))
-                    .map_or_else(|e| e.into_inner().0, |(g, _)| g);
-            }
-            out.sending = true;
-            (out.lines.drain(..).collect::<Vec<_>>(), out.memory.take())
-        };
-        for l in lines {
-            let _ = shared.put_bulk(&ToNode::Lines(l));
-        }
-        if let Some(json) = memory {
-            let _ = shared.put_bulk(&ToNode::Memory(json));
-        }
-    }
-}
-
-/// Beats, measures the round trip, fetches a newer memory.
-fn link_loop(shared: &Arc<Shared>) {
-    let mut last_ping: Option<Instant> = None;
-    let mut memory_asked: Option<(u64, Instant)> = None;
-    while shared.running.load(Ordering::Relaxed) {
-        let alive = shared.alive.lock().is_ok_and(|t| t.elapsed().as_secs_f64() < ALIVE_SECS);
-        if alive {
-            let _ = shared.put_droppable(&ToNode::Heartbeat);
-        }
-        if last_ping.is_none_or(|t| t.elapsed().as_secs_f64() >= PING_SECS) {
-            let sent = Instant::now();
-            last_ping = Some(sent);
-            let answer = Arc::clone(shared);
-            let _ = shared
-                .session
-                .get(shared.keys.ping())
-                .timeout(Duration::from_secs_f64(PING_SECS))
-                .callback(move |_reply| answer.inbox().round_trip = Some(sent.elapsed()))
-                .wait();
-        }
-        let (wanted, have) = {
-            let inbox = shared.inbox();
-            (inbox.node_memory_version, inbox.memory_have)
-        };
-        // Asked again if the answer was lost.
-        let asked = memory_asked.is_some_and(|(v, t)| v == wanted && t.elapsed() < MEMORY_RETRY);
-        if wanted > have && !asked {
-            memory_asked = Some((wanted, Instant::now()));
-            let answer = Arc::clone(shared);
-            let _ = shared
-                .session
-                .get(shared.keys.memory())
-                .callback(move |reply| {
-                    if let Ok(sample) = reply.result() {
-                        answer.receive(sample);
-                    }
-                })
-                .wait();
-        }
-        std::thread::sleep(Duration::from_secs_f64(HEARTBEAT_SECS));
-    }
-}
-
-impl RemoteLink {
-    /// The link as it stands.
-    #[must_use]
-    pub fn status(&self) -> LinkStatus {
-        self.shared.mark_alive();
-        let inbox = self.shared.inbox();
-        let age = inbox.heard.map(|t| t.elapsed().as_secs_f64());
-        LinkStatus {
-            me: self.shared.me.clone(),
-            connected: age.is_some_and(|a| a < NODE_SILENT_SECS),
-            round_trip_secs: inbox.round_trip.map(|d| d.as_secs_f64()),
-            state_age_secs: age,
-            lease: inbox.lease.clone(),
-            states: inbox.states,
-            events_missed: inbox.events_missed,
-            memory_version: inbox.node_memory_version,
-            bytes_received: inbox.bytes,
-        }
-    }
-
-    /// Asks the node for control (`Take`), gives it back, or takes it over.
-    ///
-    /// # Errors
-    /// [`PortError::Disconnected`] when the message cannot leave.
-    pub fn ask(&self, ask: LeaseAsk) -> Result<(), PortError> {
-        self.shared.put_urgent(&ToNode::Lease(ask))
-    }
-
-    /// Sends the operator's memory of space (a memory file's JSON) for the node to keep; never
-    /// blocks (a newer memory replaces one not yet sent).
-    pub fn send_memory(&self, json: String) {
-        self.shared.outbox().memory = Some(json);
-        self.shared.outbox_ready.notify_all();
-    }
-
-    /// Sends lines the operator's console printed, for the observers; never blocks.
-    pub fn send_lines(&self, lines: Vec<String>) {
-        let mut out = self.shared.outbox();
-        if out.lines.len() < KEPT {
-            out.lines.push_back(lines);
-        }
-        drop(out);
-        self.shared.outbox_ready.notify_all();
-    }
-
-    /// Waits up to `timeout` until the memory and the lines have left; whether they did.
-    #[must_use]
-    pub fn flush(&self, timeout: Duration) -> bool {
-        let start = Instant::now();
-        let mut out = self.shared.outbox();
-        while out.sending || out.memory.is_some() || !out.lines.is_empty() {
-            let left = timeout.saturating_sub(start.elapsed());
-            if left.is_zero() {
-                return false;
-            }
-            out = self
-                .shared
-                .outbox_ready
-                .wait_timeout(out, left.min(Duration::from_millis(10)))
-                .map_or_else(|e| e.into_inner().0, |(g, _)| g);
-        }
-        true
-    }
-
-    /// The memory of space the node keeps, once fetched, and its number.
-    #[must_use]
-    pub fn memory(&self) -> Option<(u64, String)> {
-        self.shared.inbox().memory.clone()
-    }
-
-    /// The refusals the node sent this console since the last call, in words.
-    #[must_use]
-    pub fn refusals(&self) -> Vec<String> {
-        self.shared.inbox().refusals.drain(..).collect()
-    }
-
-    /// The operator's lines relayed since the last call, with whose console.
-    #[must_use]
-    pub fn lines(&self) -> Vec<(ConsoleId, Vec<String>)> {
-        self.shared.inbox().lines.drain(..).collect()
-    }
-
-    /// Waits up to `timeout` until `ready` holds of the link's status; whether it did.
-    pub fn wait_for(&self, timeout: Duration, ready: impl Fn(&LinkStatus) -> bool) -> bool {
-        let start = Instant::now();
-        loop {
-            if ready(&self.status()) {
-                return true;
-            }
-            if start.elapsed() >= timeout {
-                return false;
-            }
-            std::thread::sleep(Duration::from_millis(5));
-        }
-    }
-}
-
 impl ControllerPort for RemotePort {
     fn stop(&mut self) -> Result<u64, PortError> {
-        let seq = self.shared.inbox().latest.stop_seq + 1;
+        let (run, seq) = {
+            let inbox = self.shared.inbox();
+            (inbox.run, inbox.latest.stop_seq + 1)
+        };
         self.shared.put_urgent(&ToNode::Controller(ToWorker::Stop { seq }))?;
+        self.own_stop = Some((run, seq));
         Ok(seq)
     }
 
@@ -555,7 +319,10 @@ impl ControllerPort for RemotePort {
         // never by a number from the node's previous run.
         let request = match request {
             Request::Resume { .. } => {
-                Request::Resume { after_stop: self.shared.inbox().latest.stop_seq }
+                let inbox = self.shared.inbox();
+                // This console's own last stop counts too, before a state shows it.
+                let own = self.own_stop.filter(|(run, _)| *run == inbox.run).map_or(0, |(_, n)| n);
+                Request::Resume { after_stop: inbox.latest.stop_seq.max(own) }
             }
             other => other,
         };

@@ -22,11 +22,14 @@ use zenoh::qos::{CongestionControl, Priority};
 use zenoh::query::Queryable;
 use zenoh::sample::Sample;
 
+mod arrivals;
+
 use crate::keys::CellKeys;
 use crate::link::{self, LinkError, Role};
 use crate::ros2_link::Ros2Publisher;
 use crate::wire::{ConsoleId, FromNode, LeaseState, encode_from_node};
 use crate::{LeaseChange, Node};
+use arrivals::{Arrival, MemoryJob, is_stop, memory_checker};
 
 /// How often the state is put, seconds (50 Hz).
 pub const STATE_PERIOD_SECS: f64 = 0.02;
@@ -35,8 +38,6 @@ pub const WATCH_SECS: f64 = 0.002;
 /// How soon after a stop or a request the state goes, seconds: the controller's execution
 /// period (it takes them at its next tick) and a millisecond.
 pub const HURRY_SECS: f64 = 0.006;
-/// A memory longer than this is read apart from the loop, bytes.
-const CHECKED_APART_BYTES: usize = 64 << 10;
 /// How many consoles' messages wait for the loop at most.
 const REQUESTS_KEPT: usize = 1024;
 
@@ -142,56 +143,6 @@ pub fn serve(
     Ok(())
 }
 
-/// The thread that reads large memories apart from the loop.
-#[allow(clippy::type_complexity)] // a pair of channels, named at their use
-fn memory_checker() -> Result<
-    (SyncSender<(ConsoleId, String)>, Receiver<(ConsoleId, Result<String, String>)>),
-    ServeError,
-> {
-    let (check, to_check) = sync_channel::<(ConsoleId, String)>(2);
-    let (checked, results) = sync_channel(2);
-    std::thread::Builder::new()
-        .name("teleassist-memory-check".to_owned())
-        .spawn(move || {
-            for (console, text) in to_check {
-                let result = match crate::wire::decode_to_node(&text) {
-                    Ok(crate::ToNode::Memory(json)) => {
-                        crate::node::check_memory(&json).map(|()| json)
-                    }
-                    Ok(_) => Err("the node could not read the message".to_owned()),
-                    Err(e) => Err(format!("the node could not read the message: {e}")),
-                };
-                if checked.send((console, result)).is_err() {
-                    return;
-                }
-            }
-        })
-        .map_err(|e| ServeError::Zenoh(format!("the memory checker: {e}")))?;
-    Ok((check, results))
-}
-
-/// A console's message as the transport's callback hands it to the loop.
-struct Arrival {
-    came: Instant,
-    sample: Sample,
-    /// It was a STOP, and the callback took it.
-    stop_taken: bool,
-}
-
-/// Whether a console's message is a STOP (a short message: the longer ones are not read here).
-fn is_stop(sample: &Sample) -> bool {
-    let payload = sample.payload();
-    payload.len() <= 128
-        && payload.try_to_string().is_ok_and(|text| {
-            matches!(
-                crate::wire::decode_to_node(&text),
-                Ok(crate::ToNode::Controller(
-                    teleassist_core::control::runtime::web_messages::ToWorker::Stop { .. }
-                ))
-            )
-        })
-}
-
 /// The node and what it declared.
 struct Served {
     session: zenoh::Session,
@@ -200,8 +151,8 @@ struct Served {
     /// Every console's messages, with when each came.
     requests: Receiver<Arrival>,
     /// Large memories to read apart, and what came of it.
-    memory_check: SyncSender<(ConsoleId, String)>,
-    memory_checked: Receiver<(ConsoleId, Result<String, String>)>,
+    memory_check: SyncSender<MemoryJob>,
+    memory_checked: Receiver<(ConsoleId, u64, Result<String, String>)>,
     _subscriber: Subscriber<()>,
     state: Publisher<'static>,
     ros2: Ros2Publisher,
@@ -314,17 +265,34 @@ impl Served {
             return Ok(());
         }
         let text = sample.payload().try_to_string().unwrap_or_default();
-        if text.len() > CHECKED_APART_BYTES && text.starts_with("{\"Memory\"") {
-            // A large memory is read apart, so that the loop goes on watching meanwhile.
+        if text.starts_with("{\"Memory\"") {
+            // Every memory is read apart, in order, so that the loop goes on watching
+            // meanwhile; only the holder's, and only while it holds control.
             self.node.heard_from(&console, came);
-            let _ = self.memory_check.send((console, text.into_owned()));
+            let generation = self.node.lease().state().generation;
+            let refusal = if !self.node.lease().holds(&console) {
+                Some("this console observes: only the operator's memory and lines are kept")
+            } else if self
+                .memory_check
+                .try_send((console.clone(), generation, text.into_owned()))
+                .is_err()
+            {
+                Some("the node is still reading the memories sent before: send it again")
+            } else {
+                None
+            };
+            if let Some(reason) = refusal {
+                let refused = FromNode::Refused {
+                    console: console.clone(),
+                    reason: reason.to_owned(),
+                    motion: None,
+                };
+                self.put_reply(&console, &refused)?;
+            }
             return Ok(());
         }
         match self.node.receive(&console, &text, came) {
-            Some(refused @ FromNode::Refused { .. }) => {
-                let key = self.keys.reply(&console);
-                self.session.put(key, encode_from_node(&refused)).wait().map_err(zenoh_error)
-            }
+            Some(refused @ FromNode::Refused { .. }) => self.put_reply(&console, &refused),
             Some(lines @ FromNode::Lines { .. }) => self
                 .session
                 .put(self.keys.lines(), encode_from_node(&lines))
@@ -334,21 +302,31 @@ impl Served {
         }
     }
 
-    /// The memories read apart: kept if their console still holds control.
+    /// The memories read apart: kept if their console held control when it sent them and holds
+    /// it still.
     fn take_checked_memories(&mut self) -> Result<(), ServeError> {
-        while let Ok((console, checked)) = self.memory_checked.try_recv() {
+        while let Ok((console, generation, checked)) = self.memory_checked.try_recv() {
             let refused = match checked {
-                Ok(json) => self.node.keep_checked_memory(&console, json),
+                Ok(json) => self.node.keep_checked_memory(&console, generation, json),
                 Err(reason) => {
                     Some(FromNode::Refused { console: console.clone(), reason, motion: None })
                 }
             };
             if let Some(refused) = refused {
-                let key = self.keys.reply(&console);
-                self.session.put(key, encode_from_node(&refused)).wait().map_err(zenoh_error)?;
+                self.put_reply(&console, &refused)?;
             }
         }
         Ok(())
+    }
+
+    /// An answer to one console: above the memory's priority, dropped rather than wait for a
+    /// console that does not read.
+    fn put_reply(&self, console: &ConsoleId, reply: &FromNode) -> Result<(), ServeError> {
+        self.session
+            .put(self.keys.reply(console), encode_from_node(reply))
+            .priority(Priority::InteractiveHigh)
+            .wait()
+            .map_err(zenoh_error)
     }
 
     /// The operator's silence, and the lease's changes to the log.

@@ -1,0 +1,90 @@
+//! The console's two threads beside its loop: the link thread beats (while the console's loop
+//! runs), measures the round trip and asks for the node's memory when it has a newer one; the
+//! bulk thread sends the memory and the lines, so that a congested link blocks it and never
+//! the console.
+
+use std::sync::Arc;
+use std::sync::atomic::Ordering;
+use std::time::{Duration, Instant};
+
+use zenoh::Wait as _;
+use zenoh::qos::{CongestionControl, Priority};
+
+use super::{ALIVE_SECS, HEARTBEAT_SECS, MEMORY_RETRY, PING_SECS, Shared};
+use crate::wire::ToNode;
+
+/// Sends what waits in the outbox: the lines in order, then the newest memory.
+pub(super) fn bulk_loop(shared: &Arc<Shared>) {
+    loop {
+        let (lines, memory) = {
+            let mut out = shared.outbox();
+            out.sending = false;
+            while out.memory.is_none() && out.lines.is_empty() {
+                if !shared.running.load(Ordering::Relaxed) {
+                    return;
+                }
+                shared.outbox_ready.notify_all();
+                out = shared
+                    .outbox_ready
+                    .wait_timeout(out, Duration::from_millis(100))
+                    .map_or_else(|e| e.into_inner().0, |(g, _)| g);
+            }
+            out.sending = true;
+            (out.lines.drain(..).collect::<Vec<_>>(), out.memory.take())
+        };
+        for l in lines {
+            let _ = shared.put_bulk(&ToNode::Lines(l));
+        }
+        if let Some(json) = memory {
+            let _ = shared.put_bulk(&ToNode::Memory(json));
+        }
+    }
+}
+
+/// Beats, measures the round trip, fetches a newer memory.
+pub(super) fn link_loop(shared: &Arc<Shared>) {
+    let mut last_ping: Option<Instant> = None;
+    let mut memory_asked: Option<(u64, Instant)> = None;
+    while shared.running.load(Ordering::Relaxed) {
+        let alive = shared.alive.lock().is_ok_and(|t| t.elapsed().as_secs_f64() < ALIVE_SECS);
+        if alive {
+            let _ = shared.put_droppable(&ToNode::Heartbeat);
+        }
+        if last_ping.is_none_or(|t| t.elapsed().as_secs_f64() >= PING_SECS) {
+            let sent = Instant::now();
+            last_ping = Some(sent);
+            let answer = Arc::clone(shared);
+            let _ = shared
+                .session
+                .get(shared.keys.ping())
+                .timeout(Duration::from_secs_f64(PING_SECS))
+                // Never waits behind a large memory on a slow link: the heartbeats would.
+                .congestion_control(CongestionControl::Drop)
+                .priority(Priority::InteractiveHigh)
+                .callback(move |_reply| answer.inbox().round_trip = Some(sent.elapsed()))
+                .wait();
+        }
+        let (wanted, have) = {
+            let inbox = shared.inbox();
+            (inbox.node_memory_version, inbox.memory_have)
+        };
+        // Asked again if the answer was lost.
+        let asked = memory_asked.is_some_and(|(v, t)| v == wanted && t.elapsed() < MEMORY_RETRY);
+        if wanted > have && !asked {
+            memory_asked = Some((wanted, Instant::now()));
+            let answer = Arc::clone(shared);
+            let _ = shared
+                .session
+                .get(shared.keys.memory())
+                .congestion_control(CongestionControl::Drop)
+                .priority(Priority::InteractiveHigh)
+                .callback(move |reply| {
+                    if let Ok(sample) = reply.result() {
+                        answer.receive(sample);
+                    }
+                })
+                .wait();
+        }
+        std::thread::sleep(Duration::from_secs_f64(HEARTBEAT_SECS));
+    }
+}
