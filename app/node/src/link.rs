@@ -56,8 +56,19 @@ pub fn open(role: Role, config: Option<&Path>, endpoints: &[String]) -> Result<S
             Role::Node => "the node could not open its session",
             Role::Console => "could not reach the node",
         };
-        LinkError::Open(format!("{what} on {}: {e}", endpoints.join(", ")))
+        LinkError::Open(format!("{what} on {}: {}", endpoints.join(", "), words(&e)))
     })
+}
+
+/// Zenoh's error for people: without the place in Zenoh's source it ends with.
+fn words(e: &impl std::fmt::Display) -> String {
+    let text = e.to_string();
+    if text.starts_with("Unable to connect to any of") {
+        return "nothing answered (no node listens there, or it refused this link or its credentials)"
+            .to_owned();
+    }
+    let text = text.split(" at /").next().unwrap_or_default();
+    text.trim_end_matches(['.', ' ']).to_owned()
 }
 
 /// The configuration [`open`] opens with.
@@ -70,10 +81,8 @@ pub fn session_config(
     endpoints: &[String],
 ) -> Result<Config, LinkError> {
     let mut config = match config {
-        Some(path) => Config::from_file(path).map_err(|e| LinkError::Config {
-            path: path.display().to_string(),
-            why: e.to_string(),
-        })?,
+        Some(path) => Config::from_file(path)
+            .map_err(|e| LinkError::Config { path: path.display().to_string(), why: words(&e) })?,
         None => Config::default(),
     };
     let set = |config: &mut Config, key: &str, value: &str| {
@@ -92,6 +101,14 @@ pub fn session_config(
             set(&mut config, "mode", "\"peer\"")?;
             if !endpoints.is_empty() {
                 set(&mut config, "listen/endpoints", &list)?;
+            }
+            // Zenoh's own default would listen on every interface, on a port of its choosing:
+            // a node listens only where it is told.
+            let listen = config.get_json("listen/endpoints").unwrap_or_default();
+            if listen.contains("[::]:0") || !listen.contains('/') {
+                return Err(LinkError::Open(
+                    "no endpoint to listen on: give --listen, or listen.endpoints in the Zenoh configuration".to_owned(),
+                ));
             }
             // Peers that gossip would tell each console where the others are: they need not know.
             set(&mut config, "scouting/gossip/enabled", "false")?;
@@ -123,11 +140,22 @@ mod tests {
     }
 
     #[test]
+    fn a_node_told_no_endpoint_does_not_listen_on_zenohs_default() {
+        let e = session_config(Role::Node, None, &[]).unwrap_err();
+        assert!(e.to_string().contains("no endpoint to listen on"), "{e}");
+        assert!(session_config(Role::Node, None, &["tcp/127.0.0.1:7447".to_owned()]).is_ok());
+    }
+
+    #[test]
     fn multicast_scouting_is_off_whatever_the_file_says() {
         let dir = std::env::temp_dir().join(format!("teleassist-link-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let file = dir.join("zenoh.json5");
-        std::fs::write(&file, "{ scouting: { multicast: { enabled: true } } }").unwrap();
+        std::fs::write(
+            &file,
+            "{ scouting: { multicast: { enabled: true } }, listen: { endpoints: [\"tcp/127.0.0.1:0\"] } }",
+        )
+        .unwrap();
         let config = session_config(Role::Node, Some(&file), &[]).unwrap();
         assert_eq!(config.get_json("scouting/multicast/enabled").unwrap(), "false");
         let _ = std::fs::remove_dir_all(&dir);
