@@ -21,6 +21,9 @@ use crate::wire::{ConsoleId, FromNode, ToNode, decode_to_node};
 
 /// How many of the latest events every state message carries again.
 pub const EVENTS_KEPT: usize = 32;
+/// Why an observer's memory or lines are not kept.
+pub const OBSERVERS_KEEP_NOTHING: &str =
+    "this console observes: only the operator's memory and lines are kept";
 /// The largest memory of space the node keeps, bytes of JSON.
 pub const MEMORY_MAX_BYTES: usize = 16 << 20;
 /// The most lines one message may carry.
@@ -143,9 +146,9 @@ impl<P: ControllerPort> Node<P> {
                         .to_owned(),
                 )
             }
-            ToNode::Memory(_) | ToNode::Lines(_) if !self.lease.holds(console) => refuse(
-                "this console observes: only the operator's memory and lines are kept".to_owned(),
-            ),
+            ToNode::Memory(_) | ToNode::Lines(_) if !self.lease.holds(console) => {
+                refuse(OBSERVERS_KEEP_NOTHING.to_owned())
+            }
             ToNode::Memory(json) => self.keep_memory(json).err().and_then(refuse),
             ToNode::Lines(lines) if lines.len() > LINES_MAX => {
                 refuse(format!("at most {LINES_MAX} lines a message"))
@@ -188,8 +191,7 @@ impl<P: ControllerPort> Node<P> {
         json: String,
     ) -> Option<FromNode> {
         if !self.lease.holds(console) || self.lease.state().generation != generation {
-            let reason =
-                "this console observes: only the operator's memory and lines are kept".to_owned();
+            let reason = OBSERVERS_KEEP_NOTHING.to_owned();
             return Some(FromNode::Refused { console: console.clone(), reason, motion: None });
         }
         let version = self.memory.as_ref().map_or(1, |(v, _)| v + 1);
@@ -200,8 +202,7 @@ impl<P: ControllerPort> Node<P> {
     /// `console`'s STOP at `now`, already taken by the transport as it came (so that it never
     /// waits behind this node's loop): the node only hears the console.
     pub fn stopped_by(&mut self, console: &ConsoleId, now: f64) {
-        self.watch(now);
-        self.lease.heard(console, now);
+        self.heard_from(console, now);
         self.hurry = true;
     }
 

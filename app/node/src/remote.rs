@@ -257,20 +257,15 @@ impl RemotePort {
                 .map_err(zenoh)?;
             subscribers.push(subscriber);
         }
-        let link_thread = {
+        let spawn = |name: &str, body: fn(&Arc<Shared>)| {
             let shared = Arc::clone(&shared);
             std::thread::Builder::new()
-                .name("teleassist-link".to_owned())
-                .spawn(move || link_loop(&shared))
-                .map_err(|e| LinkError::Open(format!("the link thread: {e}")))?
+                .name(format!("teleassist-{name}"))
+                .spawn(move || body(&shared))
+                .map_err(|e| LinkError::Open(format!("the {name} thread: {e}")))
         };
-        let bulk_thread = {
-            let shared = Arc::clone(&shared);
-            std::thread::Builder::new()
-                .name("teleassist-bulk".to_owned())
-                .spawn(move || bulk_loop(&shared))
-                .map_err(|e| LinkError::Open(format!("the bulk thread: {e}")))?
-        };
+        let link_thread = spawn("link", link_loop)?;
+        let bulk_thread = spawn("bulk", bulk_loop)?;
         let link = RemoteLink { shared: Arc::clone(&shared) };
         Ok((
             Self {

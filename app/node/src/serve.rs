@@ -271,7 +271,7 @@ impl Served {
             self.node.heard_from(&console, came);
             let generation = self.node.lease().state().generation;
             let refusal = if !self.node.lease().holds(&console) {
-                Some("this console observes: only the operator's memory and lines are kept")
+                Some(crate::node::OBSERVERS_KEEP_NOTHING)
             } else if self
                 .memory_check
                 .try_send((console.clone(), generation, text.into_owned()))

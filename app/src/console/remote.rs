@@ -174,7 +174,6 @@ impl Workstation {
         let refusals = remote.link.refusals();
         let relayed_lines = remote.link.lines();
         let (said, relayed) = (self.console.said(), remote.relayed);
-        remote.relayed = said;
         let mut send_lines = Vec::new();
         if holds && said > relayed {
             send_lines = self.console.since(relayed);
@@ -193,6 +192,8 @@ impl Workstation {
         if !send_lines.is_empty() {
             remote.link.send_lines(send_lines);
         }
+        // Past what this frame said too: the refusals and the operator's lines are not sent
+        // back.
         remote.relayed = self.console.said();
         if holds {
             if remote.memory_checked.elapsed() >= MEMORY_CHECK {
@@ -216,9 +217,7 @@ impl Workstation {
             }
         }
         if gained {
-            // The node's controller gets this console's tool and cell.
-            let memory = self.session.memory().clone();
-            self.session.replace_memory(memory);
+            self.session.send_to_controller();
             self.console.say("you hold control".to_owned(), false);
         }
     }

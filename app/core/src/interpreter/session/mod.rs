@@ -146,9 +146,16 @@ impl<P: ControllerPort> Session<P> {
         self.stop_wait = None;
         self.last_stop = 0;
         self.end_coordinations();
+        self.send_to_controller();
+        old
+    }
+
+    /// Sends the controller what it keeps of this session: the active OT point and the work
+    /// cell (a controller that did not have them: a new one, or a node this console has just
+    /// taken control of).
+    pub fn send_to_controller(&mut self) {
         self.send_tool();
         self.cell_changed();
-        old
     }
 
     /// The stick coordinations in force.
