@@ -72,3 +72,71 @@ fn a_click_on_the_arm_returns_its_link() {
     let at = scene.camera.project(Vec3::new(0.0, -0.3, 0.2), W, H).unwrap();
     assert_eq!(pick(&scene, at), Some(ViewElement::Link(0)));
 }
+
+#[test]
+fn an_index_that_follows_the_arm_picks_as_one_built_anew() {
+    // The memory's points stay, the arm and the gripper's point MP01 and trihedron TP01 move:
+    // the index kept from the home pose and made to follow the arm must answer every pixel as
+    // an index built for the new pose does.
+    let mut s = script_session();
+    run_lines(&mut s, &["DEFIPT AB CO 1400 -300 600", "DEFIPT AB CO 1300 350 800"]);
+    run_lines(&mut s, &["DEFIPT PI CO 0 0 450", "DEFITR PI CO 0 30 0"]);
+    let model = s.model().clone();
+    let meshes = teleassist::console::arm_meshes::rv80_meshes().unwrap();
+    let scene_at = |joints| {
+        teleassist::console::scene::ViewInputs {
+            model: &model,
+            meshes: &meshes,
+            joints,
+            memory: s.memory(),
+            coordinations: s.coordinations(),
+            target: None,
+            trace: &[],
+            hovered: None,
+            selected: None,
+            nearest: None,
+            cell_stop: None,
+        }
+        .scene(View::Iso, W as f32 / H as f32)
+    };
+    let home = scene_at(model.home);
+    let mut moved_joints = model.home;
+    moved_joints[0] += 0.5;
+    moved_joints[1] -= 0.3;
+    moved_joints[4] += 0.6;
+    let mut moved = scene_at(moved_joints);
+    moved.camera = home.camera;
+    assert!(moved.points.iter().any(|p| p.attached), "MP01 moves with the arm");
+    let mut kept = PickIndex::build(&home, W, H);
+    kept.follow_arm(&moved);
+    let fresh = PickIndex::build(&moved, W, H);
+    let (mut hits, mut links) = (0, 0);
+    for y in (0..H).step_by(6) {
+        for x in (0..W).step_by(6) {
+            let (a, b) = (kept.pick(x as f32, y as f32), fresh.pick(x as f32, y as f32));
+            assert_eq!(a.is_some(), b.is_some(), "at ({x}, {y})");
+            if let (Some(a), Some(b)) = (a, b) {
+                // Where two links meet (inside a joint) they are equally near: either may answer.
+                assert!(
+                    a.id == b.id || (a.distance - b.distance).abs() < 1e-4,
+                    "at ({x}, {y}): {a:?} against {b:?}"
+                );
+                assert!((a.distance - b.distance).abs() < 1e-4, "at ({x}, {y})");
+            }
+            if let Some(p) = a {
+                hits += 1;
+                links +=
+                    usize::from(matches!(ViewElement::from_id(p.id), Some(ViewElement::Link(_))));
+            }
+        }
+    }
+    assert!(hits > 500 && links > 300, "{hits} hits, {links} on the links");
+    // And the new gripper point MP02 is found by its label (drawn over everything) where the
+    // arm took it.
+    let mp = moved.points.iter().find(|p| p.label.as_deref() == Some("MP02")).unwrap();
+    let at = moved.camera.project(mp.position, W, H).unwrap();
+    assert_eq!(
+        kept.pick(at.0 + 14.0, at.1 - 12.0).and_then(|p| ViewElement::from_id(p.id)),
+        Some(ViewElement::Point(TableKind::Mp, 2))
+    );
+}

@@ -71,6 +71,7 @@ fn view(c: &mut Criterion) {
             label: None,
             id: None,
             emphasis: teleassist_render::Emphasis::Normal,
+            attached: false,
         });
     }
     group.bench_function("10 000 points and 1 000 trihedra, drawn and read back", |b| {

@@ -11,6 +11,9 @@ use crate::scene::{Colour, Emphasis, Scene};
 /// How many labels a frame draws at most (the nearest to the eye).
 pub const MAX_LABELS: usize = 600;
 
+/// Below this radius of its head on screen, pixels, an arrow is drawn with the coarse mesh.
+pub const COARSE_ARROW_PX: f32 = 4.0;
+
 /// A mesh instance as the vertex shader reads it.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
@@ -71,6 +74,8 @@ pub struct Frame {
     pub spheres: Vec<SphereRaw>,
     /// Trihedron arrows (unit arrow instances).
     pub arrows: Vec<InstanceRaw>,
+    /// Trihedron arrows too small on screen for the fine mesh (coarse arrow instances).
+    pub arrows_coarse: Vec<InstanceRaw>,
     /// Tubes (unit cylinder instances).
     pub tubes: Vec<InstanceRaw>,
     /// Line-list vertices.
@@ -162,8 +167,15 @@ impl Frame {
                 extra: [rim, 0.0, 0.0, 0.0],
             });
         }
-        frame.arrows.reserve(scene.trihedra.len() * 3);
+        // Pixels a metre measures at a unit distance in front of the eye.
+        let focal = height as f32 / (2.0 * (scene.camera.fov_y / 2.0).tan());
+        let (eye, forward) =
+            (scene.camera.eye(), (scene.camera.target - scene.camera.eye()).normalize_or_zero());
         for t in &scene.trihedra {
+            // The arrow head's radius on screen, pixels (0.09 of the arrow's length).
+            let depth = (t.position - eye).dot(forward).max(1e-3);
+            let coarse = t.size * 0.09 * focal / depth < COARSE_ARROW_PX;
+            let list = if coarse { &mut frame.arrows_coarse } else { &mut frame.arrows };
             let to_axis = [
                 Quat::from_rotation_y(std::f32::consts::FRAC_PI_2),
                 Quat::from_rotation_x(-std::f32::consts::FRAC_PI_2),
@@ -175,7 +187,7 @@ impl Frame {
                     t.rotation * *q,
                     t.position,
                 );
-                frame.arrows.push(instance(model, AXIS_COLOURS[k], t.emphasis));
+                list.push(instance(model, AXIS_COLOURS[k], t.emphasis));
             }
         }
         for s in &scene.segments {
@@ -211,15 +223,36 @@ impl Frame {
         frame
     }
 
+    /// The labels alone, placed among those of the markers that are `attached` to the arm or
+    /// not (what picking needs of each part).
+    #[must_use]
+    pub fn labels_of(scene: &Scene, width: u32, height: u32, attached: bool) -> Vec<PlacedLabel> {
+        let mut frame = Self::default();
+        frame.place_labels_of(scene, width, height, Some(attached));
+        frame.labels
+    }
+
     fn place_labels(&mut self, scene: &Scene, width: u32, height: u32) {
+        self.place_labels_of(scene, width, height, None);
+    }
+
+    fn place_labels_of(&mut self, scene: &Scene, width: u32, height: u32, only: Option<bool>) {
         let eye = scene.camera.eye();
         let labelled = scene
             .points
             .iter()
-            .map(|p| (p.label.as_ref(), p.position, p.emphasis))
-            .chain(scene.trihedra.iter().map(|t| (t.label.as_ref(), t.position, t.emphasis)));
+            .map(|p| (p.label.as_ref(), p.position, p.emphasis, p.attached))
+            .chain(
+                scene
+                    .trihedra
+                    .iter()
+                    .map(|t| (t.label.as_ref(), t.position, t.emphasis, t.attached)),
+            );
         let mut candidates = Vec::new();
-        for (marker, (label, position, emphasis)) in labelled.enumerate() {
+        for (marker, (label, position, emphasis, attached)) in labelled.enumerate() {
+            if only.is_some_and(|a| a != attached) {
+                continue;
+            }
             let Some(text) = label else { continue };
             let Some((x, y)) = scene.camera.project(position, width, height) else { continue };
             if !(-50.0..width as f32 + 50.0).contains(&x)
@@ -319,6 +352,7 @@ mod tests {
             label: Some("MA01".into()),
             id: None,
             emphasis: Emphasis::Selected,
+            attached: false,
         });
         scene.trihedra.push(TrihedronMarker {
             position: Vec3::ZERO,
@@ -327,14 +361,21 @@ mod tests {
             label: None,
             id: None,
             emphasis: Emphasis::Normal,
+            attached: false,
         });
         let frame = Frame::build(&scene, 1280, 720);
         assert_eq!(frame.spheres.len(), 1);
-        assert_eq!(frame.arrows.len(), 3);
+        // 4.8 m away, the trihedron's arrow heads are 3.7 pixels across: the coarse mesh.
+        assert_eq!((frame.arrows.len(), frame.arrows_coarse.len()), (0, 3));
         assert_eq!(frame.labels.len(), 1);
         assert_eq!(frame.labels[0].colour, [255, 210, 40, 255]);
         // The X arrow points along X.
-        let x_tip = Mat4::from_cols_array_2d(&frame.arrows[0].model).transform_point3(Vec3::Z);
+        let x_tip =
+            Mat4::from_cols_array_2d(&frame.arrows_coarse[0].model).transform_point3(Vec3::Z);
         assert!((x_tip - Vec3::X * 0.2).length() < 1e-5);
+        // Nearer, the fine mesh.
+        scene.camera.distance = 2.0;
+        let frame = Frame::build(&scene, 1280, 720);
+        assert_eq!((frame.arrows.len(), frame.arrows_coarse.len()), (3, 0));
     }
 }

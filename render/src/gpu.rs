@@ -45,8 +45,10 @@ pub struct Gpu {
     pub msaa: bool,
 }
 
-/// The colour format of offscreen images.
-pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// The colour format of offscreen images: the workstation view's own (the shaders encode sRGB).
+/// An sRGB format draws the same image but costs lavapipe a third more for an empty frame at 4×
+/// MSAA (11.5 against 7.8 ms at 1280×720), most of it in the resolve.
+pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
 impl Gpu {
     /// Opens a device without a window.

@@ -1,6 +1,7 @@
 //! Labels as real text (glyphon over cosmic-text), with the font embedded so that every machine —
 //! headless, desktop, browser — draws the same glyphs.
 
+use std::collections::{HashMap, HashSet};
 use std::sync::Arc;
 
 use glyphon::{
@@ -24,7 +25,9 @@ pub struct Labels {
     viewport: Viewport,
     atlas: TextAtlas,
     renderer: TextRenderer,
-    buffers: Vec<Buffer>,
+    /// Each text of the last frame, shaped: shaping is most of a label's cost on the CPU, and a
+    /// still view shows the same labels frame after frame.
+    shaped: HashMap<String, Buffer>,
 }
 
 impl Labels {
@@ -59,7 +62,7 @@ impl Labels {
         };
         let multisample = wgpu::MultisampleState { count: samples, ..Default::default() };
         let renderer = TextRenderer::new(&mut atlas, device, multisample, Some(depth));
-        Self { fonts, swash: SwashCache::new(), viewport, atlas, renderer, buffers: Vec::new() }
+        Self { fonts, swash: SwashCache::new(), viewport, atlas, renderer, shaped: HashMap::new() }
     }
 
     /// Shapes and uploads this frame's labels.
@@ -76,16 +79,21 @@ impl Labels {
     ) -> Result<(), RenderError> {
         self.viewport.update(queue, Resolution { width, height });
         let metrics = Metrics::new(LABEL_SIZE_PX, LABEL_SIZE_PX * 1.2);
-        while self.buffers.len() < labels.len() {
-            self.buffers.push(Buffer::new(&mut self.fonts, metrics));
-        }
+        let wanted: HashSet<&str> = labels.iter().map(|l| l.text.as_str()).collect();
+        self.shaped.retain(|text, _| wanted.contains(text.as_str()));
         let attrs = Attrs::new().family(Family::Monospace);
-        for (buffer, label) in self.buffers.iter_mut().zip(labels) {
-            buffer.set_size(Some(200.0), Some(LABEL_SIZE_PX * 1.5));
-            buffer.set_text(&label.text, &attrs, Shaping::Basic, None);
-            buffer.shape_until_scroll(&mut self.fonts, false);
+        for text in wanted {
+            if !self.shaped.contains_key(text) {
+                let mut buffer = Buffer::new(&mut self.fonts, metrics);
+                buffer.set_size(Some(200.0), Some(LABEL_SIZE_PX * 1.5));
+                buffer.set_text(text, &attrs, Shaping::Basic, None);
+                buffer.shape_until_scroll(&mut self.fonts, false);
+                self.shaped.insert(text.to_owned(), buffer);
+            }
         }
-        let areas = self.buffers.iter().zip(labels).map(|(buffer, label)| TextArea {
+        let shaped = &self.shaped;
+        let areas = labels.iter().filter_map(|label| Some((shaped.get(&label.text)?, label)));
+        let areas = areas.map(|(buffer, label)| TextArea {
             buffer,
             left: label.x,
             top: label.y,

@@ -173,7 +173,11 @@ impl Mesh {
         }
         for s in 0..segments {
             let a = 2 * s;
-            mesh.indices.extend([a, a + 2, a + 1, a + 1, a + 2, a + 3]);
+            mesh.indices.extend([a, a + 2, a + 1]);
+            // A cone's top is one point: its second triangle would have no area.
+            if top_radius > 0.0 {
+                mesh.indices.extend([a + 1, a + 2, a + 3]);
+            }
         }
         for (z, radius, normal) in [(0.0, 1.0, -Vec3::Z), (1.0, top_radius, Vec3::Z)] {
             if radius == 0.0 {
@@ -222,10 +226,27 @@ impl Mesh {
     /// An arrow along +Z of length 1: a shaft and a head.
     #[must_use]
     pub fn arrow() -> Self {
+        Self::arrow_of(12, 16, true)
+    }
+
+    /// The same arrow in a few triangles (16 against 80), for an arrow a few pixels across,
+    /// where the finer one's facets and the shaft's ends cannot be seen and only cost the
+    /// rasteriser: a three-sided shaft without ends, a five-sided head.
+    #[must_use]
+    pub fn arrow_coarse() -> Self {
+        Self::arrow_of(3, 5, false)
+    }
+
+    fn arrow_of(shaft: u32, head: u32, shaft_ends: bool) -> Self {
         let mut mesh = Self::default();
-        mesh.append(&Self::frustum(12, 1.0), Mat4::from_scale(Vec3::new(0.035, 0.035, 0.78)));
+        let mut rod = Self::frustum(shaft, 1.0);
+        if !shaft_ends {
+            // The rod's two end discs are its last 2 × `shaft` triangles.
+            rod.indices.truncate(rod.indices.len() - 6 * shaft as usize);
+        }
+        mesh.append(&rod, Mat4::from_scale(Vec3::new(0.035, 0.035, 0.78)));
         mesh.append(
-            &Self::frustum(16, 0.0),
+            &Self::frustum(head, 0.0),
             Mat4::from_translation(Vec3::Z * 0.78) * Mat4::from_scale(Vec3::new(0.09, 0.09, 0.22)),
         );
         mesh
@@ -267,6 +288,17 @@ mod tests {
                     assert!(face.dot(mesh.normals[t[0] as usize]) > 0.0, "a triangle winds inward");
                 }
             }
+        }
+    }
+
+    #[test]
+    fn the_coarse_arrow_is_the_same_arrow_in_fewer_triangles() {
+        let (fine, coarse) = (Mesh::arrow(), Mesh::arrow_coarse());
+        assert_eq!((fine.indices.len() / 3, coarse.indices.len() / 3), (80, 16));
+        for mesh in [&fine, &coarse] {
+            let top = mesh.positions.iter().map(|p| p.z).fold(f32::MIN, f32::max);
+            let wide = mesh.positions.iter().map(|p| p.x.hypot(p.y)).fold(0.0, f32::max);
+            assert!((top - 1.0).abs() < 1e-6 && (wide - 0.09).abs() < 1e-6);
         }
     }
 

@@ -176,6 +176,12 @@ impl Offscreen {
         Ok(Self { target, readback, row_bytes })
     }
 
+    /// The textures it draws into.
+    #[must_use]
+    pub fn target(&self) -> &ViewTarget {
+        &self.target
+    }
+
     /// Draws `scene` and reads the image back.
     ///
     /// # Errors

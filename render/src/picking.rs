@@ -1,18 +1,23 @@
 //! Picking: which element lies under a pixel. Labels are tested first, in screen space (they are
 //! drawn over everything); then a ray from the pixel through the camera is cast against every
 //! marker's shape (a ball for a point, three capsules for a trihedron's arrows) and every placed
-//! mesh (its triangles) in a bounding-volume hierarchy (parry3d), and the nearest hit answers.
+//! mesh (its triangles) in bounding-volume hierarchies (parry3d), and the nearest hit answers.
+//! Three parts are indexed apart: the markers that stay where they are (the memory's absolute
+//! tables, thousands of them), the markers attached to the gripper (a few), and the placed meshes
+//! (`links`). While only the arm moves, the first is kept, the second made again and the third
+//! refitted. A label is picked before any shape; the attached markers' labels are tried first.
 
-use std::collections::HashMap;
+mod links;
 
-use glam::{Mat4, Vec3};
+use glam::Vec3;
 use parry3d::bounding_volume::Aabb;
 use parry3d::partitioning::{Bvh, BvhBuildStrategy};
 use parry3d::query::{Ray, RayCast};
-use parry3d::shape::{Ball, Capsule, TriMesh};
+use parry3d::shape::{Ball, Capsule};
 
 use crate::frame::Frame;
 use crate::scene::{PickId, Scene};
+use links::Links;
 
 /// What a pick found.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,7 +33,6 @@ pub struct Pick {
 enum Shape {
     Ball(Vec3, f32),
     Capsule(Capsule),
-    Mesh { mesh: usize, world_from_mesh: Mat4, mesh_from_world: Mat4 },
 }
 
 struct Leaf {
@@ -43,14 +47,20 @@ struct LabelBox {
     rect: [f32; 4],
 }
 
-/// The pickable elements of one scene, seen in one view size.
-pub struct PickIndex {
+/// The markers of a scene (balls, capsules) and their labels, seen in one view size.
+struct Markers {
     bvh: Bvh,
     leaves: Vec<Leaf>,
-    meshes: HashMap<usize, TriMesh>,
     labels: Vec<LabelBox>,
     camera: crate::camera::Camera,
     size: (u32, u32),
+}
+
+/// The pickable elements of one scene, seen in one view size.
+pub struct PickIndex {
+    fixed: Markers,
+    attached: Markers,
+    links: Links,
 }
 
 fn aabb_of(points: impl IntoIterator<Item = Vec3>) -> Aabb {
@@ -66,16 +76,74 @@ impl PickIndex {
     /// Indexes the pickable elements of `scene` for a `width` × `height` view.
     #[must_use]
     pub fn build(scene: &Scene, width: u32, height: u32) -> Self {
+        Self {
+            fixed: Markers::build(scene, width, height, false),
+            attached: Markers::build(scene, width, height, true),
+            links: Links::build(scene),
+        }
+    }
+
+    /// Follows the arm of `scene` where it moved, its markers and the rest staying where they
+    /// were: the markers attached to the gripper are indexed again, the placed meshes' small
+    /// tree refitted, and the other markers' part kept.
+    pub fn follow_arm(&mut self, scene: &Scene) {
+        let (width, height) = self.fixed.size;
+        self.attached = Markers::build(scene, width, height, true);
+        self.links.follow(scene);
+    }
+
+    /// How many shapes are indexed.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.fixed.leaves.len() + self.attached.leaves.len() + self.links.len()
+    }
+
+    /// Whether nothing is pickable.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0 && self.fixed.labels.is_empty() && self.attached.labels.is_empty()
+    }
+
+    /// The element under pixel (`x`, `y`), if any: a label first, else the nearest shape.
+    #[must_use]
+    pub fn pick(&self, x: f32, y: f32) -> Option<Pick> {
+        if let Some(label) =
+            [&self.attached, &self.fixed].into_iter().find_map(|m| m.label_at(x, y))
+        {
+            return Some(Pick { id: label.id, point: label.anchor, distance: 0.0 });
+        }
+        let m = &self.fixed;
+        let (origin, dir) = m.camera.ray(x, y, m.size.0, m.size.1);
+        let ray = Ray::new(origin, dir);
+        let mut best: Option<(PickId, f32)> = None;
+        for markers in [&self.fixed, &self.attached] {
+            let max = best.map_or(f32::MAX, |(_, toi)| toi);
+            if let Some(hit) = markers.cast_ray(&ray, max) {
+                best = Some(hit);
+            }
+        }
+        let max = best.map_or(f32::MAX, |(_, toi)| toi);
+        if let Some(hit) = self.links.cast(&ray, max) {
+            best = Some(hit);
+        }
+        let (id, toi) = best?;
+        Some(Pick { id, point: origin + dir * toi, distance: toi })
+    }
+}
+
+impl Markers {
+    /// The markers of `scene` that are `attached` to the arm, or those that are not.
+    fn build(scene: &Scene, width: u32, height: u32, attached: bool) -> Self {
         let mut leaves = Vec::new();
         let mut boxes = Vec::new();
-        for p in &scene.points {
+        for p in scene.points.iter().filter(|p| p.attached == attached) {
             if let Some(id) = p.id {
                 let r = p.radius.max(1e-4);
                 boxes.push(Aabb::new(p.position - Vec3::splat(r), p.position + Vec3::splat(r)));
                 leaves.push(Leaf { id, shape: Shape::Ball(p.position, r) });
             }
         }
-        for t in &scene.trihedra {
+        for t in scene.trihedra.iter().filter(|t| t.attached == attached) {
             let Some(id) = t.id else { continue };
             for axis in [Vec3::X, Vec3::Y, Vec3::Z] {
                 let tip = t.position + t.rotation * axis * t.size;
@@ -92,27 +160,6 @@ impl PickIndex {
                 });
             }
         }
-        let mut meshes = HashMap::new();
-        for inst in &scene.instances {
-            let (Some(id), Some(mesh)) = (inst.id, scene.meshes.get(inst.mesh)) else { continue };
-            if mesh.positions.is_empty() {
-                continue;
-            }
-            if let std::collections::hash_map::Entry::Vacant(slot) = meshes.entry(inst.mesh) {
-                let triangles = mesh.indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect();
-                let Ok(tri) = TriMesh::new(mesh.positions.clone(), triangles) else { continue };
-                slot.insert(tri);
-            }
-            boxes.push(aabb_of(mesh.positions.iter().map(|p| inst.transform.transform_point3(*p))));
-            leaves.push(Leaf {
-                id,
-                shape: Shape::Mesh {
-                    mesh: inst.mesh,
-                    world_from_mesh: inst.transform,
-                    mesh_from_world: inst.transform.inverse(),
-                },
-            });
-        }
         let ids: Vec<Option<PickId>> =
             scene.points.iter().map(|p| p.id).chain(scene.trihedra.iter().map(|t| t.id)).collect();
         let anchors: Vec<Vec3> = scene
@@ -121,8 +168,7 @@ impl PickIndex {
             .map(|p| p.position)
             .chain(scene.trihedra.iter().map(|t| t.position))
             .collect();
-        let labels = Frame::build(scene, width, height)
-            .labels
+        let labels = Frame::labels_of(scene, width, height, attached)
             .into_iter()
             .filter_map(|l| {
                 let id = ids.get(l.marker).copied().flatten()?;
@@ -132,41 +178,24 @@ impl PickIndex {
         Self {
             bvh: Bvh::from_leaves(BvhBuildStrategy::default(), &boxes),
             leaves,
-            meshes,
             labels,
             camera: scene.camera,
             size: (width, height),
         }
     }
 
-    /// How many shapes are indexed.
-    #[must_use]
-    pub fn len(&self) -> usize {
-        self.leaves.len()
-    }
-
-    /// Whether nothing is pickable.
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.leaves.is_empty() && self.labels.is_empty()
-    }
-
-    /// The element under pixel (`x`, `y`), if any: a label first, else the nearest shape.
-    #[must_use]
-    pub fn pick(&self, x: f32, y: f32) -> Option<Pick> {
-        if let Some(label) = self
-            .labels
+    fn label_at(&self, x: f32, y: f32) -> Option<&LabelBox> {
+        self.labels
             .iter()
             .rev()
             .find(|l| x >= l.rect[0] && x <= l.rect[2] && y >= l.rect[1] && y <= l.rect[3])
-        {
-            return Some(Pick { id: label.id, point: label.anchor, distance: 0.0 });
-        }
-        let (origin, dir) = self.camera.ray(x, y, self.size.0, self.size.1);
-        let ray = Ray::new(origin, dir);
+    }
+
+    /// The nearest marker the ray meets within `max`, and how far along it.
+    fn cast_ray(&self, ray: &Ray, max: f32) -> Option<(PickId, f32)> {
         let (leaf, toi) =
-            self.bvh.cast_ray(&ray, f32::MAX, |i, best| self.cast(i as usize, &ray, best))?;
-        Some(Pick { id: self.leaves[leaf as usize].id, point: origin + dir * toi, distance: toi })
+            self.bvh.cast_ray(ray, max, |i, best| self.cast(i as usize, ray, best))?;
+        Some((self.leaves.get(leaf as usize)?.id, toi))
     }
 
     fn cast(&self, i: usize, ray: &Ray, max: f32) -> Option<f32> {
@@ -176,18 +205,6 @@ impl PickIndex {
                 Ball::new(*radius).cast_local_ray(&local, max, true)
             }
             Shape::Capsule(c) => c.cast_local_ray(ray, max, true),
-            Shape::Mesh { mesh, world_from_mesh, mesh_from_world } => {
-                let tri = self.meshes.get(mesh)?;
-                let local = Ray::new(
-                    mesh_from_world.transform_point3(ray.origin),
-                    mesh_from_world.transform_vector3(ray.dir),
-                );
-                let t = tri.cast_local_ray(&local, f32::MAX, true)?;
-                // Back to a world distance (the transform may scale).
-                let hit = world_from_mesh.transform_point3(local.origin + local.dir * t);
-                let distance = (hit - ray.origin).length();
-                (distance <= max).then_some(distance)
-            }
         }
     }
 }

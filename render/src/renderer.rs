@@ -69,6 +69,7 @@ impl GpuMesh {
 enum MeshKey {
     Scene(usize),
     Arrow,
+    ArrowCoarse,
     Tube,
 }
 
@@ -139,6 +140,7 @@ impl Renderer {
             Pipelines::new(device, &layout, (format, samples));
         let mut builtin = HashMap::new();
         builtin.insert(MeshKey::Arrow, GpuMesh::new(device, &Mesh::arrow()));
+        builtin.insert(MeshKey::ArrowCoarse, GpuMesh::new(device, &Mesh::arrow_coarse()));
         builtin.insert(MeshKey::Tube, GpuMesh::new(device, &Mesh::frustum(12, 1.0)));
         let labels = Labels::new(device, queue, format, samples, DEPTH_FORMAT);
         Self {
@@ -219,7 +221,11 @@ impl Renderer {
                 ));
             }
         }
-        for (key, list) in [(MeshKey::Arrow, &frame.arrows), (MeshKey::Tube, &frame.tubes)] {
+        for (key, list) in [
+            (MeshKey::Arrow, &frame.arrows),
+            (MeshKey::ArrowCoarse, &frame.arrows_coarse),
+            (MeshKey::Tube, &frame.tubes),
+        ] {
             if !list.is_empty() {
                 batches.push((key, instances("markers", list), gpu_count(list.len())));
             }
@@ -284,7 +290,7 @@ impl Renderer {
         if let Some((buffer, count)) = &prepared.spheres {
             pass.set_pipeline(&self.spheres);
             pass.set_vertex_buffer(0, buffer.slice(..));
-            pass.draw(0..6, 0..*count);
+            pass.draw(0..3, 0..*count);
         }
         if let Some((buffer, count)) = &prepared.lines {
             pass.set_pipeline(&self.lines);

@@ -69,6 +69,9 @@ pub struct PointMarker {
     pub id: Option<PickId>,
     /// Highlight.
     pub emphasis: Emphasis,
+    /// Whether it moves with the arm (the gripper's tables): picking keeps it with the arm's
+    /// links, apart from the markers that stay where they are while the arm moves.
+    pub attached: bool,
 }
 
 /// A trihedron marker: three arrows, red X, green Y, blue Z.
@@ -86,6 +89,9 @@ pub struct TrihedronMarker {
     pub id: Option<PickId>,
     /// Highlight.
     pub emphasis: Emphasis,
+    /// Whether it moves with the arm (the gripper's tables): picking keeps it with the arm's
+    /// links, apart from the markers that stay where they are while the arm moves.
+    pub attached: bool,
 }
 
 /// A straight segment.

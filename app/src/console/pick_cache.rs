@@ -1,6 +1,8 @@
 //! The view's pick index, kept between frames while what it was built from stays the same (the
-//! camera, the view's size, the arm's joints, the memory of space, the highlighted elements):
-//! building it for 10 000 points costs milliseconds, a pick on it a fraction of a microsecond.
+//! camera, the view's size, the memory of space, the highlighted elements): building it for
+//! 10 000 points costs milliseconds, a pick on it a fraction of a microsecond. When only the arm's
+//! joints changed (a motion), the index follows the arm (its links and the gripper's markers)
+//! and keeps the memory's markers.
 
 use std::hash::{Hash, Hasher};
 
@@ -25,6 +27,13 @@ pub struct PickInputs<'a> {
 }
 
 impl PickInputs<'_> {
+    fn joints_key(&self) -> u64 {
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        self.joints.iter().for_each(|q| q.to_bits().hash(&mut h));
+        h.finish()
+    }
+
+    /// Everything but the joints.
     fn key(&self) -> u64 {
         let mut h = std::collections::hash_map::DefaultHasher::new();
         let c = self.camera;
@@ -32,7 +41,6 @@ impl PickInputs<'_> {
             v.to_bits().hash(&mut h);
         }
         self.size.hash(&mut h);
-        self.joints.iter().for_each(|q| q.to_bits().hash(&mut h));
         let m = self.memory;
         for table in [&m.ma, &m.mp] {
             for (n, p) in table.iter() {
@@ -52,20 +60,27 @@ impl PickInputs<'_> {
     }
 }
 
-/// The last pick index built and what it was built from.
+/// The last pick index built and what it was built from (all but the joints, the joints).
 #[derive(Default)]
 pub struct PickCache {
-    built: Option<(u64, PickIndex)>,
+    built: Option<(u64, u64, PickIndex)>,
 }
 
 impl PickCache {
-    /// The index for `scene`, built anew only when `inputs` changed.
+    /// The index for `scene`: built anew when `inputs` other than the joints changed, made to
+    /// follow the arm when only the joints did.
     pub fn index(&mut self, inputs: &PickInputs<'_>, scene: &Scene) -> &PickIndex {
-        let key = inputs.key();
-        if self.built.as_ref().is_some_and(|(k, _)| *k != key) {
+        let (key, joints) = (inputs.key(), inputs.joints_key());
+        if self.built.as_ref().is_some_and(|(k, _, _)| *k != key) {
             self.built = None;
         }
         let (w, h) = inputs.size;
-        &self.built.get_or_insert_with(|| (key, PickIndex::build(scene, w, h))).1
+        let (_, built_joints, index) =
+            self.built.get_or_insert_with(|| (key, joints, PickIndex::build(scene, w, h)));
+        if *built_joints != joints {
+            index.follow_arm(scene);
+            *built_joints = joints;
+        }
+        index
     }
 }

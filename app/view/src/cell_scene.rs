@@ -107,6 +107,7 @@ pub fn add_cell(scene: &mut Scene, cell: &CellInputs<'_>) {
             label: Some(format!("{:.0} mm", p.distance * 1e3)),
             id: None,
             emphasis: Emphasis::Normal,
+            attached: false,
         });
     }
     if let Some(p) = cell.cell_stop {
@@ -117,6 +118,7 @@ pub fn add_cell(scene: &mut Scene, cell: &CellInputs<'_>) {
             label: Some("STOP".to_owned()),
             id: None,
             emphasis: Emphasis::Normal,
+            attached: false,
         });
     }
 }

@@ -140,6 +140,7 @@ impl ViewInputs<'_> {
                 label: Some(format!("MA{n:02}")),
                 id: Some(e.id()),
                 emphasis: self.emphasis(e),
+                attached: false,
             });
         }
         for (n, p) in self.memory.mp.iter() {
@@ -154,6 +155,7 @@ impl ViewInputs<'_> {
                 label: Some(format!("MP{n:02}")),
                 id: Some(e.id()),
                 emphasis: self.emphasis(e),
+                attached: true,
             });
         }
         for (k, (n, q)) in self.memory.ta.iter().enumerate() {
@@ -166,6 +168,7 @@ impl ViewInputs<'_> {
                 label: Some(format!("TA{n:02}")),
                 id: Some(e.id()),
                 emphasis: self.emphasis(e),
+                attached: false,
             });
         }
         let tool = self.memory.active_tool_mm().unwrap_or_default() / 1000.0;
@@ -180,6 +183,7 @@ impl ViewInputs<'_> {
                 label: (n > 0).then(|| format!("TP{n:02}")),
                 id: Some(e.id()),
                 emphasis: self.emphasis(e),
+                attached: true,
             });
         }
         if let Some((point, rotation)) = &self.target {
@@ -190,6 +194,7 @@ impl ViewInputs<'_> {
                 label: Some("target".into()),
                 id: None,
                 emphasis: Emphasis::Normal,
+                attached: false,
             });
             scene.trihedra.push(TrihedronMarker {
                 position: g(point),
@@ -198,6 +203,7 @@ impl ViewInputs<'_> {
                 label: None,
                 id: None,
                 emphasis: Emphasis::Normal,
+                attached: false,
             });
         }
         self.coordination_geometry(&mut scene, &pose);

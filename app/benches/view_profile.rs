@@ -1,0 +1,215 @@
+//! Where a drawn frame of the 3D view goes (`cargo bench -p teleassist --bench view_profile`):
+//! the busy scene of the `view` bench (10 000 points, 1 000 trihedra) drawn with one part taken
+//! away at a time, and the CPU's share (the frame's geometry and the labels' shaping) timed apart
+//! from the GPU's. Not criterion: it prints one median per row, each of 15 frames, so that the
+//! rows can be compared within one run. First the empty pass at 4× MSAA taken apart (clear,
+//! resolve, depth), in the offscreen format and in an sRGB one.
+#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)] // a benchmark: failures abort it
+#![allow(clippy::default_trait_access, clippy::too_many_lines)] // wgpu's descriptors, one table
+
+use std::time::{Duration, Instant};
+
+use teleassist::console::arm_meshes::rv80_meshes;
+use teleassist::console::scene::ViewInputs;
+use teleassist::interpreter::CoordinationSet;
+use teleassist::memory::SpaceMemory;
+use teleassist::robot::ArmModel;
+use teleassist_render::{Gpu, OFFSCREEN_FORMAT, Offscreen, Renderer, Scene, View};
+
+const W: u32 = 1280;
+const H: u32 = 720;
+const FRAMES: usize = 15;
+
+fn median(mut f: impl FnMut()) -> Duration {
+    f();
+    let mut times: Vec<Duration> = (0..FRAMES)
+        .map(|_| {
+            let start = Instant::now();
+            f();
+            start.elapsed()
+        })
+        .collect();
+    times.sort();
+    times[FRAMES / 2]
+}
+
+fn busy(model: &ArmModel, points: i32, trihedra: u16) -> Scene {
+    let meshes = rv80_meshes().unwrap();
+    let coordinations = CoordinationSet::default();
+    let mut memory = SpaceMemory::new(model.gripper_centre_in_ra * 1e3);
+    for i in 0..points {
+        let (a, r) = (f64::from(i) * 0.137, 600.0 + f64::from(i % 50) * 22.0);
+        memory
+            .ma
+            .add(nalgebra::Vector3::new(r * a.cos(), r * a.sin(), 100.0 + f64::from(i % 37) * 45.0))
+            .unwrap();
+    }
+    let inputs = ViewInputs {
+        model,
+        meshes: &meshes,
+        joints: model.home,
+        memory: &memory,
+        coordinations: &coordinations,
+        target: None,
+        trace: &[],
+        hovered: None,
+        selected: None,
+        nearest: None,
+        cell_stop: None,
+    };
+    let mut scene = inputs.scene(View::Iso, W as f32 / H as f32);
+    for i in 0..trihedra {
+        let a = f32::from(i) * 0.29;
+        scene.trihedra.push(teleassist_render::TrihedronMarker {
+            position: glam::Vec3::new(0.9 * a.cos(), 0.9 * a.sin(), 0.2 + f32::from(i % 20) * 0.08),
+            rotation: glam::Quat::from_rotation_z(a),
+            size: 0.08,
+            label: None,
+            id: None,
+            emphasis: teleassist_render::Emphasis::Normal,
+            attached: false,
+        });
+    }
+    scene
+}
+
+fn main() {
+    let model = ArmModel::rv80().unwrap();
+    let gpu = Gpu::headless().unwrap();
+    println!("adapter: {}, {W}×{H}, median of {FRAMES} frames", gpu.describe());
+    let samples = if gpu.msaa { 4 } else { 1 };
+    empty_passes(&gpu);
+    if std::env::var_os("PROFILE_EMPTY_ONLY").is_some() {
+        return;
+    }
+    let full = busy(&model, 9_999, 1_000);
+    let home = busy(&model, 0, 0);
+    let mut variants: Vec<(&str, Scene, u32)> = vec![("the busy scene", full.clone(), samples)];
+    variants.push(("home", home.clone(), samples));
+    let mut home_no_arm = home.clone();
+    home_no_arm.instances.clear();
+    variants.push(("home without the arm's meshes", home_no_arm, samples));
+    let mut home_no_labels = home.clone();
+    home_no_labels.points.iter_mut().for_each(|p| p.label = None);
+    home_no_labels.trihedra.iter_mut().for_each(|t| t.label = None);
+    variants.push(("home without labels", home_no_labels, samples));
+    let mut home_no_floor = home.clone();
+    home_no_floor.floor = false;
+    variants.push(("home without the floor", home_no_floor, samples));
+    let mut no_labels = full.clone();
+    no_labels.points.iter_mut().for_each(|p| p.label = None);
+    no_labels.trihedra.iter_mut().for_each(|t| t.label = None);
+    variants.push(("without labels", no_labels, samples));
+    let mut no_points = full.clone();
+    no_points.points.clear();
+    variants.push(("without points", no_points, samples));
+    let mut no_trihedra = full.clone();
+    no_trihedra.trihedra.clear();
+    variants.push(("without trihedra", no_trihedra.clone(), samples));
+    let mut small = no_trihedra.clone();
+    small.points.iter_mut().for_each(|p| p.radius *= 0.5);
+    variants.push(("without trihedra, points half as large", small, samples));
+    let mut no_arm = full.clone();
+    no_arm.instances.clear();
+    variants.push(("without the arm's meshes", no_arm, samples));
+    let mut empty = full.clone();
+    empty.points.clear();
+    empty.trihedra.clear();
+    empty.instances.clear();
+    empty.segments.clear();
+    empty.planes.clear();
+    empty.floor = false;
+    variants.push(("nothing (clear, resolve, read back)", empty.clone(), samples));
+    variants.push(("nothing, 1 sample a pixel", empty.clone(), 1));
+    variants.push(("the busy scene, 1 sample a pixel", full.clone(), 1));
+    for (name, scene, samples) in &variants {
+        let mut renderer = Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT, *samples);
+        let target = Offscreen::new(&gpu, &renderer, W, H).unwrap();
+        let drawn = median(|| {
+            target.render(&gpu, &mut renderer, scene).unwrap();
+        });
+        let prepared = median(|| {
+            renderer.prepare(&gpu.device, &gpu.queue, scene, W, H).unwrap();
+            gpu.device.poll(teleassist_render::wgpu::PollType::wait_indefinitely()).unwrap();
+        });
+        let unread = median(|| {
+            renderer.prepare(&gpu.device, &gpu.queue, scene, W, H).unwrap();
+            let mut encoder = gpu.device.create_command_encoder(&Default::default());
+            target.target().record(&mut encoder, &renderer).unwrap();
+            gpu.queue.submit(Some(encoder.finish()));
+            gpu.device.poll(teleassist_render::wgpu::PollType::wait_indefinitely()).unwrap();
+        });
+        println!("{name:<40} not read back {:>7.2} ms", unread.as_secs_f64() * 1e3);
+        println!(
+            "{name:<40} drawn and read back {:>7.2} ms   of which prepared on the CPU {:>6.2} ms",
+            drawn.as_secs_f64() * 1e3,
+            prepared.as_secs_f64() * 1e3
+        );
+    }
+}
+
+/// The empty pass at 4 samples, taken apart: which attachment costs what.
+fn empty_passes(gpu: &Gpu) {
+    use teleassist_render::wgpu;
+    let tex = |samples: u32, format: wgpu::TextureFormat| {
+        gpu.device
+            .create_texture(&wgpu::TextureDescriptor {
+                label: None,
+                size: wgpu::Extent3d { width: W, height: H, depth_or_array_layers: 1 },
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                view_formats: &[],
+            })
+            .create_view(&Default::default())
+    };
+    for format in [OFFSCREEN_FORMAT, wgpu::TextureFormat::Rgba8UnormSrgb] {
+        println!("{format:?}");
+        let colour4 = tex(4, format);
+        let resolved = tex(1, format);
+        let depth4 = tex(4, teleassist_render::DEPTH_FORMAT);
+        for (name, store, resolve, depth) in [
+            ("colour ×4 stored", wgpu::StoreOp::Store, false, false),
+            ("colour ×4 discarded", wgpu::StoreOp::Discard, false, false),
+            ("colour ×4 stored, resolved", wgpu::StoreOp::Store, true, false),
+            ("colour ×4 discarded, resolved", wgpu::StoreOp::Discard, true, false),
+            ("colour ×4 discarded, resolved, depth ×4", wgpu::StoreOp::Discard, true, true),
+        ] {
+            let t = median(|| {
+                let mut encoder = gpu.device.create_command_encoder(&Default::default());
+                {
+                    let _pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                        label: None,
+                        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                            view: &colour4,
+                            depth_slice: None,
+                            resolve_target: resolve.then_some(&resolved),
+                            ops: wgpu::Operations {
+                                load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                                store,
+                            },
+                        })],
+                        depth_stencil_attachment: depth.then_some(
+                            wgpu::RenderPassDepthStencilAttachment {
+                                view: &depth4,
+                                depth_ops: Some(wgpu::Operations {
+                                    load: wgpu::LoadOp::Clear(1.0),
+                                    store: wgpu::StoreOp::Discard,
+                                }),
+                                stencil_ops: None,
+                            },
+                        ),
+                        timestamp_writes: None,
+                        occlusion_query_set: None,
+                        multiview_mask: None,
+                    });
+                }
+                gpu.queue.submit(Some(encoder.finish()));
+                gpu.device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
+            });
+            println!("empty pass: {name:<45} {:>7.2} ms", t.as_secs_f64() * 1e3);
+        }
+    }
+}
