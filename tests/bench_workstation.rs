@@ -1,6 +1,7 @@
 //! The workstation's UI frame on the CPU, with 10 000 points in memory: egui's layout of every
 //! panel (the tables draw only their visible rows), the view's scene built from the arm and the
-//! memory, and, with the pointer over the view, the pick index and a pick. The harness has no
+//! memory, and, with the pointer over the view, the pick index (kept, or following the arm in a
+//! motion) and a pick. The harness has no
 //! GPU renderer, so the software rasteriser is left out; the renderer's own CPU work (the frame
 //! geometry) is measured in `app/benches/view.rs`.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)] // a benchmark
@@ -43,9 +44,10 @@ fn ui_frame(c: &mut Criterion) {
             h.step();
         });
     });
-    // The arm moving (a joint move under way): the index is built anew every frame.
+    // The arm moving (a joint move under way): the index follows the arm every frame (its
+    // links refitted, the gripper's markers placed again), the memory's markers kept.
     h.state_mut().execute("ARTIC 160 0 0 0 90 0 V 5");
-    group.bench_function("pointer over the view, arm moving (index rebuilt, pick)", |b| {
+    group.bench_function("pointer over the view, arm moving (index follows the arm, pick)", |b| {
         b.iter(|| {
             h.hover_at(over_view);
             h.step();

@@ -1,8 +1,12 @@
 //! Building and serving the browser version: the `web` tool (`cargo web build|serve`) and the
 //! browser test share this. A build compiles the app's library for wasm32 as a cdylib (profile
-//! `web`), generates its JavaScript bindings with `wasm-bindgen` (installed, at the version the
-//! lock file pins, when missing), and copies the page and the worker from `assets/web/`. Serving
+//! `web`, for size) and the worker's (profile `web-worker`, for speed), generates their JavaScript
+//! bindings with `wasm-bindgen` (installed, at the version the lock file pins, when missing),
+//! optimises them with wasm-opt (`optimise`), and copies the page and the worker from
+//! `assets/web/`. Serving
 //! is a small static server bound to 127.0.0.1 with the right MIME types.
+
+mod optimise;
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -141,10 +145,11 @@ pub struct Built {
 /// [`WebError`] when a tool or a file fails.
 pub fn build(out: &Path) -> Result<Built, WebError> {
     ensure_tools()?;
+    optimise::ensure_wasm_opt()?;
     let pkg = out.join("pkg");
     std::fs::create_dir_all(&pkg).map_err(io(&pkg))?;
-    let (wasm_bytes, wasm_gzip_bytes) = module(&pkg, "teleassist", "the app")?;
-    let (worker_bytes, worker_gzip_bytes) = module(&pkg, "teleassist-worker", "the worker")?;
+    let (wasm_bytes, wasm_gzip_bytes) = module(&pkg, PAGE, "the app")?;
+    let (worker_bytes, worker_gzip_bytes) = module(&pkg, WORKER, "the worker")?;
     let root = workspace_root();
     for name in ["index.html", "worker.js"] {
         let from = root.join("assets/web").join(name);
@@ -153,12 +158,27 @@ pub fn build(out: &Path) -> Result<Built, WebError> {
     Ok(Built { dir: out.to_owned(), wasm_bytes, wasm_gzip_bytes, worker_bytes, worker_gzip_bytes })
 }
 
-/// Compiles crate `package` for wasm32 (profile web), generates its bindings into `pkg`, and
-/// returns the module's size and its size gzipped, bytes.
-fn module(pkg: &Path, package: &str, what: &str) -> Result<(u64, u64), WebError> {
+/// How a module is built: its crate, its cargo profile, its wasm-opt level.
+#[derive(Clone, Copy)]
+struct ModuleBuild {
+    package: &'static str,
+    profile: &'static str,
+    level: &'static str,
+}
+
+/// The page: as small as it goes (its time is the browser's WebGL's, not its code's).
+const PAGE: ModuleBuild = ModuleBuild { package: "teleassist", profile: "web", level: "-Oz" };
+/// The controller's worker: as fast as it goes (its tick is the real-time loop).
+const WORKER: ModuleBuild =
+    ModuleBuild { package: "teleassist-worker", profile: "web-worker", level: "-O3" };
+
+/// Compiles a module's crate for wasm32, generates its bindings into `pkg`, optimises it with
+/// wasm-opt, and returns the module's size and its size gzipped, bytes.
+fn module(pkg: &Path, build: ModuleBuild, what: &str) -> Result<(u64, u64), WebError> {
+    let ModuleBuild { package, profile, level } = build;
     let root = workspace_root();
     run(
-        &format!("compiling {what} for wasm32 (profile web)"),
+        &format!("compiling {what} for wasm32 (profile {profile})"),
         Command::new(cargo()).current_dir(&root).args([
             "rustc",
             "--locked",
@@ -170,13 +190,13 @@ fn module(pkg: &Path, package: &str, what: &str) -> Result<(u64, u64), WebError>
             "--target",
             "wasm32-unknown-unknown",
             "--profile",
-            "web",
+            profile,
         ]),
     )?;
     let target_dir =
         std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from);
     let stem = package.replace('-', "_");
-    let wasm = target_dir.join(format!("wasm32-unknown-unknown/web/{stem}.wasm"));
+    let wasm = target_dir.join(format!("wasm32-unknown-unknown/{profile}/{stem}.wasm"));
     run(
         &format!("generating the JavaScript bindings of {what} (wasm-bindgen)"),
         Command::new(wasm_bindgen())
@@ -185,6 +205,7 @@ fn module(pkg: &Path, package: &str, what: &str) -> Result<(u64, u64), WebError>
             .arg(&wasm),
     )?;
     let module = pkg.join(format!("{stem}_bg.wasm"));
+    optimise::optimise(&module, level, what)?;
     let bytes = std::fs::read(&module).map_err(io(&module))?;
     let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
     gz.write_all(&bytes).map_err(io(&module))?;

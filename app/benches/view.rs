@@ -95,5 +95,75 @@ fn view(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, view);
+/// The pick index as a motion uses it: kept for the memory's markers, following the arm, and
+/// with 100 000 points (more than the memory's tables hold, as a scene could carry).
+fn picking(c: &mut Criterion) {
+    let model = ArmModel::rv80().unwrap();
+    let crowd = scene(&model, &many_points(&model));
+    // The memory's markers kept, the arm moved: what a frame of a motion pays for picking.
+    let moved = |scene: &Scene, k: u32| {
+        let mut joints = model.home;
+        joints[0] += 0.001 * f64::from(k % 500);
+        joints[1] -= 0.0007 * f64::from(k % 500);
+        let meshes = rv80_meshes().unwrap();
+        let coordinations = CoordinationSet::default();
+        let mut moved = scene.clone();
+        let arm = ViewInputs {
+            model: &model,
+            meshes: &meshes,
+            joints,
+            memory: &SpaceMemory::new(model.gripper_centre_in_ra * 1e3),
+            coordinations: &coordinations,
+            target: None,
+            trace: &[],
+            hovered: None,
+            selected: None,
+            nearest: None,
+            cell_stop: None,
+        }
+        .scene(View::Iso, W as f32 / H as f32);
+        moved.instances = arm.instances;
+        moved
+    };
+    let poses: Vec<Scene> = (0..8).map(|k| moved(&crowd, k * 60)).collect();
+    let mut followed = PickIndex::build(&crowd, W, H);
+    let mut k = 0;
+    c.bench_function("pick index following the arm, 10 000 points kept", |b| {
+        b.iter(|| {
+            k = (k + 1) % poses.len();
+            followed.follow_arm(&poses[k]);
+        });
+    });
+    c.bench_function("pick index built, 10 000 points", |b| {
+        b.iter(|| PickIndex::build(&crowd, W, H));
+    });
+    // 100 000 points: more than the memory's tables hold (10 000 each), as a scene could carry.
+    let mut huge = crowd.clone();
+    let template = crowd.points[5].clone();
+    huge.points = (0..100_000u32)
+        .map(|i| {
+            let (a, r) = (i as f32 * 0.0137, 0.5 + (i % 120) as f32 * 0.011);
+            let mut p = template.clone();
+            p.position = glam::Vec3::new(r * a.cos(), r * a.sin(), 0.1 + (i % 91) as f32 * 0.018);
+            p.label = Some(format!("P{i}"));
+            p
+        })
+        .collect();
+    let huge_poses: Vec<Scene> = (0..8).map(|k| moved(&huge, k * 60)).collect();
+    let mut followed_huge = PickIndex::build(&huge, W, H);
+    c.bench_function("pick index following the arm, 100 000 points kept", |b| {
+        b.iter(|| {
+            k = (k + 1) % huge_poses.len();
+            followed_huge.follow_arm(&huge_poses[k]);
+        });
+    });
+    c.bench_function("pick index built, 100 000 points", |b| {
+        b.iter(|| PickIndex::build(&huge, W, H));
+    });
+    c.bench_function("frame geometry on the CPU, 100 000 points", |b| {
+        b.iter(|| Frame::build(&huge, W, H));
+    });
+}
+
+criterion_group!(benches, view, picking);
 criterion_main!(benches);

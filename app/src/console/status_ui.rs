@@ -96,19 +96,7 @@ impl Workstation {
             ui.label(&c.label);
         }
         ui.separator();
-        let t = s.timing;
-        ui.label(egui::RichText::new("Controller").strong());
-        ui.monospace(format!("t {} s · {} ticks", fixed(s.time_secs, 1), t.ticks));
-        ui.monospace(format!(
-            "jitter {} µs mean, {} max",
-            fixed(t.mean_jitter_us, 0),
-            fixed(t.max_jitter_us, 0)
-        ));
-        ui.monospace(format!(
-            "tick {} µs mean · {} overruns",
-            fixed(t.mean_step_us, 1),
-            t.overruns
-        ));
+        controller_timing_ui(ui, s.time_secs, &s.timing);
     }
 
     /// Sets how a controller that died is restarted.
@@ -187,5 +175,33 @@ fn singularity_status(ui: &mut egui::Ui, s: &crate::control::runtime::Snapshot) 
             egui::Color32::from_rgb(255, 200, 60),
             format!("near the {} singularity ({measure}{damping})", near.name()),
         );
+    }
+}
+
+/// The controller loop's timing: its clock, the lateness of its wake-ups (median, 99th
+/// percentile, maximum), its tick, its overruns, and whether it has a real-time priority.
+fn controller_timing_ui(
+    ui: &mut egui::Ui,
+    time_secs: f64,
+    t: &crate::control::runtime::TimingStats,
+) {
+    ui.label(egui::RichText::new("Controller").strong());
+    ui.monospace(format!("t {} s · {} ticks", fixed(time_secs, 1), t.ticks));
+    ui.monospace(format!(
+        "jitter {} µs median, {} p99, {} max",
+        fixed(t.p50_jitter_us, 0),
+        fixed(t.p99_jitter_us, 0),
+        fixed(t.max_jitter_us, 0)
+    ));
+    ui.monospace(format!("tick {} µs mean · {} overruns", fixed(t.mean_step_us, 1), t.overruns));
+    // A browser has no such thing to ask for; a desktop or a node may.
+    #[cfg(not(target_arch = "wasm32"))]
+    if t.ticks > 0 {
+        ui.label(if t.realtime_priority {
+            "real-time priority"
+        } else {
+            "normal priority: a busy machine can make ticks late (run as root, or allow the \
+             user a real-time priority with an rtprio limit)"
+        });
     }
 }

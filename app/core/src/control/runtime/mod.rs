@@ -11,6 +11,7 @@ mod config;
 mod controller;
 mod messages;
 mod port;
+mod priority;
 mod stepped;
 mod timing;
 pub mod web_messages;
@@ -28,7 +29,7 @@ pub use messages::{
 };
 pub use port::{ControllerPort, PortError, StickSlots, check_stick};
 pub use stepped::SteppedController;
-pub use timing::TimingStats;
+pub use timing::{LoopTiming, TimingStats};
 #[cfg(target_arch = "wasm32")]
 pub use web_port::{WorkerPort, WorkerWatch};
 pub use worker::{Clock, ControllerThread, StopHandle};

@@ -1,4 +1,7 @@
-//! Loop timing statistics: the wake-up jitter of the fixed-rate loop and the time one tick takes.
+//! Loop timing statistics: the wake-up jitter of the fixed-rate loop (mean, median, 99th
+//! percentile, maximum, overruns) and the time one tick takes. The percentiles come from a
+//! histogram the loop keeps (`LoopTiming`); the statistics themselves are small and `Copy`, since
+//! every snapshot carries them.
 
 use std::time::Duration;
 
@@ -13,12 +16,22 @@ pub struct TimingStats {
     pub mean_jitter_us: f64,
     /// Largest lateness of a wake-up, microseconds.
     pub max_jitter_us: f64,
+    /// Median lateness of the wake-ups, microseconds (to the histogram's 10 µs).
+    #[serde(default)]
+    pub p50_jitter_us: f64,
+    /// 99th percentile of the wake-ups' lateness, microseconds (to the histogram's 10 µs).
+    #[serde(default)]
+    pub p99_jitter_us: f64,
     /// Ticks that started more than one period late.
     pub overruns: u64,
     /// Mean duration of one tick's computation, microseconds.
     pub mean_step_us: f64,
     /// Longest tick, microseconds.
     pub max_step_us: f64,
+    /// Whether the loop runs at a real-time priority (SCHED_FIFO): what a user who may have one
+    /// gets, and what keeps its wake-ups on time while the machine is busy.
+    #[serde(default)]
+    pub realtime_priority: bool,
 }
 
 impl TimingStats {
@@ -44,9 +57,95 @@ impl TimingStats {
     }
 }
 
+/// Width of a histogram bin, microseconds.
+const BIN_US: f64 = 10.0;
+/// Bins: 0 to 5 ms in 10 µs, and one for anything later.
+const BINS: usize = 501;
+/// Ticks between two readings of the percentiles (reading them walks the bins).
+const PERCENTILES_EVERY: u64 = 100;
+
+/// The loop's timing: the statistics and the histogram of lateness its percentiles are read
+/// from.
+#[derive(Debug, Clone)]
+pub struct LoopTiming {
+    stats: TimingStats,
+    bins: Vec<u64>,
+}
+
+impl LoopTiming {
+    /// The timing of a loop of this period, nothing measured yet.
+    #[must_use]
+    pub fn new(period_secs: f64) -> Self {
+        Self { stats: TimingStats::new(period_secs), bins: vec![0; BINS] }
+    }
+
+    /// Records one tick.
+    pub fn record(&mut self, lateness: Duration, step: Duration) {
+        self.stats.record(lateness, step);
+        // Lateness is finite and non-negative (a Duration); the cast saturates at the last bin.
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let bin = ((lateness.as_secs_f64() * 1e6 / BIN_US) as usize).min(BINS - 1);
+        self.bins[bin] += 1;
+        if self.stats.ticks % PERCENTILES_EVERY == 1 {
+            self.stats.p50_jitter_us = self.percentile(0.5);
+            self.stats.p99_jitter_us = self.percentile(0.99);
+        }
+    }
+
+    /// Notes whether the loop runs at a real-time priority.
+    pub fn set_realtime_priority(&mut self, realtime: bool) {
+        self.stats.realtime_priority = realtime;
+    }
+
+    /// The statistics so far.
+    #[must_use]
+    pub fn stats(&self) -> TimingStats {
+        self.stats
+    }
+
+    /// The lateness that fraction `p` of the wake-ups did not exceed, microseconds: the upper
+    /// edge of its bin (so never below the truth), the maximum for the last bin.
+    fn percentile(&self, p: f64) -> f64 {
+        let total: u64 = self.bins.iter().sum();
+        let mut seen = 0;
+        for (i, n) in self.bins.iter().enumerate() {
+            seen += n;
+            if seen as f64 >= p * total as f64 && seen > 0 {
+                return if i == BINS - 1 {
+                    self.stats.max_jitter_us
+                } else {
+                    ((i + 1) as f64 * BIN_US).min(self.stats.max_jitter_us.max(BIN_US))
+                };
+            }
+        }
+        0.0
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn percentiles_from_the_histogram() {
+        let mut t = LoopTiming::new(0.001);
+        // 980 wake-ups 35 µs late, 15 at 420 µs, 5 at 7 ms (past the bins).
+        for k in 0..1000u32 {
+            let late = match k % 200 {
+                0 => 7000,
+                1..=3 => 420,
+                _ => 35,
+            };
+            t.record(Duration::from_micros(late), Duration::from_micros(5));
+        }
+        // Read at the next hundredth tick.
+        t.record(Duration::from_micros(35), Duration::from_micros(5));
+        let s = t.stats();
+        assert!((s.p50_jitter_us - 40.0).abs() < 1e-9, "{}", s.p50_jitter_us);
+        assert!((s.p99_jitter_us - 430.0).abs() < 1e-9, "{}", s.p99_jitter_us);
+        assert!((s.max_jitter_us - 7000.0).abs() < 1e-9);
+        assert_eq!(s.overruns, 5);
+    }
 
     #[test]
     fn means_and_maxima() {

@@ -12,7 +12,7 @@ use wasm_bindgen::closure::Closure;
 use wasm_bindgen::{JsCast, JsValue};
 
 use super::web_messages::{self, FromWorker, ToWorker};
-use super::{Controller, ControllerConfig, TimingStats};
+use super::{Controller, ControllerConfig, LoopTiming};
 use crate::control::execution::SimulatedArm;
 use crate::robot::ArmModel;
 
@@ -24,7 +24,7 @@ struct Loop {
     /// When the next tick is due, ms on the worker's clock.
     due_ms: f64,
     period_ms: f64,
-    timing: TimingStats,
+    timing: LoopTiming,
     /// How many samples of each stick the worker has seen.
     sticks_seen: [u64; crate::control::sticks::STICKS],
 }
@@ -53,7 +53,7 @@ pub fn run() -> Result<(), JsValue> {
         controller,
         due_ms: performance.now(),
         period_ms: period_secs * 1e3,
-        timing: TimingStats::new(period_secs),
+        timing: LoopTiming::new(period_secs),
         sticks_seen: [0; crate::control::sticks::STICKS],
     }));
 
@@ -106,7 +106,7 @@ pub fn run() -> Result<(), JsValue> {
             if ran == 0 {
                 return;
             }
-            let timing = s.timing;
+            let timing = s.timing.stats();
             s.controller.set_timing(timing);
             let events = s.controller.drain_events().collect();
             let message = FromWorker::State { snapshot: s.controller.snapshot(), events };

@@ -19,8 +19,8 @@ use std::time::{Duration, Instant};
 
 use super::port::{StickSlots, check_stick};
 use super::{
-    Controller, ControllerPort, Event, Fault, PortError, Request, Snapshot, TimingStats,
-    TraceSample,
+    Controller, ControllerPort, Event, Fault, LoopTiming, PortError, Request, Snapshot,
+    TimingStats, TraceSample,
 };
 use crate::cell::{CellModel, Monitor};
 use crate::control::execution::JointHardware;
@@ -228,7 +228,10 @@ struct Worker<H: JointHardware> {
 impl<H: JointHardware> Worker<H> {
     fn run(mut self, clock: Clock) {
         let period = Duration::from_secs_f64(self.controller.config().execution_period_secs);
-        let mut timing = TimingStats::new(period.as_secs_f64());
+        let mut timing = LoopTiming::new(period.as_secs_f64());
+        if clock == Clock::RealTime {
+            timing.set_realtime_priority(super::priority::take_realtime_priority());
+        }
         let mut credit: u64 = 0;
         let start = Instant::now();
         let mut deadline = start;
@@ -247,7 +250,7 @@ impl<H: JointHardware> Worker<H> {
                     Ok(Request::Shutdown) | Err(RecvTimeoutError::Disconnected) => {
                         // Whatever ends the worker, the drives are left at zero velocity.
                         let _ = self.guarded(|c| c.fault(Fault::WorkerGone));
-                        self.publish(timing);
+                        self.publish(timing.stats());
                         return;
                     }
                     Ok(Request::Advance { secs }) => {
@@ -263,7 +266,7 @@ impl<H: JointHardware> Worker<H> {
                 next = self.try_next();
             }
             if clock == Clock::Simulated && credit == 0 {
-                self.publish(timing);
+                self.publish(timing.stats());
                 continue;
             }
             let woke = Instant::now();
@@ -277,7 +280,7 @@ impl<H: JointHardware> Worker<H> {
             if let Some(sample) = sample {
                 let _ = self.trace.try_send(sample);
             }
-            self.publish(timing);
+            self.publish(timing.stats());
             match clock {
                 Clock::Simulated => credit -= 1,
                 Clock::RealTime => {

@@ -1,0 +1,118 @@
+//! The controller thread's real-time loop on this machine (`cargo bench -p teleassist-tests
+//! --bench realtime`; not criterion: it prints distributions): the lateness of its wake-ups
+//! (median, 99th percentile, maximum) and its overruns (a tick more than one period late), over
+//! `REALTIME_SECS` seconds (60 by default) in each of two runs:
+//!
+//! - idle: the controller thread alone, holding the arm still;
+//! - with the workstation: the real `Workstation` (egui_kittest, 10 000 points in MA, the arm in
+//!   a joint move back and forth, the pointer over the view) stepping frames without a pause on
+//!   this process's main thread, each frame's 3D view drawn and read back on lavapipe at
+//!   1280×720 with 4× MSAA, as the window would draw it on a machine without a GPU. Its own
+//!   controller thread is the one measured, as its status panel shows it.
+#![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)] // a benchmark
+
+use std::time::{Duration, Instant};
+
+use egui_kittest::Harness;
+use teleassist::console::workstation::Workstation;
+use teleassist::control::execution::SimulatedArm;
+use teleassist::control::runtime::{
+    Clock, Controller, ControllerConfig, ControllerPort, ControllerThread, TimingStats,
+};
+use teleassist::memory::SpaceMemory;
+use teleassist_render::{Gpu, OFFSCREEN_FORMAT, Offscreen, Renderer, View};
+
+fn report(what: &str, t: &TimingStats, secs: f64, frames: Option<u64>) {
+    println!(
+        "{what:<22} {:>7} ticks in {secs:.0} s · lateness p50 {:>5.0} µs, p99 {:>5.0} µs, max {:>6.0} µs · {} overruns (period {:.0} ms) · tick {:.1} µs mean{}",
+        t.ticks,
+        t.p50_jitter_us,
+        t.p99_jitter_us,
+        t.max_jitter_us,
+        t.overruns,
+        t.period_secs * 1e3,
+        t.mean_step_us,
+        frames.map_or(String::new(), |f| format!(
+            " · {f} workstation frames ({:.1} a second)",
+            f as f64 / secs
+        )),
+    );
+}
+
+fn many_points() -> SpaceMemory {
+    let model = teleassist_tests::rv80();
+    let mut memory = SpaceMemory::new(model.gripper_centre_in_ra * 1e3);
+    for i in 0..9_999 {
+        let (a, r) = (f64::from(i) * 0.137, 600.0 + f64::from(i % 50) * 22.0);
+        let p = nalgebra::Vector3::new(r * a.cos(), r * a.sin(), 100.0 + f64::from(i % 37) * 45.0);
+        memory.ma.add(p).unwrap();
+    }
+    memory
+}
+
+fn idle(secs: f64) {
+    let model = teleassist_tests::rv80();
+    let arm = SimulatedArm::new(&model, model.home);
+    let controller = Controller::new(model, ControllerConfig::default(), arm).unwrap();
+    let mut thread = ControllerThread::spawn(controller, Clock::RealTime, 4096).unwrap();
+    std::thread::sleep(Duration::from_secs_f64(secs));
+    report("idle", &thread.latest().timing, secs, None);
+}
+
+fn with_workstation(secs: f64) {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_eframe(|_| Workstation::new(many_points()).unwrap());
+    h.step();
+    let gpu = Gpu::headless().unwrap();
+    let mut renderer =
+        Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT, if gpu.msaa { 4 } else { 1 });
+    let target = Offscreen::new(&gpu, &renderer, 1280, 720).unwrap();
+    let model = teleassist_tests::rv80();
+    let meshes = teleassist::console::arm_meshes::rv80_meshes().unwrap();
+    let coordinations = teleassist::interpreter::CoordinationSet::default();
+    let over_view = egui::pos2(640.0, 200.0);
+    let start = Instant::now();
+    let (mut frames, mut leg) = (0u64, 0u32);
+    while start.elapsed().as_secs_f64() < secs {
+        // A joint move back and forth, a new leg every 6 s.
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)] // seconds, ≥ 0
+        let due = (start.elapsed().as_secs_f64() / 6.0) as u32;
+        if due >= leg {
+            let goal =
+                if leg % 2 == 0 { "ARTIC 120 0 0 0 90 0 V 20" } else { "ARTIC 0 0 0 0 90 0 V 20" };
+            h.state_mut().execute(goal);
+            leg = due + 1;
+        }
+        h.hover_at(over_view);
+        h.step();
+        let joints = h.state().snapshot().joints;
+        let scene = teleassist::console::scene::ViewInputs {
+            model: &model,
+            meshes: &meshes,
+            joints,
+            memory: h.state().memory(),
+            coordinations: &coordinations,
+            target: None,
+            trace: &[],
+            hovered: None,
+            selected: None,
+            nearest: None,
+            cell_stop: None,
+        }
+        .scene(View::Iso, 1280.0 / 720.0);
+        target.render(&gpu, &mut renderer, &scene).unwrap();
+        frames += 1;
+    }
+    report("with the workstation", &h.state().snapshot().timing, secs, Some(frames));
+}
+
+fn main() {
+    let secs = std::env::var("REALTIME_SECS").ok().and_then(|s| s.parse().ok()).unwrap_or(60.0);
+    println!(
+        "the controller thread's wake-ups, {} cores",
+        std::thread::available_parallelism().map_or(0, usize::from)
+    );
+    idle(secs);
+    with_workstation(secs);
+}
