@@ -12,9 +12,12 @@ use glyphon::{
 use crate::frame::PlacedLabel;
 use crate::gpu::RenderError;
 
-/// The label font: DejaVu Sans Mono Bold (Bitstream Vera licence, `assets/fonts/`).
-const FONT: &[u8] =
-    include_bytes!(concat!(env!("CARGO_MANIFEST_DIR"), "/../assets/fonts/DejaVuSansMono-Bold.ttf"));
+/// The label font: DejaVu Sans Mono Bold (Bitstream Vera licence, `assets/fonts/`), the
+/// characters a label can hold (`assets/fonts/subset.sh`): a quarter of the whole font's size.
+const FONT: &[u8] = include_bytes!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../assets/fonts/DejaVuSansMono-Bold-labels.ttf"
+));
 /// Label size, pixels.
 pub const LABEL_SIZE_PX: f32 = 15.0;
 
