@@ -13,8 +13,12 @@
 use nalgebra::{Isometry3, Point3, Rotation3, Unit, UnitQuaternion, Vector2, Vector3};
 use thiserror::Error;
 
-use super::subproblems::{angle_about, two_angles};
-use super::turns::{Aliases, Miss};
+mod arm;
+
+use arm::{Arm, Arms, angle_2d, axis_rotation, perpendicular, same_branch, wrap};
+
+use super::subproblems::{TwoAngles, angle_about};
+use super::turns::{Aliases, Miss, joint_fits};
 use super::{ArmModel, Joints};
 
 /// Two axes whose directions differ by less than this (sine, or cosine for perpendicularity) are
@@ -104,8 +108,6 @@ pub struct IkSolver {
     origin: [Point3<f64>; 3],
     /// The wrist point at q = 0.
     p0: Point3<f64>,
-    /// The rotation of R_A at q = 0.
-    r0: UnitQuaternion<f64>,
     /// e = ω₁ × ω₂: with ω₁ it spans the plane of the two-link problem.
     e: Vector3<f64>,
     /// Distance of the two-link plane from axis 1, along ω₂ (the lateral offset).
@@ -117,6 +119,16 @@ pub struct IkSolver {
     link_a: Vector2<f64>,
     link_b: Vector2<f64>,
     limits: [(f64, f64); 6],
+    /// R₀⁻¹.
+    r0_inv: UnitQuaternion<f64>,
+    /// The links' lengths, and φ, the angle from link a to link b.
+    la: f64,
+    lb: f64,
+    phi: f64,
+    /// A unit vector perpendicular to ω₆, turned to find q₆.
+    probe: Vector3<f64>,
+    /// Subproblem 2 of the wrist: ω₄, ω₅ onto ω₆.
+    wrist: TwoAngles,
 }
 
 impl IkSolver {
@@ -140,18 +152,25 @@ impl IkSolver {
         let e = z1.cross(&z2);
         let d = origin[1] - origin[0];
         let in_plane = |v: Vector3<f64>| Vector2::new(e.dot(&v), z1.dot(&v));
+        let (link_a, link_b) = (in_plane(origin[2] - origin[1]), in_plane(p0 - origin[2]));
+        let r0 = zero.rotation();
         Ok(Self {
             omega,
             origin,
             p0,
-            r0: zero.rotation(),
             e,
             lateral_m: z2.dot(&d) + z2.dot(&(p0 - origin[1])),
             o2_height_m: z1.dot(&d),
             o2_along_e_m: e.dot(&d),
-            link_a: in_plane(origin[2] - origin[1]),
-            link_b: in_plane(p0 - origin[2]),
+            link_a,
+            link_b,
             limits: std::array::from_fn(|i| (model.joints[i].min_rad, model.joints[i].max_rad)),
+            r0_inv: r0.inverse(),
+            la: link_a.norm(),
+            lb: link_b.norm(),
+            phi: angle_2d(&link_b) - angle_2d(&link_a),
+            probe: perpendicular(&omega[5]),
+            wrist: TwoAngles::new(&omega[3], &omega[4], &omega[5]),
         })
     }
 
@@ -164,24 +183,92 @@ impl IkSolver {
     /// joint, at its nearest turn) is named.
     pub fn solve(&self, world_from_ra: &Isometry3<f64>) -> Result<IkSolutions, IkError> {
         let target_p = Point3::from(world_from_ra.translation.vector);
-        let r_target = world_from_ra.rotation;
+        let mut arms = self.position_solutions(&target_p)?;
+        let r_t = (world_from_ra.rotation * self.r0_inv).to_rotation_matrix();
+        // An arm with q₁, q₂ or q₃ outside the limits at every turn gives only misses: its wrist
+        // (and, when q₂ or q₃ is out, its q₁) is solved only when no arm gives a solution (then
+        // every arm is solved again, in order, for the nearest miss). That changes nothing unless
+        // one of its branches would have hidden a later, fitting one as a repeat: where an arm
+        // that fits comes that near one that does not, every arm is solved at once.
+        let mut fits = [false; 4];
+        let rel = arms.rel;
+        for (k, arm) in arms.items[..arms.len].iter_mut().enumerate() {
+            if joint_fits(arm.q2, self.limits[1]) && joint_fits(arm.q3, self.limits[2]) {
+                self.complete(arm, &rel);
+                fits[k] = joint_fits(arm.q1, self.limits[0]);
+            }
+        }
+        // Near in q₁, q₂, q₃ (in q₂, q₃ alone where some q₁ is not known).
+        let near = |a: &Arm, b: &Arm| {
+            let close = |x: f64, y: f64| wrap(x - y).abs() < SAME_SOLUTION;
+            (!a.ready || !b.ready || close(a.q1, b.q1)) && close(a.q2, b.q2) && close(a.q3, b.q3)
+        };
+        let lazy = arms.as_slice().iter().enumerate().all(|(k, a)| {
+            !fits[k] || arms.as_slice().iter().enumerate().all(|(m, b)| fits[m] || !near(a, b))
+        });
         let mut found = IkSolutions { items: Vec::with_capacity(16) };
+        if lazy {
+            self.solve_arms(&arms, &r_t, Some(&fits), &mut found);
+            if !found.items.is_empty() {
+                return Ok(found);
+            }
+        }
+        for arm in &mut arms.items[..arms.len] {
+            self.complete(arm, &rel);
+        }
+        let nearest_miss = self.solve_arms(&arms, &r_t, None, &mut found);
+        match (found.items.len(), nearest_miss) {
+            (0, Some((_, err))) => Err(err),
+            _ => Ok(found),
+        }
+    }
+
+    /// [`Self::solve`] without its shortcut: the wrist of every arm solved, in order. The tests
+    /// check that the shortcut changes nothing.
+    #[cfg(test)]
+    fn solve_every_arm(&self, world_from_ra: &Isometry3<f64>) -> Result<IkSolutions, IkError> {
+        let mut arms = self.position_solutions(&Point3::from(world_from_ra.translation.vector))?;
+        let r_t = (world_from_ra.rotation * self.r0_inv).to_rotation_matrix();
+        let rel = arms.rel;
+        for arm in &mut arms.items[..arms.len] {
+            self.complete(arm, &rel);
+        }
+        let mut found = IkSolutions { items: Vec::new() };
+        match (self.solve_arms(&arms, &r_t, None, &mut found), found.items.len()) {
+            (Some((_, err)), 0) => Err(err),
+            _ => Ok(found),
+        }
+    }
+
+    /// The wrist solutions of every arm (of those that `only` marks, when given), their aliases
+    /// within the limits pushed to `found`: the nearest miss, if any.
+    fn solve_arms(
+        &self,
+        arms: &Arms,
+        r_t: &Rotation3<f64>,
+        only: Option<&[bool; 4]>,
+        found: &mut IkSolutions,
+    ) -> Option<Miss> {
         let mut nearest_miss: Option<Miss> = None;
         // The branches met so far (at most 4 arms × 2 wrists), to drop a repeated one.
         let mut branches = [Joints::zeros(); 8];
         let mut n_branches = 0;
-        let arms = self.position_solutions(&target_p)?;
-        for &(q1, q2, q3) in arms.as_slice() {
-            let r123 = Rotation3::from_axis_angle(&self.omega[0], q1)
-                * Rotation3::from_axis_angle(&self.omega[1], q2)
-                * Rotation3::from_axis_angle(&self.omega[2], q3);
-            let r_wrist = r123.inverse() * (r_target * self.r0.inverse()).to_rotation_matrix();
-            let (w4, w5, w6) = (&self.omega[3], &self.omega[4], &self.omega[5]);
-            let (pairs, n) = two_angles(w4, w5, &w6.into_inner(), &(r_wrist * w6.into_inner()));
+        let (w4, w5, w6) = (&self.omega[3], &self.omega[4], &self.omega[5]);
+        for (k, arm) in arms.as_slice().iter().enumerate() {
+            if only.is_some_and(|only| !only[k]) {
+                continue;
+            }
+            let (q1, q2, q3) = (arm.q1, arm.q2, arm.q3);
+            let (s1, c1) = q1.sin_cos();
+            let r123 = axis_rotation(&self.omega[0], q1, s1, c1) * arm.r2 * arm.r3;
+            let r_wrist = r123.inverse() * r_t;
+            let (pairs, n) = self.wrist.solve(&(r_wrist * w6.into_inner()));
             for &(q4, q5) in &pairs[..n] {
-                let r45 = Rotation3::from_axis_angle(w4, q4) * Rotation3::from_axis_angle(w5, q5);
+                let (s4, c4) = q4.sin_cos();
+                let (s5, c5) = q5.sin_cos();
+                let r45 = axis_rotation(w4, q4, s4, c4) * axis_rotation(w5, q5, s5, c5);
                 let rest = r45.inverse() * r_wrist;
-                let probe = perpendicular(w6);
+                let probe = self.probe;
                 let q6 = angle_about(w6, &probe, &(rest * probe)).unwrap_or(0.0);
                 let raw = Joints::from([q1, q2, q3, q4, q5, q6]);
                 if branches[..n_branches].iter().any(|b| same_branch(b, &raw)) {
@@ -201,10 +288,7 @@ impl IkSolver {
                 }
             }
         }
-        match (found.items.len(), nearest_miss) {
-            (0, Some((_, err))) => Err(err),
-            _ => Ok(found),
-        }
+        nearest_miss
     }
 
     /// The (q₁, q₂, q₃) that put the wrist point at `target`: up to four.
@@ -221,8 +305,8 @@ impl IkSolver {
             });
         }
         let root = (radius_sq - lateral_sq).max(0.0).sqrt();
-        let (la, lb) = (self.link_a.norm(), self.link_b.norm());
-        let mut arms = Arms::default();
+        let (la, lb) = (self.la, self.lb);
+        let mut arms = Arms { rel, ..Arms::default() };
         let mut least_excess = f64::INFINITY;
         for u_e in [root - self.o2_along_e_m, -root - self.o2_along_e_m] {
             let w = Vector2::new(u_e, height - self.o2_height_m);
@@ -233,15 +317,18 @@ impl IkSolver {
                 least_excess = least_excess.min(excess);
                 continue;
             }
-            let phi = angle_2d(&self.link_b) - angle_2d(&self.link_a);
+            let phi = self.phi;
+            let angle_w = angle_2d(&w);
             let acos = cos.acos();
             for q3 in [acos - phi, -acos - phi] {
                 let q3 = wrap(q3);
-                let v = self.link_a + rotate_2d(&self.link_b, q3);
-                let q2 = wrap(angle_2d(&w) - angle_2d(&v));
-                let x = self.turn(1, q2, &self.turn(2, q3, &self.p0));
-                let q1 = angle_about(&self.omega[0], &(x - self.origin[0]), &rel).unwrap_or(0.0);
-                arms.push((q1, q2, q3));
+                // Each angle's sine and cosine once, for every rotation by it (bit for bit what
+                // `rotate_2d` and `Rotation3::from_axis_angle` compute from it).
+                let (s3, c3) = q3.sin_cos();
+                let b = &self.link_b;
+                let v = self.link_a + Vector2::new(c3 * b.x - s3 * b.y, s3 * b.x + c3 * b.y);
+                let q2 = wrap(angle_w - angle_2d(&v));
+                arms.push(Arm { q2, q3, s3, c3, ..Arm::default() });
             }
         }
         if arms.len == 0 {
@@ -250,10 +337,18 @@ impl IkSolver {
         Ok(arms)
     }
 
-    /// Rotates `p` by `angle` about axis `i` (through its zero-configuration point).
-    fn turn(&self, i: usize, angle: f64, p: &Point3<f64>) -> Point3<f64> {
-        let o = self.origin[i];
-        o + Rotation3::from_axis_angle(&self.omega[i], angle) * (p - o)
+    /// Completes an arm of `position_solutions` with q₁ and the rotations by q₂, q₃ (once).
+    fn complete(&self, arm: &mut Arm, rel: &Vector3<f64>) {
+        if arm.ready {
+            return;
+        }
+        let (s2, c2) = arm.q2.sin_cos();
+        arm.r2 = axis_rotation(&self.omega[1], arm.q2, s2, c2);
+        arm.r3 = axis_rotation(&self.omega[2], arm.q3, arm.s3, arm.c3);
+        let (o2, o3) = (self.origin[1], self.origin[2]);
+        let x = o2 + arm.r2 * ((o3 + arm.r3 * (self.p0 - o3)) - o2);
+        arm.q1 = angle_about(&self.omega[0], &(x - self.origin[0]), rel).unwrap_or(0.0);
+        arm.ready = true;
     }
 
     /// The unit vector e = ω₁ × ω₂ of the two-link plane.
@@ -285,104 +380,5 @@ impl ArmModel {
     }
 }
 
-/// Up to four arm solutions.
-#[derive(Debug, Default)]
-struct Arms {
-    items: [(f64, f64, f64); 4],
-    len: usize,
-}
-
-impl Arms {
-    fn push(&mut self, arm: (f64, f64, f64)) {
-        if self.len < 4 {
-            self.items[self.len] = arm;
-            self.len += 1;
-        }
-    }
-
-    fn as_slice(&self) -> &[(f64, f64, f64)] {
-        &self.items[..self.len]
-    }
-}
-
-fn angle_2d(v: &Vector2<f64>) -> f64 {
-    v.y.atan2(v.x)
-}
-
-fn rotate_2d(v: &Vector2<f64>, angle: f64) -> Vector2<f64> {
-    let (s, c) = angle.sin_cos();
-    Vector2::new(c * v.x - s * v.y, s * v.x + c * v.y)
-}
-
-/// Whether two joint vectors are the same modulo whole turns of each joint.
-fn same_branch(a: &Joints, b: &Joints) -> bool {
-    a.iter().zip(b.iter()).all(|(x, y)| wrap(x - y).abs() < SAME_SOLUTION)
-}
-
-/// Wraps an angle into (−π, π].
-fn wrap(angle: f64) -> f64 {
-    let a = angle.rem_euclid(std::f64::consts::TAU);
-    if a > std::f64::consts::PI { a - std::f64::consts::TAU } else { a }
-}
-
-/// Some unit vector perpendicular to `w`.
-fn perpendicular(w: &Unit<Vector3<f64>>) -> Vector3<f64> {
-    let helper = if w.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
-    w.cross(&helper).normalize()
-}
-
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn rv80() -> ArmModel {
-        ArmModel::rv80().unwrap()
-    }
-
-    #[test]
-    fn home_pose_is_among_its_solutions() {
-        let model = rv80();
-        let target = model.world_from_ra(&model.home);
-        let sols = model.inverse(&target).unwrap();
-        assert!(sols.as_slice().len() >= 2, "{sols:?}");
-        let nearest = sols.nearest_to(&model.home).unwrap();
-        assert!((nearest.q - model.home).amax() < 1e-9, "{nearest:?}");
-    }
-
-    #[test]
-    fn the_turns_of_j4_and_j6_beyond_half_a_turn_are_listed() {
-        let model = rv80();
-        let q = Joints::from([10.0, 20.0, -10.0, 190.0, 40.0, 250.0]).map(f64::to_radians);
-        let target = model.world_from_ra(&q);
-        let sols = model.inverse(&target).unwrap();
-        // This wrist with J4 and J6 each on both of its turns, and the flipped wrist (q4 = 10°,
-        // q5 = −40°) with J6 on both of its.
-        for (q4, q6) in [(190.0, 250.0), (-170.0, 250.0), (190.0, -110.0), (-170.0, -110.0)] {
-            let alias = Joints::from([10.0, 20.0, -10.0, q4, 40.0, q6]).map(f64::to_radians);
-            assert!(sols.as_slice().iter().any(|s| (s.q - alias).amax() < 1e-6), "{sols:?}");
-        }
-        assert_eq!(sols.as_slice().len(), 6, "{sols:?}");
-        for s in sols.as_slice() {
-            let back = model.world_from_ra(&s.q);
-            assert!((back.translation.vector - target.translation.vector).norm() < 1e-9);
-            assert!(back.rotation.angle_to(&target.rotation) < 1e-9);
-            assert_eq!(model.joint_outside_limits(&s.q), None, "{s:?}");
-        }
-        let nearest = sols.nearest_to(&q).unwrap();
-        assert!((nearest.q - q).amax() < 1e-6, "{nearest:?}");
-    }
-
-    #[test]
-    fn far_target_is_out_of_reach_by_its_distance() {
-        let model = rv80();
-        let target = ArmModel::ra_for_point(
-            &Point3::new(4.0, 0.0, 1.0),
-            &UnitQuaternion::identity(),
-            &Vector3::zeros(),
-        );
-        match model.inverse(&target) {
-            Err(IkError::OutOfReach { by_mm }) => assert!(by_mm > 1500.0 && by_mm < 2500.0),
-            other => panic!("{other:?}"),
-        }
-    }
-}
+mod tests;

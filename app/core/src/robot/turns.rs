@@ -36,12 +36,13 @@ pub(super) struct Aliases {
 impl Aliases {
     /// The aliases of `raw` within `limits` (lower, upper, radians), or the miss of the joint that
     /// is farthest outside its limits.
+    #[inline]
     pub(super) fn within(raw: &Joints, limits: &[(f64, f64); 6]) -> Result<Self, Miss> {
         let mut aliases = Self { first: [0.0; 6], count: [0; 6], limits: *limits };
         let mut worst: Option<Miss> = None;
         for (i, &(lo, hi)) in limits.iter().enumerate() {
             // The lowest alias at or above the lower limit.
-            let low = raw[i] + ((lo - LIMIT_SLACK - raw[i]) / TAU).ceil() * TAU;
+            let low = lowest_turn(raw[i], lo);
             if low <= hi + LIMIT_SLACK {
                 let mut count = 1;
                 while count < MAX_TURNS && low + f64::from(count) * TAU <= hi + LIMIT_SLACK {
@@ -70,6 +71,7 @@ impl Aliases {
 
     /// Appends every alias to `out` (until it holds [`MAX_SOLUTIONS`]), the one nearest to zero
     /// in every joint first, then by growing Σ|qᵢ|.
+    #[inline]
     pub(super) fn push_into(&self, out: &mut Vec<IkSolution>) {
         let start = out.len();
         let mut k = [0u32; 6];
@@ -84,7 +86,64 @@ impl Aliases {
             k[i] += 1;
             k[..i].fill(0);
         }
-        out[start..].sort_by(|a, b| a.q.lp_norm(1).total_cmp(&b.q.lp_norm(1)));
+        let items = &mut out[start..];
+        if items.len() > SHORT {
+            items.sort_by(|a, b| a.q.lp_norm(1).total_cmp(&b.q.lp_norm(1)));
+            return;
+        }
+        // The same stable order by insertion, each key computed once.
+        let mut keys = [0.0; SHORT];
+        for (j, item) in items.iter().enumerate() {
+            keys[j] = item.q.lp_norm(1);
+        }
+        for j in 1..items.len() {
+            let (key, item) = (keys[j], items[j]);
+            let mut m = j;
+            while m > 0 && key.total_cmp(&keys[m - 1]).is_lt() {
+                keys[m] = keys[m - 1];
+                items[m] = items[m - 1];
+                m -= 1;
+            }
+            keys[m] = key;
+            items[m] = item;
+        }
+    }
+}
+
+/// Up to this many aliases are sorted by insertion.
+const SHORT: usize = 32;
+
+/// The lowest alias of `raw` at or above the lower limit `lo`.
+#[inline]
+fn lowest_turn(raw: f64, lo: f64) -> f64 {
+    raw + turns_up(lo - LIMIT_SLACK - raw) * TAU
+}
+
+/// Whether some alias of the joint angle `raw` lies within `(lo, hi)`: exactly the test
+/// [`Aliases::within`] makes.
+#[inline]
+pub(super) fn joint_fits(raw: f64, (lo, hi): (f64, f64)) -> bool {
+    lowest_turn(raw, lo) <= hi + LIMIT_SLACK
+}
+
+/// `(x / TAU).ceil()`, bit for bit, by a product where that cannot change the result (the quotient
+/// is then farther than its rounding from every integer), the division otherwise.
+fn turns_up(x: f64) -> f64 {
+    const INV_TAU: f64 = 1.0 / TAU;
+    let t = x * INV_TAU;
+    let up = ceil(t);
+    if up - t > 1e-9 && t - (up - 1.0) > 1e-9 && t.abs() < 1e6 { up } else { ceil(x / TAU) }
+}
+
+/// `x.ceil()`, without the library call where the target has no rounding instruction: exact for
+/// |x| < 2⁵² (an integer there is exact in both i64 and f64), the call beyond.
+fn ceil(x: f64) -> f64 {
+    if x.abs() < 4_503_599_627_370_496.0 {
+        #[allow(clippy::cast_possible_truncation, clippy::cast_precision_loss)]
+        let t = x as i64 as f64;
+        if t < x { t + 1.0 } else { t }
+    } else {
+        x.ceil()
     }
 }
 
