@@ -72,7 +72,7 @@ fn the_shortcut_gives_what_solving_every_arm_gives() {
     for k in 0..3000 {
         let mut q = Joints::from_fn(|i, _| {
             let (lo, hi) = (model.joints[i].min_rad, model.joints[i].max_rad);
-            let mid = (lo + hi) / 2.0;
+            let mid = f64::midpoint(lo, hi);
             mid + (unit() - 0.5) * (hi - lo) * 1.3
         });
         if k % 10 == 0 {
