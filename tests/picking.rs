@@ -140,3 +140,28 @@ fn an_index_that_follows_the_arm_picks_as_one_built_anew() {
         Some(ViewElement::Point(TableKind::Mp, 2))
     );
 }
+
+#[test]
+fn every_drawn_label_is_picked_as_its_marker() {
+    // The index places its labels as the frame does, the gripper's and the memory's together: a
+    // click in the middle of any label drawn answers that label's marker.
+    let mut lines: Vec<String> = (0..60)
+        .map(|i| format!("DEFIPT AB CO {} {} {}", 900 + i * 7, -200 + i * 11, 700 + (i % 5) * 30))
+        .collect();
+    lines.push("DEFIPT PI CO 0 0 450".to_owned());
+    let refs: Vec<&str> = lines.iter().map(String::as_str).collect();
+    let scene = scene_after(&refs);
+    let index = PickIndex::build(&scene, W, H);
+    let drawn = teleassist_render::frame::Frame::build(&scene, W, H).labels;
+    let ids: Vec<_> =
+        scene.points.iter().map(|p| p.id).chain(scene.trihedra.iter().map(|t| t.id)).collect();
+    let mut checked = 0;
+    for label in &drawn {
+        let Some(id) = ids[label.marker] else { continue };
+        let r = teleassist_render::frame::label_rect(label);
+        let at = ((r[0] + r[2]) / 2.0, (r[1] + r[3]) / 2.0);
+        assert_eq!(index.pick(at.0, at.1).map(|p| p.id), Some(id), "label {}", label.text);
+        checked += 1;
+    }
+    assert!(checked >= 8, "{checked} labels checked");
+}

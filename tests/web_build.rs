@@ -3,8 +3,7 @@
 //! `web`, for size) and the worker's (profile `web-worker`, for speed), generates their JavaScript
 //! bindings with `wasm-bindgen` (installed, at the version the lock file pins, when missing),
 //! optimises them with wasm-opt (`optimise`), and copies the page and the worker from
-//! `assets/web/`. Serving
-//! is a small static server bound to 127.0.0.1 with the right MIME types.
+//! `assets/web/`. Serving is a small static server bound to 127.0.0.1 with the right MIME types.
 
 mod optimise;
 

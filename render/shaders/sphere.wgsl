@@ -65,8 +65,9 @@ fn fs_main(in: VertexOut) -> FragmentOut {
         discard;
     }
     let forward = in.forward;
-    // right, up and forward are near enough orthonormal for a marker's shading.
-    let n = globals.right.xyz * in.uv.x + globals.up.xyz * in.uv.y + forward * sqrt(1.0 - d2);
+    // forward points at the eye from the marker, not along the view: off the view's axis the three
+    // are not orthonormal, so the normal is made unit again.
+    let n = normalize(globals.right.xyz * in.uv.x + globals.up.xyz * in.uv.y + forward * sqrt(1.0 - d2));
     let hit = in.centre + n * in.radius;
     let clip = globals.view_proj * vec4<f32>(hit, 1.0);
     let diffuse = max(dot(n, KEY), 0.0) * 0.75 + max(dot(n, FILL), 0.0) * 0.25;

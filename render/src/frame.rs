@@ -113,7 +113,7 @@ fn along(from: Vec3, to: Vec3, radius: f32) -> Mat4 {
 
 /// R0's axes and the floor grid, 4 m square around the base.
 fn floor(frame: &mut Frame) {
-    // Linear values: the sRGB target brightens them (0.05 shows as about 25 %).
+    // Linear values: the sRGB encoding brightens them (0.05 shows as about 25 %).
     let minor = [0.045, 0.05, 0.06, 1.0];
     let major = [0.11, 0.12, 0.14, 1.0];
     for i in -8..=8 {
@@ -223,12 +223,17 @@ impl Frame {
         frame
     }
 
-    /// The labels alone, placed among those of the markers that are `attached` to the arm or
-    /// not (what picking needs of each part).
+    /// The labels alone: of every marker (`None`: as the frame places them), or placed among
+    /// those of the markers that are `attached` to the arm, or not (what picking needs).
     #[must_use]
-    pub fn labels_of(scene: &Scene, width: u32, height: u32, attached: bool) -> Vec<PlacedLabel> {
+    pub fn labels_of(
+        scene: &Scene,
+        width: u32,
+        height: u32,
+        only: Option<bool>,
+    ) -> Vec<PlacedLabel> {
         let mut frame = Self::default();
-        frame.place_labels_of(scene, width, height, Some(attached));
+        frame.place_labels_of(scene, width, height, only);
         frame.labels
     }
 

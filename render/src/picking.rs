@@ -15,7 +15,7 @@ use parry3d::partitioning::{Bvh, BvhBuildStrategy};
 use parry3d::query::{Ray, RayCast};
 use parry3d::shape::{Ball, Capsule};
 
-use crate::frame::Frame;
+use crate::frame::{Frame, PlacedLabel};
 use crate::scene::{PickId, Scene};
 use links::Links;
 
@@ -76,9 +76,19 @@ impl PickIndex {
     /// Indexes the pickable elements of `scene` for a `width` × `height` view.
     #[must_use]
     pub fn build(scene: &Scene, width: u32, height: u32) -> Self {
+        // The labels as the frame places them, all markers together, then shared out.
+        let attached: Vec<bool> = scene
+            .points
+            .iter()
+            .map(|p| p.attached)
+            .chain(scene.trihedra.iter().map(|t| t.attached))
+            .collect();
+        let (moving, fixed): (Vec<_>, Vec<_>) = Frame::labels_of(scene, width, height, None)
+            .into_iter()
+            .partition(|l| attached.get(l.marker).copied().unwrap_or(false));
         Self {
-            fixed: Markers::build(scene, width, height, false),
-            attached: Markers::build(scene, width, height, true),
+            fixed: Markers::build(scene, (width, height), false, fixed),
+            attached: Markers::build(scene, (width, height), true, moving),
             links: Links::build(scene),
         }
     }
@@ -87,8 +97,11 @@ impl PickIndex {
     /// were: the markers attached to the gripper are indexed again, the placed meshes' small
     /// tree refitted, and the other markers' part kept.
     pub fn follow_arm(&mut self, scene: &Scene) {
+        // The moving labels placed among themselves: the others' places are those of the build
+        // (a label of the arm's that now covers one of theirs is tried first).
         let (width, height) = self.fixed.size;
-        self.attached = Markers::build(scene, width, height, true);
+        let labels = Frame::labels_of(scene, width, height, Some(true));
+        self.attached = Markers::build(scene, (width, height), true, labels);
         self.links.follow(scene);
     }
 
@@ -132,8 +145,14 @@ impl PickIndex {
 }
 
 impl Markers {
-    /// The markers of `scene` that are `attached` to the arm, or those that are not.
-    fn build(scene: &Scene, width: u32, height: u32, attached: bool) -> Self {
+    /// The markers of `scene` that are `attached` to the arm, or those that are not, with their
+    /// labels as placed.
+    fn build(
+        scene: &Scene,
+        (width, height): (u32, u32),
+        attached: bool,
+        placed: Vec<PlacedLabel>,
+    ) -> Self {
         let mut leaves = Vec::new();
         let mut boxes = Vec::new();
         for p in scene.points.iter().filter(|p| p.attached == attached) {
@@ -168,7 +187,7 @@ impl Markers {
             .map(|p| p.position)
             .chain(scene.trihedra.iter().map(|t| t.position))
             .collect();
-        let labels = Frame::labels_of(scene, width, height, attached)
+        let labels = placed
             .into_iter()
             .filter_map(|l| {
                 let id = ids.get(l.marker).copied().flatten()?;

@@ -65,9 +65,14 @@ pub fn ensure_wasm_opt() -> Result<(), WebError> {
 /// [`WebError::Tool`] when wasm-opt fails.
 pub fn optimise(module: &Path, level: &str, what: &str) -> Result<(), WebError> {
     let optimised = module.with_extension("opt.wasm");
-    run(
+    let ran = run(
         &format!("optimising {what} (wasm-opt {level})"),
         Command::new(wasm_opt()).arg(level).args(FEATURES).arg(module).arg("-o").arg(&optimised),
-    )?;
+    );
+    if ran.is_err() {
+        // Nothing half-written is left in the folder that is served.
+        let _ = std::fs::remove_file(&optimised);
+    }
+    ran?;
     std::fs::rename(&optimised, module).map_err(super::io(module))
 }

@@ -107,7 +107,8 @@ pub fn add_cell(scene: &mut Scene, cell: &CellInputs<'_>) {
             label: Some(format!("{:.0} mm", p.distance * 1e3)),
             id: None,
             emphasis: Emphasis::Normal,
-            attached: false,
+            // The nearest pair moves with the arm: picking keeps it with the arm.
+            attached: true,
         });
     }
     if let Some(p) = cell.cell_stop {

@@ -102,14 +102,17 @@ impl Links {
     /// same ids as before, their bounds are updated and the tree refitted; otherwise it is made
     /// again (the meshes' own trees are kept).
     pub(crate) fn follow(&mut self, scene: &Scene) {
+        // Meshes that could not be indexed (a degenerate TriMesh) are left out of both sides.
         let same = Self::pickable(scene)
+            .filter(|(key, ..)| self.meshes.contains_key(key))
             .map(|(key, _, id, _)| (key, id))
             .eq(self.placed.iter().map(|p| (p.mesh, p.id)));
         if !same {
             self.rebuild(scene);
             return;
         }
-        for (i, (_, _, _, transform)) in Self::pickable(scene).enumerate() {
+        let indexed = Self::pickable(scene).filter(|(key, ..)| self.meshes.contains_key(key));
+        for (i, (_, _, _, transform)) in indexed.enumerate() {
             let (Some(placed), Some(index)) = (self.placed.get_mut(i), u32::try_from(i).ok())
             else {
                 continue;

@@ -87,9 +87,13 @@ impl LoopTiming {
         let bin = ((lateness.as_secs_f64() * 1e6 / BIN_US) as usize).min(BINS - 1);
         self.bins[bin] += 1;
         if self.stats.ticks % PERCENTILES_EVERY == 1 {
-            self.stats.p50_jitter_us = self.percentile(0.5);
-            self.stats.p99_jitter_us = self.percentile(0.99);
+            self.read_percentiles();
         }
+    }
+
+    fn read_percentiles(&mut self) {
+        self.stats.p50_jitter_us = self.percentile(0.5);
+        self.stats.p99_jitter_us = self.percentile(0.99);
     }
 
     /// Notes whether the loop runs at a real-time priority.
@@ -97,9 +101,16 @@ impl LoopTiming {
         self.stats.realtime_priority = realtime;
     }
 
-    /// The statistics so far.
+    /// The statistics so far (the percentiles as of the last hundredth tick).
     #[must_use]
     pub fn stats(&self) -> TimingStats {
+        self.stats
+    }
+
+    /// The statistics so far, the percentiles read now (for a last report).
+    #[must_use]
+    pub fn final_stats(&mut self) -> TimingStats {
+        self.read_percentiles();
         self.stats
     }
 
@@ -114,7 +125,7 @@ impl LoopTiming {
                 return if i == BINS - 1 {
                     self.stats.max_jitter_us
                 } else {
-                    ((i + 1) as f64 * BIN_US).min(self.stats.max_jitter_us.max(BIN_US))
+                    ((i + 1) as f64 * BIN_US).min(self.stats.max_jitter_us)
                 };
             }
         }
@@ -145,6 +156,14 @@ mod tests {
         assert!((s.p99_jitter_us - 430.0).abs() < 1e-9, "{}", s.p99_jitter_us);
         assert!((s.max_jitter_us - 7000.0).abs() < 1e-9);
         assert_eq!(s.overruns, 5);
+        // Wake-ups all within the first bin: the percentiles are the maximum, not the bin's edge;
+        // and read at once for a last report, short of a hundredth tick.
+        let mut t = LoopTiming::new(0.001);
+        for _ in 0..50 {
+            t.record(Duration::from_micros(3), Duration::from_micros(1));
+        }
+        let s = t.final_stats();
+        assert!((s.p50_jitter_us - 3.0).abs() < 1e-9 && (s.p99_jitter_us - 3.0).abs() < 1e-9);
     }
 
     #[test]

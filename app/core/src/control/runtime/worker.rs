@@ -225,6 +225,9 @@ struct Worker<H: JointHardware> {
     trace: SyncSender<TraceSample>,
 }
 
+/// How long the loop sleeps between ticks when it is behind its deadlines.
+const BEHIND_PAUSE: Duration = Duration::from_micros(50);
+
 impl<H: JointHardware> Worker<H> {
     fn run(mut self, clock: Clock) {
         let period = Duration::from_secs_f64(self.controller.config().execution_period_secs);
@@ -250,7 +253,7 @@ impl<H: JointHardware> Worker<H> {
                     Ok(Request::Shutdown) | Err(RecvTimeoutError::Disconnected) => {
                         // Whatever ends the worker, the drives are left at zero velocity.
                         let _ = self.guarded(|c| c.fault(Fault::WorkerGone));
-                        self.publish(timing.stats());
+                        self.publish(timing.final_stats());
                         return;
                     }
                     Ok(Request::Advance { secs }) => {
@@ -288,9 +291,15 @@ impl<H: JointHardware> Worker<H> {
                     let now = Instant::now();
                     if deadline > now {
                         std::thread::sleep(deadline - now);
-                    } else if now - deadline > period * 10 {
-                        // Far behind (the machine was suspended, say): start afresh, not in a burst.
-                        deadline = now;
+                    } else {
+                        // Behind: catch up, but leave the core a moment (at a real-time priority
+                        // a loop that never sleeps would hold it from every normal thread).
+                        std::thread::sleep(BEHIND_PAUSE);
+                        if now - deadline > period * 10 {
+                            // Far behind (the machine was suspended, say): start afresh, not in
+                            // a burst.
+                            deadline = now;
+                        }
                     }
                 }
             }
