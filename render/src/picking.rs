@@ -179,19 +179,19 @@ impl Markers {
                 });
             }
         }
-        let ids: Vec<Option<PickId>> =
-            scene.points.iter().map(|p| p.id).chain(scene.trihedra.iter().map(|t| t.id)).collect();
-        let anchors: Vec<Vec3> = scene
-            .points
-            .iter()
-            .map(|p| p.position)
-            .chain(scene.trihedra.iter().map(|t| t.position))
-            .collect();
+        // A label's marker: points first, then trihedra (looked up, not listed: a motion makes
+        // the attached part again every frame, among every marker of the scene).
+        let marker = |m: usize| match scene.points.get(m) {
+            Some(p) => Some((p.id?, p.position)),
+            None => {
+                scene.trihedra.get(m - scene.points.len()).and_then(|t| Some((t.id?, t.position)))
+            }
+        };
         let labels = placed
             .into_iter()
             .filter_map(|l| {
-                let id = ids.get(l.marker).copied().flatten()?;
-                Some(LabelBox { id, anchor: anchors[l.marker], rect: crate::frame::label_rect(&l) })
+                let (id, anchor) = marker(l.marker)?;
+                Some(LabelBox { id, anchor, rect: crate::frame::label_rect(&l) })
             })
             .collect();
         Self {

@@ -9,6 +9,7 @@ impl ArmPose {
     /// The 6×6 Jacobian at the point `a` (in R0): rows 0..3 the linear velocity of A, rows 3..6
     /// the angular velocity, both in R0.
     #[must_use]
+    #[inline]
     pub fn jacobian_at(&self, a: &Point3<f64>) -> Matrix6<f64> {
         let mut j = Matrix6::zeros();
         for i in 0..6 {
