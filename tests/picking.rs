@@ -159,7 +159,7 @@ fn every_drawn_label_is_picked_as_its_marker() {
     for label in &drawn {
         let Some(id) = ids[label.marker] else { continue };
         let r = teleassist_render::frame::label_rect(label);
-        let at = ((r[0] + r[2]) / 2.0, (r[1] + r[3]) / 2.0);
+        let at = (f32::midpoint(r[0], r[2]), f32::midpoint(r[1], r[3]));
         assert_eq!(index.pick(at.0, at.1).map(|p| p.id), Some(id), "label {}", label.text);
         checked += 1;
     }
