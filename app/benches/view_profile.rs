@@ -3,7 +3,8 @@
 //! away at a time, and the CPU's share (the frame's geometry and the labels' shaping) timed apart
 //! from the GPU's. Not criterion: it prints one median per row, each of 15 frames, so that the
 //! rows can be compared within one run. First the empty pass at 4× MSAA taken apart (clear,
-//! resolve, depth), in the offscreen format and in an sRGB one.
+//! resolve, depth), in the offscreen format and in an sRGB one (`PROFILE_EMPTY_ONLY=1` stops
+//! there).
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)] // a benchmark: failures abort it
 #![allow(clippy::default_trait_access, clippy::too_many_lines)] // wgpu's descriptors, one table
 
