@@ -19,7 +19,6 @@ use teleassist::control::execution::SimulatedArm;
 use teleassist::control::runtime::{
     Clock, Controller, ControllerConfig, ControllerPort, ControllerThread, TimingStats,
 };
-use teleassist::memory::SpaceMemory;
 use teleassist_render::{Gpu, OFFSCREEN_FORMAT, Offscreen, Renderer, View};
 
 fn report(what: &str, t: &TimingStats, secs: f64, frames: Option<u64>) {
@@ -39,17 +38,6 @@ fn report(what: &str, t: &TimingStats, secs: f64, frames: Option<u64>) {
     );
 }
 
-fn many_points() -> SpaceMemory {
-    let model = teleassist_tests::rv80();
-    let mut memory = SpaceMemory::new(model.gripper_centre_in_ra * 1e3);
-    for i in 0..9_999 {
-        let (a, r) = (f64::from(i) * 0.137, 600.0 + f64::from(i % 50) * 22.0);
-        let p = nalgebra::Vector3::new(r * a.cos(), r * a.sin(), 100.0 + f64::from(i % 37) * 45.0);
-        memory.ma.add(p).unwrap();
-    }
-    memory
-}
-
 fn idle(secs: f64) {
     let model = teleassist_tests::rv80();
     let arm = SimulatedArm::new(&model, model.home);
@@ -62,7 +50,7 @@ fn idle(secs: f64) {
 fn with_workstation(secs: f64) {
     let mut h = Harness::builder()
         .with_size(egui::vec2(1280.0, 800.0))
-        .build_eframe(|_| Workstation::new(many_points()).unwrap());
+        .build_eframe(|_| Workstation::new(teleassist_tests::many_points()).unwrap());
     h.step();
     let gpu = Gpu::headless().unwrap();
     let mut renderer =

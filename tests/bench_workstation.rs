@@ -9,23 +9,11 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use egui_kittest::Harness;
 use teleassist::console::workstation::Workstation;
-use teleassist::memory::SpaceMemory;
-
-fn many_points() -> SpaceMemory {
-    let model = teleassist_tests::rv80();
-    let mut memory = SpaceMemory::new(model.gripper_centre_in_ra * 1e3);
-    for i in 0..9_999 {
-        let (a, r) = (f64::from(i) * 0.137, 600.0 + f64::from(i % 50) * 22.0);
-        let p = nalgebra::Vector3::new(r * a.cos(), r * a.sin(), 100.0 + f64::from(i % 37) * 45.0);
-        memory.ma.add(p).unwrap();
-    }
-    memory
-}
 
 fn ui_frame(c: &mut Criterion) {
     let mut h = Harness::builder()
         .with_size(egui::vec2(1280.0, 800.0))
-        .build_eframe(|_| Workstation::new(many_points()).unwrap());
+        .build_eframe(|_| Workstation::new(teleassist_tests::many_points()).unwrap());
     h.step();
     h.step();
     assert_eq!(h.state().memory().ma.len(), 10_000);

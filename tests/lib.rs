@@ -33,6 +33,19 @@ pub fn rv80() -> ArmModel {
     ArmModel::rv80().expect("the shipped robot data loads")
 }
 
+/// The benchmarks' busy memory: 9 999 points in MA (10 000 with MA00) on a spiral around the arm.
+#[must_use]
+pub fn many_points() -> teleassist::memory::SpaceMemory {
+    let model = rv80();
+    let mut memory = teleassist::memory::SpaceMemory::new(model.gripper_centre_in_ra * 1e3);
+    for i in 0..9_999 {
+        let (a, r) = (f64::from(i) * 0.137, 600.0 + f64::from(i % 50) * 22.0);
+        let p = nalgebra::Vector3::new(r * a.cos(), r * a.sin(), 100.0 + f64::from(i % 37) * 45.0);
+        memory.ma.add(p).expect("a table holds 10 000 points");
+    }
+    memory
+}
+
 /// A controller over a simulated arm at rest at `q`, in simulated time, recording its trace.
 #[must_use]
 pub fn simulated(model: &ArmModel, q: Joints) -> SteppedController<SimulatedArm> {

@@ -3,47 +3,21 @@
 //! pick among 10 000 elements. The adapter is named in the output and in BENCHMARKS.md.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)] // a benchmark: failures abort it
 
+mod common;
+
+use common::{H, W};
 use criterion::{Criterion, criterion_group, criterion_main};
-use teleassist::console::arm_meshes::rv80_meshes;
-use teleassist::console::scene::ViewInputs;
-use teleassist::interpreter::CoordinationSet;
 use teleassist::memory::SpaceMemory;
 use teleassist::robot::ArmModel;
 use teleassist_render::frame::Frame;
-use teleassist_render::{Gpu, OFFSCREEN_FORMAT, Offscreen, PickIndex, Renderer, Scene, View};
-
-const W: u32 = 1280;
-const H: u32 = 720;
+use teleassist_render::{Gpu, OFFSCREEN_FORMAT, Offscreen, PickIndex, Renderer, Scene};
 
 fn scene(model: &ArmModel, memory: &SpaceMemory) -> Scene {
-    let meshes = rv80_meshes().unwrap();
-    let coordinations = CoordinationSet::default();
-    let inputs = ViewInputs {
-        model,
-        meshes: &meshes,
-        joints: model.home,
-        memory,
-        coordinations: &coordinations,
-        target: None,
-        trace: &[],
-        hovered: None,
-        selected: None,
-        nearest: None,
-        cell_stop: None,
-    };
-    inputs.scene(View::Iso, W as f32 / H as f32)
+    common::scene_at(model, memory, model.home)
 }
 
 fn many_points(model: &ArmModel) -> SpaceMemory {
-    let mut memory = SpaceMemory::new(model.gripper_centre_in_ra * 1e3);
-    for i in 0..9_999 {
-        let (a, r) = (f64::from(i) * 0.137, 600.0 + f64::from(i % 50) * 22.0);
-        memory
-            .ma
-            .add(nalgebra::Vector3::new(r * a.cos(), r * a.sin(), 100.0 + f64::from(i % 37) * 45.0))
-            .unwrap();
-    }
-    memory
+    common::many_points(model, 9_999)
 }
 
 fn view(c: &mut Criterion) {
@@ -62,18 +36,7 @@ fn view(c: &mut Criterion) {
     });
     // And 1 000 trihedra (3 000 arrows) among them.
     let mut both = crowd.clone();
-    for i in 0..1000u16 {
-        let a = f32::from(i) * 0.29;
-        both.trihedra.push(teleassist_render::TrihedronMarker {
-            position: glam::Vec3::new(0.9 * a.cos(), 0.9 * a.sin(), 0.2 + f32::from(i % 20) * 0.08),
-            rotation: glam::Quat::from_rotation_z(a),
-            size: 0.08,
-            label: None,
-            id: None,
-            emphasis: teleassist_render::Emphasis::Normal,
-            attached: false,
-        });
-    }
+    common::add_trihedra(&mut both, 1000);
     group.bench_function("10 000 points and 1 000 trihedra, drawn and read back", |b| {
         b.iter(|| target.render(&gpu, &mut renderer, &both).unwrap());
     });
@@ -105,23 +68,9 @@ fn picking(c: &mut Criterion) {
         let mut joints = model.home;
         joints[0] += 0.001 * f64::from(k % 500);
         joints[1] -= 0.0007 * f64::from(k % 500);
-        let meshes = rv80_meshes().unwrap();
-        let coordinations = CoordinationSet::default();
         let mut moved = scene.clone();
-        let arm = ViewInputs {
-            model: &model,
-            meshes: &meshes,
-            joints,
-            memory: &SpaceMemory::new(model.gripper_centre_in_ra * 1e3),
-            coordinations: &coordinations,
-            target: None,
-            trace: &[],
-            hovered: None,
-            selected: None,
-            nearest: None,
-            cell_stop: None,
-        }
-        .scene(View::Iso, W as f32 / H as f32);
+        let arm =
+            common::scene_at(&model, &SpaceMemory::new(model.gripper_centre_in_ra * 1e3), joints);
         moved.instances = arm.instances;
         moved
     };

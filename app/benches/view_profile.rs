@@ -8,17 +8,14 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)] // a benchmark: failures abort it
 #![allow(clippy::default_trait_access, clippy::too_many_lines)] // wgpu's descriptors, one table
 
+mod common;
+
 use std::time::{Duration, Instant};
 
-use teleassist::console::arm_meshes::rv80_meshes;
-use teleassist::console::scene::ViewInputs;
-use teleassist::interpreter::CoordinationSet;
-use teleassist::memory::SpaceMemory;
+use common::{H, W};
 use teleassist::robot::ArmModel;
-use teleassist_render::{Gpu, OFFSCREEN_FORMAT, Offscreen, Renderer, Scene, View};
+use teleassist_render::{Gpu, OFFSCREEN_FORMAT, Offscreen, Renderer, Scene};
 
-const W: u32 = 1280;
-const H: u32 = 720;
 const FRAMES: usize = 15;
 
 fn median(mut f: impl FnMut()) -> Duration {
@@ -35,42 +32,8 @@ fn median(mut f: impl FnMut()) -> Duration {
 }
 
 fn busy(model: &ArmModel, points: i32, trihedra: u16) -> Scene {
-    let meshes = rv80_meshes().unwrap();
-    let coordinations = CoordinationSet::default();
-    let mut memory = SpaceMemory::new(model.gripper_centre_in_ra * 1e3);
-    for i in 0..points {
-        let (a, r) = (f64::from(i) * 0.137, 600.0 + f64::from(i % 50) * 22.0);
-        memory
-            .ma
-            .add(nalgebra::Vector3::new(r * a.cos(), r * a.sin(), 100.0 + f64::from(i % 37) * 45.0))
-            .unwrap();
-    }
-    let inputs = ViewInputs {
-        model,
-        meshes: &meshes,
-        joints: model.home,
-        memory: &memory,
-        coordinations: &coordinations,
-        target: None,
-        trace: &[],
-        hovered: None,
-        selected: None,
-        nearest: None,
-        cell_stop: None,
-    };
-    let mut scene = inputs.scene(View::Iso, W as f32 / H as f32);
-    for i in 0..trihedra {
-        let a = f32::from(i) * 0.29;
-        scene.trihedra.push(teleassist_render::TrihedronMarker {
-            position: glam::Vec3::new(0.9 * a.cos(), 0.9 * a.sin(), 0.2 + f32::from(i % 20) * 0.08),
-            rotation: glam::Quat::from_rotation_z(a),
-            size: 0.08,
-            label: None,
-            id: None,
-            emphasis: teleassist_render::Emphasis::Normal,
-            attached: false,
-        });
-    }
+    let mut scene = common::scene_at(model, &common::many_points(model, points), model.home);
+    common::add_trihedra(&mut scene, trihedra);
     scene
 }
 

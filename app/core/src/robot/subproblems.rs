@@ -20,48 +20,9 @@ pub fn angle_about(w: &Vector3<f64>, u: &Vector3<f64>, v: &Vector3<f64>) -> Opti
 }
 
 /// Subproblem 2: the pairs (θ₁, θ₂) with Rot(w₁, θ₁)·Rot(w₂, θ₂)·p = q, for unit axes w₁, w₂ not
-/// parallel and |p| = |q|. Returns zero, one (tangent case) or two pairs; when p lies on w₂, θ₂ is
-/// free and reported as 0. (The solver uses [`TwoAngles`], the same with w₁, w₂, p fixed.)
-#[cfg(test)]
-pub fn two_angles(
-    w1: &Vector3<f64>,
-    w2: &Vector3<f64>,
-    p: &Vector3<f64>,
-    q: &Vector3<f64>,
-) -> ([(f64, f64); 2], usize) {
-    let mut out = [(0.0, 0.0); 2];
-    let c12 = w1.dot(w2);
-    let cross = w1.cross(w2);
-    let denom = c12 * c12 - 1.0;
-    if cross.norm_squared() < DEGENERATE {
-        return (out, 0);
-    }
-    let alpha = (c12 * w2.dot(p) - w1.dot(q)) / denom;
-    let beta = (c12 * w1.dot(q) - w2.dot(p)) / denom;
-    let gamma_sq = (p.norm_squared() - alpha * alpha - beta * beta - 2.0 * alpha * beta * c12)
-        / cross.norm_squared();
-    // A slightly negative γ² is rounding at the tangent case.
-    let (gammas, n) = if gamma_sq < -1e-9 {
-        return (out, 0);
-    } else if gamma_sq <= 1e-12 {
-        ([0.0, 0.0], 1)
-    } else {
-        let g = gamma_sq.sqrt();
-        ([g, -g], 2)
-    };
-    let mut count = 0;
-    for &gamma in &gammas[..n] {
-        let c = alpha * w1 + beta * w2 + gamma * cross;
-        let theta2 = angle_about(w2, p, &c).unwrap_or(0.0);
-        let theta1 = angle_about(w1, &c, q).unwrap_or(0.0);
-        out[count] = (theta1, theta2);
-        count += 1;
-    }
-    (out, count)
-}
-
-/// Subproblem 2 with its axes and its `p` fixed, the parts that depend on them alone computed
-/// once: [`TwoAngles::solve`] gives what [`two_angles`] gives on the same arguments, bit for bit.
+/// parallel and |p| = |q|: zero, one (tangent case) or two pairs; when p lies on w₂, θ₂ is free
+/// and reported as 0. Prepared for fixed axes and a fixed `p`, the parts that depend on them
+/// alone computed once (the tests check it against the plain formula, bit for bit).
 #[derive(Debug, Clone, Copy)]
 pub struct TwoAngles {
     w1: Vector3<f64>,
@@ -98,7 +59,7 @@ impl TwoAngles {
         }
     }
 
-    /// The pairs (θ₁, θ₂) with Rot(w₁, θ₁)·Rot(w₂, θ₂)·p = q, as [`two_angles`] gives them.
+    /// The pairs (θ₁, θ₂) with Rot(w₁, θ₁)·Rot(w₂, θ₂)·p = q.
     #[must_use]
     pub fn solve(&self, q: &Vector3<f64>) -> ([(f64, f64); 2], usize) {
         let mut out = [(0.0, 0.0); 2];
@@ -146,6 +107,46 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
     use nalgebra::{Rotation3, Unit};
+
+    /// Subproblem 2: the pairs (θ₁, θ₂) with Rot(w₁, θ₁)·Rot(w₂, θ₂)·p = q, for unit axes w₁, w₂ not
+    /// parallel and |p| = |q|. Returns zero, one (tangent case) or two pairs; when p lies on w₂, θ₂ is
+    /// free and reported as 0: the plain formula, which [`TwoAngles`] must reproduce.
+    fn two_angles(
+        w1: &Vector3<f64>,
+        w2: &Vector3<f64>,
+        p: &Vector3<f64>,
+        q: &Vector3<f64>,
+    ) -> ([(f64, f64); 2], usize) {
+        let mut out = [(0.0, 0.0); 2];
+        let c12 = w1.dot(w2);
+        let cross = w1.cross(w2);
+        let denom = c12 * c12 - 1.0;
+        if cross.norm_squared() < DEGENERATE {
+            return (out, 0);
+        }
+        let alpha = (c12 * w2.dot(p) - w1.dot(q)) / denom;
+        let beta = (c12 * w1.dot(q) - w2.dot(p)) / denom;
+        let gamma_sq = (p.norm_squared() - alpha * alpha - beta * beta - 2.0 * alpha * beta * c12)
+            / cross.norm_squared();
+        // A slightly negative γ² is rounding at the tangent case.
+        let (gammas, n) = if gamma_sq < -1e-9 {
+            return (out, 0);
+        } else if gamma_sq <= 1e-12 {
+            ([0.0, 0.0], 1)
+        } else {
+            let g = gamma_sq.sqrt();
+            ([g, -g], 2)
+        };
+        let mut count = 0;
+        for &gamma in &gammas[..n] {
+            let c = alpha * w1 + beta * w2 + gamma * cross;
+            let theta2 = angle_about(w2, p, &c).unwrap_or(0.0);
+            let theta1 = angle_about(w1, &c, q).unwrap_or(0.0);
+            out[count] = (theta1, theta2);
+            count += 1;
+        }
+        (out, count)
+    }
 
     #[test]
     fn angle_about_recovers_a_rotation() {
