@@ -152,14 +152,36 @@ impl Camera {
     /// The pixel where a world point is drawn, if it is in front of the camera.
     #[must_use]
     pub fn project(&self, p: Vec3, width: u32, height: u32) -> Option<(f32, f32)> {
+        self.projector(width, height).project(p)
+    }
+
+    /// Projects many points into one `width` × `height` image: the matrices worked out once.
+    #[must_use]
+    pub fn projector(&self, width: u32, height: u32) -> Projector {
         let (w, h) = (width.max(1) as f32, height.max(1) as f32);
-        let clip = self.view_projection(w / h) * p.extend(1.0);
+        Projector { view_projection: self.view_projection(w / h), w, h }
+    }
+}
+
+/// World points to pixels for one camera and image size (see [`Camera::projector`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Projector {
+    view_projection: Mat4,
+    w: f32,
+    h: f32,
+}
+
+impl Projector {
+    /// The pixel where a world point is drawn, if it is in front of the camera.
+    #[must_use]
+    pub fn project(&self, p: Vec3) -> Option<(f32, f32)> {
+        let clip = self.view_projection * p.extend(1.0);
         if clip.w <= 0.0 {
             return None;
         }
         let ndc = clip.truncate() / clip.w;
         // NDC −1…1 to pixel centres 0…size−1 (x right, y down).
-        Some((f32::midpoint(ndc.x, 1.0) * w - 0.5, f32::midpoint(1.0, -ndc.y) * h - 0.5))
+        Some((f32::midpoint(ndc.x, 1.0) * self.w - 0.5, f32::midpoint(1.0, -ndc.y) * self.h - 0.5))
     }
 }
 

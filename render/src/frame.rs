@@ -243,6 +243,7 @@ impl Frame {
 
     fn place_labels_of(&mut self, scene: &Scene, width: u32, height: u32, only: Option<bool>) {
         let eye = scene.camera.eye();
+        let projector = scene.camera.projector(width, height);
         let labelled = scene
             .points
             .iter()
@@ -253,17 +254,31 @@ impl Frame {
                     .iter()
                     .map(|t| (t.label.as_ref(), t.position, t.emphasis, t.attached)),
             );
+        // Each candidate's text is borrowed: only the labels placed are copied.
         let mut candidates = Vec::new();
         for (marker, (label, position, emphasis, attached)) in labelled.enumerate() {
             if only.is_some_and(|a| a != attached) {
                 continue;
             }
             let Some(text) = label else { continue };
-            let Some((x, y)) = scene.camera.project(position, width, height) else { continue };
+            let Some((x, y)) = projector.project(position) else { continue };
             if !(-50.0..width as f32 + 50.0).contains(&x)
                 || !(-50.0..height as f32 + 50.0).contains(&y)
             {
                 continue;
+            }
+            let depth = (position - eye).length();
+            candidates.push((emphasis != Emphasis::Normal, depth, marker, text, emphasis, x, y));
+        }
+        // Highlighted labels first, then the nearest (the marker's index breaks ties, as the
+        // stable order of the markers did); a label that would overlap one already placed is
+        // left out, so that every label drawn can be read.
+        candidates
+            .sort_unstable_by(|a, b| b.0.cmp(&a.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
+        let mut occupied = LabelGrid::default();
+        for (_, depth, marker, text, emphasis, x, y) in candidates {
+            if self.labels.len() >= MAX_LABELS {
+                break;
             }
             let colour = match emphasis {
                 Emphasis::Normal => [235, 238, 245, 255],
@@ -272,28 +287,11 @@ impl Frame {
             };
             // Whole pixels: glyphs sit on them, and a rounding difference of a fraction of a pixel must
             // not change which labels win a place.
-            let label = PlacedLabel {
-                text: text.clone(),
-                x: (x + 6.0).round(),
-                y: (y - 20.0).round(),
-                colour,
-                depth: (position - eye).length(),
-                marker,
-            };
-            candidates.push((emphasis == Emphasis::Normal, label));
-        }
-        // Highlighted labels first, then the nearest; a label that would overlap one already
-        // placed is left out, so that every label drawn can be read.
-        candidates.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.depth.total_cmp(&b.1.depth)));
-        let mut occupied = LabelGrid::default();
-        for (_, label) in candidates {
-            if self.labels.len() >= MAX_LABELS {
-                break;
-            }
-            let rect = label_rect(&label);
+            let (x, y) = ((x + 6.0).round(), (y - 20.0).round());
+            let rect = label_rect_at(x, y, text.chars().count());
             if occupied.free(rect) {
                 occupied.insert(rect);
-                self.labels.push(label);
+                self.labels.push(PlacedLabel { text: text.clone(), x, y, colour, depth, marker });
             }
         }
     }
@@ -302,14 +300,14 @@ impl Frame {
 /// A label's screen rectangle [left, top, right, bottom], pixels.
 #[must_use]
 pub fn label_rect(label: &PlacedLabel) -> [f32; 4] {
-    let w = label.text.chars().count() as f32 * crate::labels::LABEL_SIZE_PX * 0.62;
+    label_rect_at(label.x, label.y, label.text.chars().count())
+}
+
+/// The screen rectangle of a label of `chars` characters whose top-left corner is (x, y).
+fn label_rect_at(x: f32, y: f32, chars: usize) -> [f32; 4] {
+    let w = chars as f32 * crate::labels::LABEL_SIZE_PX * 0.62;
     // A little room around the glyphs, so that neighbouring labels never touch.
-    [
-        label.x - 2.0,
-        label.y + 1.0,
-        label.x + w + 4.0,
-        label.y + crate::labels::LABEL_SIZE_PX * 1.2 + 1.0,
-    ]
+    [x - 2.0, y + 1.0, x + w + 4.0, y + crate::labels::LABEL_SIZE_PX * 1.2 + 1.0]
 }
 
 /// The rectangles of the labels placed so far, bucketed in 64-pixel cells.
