@@ -4,7 +4,8 @@
 //! from the GPU's. Not criterion: it prints one median per row, each of 15 frames, so that the
 //! rows can be compared within one run. First the empty pass at 4× MSAA taken apart (clear,
 //! resolve, depth), in the offscreen format and in an sRGB one (`PROFILE_EMPTY_ONLY=1` stops
-//! there).
+//! there). `PROFILE_ONLY="the busy scene"` draws that row alone (for `perf record`, or to
+//! compare two builds run by turns).
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)] // a benchmark: failures abort it
 #![allow(clippy::default_trait_access, clippy::too_many_lines)] // wgpu's descriptors, one table
 
@@ -86,7 +87,11 @@ fn main() {
     variants.push(("nothing (clear, resolve, read back)", empty.clone(), samples));
     variants.push(("nothing, 1 sample a pixel", empty.clone(), 1));
     variants.push(("the busy scene, 1 sample a pixel", full.clone(), 1));
+    let only = std::env::var("PROFILE_ONLY").ok();
     for (name, scene, samples) in &variants {
+        if only.as_deref().is_some_and(|o| o != *name) {
+            continue;
+        }
         let mut renderer = Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT, *samples);
         let target = Offscreen::new(&gpu, &renderer, W, H).unwrap();
         let drawn = median(|| {
