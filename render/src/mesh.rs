@@ -229,12 +229,14 @@ impl Mesh {
         Self::arrow_of(12, 16, true)
     }
 
-    /// The same arrow in a few triangles (16 against 80), for an arrow a few pixels across,
+    /// The same arrow in a few triangles (12 against 80), for an arrow a few pixels across,
     /// where the finer one's facets and the shaft's ends cannot be seen and only cost the
-    /// rasteriser: a three-sided shaft without ends, a five-sided head.
+    /// rasteriser: a three-sided shaft without ends, a three-sided head. lavapipe pays by the
+    /// triangle and the 4×4 block it touches: a five-sided head (16 triangles) cost the busy
+    /// scene's 3 000 arrows 6 ms more a frame.
     #[must_use]
     pub fn arrow_coarse() -> Self {
-        Self::arrow_of(3, 5, false)
+        Self::arrow_of(3, 3, false)
     }
 
     fn arrow_of(shaft: u32, head: u32, shaft_ends: bool) -> Self {
@@ -294,7 +296,7 @@ mod tests {
     #[test]
     fn the_coarse_arrow_is_the_same_arrow_in_fewer_triangles() {
         let (fine, coarse) = (Mesh::arrow(), Mesh::arrow_coarse());
-        assert_eq!((fine.indices.len() / 3, coarse.indices.len() / 3), (80, 16));
+        assert_eq!((fine.indices.len() / 3, coarse.indices.len() / 3), (80, 12));
         for mesh in [&fine, &coarse] {
             let top = mesh.positions.iter().map(|p| p.z).fold(f32::MIN, f32::max);
             let wide = mesh.positions.iter().map(|p| p.x.hypot(p.y)).fold(0.0, f32::max);
