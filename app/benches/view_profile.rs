@@ -5,7 +5,7 @@
 //! rows can be compared within one run. First the empty pass at 4× MSAA taken apart (clear,
 //! resolve, depth), in the offscreen format and in an sRGB one (`PROFILE_EMPTY_ONLY=1` stops
 //! there). `PROFILE_ONLY="the busy scene"` draws that row alone (for `perf record`, or to
-//! compare two builds run by turns).
+//! compare two builds run by turns); `PROFILE_SAVE=DIR` writes each row's image there (PPM).
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)] // a benchmark: failures abort it
 #![allow(clippy::default_trait_access, clippy::too_many_lines)] // wgpu's descriptors, one table
 
@@ -94,6 +94,14 @@ fn main() {
         }
         let mut renderer = Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT, *samples);
         let target = Offscreen::new(&gpu, &renderer, W, H).unwrap();
+        if let Ok(dir) = std::env::var("PROFILE_SAVE") {
+            let img = target.render(&gpu, &mut renderer, scene).unwrap();
+            let mut ppm = format!("P6 {} {} 255\n", img.width, img.height).into_bytes();
+            for px in img.rgba.chunks_exact(4) {
+                ppm.extend_from_slice(&px[..3]);
+            }
+            std::fs::write(format!("{dir}/{}.ppm", name.replace(' ', "_")), ppm).unwrap();
+        }
         let drawn = median(|| {
             target.render(&gpu, &mut renderer, scene).unwrap();
         });

@@ -8,11 +8,12 @@ use glam::{Mat4, Quat, Vec3};
 
 use crate::scene::{Colour, Emphasis, Scene};
 
+mod trihedra;
+
+pub use trihedra::{AXIS_COLOURS, COARSE_ARROW_PX, LINE_ARROW_PX};
+
 /// How many labels a frame draws at most (the nearest to the eye).
 pub const MAX_LABELS: usize = 600;
-
-/// Below this radius of its head on screen, pixels, an arrow is drawn with the coarse mesh.
-pub const COARSE_ARROW_PX: f32 = 4.0;
 
 /// A mesh instance as the vertex shader reads it.
 #[repr(C)]
@@ -98,7 +99,7 @@ fn emphasised(colour: Colour, emphasis: Emphasis) -> (Colour, f32) {
     }
 }
 
-fn instance(model: Mat4, colour: Colour, emphasis: Emphasis) -> InstanceRaw {
+pub(crate) fn instance(model: Mat4, colour: Colour, emphasis: Emphasis) -> InstanceRaw {
     let (colour, rim) = emphasised(colour, emphasis);
     InstanceRaw { model: model.to_cols_array_2d(), colour, extra: [rim, 0.0, 0.0, 0.0] }
 }
@@ -137,10 +138,6 @@ fn floor(frame: &mut Frame) {
     }
 }
 
-/// The colours of a trihedron's X, Y and Z arrows.
-pub const AXIS_COLOURS: [Colour; 3] =
-    [[0.92, 0.16, 0.12, 1.0], [0.16, 0.78, 0.2, 1.0], [0.2, 0.42, 1.0, 1.0]];
-
 impl Frame {
     /// Builds the frame of `scene` seen in a `width` × `height` view.
     #[must_use]
@@ -167,29 +164,7 @@ impl Frame {
                 extra: [rim, 0.0, 0.0, 0.0],
             });
         }
-        // Pixels a metre measures at a unit distance in front of the eye.
-        let focal = height as f32 / (2.0 * (scene.camera.fov_y / 2.0).tan());
-        let (eye, forward) =
-            (scene.camera.eye(), (scene.camera.target - scene.camera.eye()).normalize_or_zero());
-        for t in &scene.trihedra {
-            // The arrow head's radius on screen, pixels (0.09 of the arrow's length).
-            let depth = (t.position - eye).dot(forward).max(1e-3);
-            let coarse = t.size * 0.09 * focal / depth < COARSE_ARROW_PX;
-            let list = if coarse { &mut frame.arrows_coarse } else { &mut frame.arrows };
-            let to_axis = [
-                Quat::from_rotation_y(std::f32::consts::FRAC_PI_2),
-                Quat::from_rotation_x(-std::f32::consts::FRAC_PI_2),
-                Quat::IDENTITY,
-            ];
-            for (k, q) in to_axis.iter().enumerate() {
-                let model = Mat4::from_scale_rotation_translation(
-                    Vec3::splat(t.size),
-                    t.rotation * *q,
-                    t.position,
-                );
-                list.push(instance(model, AXIS_COLOURS[k], t.emphasis));
-            }
-        }
+        trihedra::push_all(&mut frame, scene, height);
         for s in &scene.segments {
             if s.radius > 0.0 {
                 frame.tubes.push(instance(
