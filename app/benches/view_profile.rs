@@ -43,7 +43,10 @@ fn main() {
     let gpu = Gpu::headless().unwrap();
     println!("adapter: {}, {W}×{H}, median of {FRAMES} frames", gpu.describe());
     let samples = if gpu.msaa { 4 } else { 1 };
-    empty_passes(&gpu);
+    let only = std::env::var("PROFILE_ONLY").ok();
+    if only.is_none() {
+        empty_passes(&gpu);
+    }
     if std::env::var_os("PROFILE_EMPTY_ONLY").is_some() {
         return;
     }
@@ -67,7 +70,7 @@ fn main() {
     variants.push(("without labels", no_labels, samples));
     let mut no_points = full.clone();
     no_points.points.clear();
-    variants.push(("without points", no_points, samples));
+    variants.push(("without points", no_points.clone(), samples));
     let mut no_trihedra = full.clone();
     no_trihedra.trihedra.clear();
     variants.push(("without trihedra", no_trihedra.clone(), samples));
@@ -87,20 +90,33 @@ fn main() {
     variants.push(("nothing (clear, resolve, read back)", empty.clone(), samples));
     variants.push(("nothing, 1 sample a pixel", empty.clone(), 1));
     variants.push(("the busy scene, 1 sample a pixel", full.clone(), 1));
-    let only = std::env::var("PROFILE_ONLY").ok();
+    // The ring's trihedra 2.5 times larger: heads of 3 to 3.5 px, drawn with the coarse arrow.
+    let mut near_trihedra = no_points.clone();
+    near_trihedra.trihedra.iter_mut().for_each(|t| t.size *= 2.5);
+    variants.push(("without points, trihedra 2.5 times larger", near_trihedra, samples));
+    assert!(
+        only.as_deref().is_none_or(|o| variants.iter().any(|v| v.0 == o)),
+        "PROFILE_ONLY names no row"
+    );
+    let save = std::env::var("PROFILE_SAVE").ok();
+    if let Some(dir) = &save {
+        std::fs::create_dir_all(dir).unwrap();
+    }
     for (name, scene, samples) in &variants {
         if only.as_deref().is_some_and(|o| o != *name) {
             continue;
         }
         let mut renderer = Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT, *samples);
         let target = Offscreen::new(&gpu, &renderer, W, H).unwrap();
-        if let Ok(dir) = std::env::var("PROFILE_SAVE") {
+        if let Some(dir) = &save {
             let img = target.render(&gpu, &mut renderer, scene).unwrap();
             let mut ppm = format!("P6 {} {} 255\n", img.width, img.height).into_bytes();
             for px in img.rgba.chunks_exact(4) {
                 ppm.extend_from_slice(&px[..3]);
             }
-            std::fs::write(format!("{dir}/{}.ppm", name.replace(' ', "_")), ppm).unwrap();
+            let file: String =
+                name.chars().map(|c| if c.is_alphanumeric() { c } else { '_' }).collect();
+            std::fs::write(format!("{dir}/{file}.ppm"), ppm).unwrap();
         }
         let drawn = median(|| {
             target.render(&gpu, &mut renderer, scene).unwrap();

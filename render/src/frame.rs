@@ -10,7 +10,7 @@ use crate::scene::{Colour, Emphasis, Scene};
 
 mod trihedra;
 
-pub use trihedra::{AXIS_COLOURS, COARSE_ARROW_PX, LINE_ARROW_PX};
+pub use trihedra::{AXIS_COLOURS, COARSE_ARROW_PX, LINE_ARROW_PX, LINE_ARROWS_FROM};
 
 /// How many labels a frame draws at most (the nearest to the eye).
 pub const MAX_LABELS: usize = 600;
@@ -75,7 +75,8 @@ pub struct Frame {
     pub spheres: Vec<SphereRaw>,
     /// Trihedron arrows (unit arrow instances).
     pub arrows: Vec<InstanceRaw>,
-    /// Trihedron arrows too small on screen for the fine mesh (coarse arrow instances).
+    /// Trihedron arrows too small on screen for the fine mesh (coarse arrow instances); those of
+    /// a crowd smaller still are lines (see [`LINE_ARROW_PX`]).
     pub arrows_coarse: Vec<InstanceRaw>,
     /// Tubes (unit cylinder instances).
     pub tubes: Vec<InstanceRaw>,
@@ -99,7 +100,7 @@ fn emphasised(colour: Colour, emphasis: Emphasis) -> (Colour, f32) {
     }
 }
 
-pub(crate) fn instance(model: Mat4, colour: Colour, emphasis: Emphasis) -> InstanceRaw {
+fn instance(model: Mat4, colour: Colour, emphasis: Emphasis) -> InstanceRaw {
     let (colour, rim) = emphasised(colour, emphasis);
     InstanceRaw { model: model.to_cols_array_2d(), colour, extra: [rim, 0.0, 0.0, 0.0] }
 }
@@ -343,7 +344,8 @@ mod tests {
         });
         let frame = Frame::build(&scene, 1280, 720);
         assert_eq!(frame.spheres.len(), 1);
-        // 4.8 m away, the trihedron's arrow heads are 3.7 pixels across: the coarse mesh.
+        // 5.6 m deep (the camera looks at (0.6, 0, 0.9) from 4.8 m), the trihedron's arrow heads
+        // are 3.2 px in radius: the coarse mesh.
         assert_eq!((frame.arrows.len(), frame.arrows_coarse.len()), (0, 3));
         assert_eq!(frame.labels.len(), 1);
         assert_eq!(frame.labels[0].colour, [255, 210, 40, 255]);
@@ -355,5 +357,40 @@ mod tests {
         scene.camera.distance = 2.0;
         let frame = Frame::build(&scene, 1280, 720);
         assert_eq!((frame.arrows.len(), frame.arrows_coarse.len()), (3, 0));
+    }
+
+    #[test]
+    fn labels_that_overlap_go_to_the_highlighted_then_the_nearest_then_the_first() {
+        let point = |position: Vec3, label: &str, emphasis, attached| PointMarker {
+            position,
+            radius: 0.02,
+            colour: [1.0; 4],
+            label: Some(label.into()),
+            id: None,
+            emphasis,
+            attached,
+        };
+        let mut scene = Scene::default();
+        let (near, eye) = (scene.camera.target, scene.camera.eye());
+        // On one ray from the eye: all at the same place on screen.
+        let far = near + (near - eye).normalize() * 0.5;
+        scene.points.push(point(far, "FAR", Emphasis::Normal, false));
+        scene.points.push(point(near, "NEAR", Emphasis::Normal, false));
+        scene.points.push(point(near, "TWIN", Emphasis::Normal, true));
+        let placed = |scene: &Scene, only| {
+            Frame::labels_of(scene, 1280, 720, only)
+                .iter()
+                .map(|l| l.text.clone())
+                .collect::<Vec<_>>()
+        };
+        // The nearest wins; of two as near, the first marker.
+        assert_eq!(placed(&scene, None), ["NEAR"]);
+        // Among the gripper's markers alone, or the others alone.
+        assert_eq!(placed(&scene, Some(true)), ["TWIN"]);
+        assert_eq!(placed(&scene, Some(false)), ["NEAR"]);
+        // Highlighted, the far one wins over both.
+        scene.points[0].emphasis = Emphasis::Hovered;
+        assert_eq!(placed(&scene, None), ["FAR"]);
+        assert_eq!(Frame::labels_of(&scene, 1280, 720, None)[0].marker, 0);
     }
 }
