@@ -147,6 +147,7 @@ pub async fn start(canvas_id: String, worker_url: String) -> Result<(), JsValue>
             canvas,
             eframe::WebOptions::default(),
             Box::new(move |cc| {
+                cc.egui_ctx.set_fonts(crate::console::fonts::web_fonts());
                 let mut w = Workstation::open(cc, Box::new(port))?;
                 // A worker that died is started afresh: its simulated arm starts at home.
                 w.set_restart(Box::new(move |_joints| {

@@ -9,6 +9,7 @@
 pub use teleassist_view::{arm_meshes, cell_scene, convert, scene, snapshot};
 pub mod completion;
 mod console_ui;
+pub mod fonts;
 pub mod gamepad;
 pub mod memory_store;
 mod menu_ui;
