@@ -90,10 +90,15 @@ fn main() {
     variants.push(("nothing (clear, resolve, read back)", empty.clone(), samples));
     variants.push(("nothing, 1 sample a pixel", empty.clone(), 1));
     variants.push(("the busy scene, 1 sample a pixel", full.clone(), 1));
-    // The ring's trihedra 2.5 times larger: heads of 3 to 3.5 px, drawn with the coarse arrow.
+    // The ring's trihedra 3 times larger: heads of 2.4 to 3.2 px in radius, all drawn with the
+    // coarse arrow.
     let mut near_trihedra = no_points.clone();
-    near_trihedra.trihedra.iter_mut().for_each(|t| t.size *= 2.5);
-    variants.push(("without points, trihedra 2.5 times larger", near_trihedra, samples));
+    near_trihedra.trihedra.iter_mut().for_each(|t| t.size *= 3.0);
+    let mut bare = near_trihedra.clone();
+    bare.trihedra.clear();
+    let lines = |scene: &Scene| teleassist_render::frame::Frame::build(scene, W, H).lines.len();
+    assert_eq!(lines(&near_trihedra), lines(&bare), "no trihedron of the row is drawn as lines");
+    variants.push(("without points, trihedra 3 times larger", near_trihedra, samples));
     assert!(
         only.as_deref().is_none_or(|o| variants.iter().any(|v| v.0 == o)),
         "PROFILE_ONLY names no row"

@@ -11,11 +11,12 @@
 #
 # The UI's two fonts in the browser, from egui's own (the epaint_default_fonts crate, 0.37: Hack
 # Regular, MIT and Bitstream Vera licences: Hack-LICENSE.txt; Ubuntu Light, Ubuntu Font Licence:
-# Ubuntu-LICENSE.txt), their hinting kept, so that text looks as on the desktop: Latin in full,
-# Greek, Cyrillic, the phonetic extensions (ᵀ ᵢ), punctuation, super- and subscripts, currencies,
-# letter-like symbols, number forms, arrows, mathematical operators, technical symbols, enclosed
-# alphanumerics, box drawing, shapes, symbols and dingbats. Left out: Greek's polytonic forms,
-# Armenian, Georgian, the private-use glyphs. 53 kB less gzipped for the two.
+# Ubuntu-LICENSE.txt; renamed "Ubuntu Light derivative teleassist", as that licence asks of a
+# modified version, and carrying it in its licence fields), their hinting kept, so that text
+# looks as on the desktop: Latin in full, Greek, Cyrillic, the phonetic extensions, punctuation,
+# super- and subscripts, currencies, letter-like symbols, number forms, arrows, mathematical
+# operators, technical symbols, enclosed alphanumerics, box drawing, shapes, symbols and dingbats. Left out: Greek's polytonic forms,
+# Armenian, Georgian, the private-use glyphs. 51 kB less gzipped for the two, their licences included.
 #     bash assets/fonts/subset.sh ui ~/.cargo/registry/src/*/epaint_default_fonts-0.37.0/fonts
 set -euo pipefail
 case "$1" in
@@ -31,6 +32,23 @@ ui)
         pyftsubset "$2/$font.ttf" --unicodes="$ranges" --layout-features='*' \
             --output-file="assets/fonts/$font-ui.ttf"
     done
+    # The Ubuntu Font Licence (2c): a modified version keeps the original's name with
+    # "derivative X" appended. (Hack's licences ask only that "Bitstream" and "Vera" stay out.)
+    python3 - assets/fonts/Ubuntu-Light-ui.ttf <<'PY'
+import sys
+from fontTools.ttLib import TTFont
+font = TTFont(sys.argv[1])
+for record in font["name"].names:
+    if record.nameID in (1, 3, 4, 16):
+        record.string = record.toUnicode() + " derivative teleassist"
+    elif record.nameID == 6:
+        record.string = record.toUnicode() + "-derivative-teleassist"
+# Its licence goes with each copy (condition 1): in the font's own licence fields.
+licence = open("assets/fonts/Ubuntu-LICENSE.txt", encoding="utf-8").read()
+font["name"].setName(licence, 13, 3, 1, 0x409)
+font["name"].setName("https://ubuntu.com/legal/font-licence", 14, 3, 1, 0x409)
+font.save(sys.argv[1])
+PY
     ;;
 *)
     echo "usage: bash assets/fonts/subset.sh labels FONT.ttf | ui FOLDER" >&2
