@@ -75,19 +75,13 @@ fn with_workstation(secs: f64) {
         h.hover_at(over_view);
         h.step();
         let joints = h.state().snapshot().joints;
-        let scene = teleassist::console::scene::ViewInputs {
-            model: &model,
-            meshes: &meshes,
+        let scene = teleassist::console::scene::ViewInputs::still(
+            &model,
+            &meshes,
             joints,
-            memory: h.state().memory(),
-            coordinations: &coordinations,
-            target: None,
-            trace: &[],
-            hovered: None,
-            selected: None,
-            nearest: None,
-            cell_stop: None,
-        }
+            h.state().memory(),
+            &coordinations,
+        )
         .scene(View::Iso, 1280.0 / 720.0);
         target.render(&gpu, &mut renderer, &scene).unwrap();
         frames += 1;

@@ -84,19 +84,13 @@ fn an_index_that_follows_the_arm_picks_as_one_built_anew() {
     let model = s.model().clone();
     let meshes = teleassist::console::arm_meshes::rv80_meshes().unwrap();
     let scene_at = |joints| {
-        teleassist::console::scene::ViewInputs {
-            model: &model,
-            meshes: &meshes,
+        teleassist::console::scene::ViewInputs::still(
+            &model,
+            &meshes,
             joints,
-            memory: s.memory(),
-            coordinations: s.coordinations(),
-            target: None,
-            trace: &[],
-            hovered: None,
-            selected: None,
-            nearest: None,
-            cell_stop: None,
-        }
+            s.memory(),
+            s.coordinations(),
+        )
         .scene(View::Iso, W as f32 / H as f32)
     };
     let home = scene_at(model.home);

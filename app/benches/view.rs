@@ -74,18 +74,6 @@ fn picking(c: &mut Criterion) {
         moved.instances = arm.instances;
         moved
     };
-    let poses: Vec<Scene> = (0..8).map(|k| moved(&crowd, k * 60)).collect();
-    let mut followed = PickIndex::build(&crowd, W, H);
-    let mut k = 0;
-    c.bench_function("pick index following the arm, 10 000 points kept", |b| {
-        b.iter(|| {
-            k = (k + 1) % poses.len();
-            followed.follow_arm(&poses[k]);
-        });
-    });
-    c.bench_function("pick index built, 10 000 points", |b| {
-        b.iter(|| PickIndex::build(&crowd, W, H));
-    });
     // 100 000 points: more than the memory's tables hold (10 000 each), as a scene could carry.
     let mut huge = crowd.clone();
     let template = crowd.points[5].clone();
@@ -98,17 +86,20 @@ fn picking(c: &mut Criterion) {
             p
         })
         .collect();
-    let huge_poses: Vec<Scene> = (0..8).map(|k| moved(&huge, k * 60)).collect();
-    let mut followed_huge = PickIndex::build(&huge, W, H);
-    c.bench_function("pick index following the arm, 100 000 points kept", |b| {
-        b.iter(|| {
-            k = (k + 1) % huge_poses.len();
-            followed_huge.follow_arm(&huge_poses[k]);
+    for (count, scene) in [("10 000", &crowd), ("100 000", &huge)] {
+        let poses: Vec<Scene> = (0..8).map(|k| moved(scene, k * 60)).collect();
+        let mut followed = PickIndex::build(scene, W, H);
+        let mut k = 0;
+        c.bench_function(&format!("pick index following the arm, {count} points kept"), |b| {
+            b.iter(|| {
+                k = (k + 1) % poses.len();
+                followed.follow_arm(&poses[k]);
+            });
         });
-    });
-    c.bench_function("pick index built, 100 000 points", |b| {
-        b.iter(|| PickIndex::build(&huge, W, H));
-    });
+        c.bench_function(&format!("pick index built, {count} points"), |b| {
+            b.iter(|| PickIndex::build(scene, W, H));
+        });
+    }
     c.bench_function("frame geometry on the CPU, 100 000 points", |b| {
         b.iter(|| Frame::build(&huge, W, H));
     });

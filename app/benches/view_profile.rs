@@ -105,7 +105,7 @@ fn main() {
     );
     let save = std::env::var("PROFILE_SAVE").ok();
     if let Some(dir) = &save {
-        std::fs::create_dir_all(dir).unwrap();
+        std::fs::create_dir_all(dir).unwrap_or_else(|e| panic!("PROFILE_SAVE={dir}: {e}"));
     }
     for (name, scene, samples) in &variants {
         if only.as_deref().is_some_and(|o| o != *name) {
@@ -121,7 +121,8 @@ fn main() {
             }
             let file: String =
                 name.chars().map(|c| if c.is_alphanumeric() { c } else { '_' }).collect();
-            std::fs::write(format!("{dir}/{file}.ppm"), ppm).unwrap();
+            let path = format!("{dir}/{file}.ppm");
+            std::fs::write(&path, ppm).unwrap_or_else(|e| panic!("writing {path}: {e}"));
         }
         let drawn = median(|| {
             target.render(&gpu, &mut renderer, scene).unwrap();

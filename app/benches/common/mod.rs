@@ -17,20 +17,8 @@ pub const H: u32 = 720;
 pub fn scene_at(model: &ArmModel, memory: &SpaceMemory, joints: Joints) -> Scene {
     let meshes = rv80_meshes().unwrap();
     let coordinations = CoordinationSet::default();
-    ViewInputs {
-        model,
-        meshes: &meshes,
-        joints,
-        memory,
-        coordinations: &coordinations,
-        target: None,
-        trace: &[],
-        hovered: None,
-        selected: None,
-        nearest: None,
-        cell_stop: None,
-    }
-    .scene(View::Iso, W as f32 / H as f32)
+    ViewInputs::still(model, &meshes, joints, memory, &coordinations)
+        .scene(View::Iso, W as f32 / H as f32)
 }
 
 /// A memory with `points` more points in MA, on a spiral around the arm.

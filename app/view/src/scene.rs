@@ -113,6 +113,33 @@ const TARGET: Colour = [0.3, 1.0, 0.55, 1.0];
 const POSITION_GROUP: Colour = [0.2, 0.95, 0.95, 1.0];
 const ORIENTATION_GROUP: Colour = [1.0, 0.35, 0.55, 1.0];
 
+impl<'a> ViewInputs<'a> {
+    /// The arm at `joints` among the memory and the coordinations, and nothing else: no motion
+    /// under way, no trace, nothing under the mouse or selected, the cell quiet.
+    #[must_use]
+    pub fn still(
+        model: &'a ArmModel,
+        meshes: &'a [Arc<Mesh>; 7],
+        joints: Joints,
+        memory: &'a SpaceMemory,
+        coordinations: &'a CoordinationSet,
+    ) -> Self {
+        Self {
+            model,
+            meshes,
+            joints,
+            memory,
+            coordinations,
+            target: None,
+            trace: &[],
+            hovered: None,
+            selected: None,
+            nearest: None,
+            cell_stop: None,
+        }
+    }
+}
+
 impl ViewInputs<'_> {
     fn emphasis(&self, e: ViewElement) -> Emphasis {
         if self.selected == Some(e) {
