@@ -1,8 +1,12 @@
 //! The controller thread's real-time loop on this machine (`cargo bench -p teleassist-tests
 //! --bench realtime`; not criterion: it prints distributions): the lateness of its wake-ups
 //! (median, 99th percentile, maximum) and its overruns (a tick more than one period late), over
-//! `REALTIME_SECS` seconds (60 by default) in each of two runs:
+//! `REALTIME_SECS` seconds (60 by default) in each of two runs, after a probe of the machine:
 //!
+//! - the machine alone: a thread at the controller's priority that never sleeps for 400 ms at a
+//!   time (then 100 ms, under the kernel's real-time throttling) and only reads the clock; a gap
+//!   between two readings is time the machine took the core from it (the hypervisor of a virtual
+//!   machine, interrupts), which the controller's wake-ups cannot beat either;
 //! - idle: the controller thread alone, holding the arm still;
 //! - with the workstation: the real `Workstation` (egui_kittest, 10 000 points in MA, the arm in
 //!   a joint move back and forth, the pointer over the view) stepping frames without a pause on
@@ -21,9 +25,9 @@ use teleassist::control::runtime::{
 };
 use teleassist_render::{Gpu, OFFSCREEN_FORMAT, Offscreen, Renderer, View};
 
-fn report(what: &str, t: &TimingStats, secs: f64, frames: Option<u64>) {
+fn report(what: &str, t: &TimingStats, secs: f64, frames: Option<u64>, stolen: &str) {
     println!(
-        "{what:<22} {:>7} ticks in {secs:.0} s · lateness p50 {:>5.0} µs, p99 {:>5.0} µs, max {:>6.0} µs · {} overruns (period {:.0} ms) · tick {:.1} µs mean{}",
+        "{what:<22} {:>7} ticks in {secs:.0} s · lateness p50 {:>5.0} µs, p99 {:>5.0} µs, max {:>6.0} µs · {} overruns (period {:.0} ms) · tick {:.1} µs mean{}{stolen}",
         t.ticks,
         t.p50_jitter_us,
         t.p99_jitter_us,
@@ -38,16 +42,68 @@ fn report(what: &str, t: &TimingStats, secs: f64, frames: Option<u64>) {
     );
 }
 
+/// Time stolen from this virtual machine by its hypervisor so far, ms (`/proc/stat`, in USER_HZ:
+/// 100 a second), where Linux tells.
+fn stolen_ms() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/stat").ok()?;
+    let jiffies: u64 = stat.lines().next()?.split_whitespace().nth(8)?.parse().ok()?;
+    Some(jiffies as f64 * 10.0)
+}
+
+fn stolen_since(before: Option<f64>) -> String {
+    match (before, stolen_ms()) {
+        (Some(a), Some(b)) => format!(" · {:.0} ms stolen by the hypervisor", b - a),
+        _ => String::new(),
+    }
+}
+
+fn machine_alone(secs: f64) {
+    let before = stolen_ms();
+    let probe = std::thread::spawn(move || {
+        let realtime = teleassist::control::runtime::take_realtime_priority();
+        let start = Instant::now();
+        let (mut gaps, mut spun) = (Vec::new(), Duration::ZERO);
+        while start.elapsed().as_secs_f64() < secs {
+            let chunk = Instant::now();
+            let mut last = chunk;
+            while last - chunk < Duration::from_millis(400) {
+                let now = Instant::now();
+                if now - last > Duration::from_micros(100) {
+                    gaps.push(now - last);
+                }
+                last = now;
+            }
+            spun += last - chunk;
+            std::thread::sleep(Duration::from_millis(100));
+        }
+        (realtime, gaps, spun)
+    });
+    let (realtime, gaps, spun) = probe.join().unwrap();
+    let over = |ms: u64| gaps.iter().filter(|g| **g > Duration::from_millis(ms)).count();
+    println!(
+        "{:<22} {:.0} s spun{} · gaps over 1 ms: {}, over 5 ms (a period): {}, longest {:.0} µs{}",
+        "the machine alone",
+        spun.as_secs_f64(),
+        if realtime { " at real-time priority" } else { " at normal priority" },
+        over(1),
+        over(5),
+        gaps.iter().max().map_or(0.0, |g| g.as_secs_f64() * 1e6),
+        stolen_since(before),
+    );
+}
+
 fn idle(secs: f64) {
+    let before = stolen_ms();
     let model = teleassist_tests::rv80();
     let arm = SimulatedArm::new(&model, model.home);
     let controller = Controller::new(model, ControllerConfig::default(), arm).unwrap();
     let mut thread = ControllerThread::spawn(controller, Clock::RealTime, 4096).unwrap();
     std::thread::sleep(Duration::from_secs_f64(secs));
-    report("idle", &thread.latest().timing, secs, None);
+    report("idle", &thread.latest().timing, secs, None, &stolen_since(before));
 }
 
 fn with_workstation(secs: f64) {
+    let before = stolen_ms();
     let mut h = Harness::builder()
         .with_size(egui::vec2(1280.0, 800.0))
         .build_eframe(|_| Workstation::new(teleassist_tests::many_points()).unwrap());
@@ -86,7 +142,8 @@ fn with_workstation(secs: f64) {
         target.render(&gpu, &mut renderer, &scene).unwrap();
         frames += 1;
     }
-    report("with the workstation", &h.state().snapshot().timing, secs, Some(frames));
+    let stolen = stolen_since(before);
+    report("with the workstation", &h.state().snapshot().timing, secs, Some(frames), &stolen);
 }
 
 fn main() {
@@ -95,6 +152,7 @@ fn main() {
         "the controller thread's wake-ups, {} cores",
         std::thread::available_parallelism().map_or(0, usize::from)
     );
+    machine_alone(secs);
     idle(secs);
     with_workstation(secs);
 }

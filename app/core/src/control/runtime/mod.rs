@@ -28,6 +28,7 @@ pub use messages::{
     Request, Snapshot, TraceSample,
 };
 pub use port::{ControllerPort, PortError, StickSlots, check_stick};
+pub use priority::take_realtime_priority;
 pub use stepped::SteppedController;
 pub use timing::{LoopTiming, TimingStats};
 #[cfg(target_arch = "wasm32")]

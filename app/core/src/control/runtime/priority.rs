@@ -9,9 +9,11 @@ const FIFO_PRIORITY: u8 = 50;
 
 /// Moves the calling thread to SCHED_FIFO where the user may (root, or an `rtprio` limit):
 /// a busy machine's other threads then wait for its wake-ups, not the other way round. Elsewhere
-/// it stays a normal thread, and says so.
+/// it stays a normal thread, and says so. Public so that a probe of the machine (the real-time
+/// bench's) runs at the controller's own priority.
 #[cfg(all(unix, not(target_arch = "wasm32")))]
-pub(super) fn take_realtime_priority() -> bool {
+#[must_use]
+pub fn take_realtime_priority() -> bool {
     use thread_priority::{
         RealtimeThreadSchedulePolicy, ThreadPriority, ThreadPriorityValue, ThreadSchedulePolicy,
     };
@@ -24,7 +26,9 @@ pub(super) fn take_realtime_priority() -> bool {
     .is_ok()
 }
 
+/// Elsewhere (no SCHED_FIFO): the thread stays a normal one.
 #[cfg(not(all(unix, not(target_arch = "wasm32"))))]
-pub(super) fn take_realtime_priority() -> bool {
+#[must_use]
+pub fn take_realtime_priority() -> bool {
     false
 }
