@@ -3,10 +3,11 @@
 //! (median, 99th percentile, maximum) and its overruns (a tick more than one period late), over
 //! `REALTIME_SECS` seconds (60 by default) in each of two runs, after a probe of the machine:
 //!
-//! - the machine alone: a thread at the controller's priority that never sleeps for 400 ms at a
-//!   time (then 100 ms, under the kernel's real-time throttling) and only reads the clock; a gap
-//!   between two readings is time the machine took the core from it (the hypervisor of a virtual
-//!   machine, interrupts), which the controller's wake-ups cannot beat either;
+//! - the machine alone: a thread at the controller's priority that spins 400 ms at a time without
+//!   sleeping (then sleeps 100 ms, to stay under the kernel's real-time throttling) and only reads
+//!   the clock; a gap between two readings is time the machine took the core from it (the
+//!   hypervisor of a virtual machine, interrupts), which the controller's wake-ups cannot beat
+//!   either;
 //! - idle: the controller thread alone, holding the arm still;
 //! - with the workstation: the real `Workstation` (egui_kittest, 10 000 points in MA, the arm in
 //!   a joint move back and forth, the pointer over the view) stepping frames without a pause on
@@ -42,8 +43,8 @@ fn report(what: &str, t: &TimingStats, secs: f64, frames: Option<u64>, stolen: &
     );
 }
 
-/// Time stolen from this virtual machine by its hypervisor so far, ms (`/proc/stat`, in USER_HZ:
-/// 100 a second), where Linux tells.
+/// Time stolen from this virtual machine's CPUs by its hypervisor so far, ms, summed over the CPUs
+/// (`/proc/stat`, in USER_HZ: steps of 10 ms), where Linux tells.
 fn stolen_ms() -> Option<f64> {
     let stat = std::fs::read_to_string("/proc/stat").ok()?;
     let jiffies: u64 = stat.lines().next()?.split_whitespace().nth(8)?.parse().ok()?;
@@ -52,7 +53,7 @@ fn stolen_ms() -> Option<f64> {
 
 fn stolen_since(before: Option<f64>) -> String {
     match (before, stolen_ms()) {
-        (Some(a), Some(b)) => format!(" · {:.0} ms stolen by the hypervisor", b - a),
+        (Some(a), Some(b)) => format!(" · {:.0} ms stolen by the hypervisor (all CPUs)", b - a),
         _ => String::new(),
     }
 }
@@ -62,7 +63,7 @@ fn machine_alone(secs: f64) {
     let probe = std::thread::spawn(move || {
         let realtime = teleassist::control::runtime::take_realtime_priority();
         let start = Instant::now();
-        let (mut gaps, mut spun) = (Vec::new(), Duration::ZERO);
+        let (mut gaps, mut spun) = (Vec::with_capacity(4096), Duration::ZERO);
         while start.elapsed().as_secs_f64() < secs {
             let chunk = Instant::now();
             let mut last = chunk;
@@ -93,17 +94,16 @@ fn machine_alone(secs: f64) {
 }
 
 fn idle(secs: f64) {
-    let before = stolen_ms();
     let model = teleassist_tests::rv80();
     let arm = SimulatedArm::new(&model, model.home);
     let controller = Controller::new(model, ControllerConfig::default(), arm).unwrap();
     let mut thread = ControllerThread::spawn(controller, Clock::RealTime, 4096).unwrap();
+    let before = stolen_ms();
     std::thread::sleep(Duration::from_secs_f64(secs));
     report("idle", &thread.latest().timing, secs, None, &stolen_since(before));
 }
 
 fn with_workstation(secs: f64) {
-    let before = stolen_ms();
     let mut h = Harness::builder()
         .with_size(egui::vec2(1280.0, 800.0))
         .build_eframe(|_| Workstation::new(teleassist_tests::many_points()).unwrap());
@@ -116,6 +116,7 @@ fn with_workstation(secs: f64) {
     let meshes = teleassist::console::arm_meshes::rv80_meshes().unwrap();
     let coordinations = teleassist::interpreter::CoordinationSet::default();
     let over_view = egui::pos2(640.0, 200.0);
+    let before = stolen_ms();
     let start = Instant::now();
     let (mut frames, mut leg) = (0u64, 0u32);
     while start.elapsed().as_secs_f64() < secs {

@@ -9,8 +9,9 @@ const FIFO_PRIORITY: u8 = 50;
 
 /// Moves the calling thread to SCHED_FIFO where the user may (root, or an `rtprio` limit):
 /// a busy machine's other threads then wait for its wake-ups, not the other way round. Elsewhere
-/// it stays a normal thread, and says so. Public so that a probe of the machine (the real-time
-/// bench's) runs at the controller's own priority.
+/// it stays a normal thread, and says so. The thread keeps that priority for good: a thread that
+/// then spins starves every normal thread of its core (a UI thread must never call this). Public
+/// so that a probe of the machine (the real-time bench's) runs at the controller's own priority.
 #[cfg(all(unix, not(target_arch = "wasm32")))]
 #[must_use]
 pub fn take_realtime_priority() -> bool {
