@@ -82,8 +82,7 @@ fn machine_alone(secs: f64) {
     let (realtime, gaps, spun) = probe.join().unwrap();
     let over = |ms: u64| gaps.iter().filter(|g| **g > Duration::from_millis(ms)).count();
     println!(
-        "{:<22} {:.0} s spun{} · gaps over 1 ms: {}, over 5 ms (a period): {}, longest {:.0} µs{}",
-        "the machine alone",
+        "the machine alone      {:.0} s spun{} · gaps over 1 ms: {}, over 5 ms (a period): {}, longest {:.0} µs{}",
         spun.as_secs_f64(),
         if realtime { " at real-time priority" } else { " at normal priority" },
         over(1),
