@@ -84,7 +84,8 @@ fn main() {
         let n = port.stop().unwrap();
         until(|| port.latest().stop_seq >= n);
         stop.push(t.elapsed().as_secs_f64() * 1e3);
-        port.send(Request::Resume { after_stop: n }).unwrap();
+        let epoch = port.latest().stop_epoch;
+        port.send(Request::Resume { epoch }).unwrap();
         assert!(wait_until(2.0, || !port.latest().stopped));
     }
     let mut pings = Vec::new();

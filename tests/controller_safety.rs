@@ -4,6 +4,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use teleassist::control::coordination::SOFT_LIMIT_MARGIN_RAD;
 use teleassist::control::execution::SimulatedArm;
 use teleassist::control::runtime::{
     BlockReason, ControllerPort, Event, Motion, MotionState, Refusal, Request, SteppedController,
@@ -12,7 +13,7 @@ use teleassist::robot::{ArmModel, Joints};
 use teleassist_tests::{coincide, rv80, simulated};
 
 /// Runs a motion to its end (done or blocked, at most `max_secs`), checking at every tick that
-/// the arm's true joint positions stay within their limits, and from the trace (the encoders at
+/// the joint reference and the encoders stay 0.2° inside the limits, and from the trace (the encoders at
 /// every strategy tick) that no joint moved faster than its speed limit: what the arm did, not
 /// what the servo's clamp guarantees. Returns the final state and whether the operator was told
 /// of a singularity (damping on, or a singularity named).
@@ -26,12 +27,22 @@ fn drive(
     let (min, max) = (model.min_limits(), model.max_limits());
     let mut told = false;
     let mut state = MotionState::Running;
+    // The controller keeps its reference 0.2° inside each limit; the encoders, what the arm
+    // did, must stay there too (to two counts of their resolution): never the mechanical stop,
+    // which the simulator's own clamp would hide.
+    let inside = SOFT_LIMIT_MARGIN_RAD - 0.002f64.to_radians();
     for _ in 0..teleassist::control::periods::periods_in(max_secs, 0.005) {
         ctl.tick();
         let s = ctl.latest();
-        let q = ctl.controller().hardware().true_position();
-        for i in 0..6 {
-            assert!(q[i] >= min[i] && q[i] <= max[i], "joint {} left its limits: {q}", i + 1);
+        for (what, q) in [("reference", s.joints_reference), ("encoders", s.joints)] {
+            for i in 0..6 {
+                assert!(
+                    q[i] >= min[i] + inside && q[i] <= max[i] - inside,
+                    "joint {}'s {what} within 0.2° of its limit: {:.4}°",
+                    i + 1,
+                    q[i].to_degrees()
+                );
+            }
         }
         told |= s.damped || s.singularity.near.is_some();
         assert_eq!(s.fault, None);
@@ -143,8 +154,9 @@ fn a_straight_path_into_a_joint_limit_is_blocked_naming_the_joint() {
         drive(&model, &mut ctl, &Motion::Coincide(coincide(&model, centre, turned, 0.5)), 20.0);
     assert_eq!(state, MotionState::Blocked(BlockReason::JointLimit(6)));
     assert_eq!(state.to_string_reason(), "blocked at the limit of joint 6");
-    let q6 = ctl.controller().hardware().true_position()[5];
-    assert!(q6 <= model.joints[5].max_rad && q6 > 359f64.to_radians(), "{}", q6.to_degrees());
+    let q6 = ctl.latest().joints[5];
+    let edge = model.joints[5].max_rad - SOFT_LIMIT_MARGIN_RAD;
+    assert!(q6 <= edge + 0.002f64.to_radians() && q6 > 359f64.to_radians(), "{}", q6.to_degrees());
 }
 
 trait Reason {

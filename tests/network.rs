@@ -1,7 +1,7 @@
 //! The node and its consoles over Zenoh, as separate processes on 127.0.0.1 (SPEC §8): a
 //! script run from a remote console ends where the local run ends; another console watches it
 //! live and its requests are refused by the node; a take-over moves the lease; the operator's
-//! console killed while it holds a stick stops the arm within 200 ms and one strategy period
+//! console killed during a joint move stops the arm within 200 ms and one strategy period
 //! (from the node's own log and trace); a node killed is noticed within half a second, and
 //! rejoined when it comes back.
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
@@ -12,7 +12,8 @@ use teleassist::control::runtime::{ControllerConfig, ControllerPort, Fault, Moti
 use teleassist::control::strategy::JointGoal;
 use teleassist_node::LeaseAsk;
 use teleassist_tests::network_support::{
-    KeepAlive, console, free_port, serve, start, teleassist, test_dir, trace_rows, wait_until,
+    KeepAlive, console, free_port, lease_lost_times, serve, start, teleassist, test_dir,
+    trace_rows, wait_until,
 };
 
 fn endpoint() -> String {
@@ -59,10 +60,10 @@ fn a_remote_coincidence_ends_where_the_local_one_ends_and_an_observer_watches_it
     let finished = wait_until(60.0, || {
         let s = watching.latest();
         let status = bob.status();
-        let holds = status.lease.holder.as_ref().is_some_and(|h| h.0 == "alice");
+        let holds = status.lease.holder.as_ref().is_some_and(|h| h.user == "alice");
         saw_alice |= holds;
         fastest = fastest.max(s.tool_speed_m_s);
-        lines.extend(bob.lines().into_iter().filter(|(from, _)| from.0 == "alice"));
+        lines.extend(bob.lines().into_iter().filter(|(from, _)| from.user == "alice"));
         if holds && s.tool_speed_m_s > 0.01 && refused.is_none() {
             // The observer asks for a motion of its own while alice's runs.
             let q = start_joints.map(|v| v + 0.3);
@@ -159,40 +160,39 @@ fn a_console_whose_loop_stops_reading_loses_control() {
 }
 
 #[test]
-fn the_operator_killed_while_holding_a_stick_stops_the_arm_within_200_ms_and_one_heartbeat() {
+fn the_operator_killed_during_a_joint_move_stops_the_arm_within_200_ms_and_one_heartbeat() {
     let dir = test_dir("kill");
     let ep = endpoint();
     let trace = dir.join("node.csv");
     let node = serve(&dir, "node", &ep, "t3", &["--trace", trace.to_str().unwrap()]);
-    let script = dir.join("stick.txt");
-    std::fs::write(&script, "TRADRO X A 00 V V 100\nMANCHE 1 0.5 T 60\n").unwrap();
+    let script = dir.join("artic.txt");
+    // A joint move of four seconds: no stick in force, so the sticks' own timeout cannot stop
+    // it; only the lease lost can.
+    std::fs::write(&script, "ARTIC 120 0 0 0 90 0 V 20\n").unwrap();
     let (mut watching, _bob) = console(&ep, "t3", "bob", None).unwrap();
     let mut run = teleassist();
     run.arg("run").arg(&script).args(["--connect", &ep, "--cell", "t3", "--user", "alice"]);
     let mut alice = start(run, &dir, "alice");
     assert!(
         wait_until(30.0, || watching.latest().tool_speed_m_s > 0.02),
-        "the stick moves the arm: {}",
+        "the joint move moves the arm: {}",
         alice.log_text()
     );
     std::thread::sleep(Duration::from_millis(500));
     alice.kill();
     assert!(wait_until(3.0, || node.log_text().contains("lease lost")), "{}", node.log_text());
     std::thread::sleep(Duration::from_millis(700));
-    let log = node.log_text();
-    let line = log.lines().find(|l| l.contains("lease lost")).unwrap();
-    let number = |after: &str| -> f64 {
-        let rest = &line[line.find(after).unwrap() + after.len()..];
-        rest.split_whitespace().next().unwrap().parse().unwrap()
-    };
-    let heard = number("silent since ");
-    let asked = number("stop asked at ");
-    // The lease is lost 200 ms after the last word, to within the node's watch.
-    assert!(asked - heard >= 0.2 - 1e-9, "not before 200 ms: {heard} s, {asked} s");
+    let (heard, asked, _) = lease_lost_times(&node.log_text()).unwrap();
+    // The lease is lost 200 ms after the last word, to within the node's watch (and the
+    // execution period its log reads the controller's clock to).
+    assert!(asked - heard >= 0.2 - 0.005, "not before 200 ms: {heard} s, {asked} s");
     let period = ControllerConfig::default().strategy_period_secs;
     assert!(asked - heard <= 0.2 + period, "the stop asked {:.3} s after", asked - heard);
     // From the trace: the arm at rest (no strategy tick moves a joint by 0.01°, 0.5°/s) by
-    // 200 ms and one heartbeat period (50 ms) after the last word: the stop and its braking.
+    // 200 ms, one heartbeat period (50 ms) and joint 1's braking from 30°/s after the last word:
+    // at its deceleration, then the drives' lag down to 0.5°/s (ln 60 ≈ 4.1 lags).
+    let model = teleassist::robot::ArmModel::rv80().unwrap();
+    let braking = 30f64.to_radians() / model.servo.accel_rad_s2[0] + 4.1 * model.servo.lag_secs;
     let rows = trace_rows(&trace);
     let moved =
         |w: &[(f64, [f64; 6])]| w[0].1.iter().zip(w[1].1).any(|(a, b)| (a - b).abs() > 0.01);
@@ -202,7 +202,7 @@ fn the_operator_killed_while_holding_a_stick_stops_the_arm_within_200_ms_and_one
         "the arm was moving when alice fell silent ({last_motion} s, {heard} s)"
     );
     assert!(
-        last_motion <= heard + 0.200 + 0.050 + 1e-9,
+        last_motion <= heard + 0.200 + 0.050 + braking + 1e-9,
         "the arm moved until {last_motion} s, alice last heard at {heard} s"
     );
     let rest = rows.iter().filter(|r| r.0 >= last_motion).map(|r| r.1).collect::<Vec<_>>();

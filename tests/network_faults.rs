@@ -103,8 +103,8 @@ fn delayed_stalled_and_dropped_links_leave_the_arm_held_and_the_memory_whole() {
     assert!(wait_until(5.0, || alice.status().holds()));
     alice.send_memory(memory_with(4));
     assert!(wait_until(3.0, || bob.memory().is_some_and(|(_, j)| points(&j) == 5)), "nothing lost");
-    // REPRISE as the session sends it: with its own last stop (none), which the port raises to
-    // the last stop it has seen in the node's state.
-    alice_port.send(teleassist::control::runtime::Request::Resume { after_stop: 0 }).unwrap();
+    // REPRISE as the session sends it: naming the stop epoch it has seen in the node's state.
+    let epoch = alice_port.latest().stop_epoch;
+    alice_port.send(teleassist::control::runtime::Request::Resume { epoch }).unwrap();
     assert!(wait_until(3.0, || !bob_port.latest().stopped), "REPRISE by the operator resumes");
 }

@@ -1,13 +1,14 @@
-//! Nobody else gets in (SPEC §8, README "Two machines"): a node configured as
-//! `assets/zenoh/node.json5` says, with certificates made by `assets/zenoh/make-certs.sh` in
-//! the test's own folder (no key is committed). The operator with her certificate and
-//! password drives the arm; an observer with his sees it but his requests never reach the
-//! node, not even on the operator's key; a wrong password, a certificate of another authority,
-//! no credentials at all, and plain TCP are refused at the door.
+//! Nobody else gets in (SPEC §8.1, README "Two machines"): a cell's security made by
+//! `teleassist cell-keys` in the test's own folder (no key is committed), a node serving the
+//! demonstration cell with it. The operator with her certificate and password drives the arm;
+//! an observer with his sees it and may STOP it, but his other requests never reach the node,
+//! not even on the operator's keys; a wrong password, a certificate of another authority, no
+//! credentials at all, and plain TCP are refused at the door. And a node told to listen beyond
+//! this machine without any of that refuses to start, unless told `--insecure`, which every
+//! console then shows.
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use teleassist::control::runtime::{ControllerPort, Request};
 use teleassist_node::LeaseAsk;
@@ -15,76 +16,66 @@ use teleassist_tests::network_support::{
     KeepAlive, console, free_port, start, teleassist, test_dir, wait_until,
 };
 
-fn assets() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/zenoh")
+fn demo_cell() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/demo_cell.json")
 }
 
-fn make_certs(dir: &Path, folder: &str, users: &[&str]) {
-    let status = Command::new("sh")
-        .arg(assets().join("make-certs.sh"))
-        .args([folder, "127.0.0.1"])
-        .args(users)
+/// `teleassist cell-keys` into `dir/folder` for users alice (operator) and bob (observer).
+fn cell_keys(dir: &Path, folder: &str, port: u16) {
+    let out = teleassist()
+        .args(["cell-keys", folder, "--node", "127.0.0.1", "--users", "alice,bob"])
+        .args(["--operators", "alice", "--cell", "rv80", "--port", &port.to_string()])
         .current_dir(dir)
-        .status()
-        .expect("sh and openssl");
-    assert!(status.success(), "make-certs.sh");
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "cell-keys: {}", String::from_utf8_lossy(&out.stderr));
+    let said = String::from_utf8_lossy(&out.stdout);
+    assert!(said.contains("teleassist serve --zenoh"), "{said}");
 }
 
-/// A console configuration from the shipped template, for `user` with `password`, using the
-/// certificates in `certs`.
-fn console_config(dir: &Path, name: &str, user: &str, password: &str, certs: &str) -> PathBuf {
-    console_config_from(dir, name, (user, password), (certs, certs, user))
-}
-
-/// The same, trusting the authority in `ca` and showing `cert_user`'s certificate from `certs`
-/// (an empty `cert_user`: no certificate at all).
-fn console_config_from(
-    dir: &Path,
-    name: &str,
-    (user, password): (&str, &str),
-    (ca, certs, cert_user): (&str, &str, &str),
-) -> PathBuf {
-    let template = std::fs::read_to_string(assets().join("console.json5")).unwrap();
-    let d = dir.display();
-    let mut text = template
-        .replace("certs/ca.pem", &format!("{d}/{ca}/ca.pem"))
-        .replace("certs/alice", &format!("{d}/{certs}/{cert_user}"))
-        .replace("user: \"alice\"", &format!("user: \"{user}\""))
-        .replace("CHANGE-ME", password);
-    if cert_user.is_empty() {
-        text = text
-            .lines()
-            .filter(|l| !l.contains("connect_certificate") && !l.contains("connect_private_key"))
-            .collect::<Vec<_>>()
-            .join("\n");
-    }
-    let path = dir.join(format!("{name}.json5"));
-    std::fs::write(&path, text).unwrap();
+/// A console configuration like `user`'s, its password, certificate or authority changed.
+fn altered(dir: &Path, name: &str, from: &str, edit: impl Fn(String) -> String) -> PathBuf {
+    let text = std::fs::read_to_string(dir.join(from)).unwrap();
+    let folder = dir.join(from).parent().unwrap().to_path_buf();
+    let path = folder.join(format!("{name}.json5"));
+    std::fs::write(&path, edit(text)).unwrap();
     path
 }
 
+#[cfg(unix)]
+fn mode(path: &Path) -> u32 {
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::metadata(path).unwrap().permissions().mode() & 0o777
+}
+
 #[test]
-fn only_the_authenticated_operator_moves_the_arm_and_strangers_get_nothing() {
+fn only_the_authenticated_operator_moves_the_arm_the_observer_stops_it_and_strangers_get_nothing() {
     let dir = test_dir("security");
-    make_certs(&dir, "certs", &["alice", "bob"]);
-    make_certs(&dir, "other", &["alice"]);
-    std::fs::write(dir.join("passwords.txt"), "alice:pa55-alice\nbob:pa55-bob\n").unwrap();
     let port = free_port();
+    cell_keys(&dir, "keys", port);
+    cell_keys(&dir, "other", port);
+    #[cfg(unix)]
+    for private in [
+        "keys/ca-key.pem",
+        "keys/passwords.txt",
+        "keys/alice/alice-key.pem",
+        "keys/alice/console.json5",
+    ] {
+        assert_eq!(mode(&dir.join(private)), 0o600, "{private} is its owner's alone");
+    }
     let ep = format!("tls/127.0.0.1:{port}");
-    let node_config = std::fs::read_to_string(assets().join("node.json5"))
-        .unwrap()
-        .replace("tls/0.0.0.0:7447", &ep);
-    std::fs::write(dir.join("node.json5"), node_config).unwrap();
     let mut serve = teleassist();
-    serve.args(["serve", "--zenoh", "node.json5", "--listen", &ep]).current_dir(&dir);
+    serve.args(["serve", "--zenoh", "keys/node.json5", "--listen", &ep, "--operators", "alice"]);
+    serve.arg("--memory").arg(demo_cell()).current_dir(&dir);
     let node = start(serve, &dir, "node");
     assert!(wait_until(30.0, || node.log_text().contains("serving cell")), "{}", node.log_text());
 
     // The operator: her certificate and password; she takes control and moves the arm.
-    let alice = console_config(&dir, "alice", "alice", "pa55-alice", "certs");
+    let alice = dir.join("keys/alice/console.json5");
     let (mut port_a, link_a) = console(&ep, "rv80", "alice", Some(&alice)).expect("alice gets in");
     let _alive = KeepAlive::new(&link_a);
     assert!(wait_until(5.0, || link_a.status().states > 0), "alice sees the node");
+    assert!(!link_a.status().insecure);
     link_a.ask(LeaseAsk::Take).unwrap();
     assert!(wait_until(5.0, || link_a.status().holds()), "alice takes control");
     let goal = port_a.latest().joints.map(|v| v + 0.1);
@@ -99,36 +90,66 @@ fn only_the_authenticated_operator_moves_the_arm_and_strangers_get_nothing() {
         "alice's motion runs"
     );
 
-    // The observer sees the arm, but nothing he puts reaches the node: not a request of his
-    // own, not one on alice's key.
-    let bob = console_config(&dir, "bob", "bob", "pa55-bob", "certs");
-    let (_port_b, link_b) = console(&ep, "rv80", "bob", Some(&bob)).expect("bob gets in");
+    // The observer sees the arm, but nothing he puts on the request keys reaches the node, not
+    // even as alice: neither a take-over nor a STOP on her keys.
+    let bob = dir.join("keys/bob/console.json5");
+    let (mut port_b, link_b) = console(&ep, "rv80", "bob", Some(&bob)).expect("bob gets in");
     assert!(wait_until(5.0, || link_b.status().states > 0), "bob sees the node");
     link_b.ask(LeaseAsk::TakeOver).unwrap();
     let (mut forged, link_f) = console(&ep, "rv80", "alice", Some(&bob)).expect("bob again");
     assert!(wait_until(5.0, || link_f.status().states > 0));
-    forged.stop().unwrap();
+    let _ = forged.stop();
     link_f.ask(LeaseAsk::HandBack).unwrap();
     std::thread::sleep(std::time::Duration::from_millis(600));
     let status = link_a.status();
     assert!(status.holds(), "alice still holds control: {:?}", status.lease);
     assert!(!port_a.latest().stopped, "bob's stop on alice's key never reached the node");
-    assert!(!node.log_text().contains("bob holds"), "{}", node.log_text());
+    assert!(!node.log_text().contains("bob (session"), "{}", node.log_text());
+    // His own STOP, on his own STOP key: every known user may stop the arm.
+    let epoch = port_a.latest().stop_epoch;
+    let _ = port_b.stop();
+    assert!(wait_until(2.0, || port_a.latest().stopped), "bob's STOP stops the arm");
+    assert!(port_a.latest().stop_epoch > epoch);
+    assert!(link_a.status().holds(), "and alice keeps control");
 
     // Strangers: a wrong password, another authority's certificate, nothing, plain TCP.
-    let wrong = console_config(&dir, "wrong", "alice", "guess", "certs");
+    let wrong = altered(&dir, "wrong", "keys/alice/console.json5", |t| {
+        let at = t.find("password: \"").unwrap() + "password: \"".len();
+        format!("{}guess{}", &t[..at], &t[at + 24..])
+    });
+    let other_ca = dir.join("other/alice/ca.pem").display().to_string();
+    let other_cert = dir.join("other/alice/alice.pem").display().to_string();
+    let other_key = dir.join("other/alice/alice-key.pem").display().to_string();
     // The node's side of the certificates: the console trusts the right authority, but shows
     // another's certificate, or none.
-    let other =
-        console_config_from(&dir, "other", ("alice", "pa55-alice"), ("certs", "other", "alice"));
-    let none = console_config_from(&dir, "none", ("alice", "pa55-alice"), ("certs", "certs", ""));
+    let other = altered(&dir, "other", "keys/alice/console.json5", |t| {
+        t.replace("\"alice.pem\"", &format!("\"{other_cert}\""))
+            .replace("\"alice-key.pem\"", &format!("\"{other_key}\""))
+    });
+    let none = altered(&dir, "none", "keys/alice/console.json5", |t| {
+        t.lines()
+            .filter(|l| !l.contains("connect_certificate") && !l.contains("connect_private_key"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    });
+    // Another authority altogether: the console does not trust the node.
+    let stranger = altered(&dir, "stranger", "keys/alice/console.json5", |t| {
+        t.replace("\"ca.pem\"", &format!("\"{other_ca}\""))
+    });
     // A real certificate with another user's name and password: the subject is both.
-    let mixed =
-        console_config_from(&dir, "mixed", ("bob", "pa55-bob"), ("certs", "certs", "alice"));
+    let bob_text = std::fs::read_to_string(&bob).unwrap();
+    let bob_auth = bob_text.lines().find(|l| l.contains("usrpwd")).unwrap().to_owned();
+    let mixed = altered(&dir, "mixed", "keys/alice/console.json5", |t| {
+        t.lines()
+            .map(|l| if l.contains("usrpwd") { bob_auth.clone() } else { l.to_owned() })
+            .collect::<Vec<_>>()
+            .join("\n")
+    });
     for (what, config, endpoint) in [
         ("a wrong password", Some(wrong), ep.clone()),
         ("another authority's client certificate", Some(other), ep.clone()),
         ("no client certificate", Some(none), ep.clone()),
+        ("another authority altogether", Some(stranger), ep.clone()),
         ("alice's certificate with bob's user and password", Some(mixed), ep.clone()),
         ("no credentials", None, ep.clone()),
         ("plain TCP", None, format!("tcp/127.0.0.1:{port}")),
@@ -139,5 +160,27 @@ fn only_the_authenticated_operator_moves_the_arm_and_strangers_get_nothing() {
         };
         assert!(refused, "{what} is refused");
     }
-    assert!(link_a.status().holds(), "and alice drives on");
+    assert!(link_a.status().holds(), "and alice holds on");
+}
+
+#[test]
+fn a_node_open_beyond_this_machine_without_security_refuses_to_start_unless_told_insecure() {
+    let dir = test_dir("exposed");
+    let port = free_port();
+    let ep = format!("tcp/0.0.0.0:{port}");
+    let out = teleassist().args(["serve", "--listen", &ep, "--for", "5"]).output().unwrap();
+    assert!(!out.status.success(), "it started");
+    let said = String::from_utf8_lossy(&out.stderr);
+    assert!(said.contains("without authentication and access control"), "{said}");
+    assert!(said.contains("cell-keys"), "it says how to secure it: {said}");
+    // With --insecure it serves, says so on its log, and every console sees it in the state.
+    let mut serve = teleassist();
+    serve.args(["serve", "--listen", &ep, "--insecure", "--cell", "open"]);
+    let node = start(serve, &dir, "node");
+    assert!(wait_until(30.0, || node.log_text().contains("serving cell")), "{}", node.log_text());
+    assert!(node.log_text().contains("INSECURE"), "{}", node.log_text());
+    let local = format!("tcp/127.0.0.1:{port}");
+    let (_port, link) = console(&local, "open", "anyone", None).unwrap();
+    assert!(wait_until(5.0, || link.status().states > 0));
+    assert!(link.status().insecure, "the console is told");
 }

@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 use teleassist::control::execution::SimulatedArm;
 use teleassist::control::runtime::{Controller, ControllerConfig};
 use teleassist::robot::ArmModel;
-use teleassist_node::keys::{CellKeys, console_id};
+use teleassist_node::keys::{CellKeys, user_name};
 use teleassist_node::remote::{RemoteLink, RemoteOptions, RemotePort};
 
 /// The command line as a process: this package's `teleassist-process`, which cargo builds
@@ -124,7 +124,7 @@ pub fn console(
         endpoints: vec![endpoint.to_owned()],
         zenoh_config: config.map(Path::to_path_buf),
         keys: CellKeys::new(cell).unwrap(),
-        user: console_id(user).unwrap(),
+        user: user_name(user).unwrap(),
     };
     RemotePort::connect(&options, initial)
 }
@@ -166,4 +166,70 @@ pub fn trace_rows(path: &Path) -> Vec<(f64, [f64; 6])> {
             (v.len() == 7).then(|| (v[0], [v[1], v[2], v[3], v[4], v[5], v[6]]))
         })
         .collect()
+}
+
+/// A Zenoh client of the node at `endpoint` with no credentials and no console around it: the
+/// outsider's twenty lines, putting whatever it likes wherever it likes.
+#[must_use]
+pub fn raw_client(endpoint: &str) -> zenoh::Session {
+    use zenoh::Wait as _;
+    let mut config = zenoh::Config::default();
+    config.insert_json5("mode", "\"client\"").unwrap();
+    config.insert_json5("connect/endpoints", &format!("[\"{endpoint}\"]")).unwrap();
+    config.insert_json5("scouting/multicast/enabled", "false").unwrap();
+    zenoh::open(config).wait().unwrap()
+}
+
+/// A process's resident memory, kB (Linux's /proc).
+#[must_use]
+pub fn resident_kb(pid: u32) -> u64 {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap_or_default();
+    status
+        .lines()
+        .find(|l| l.starts_with("VmRSS:"))
+        .and_then(|l| l.split_whitespace().nth(1))
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0)
+}
+
+/// The demonstration memory of space (floor, table, part, column).
+#[must_use]
+pub fn demo_cell_file() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/demo_cell.json")
+}
+
+/// The nearest any body of the arm came to any obstacle of `memory`'s cell over the trace's
+/// joints (degrees), metres, padded as the controller pads: computed here from the encoders,
+/// not the controller's own number. With the pair.
+#[must_use]
+pub fn nearest_over(
+    memory: &Path,
+    rows: &[(f64, [f64; 6])],
+) -> (f64, Option<teleassist::cell::Proximity>) {
+    let model = ArmModel::rv80().unwrap();
+    let memory = teleassist::memory::file::load(memory).unwrap();
+    let cell = teleassist::cell::CellModel::from_memory(&memory);
+    let monitor = teleassist::cell::Monitor::new(&model, &cell);
+    let mut nearest = (f64::INFINITY, None);
+    for (_, q) in rows {
+        let q = teleassist::robot::Joints::from_iterator(q.iter().map(|d| d.to_radians()));
+        for p in monitor.proximities(&model, &q) {
+            if p.distance < nearest.0 && !p.resting {
+                nearest = (p.distance, Some(p));
+            }
+        }
+    }
+    nearest
+}
+
+/// From a node's log: when the console that lost the lease was last heard and when the node
+/// asked the stop, seconds of the controller's clock, and the line that says so.
+#[must_use]
+pub fn lease_lost_times(log: &str) -> Option<(f64, f64, String)> {
+    let line = log.lines().find(|l| l.contains("lease lost"))?;
+    let number = |after: &str| -> Option<f64> {
+        let rest = &line[line.find(after)? + after.len()..];
+        rest.split_whitespace().next()?.parse().ok()
+    };
+    Some((number("silent since ")?, number("stop asked at ")?, line.to_owned()))
 }

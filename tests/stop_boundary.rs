@@ -232,15 +232,18 @@ fn reprise_clears_a_fault_once_its_cause_is_gone() {
     ctl.advance(0.5);
     assert_eq!(ctl.latest().fault, Some(Fault::Hardware(HardwareError::Disconnected)));
     let _: Vec<Event> = std::iter::from_fn(|| ctl.poll_event()).collect();
-    ctl.send(Request::Resume { after_stop: 0 }).unwrap();
+    let epoch = ctl.latest().stop_epoch;
+    assert_eq!(epoch, 1, "the fault is a latch of its own");
+    ctl.send(Request::Resume { epoch }).unwrap();
     assert_eq!(
         ctl.poll_event(),
         Some(Event::ResumeRefused(Fault::Hardware(HardwareError::Disconnected))),
         "the drives are still down"
     );
     ctl.advance(2.0);
+    assert_eq!(ctl.latest().stop_epoch, 1, "a fault that persists is one latch");
     let held = ctl.latest().joints;
-    ctl.send(Request::Resume { after_stop: 0 }).unwrap();
+    ctl.send(Request::Resume { epoch }).unwrap();
     assert_eq!(ctl.poll_event(), Some(Event::Resumed));
     assert_eq!(ctl.latest().fault, None);
     ctl.advance(0.5);
@@ -277,23 +280,61 @@ fn the_controller_itself_refuses_motions_while_stopped_and_a_resume_sent_before_
     let goal = coincide(&model, target, ctl.latest().rotation, 0.5);
     ctl.send(Request::Motion { id: 1, motion: Motion::Coincide(goal) }).unwrap();
     ctl.advance(0.3);
+    let before = ctl.latest().stop_epoch;
     let seq = ctl.stop().unwrap();
+    let epoch = ctl.latest().stop_epoch;
+    assert_eq!((ctl.latest().stop_seq, epoch), (seq, before + 1));
     let events: Vec<Event> = std::iter::from_fn(|| ctl.poll_event()).collect();
-    assert!(events.contains(&Event::ProtectiveStop(seq)), "{events:?}");
+    assert!(events.contains(&Event::ProtectiveStop(epoch)), "{events:?}");
     // Past the session's admission: the controller's own latch refuses.
     ctl.send(Request::Motion { id: 2, motion: Motion::Coincide(goal) }).unwrap();
     assert!(matches!(ctl.poll_event(), Some(Event::Refused(2, _))));
-    // A REPRISE given before this stop (it names the one before) does not undo it.
-    ctl.send(Request::Resume { after_stop: seq - 1 }).unwrap();
-    assert_eq!(ctl.poll_event(), None);
+    // A REPRISE given before this stop (it names the epoch before) does not undo it.
+    ctl.send(Request::Resume { epoch: before }).unwrap();
+    assert_eq!(ctl.poll_event(), Some(Event::ResumeOutdated { named: before, current: epoch }));
     ctl.advance(1.0);
     let s = ctl.latest();
     assert!(s.stopped, "the stop was undone");
     assert!((s.tool - target).norm() > 0.05, "the arm went on to its target");
-    ctl.send(Request::Resume { after_stop: seq }).unwrap();
+    ctl.send(Request::Resume { epoch }).unwrap();
     assert_eq!(ctl.poll_event(), Some(Event::Resumed));
     ctl.send(Request::Motion { id: 3, motion: Motion::Coincide(goal) }).unwrap();
     assert_eq!(ctl.poll_event(), Some(Event::Started(3)));
+}
+
+#[test]
+fn a_second_reprise_naming_an_old_stop_never_clears_a_cell_stop_it_did_not_see() {
+    let model = rv80();
+    let mut ctl = simulated(&model, model.home);
+    ctl.stop().unwrap();
+    let stop_epoch = ctl.latest().stop_epoch;
+    // Two REPRISEs queued behind each other, both naming that STOP: the first resumes.
+    ctl.send(Request::Resume { epoch: stop_epoch }).unwrap();
+    assert!(!ctl.latest().stopped);
+    // Then the cell stops the arm: a box put onto the gripper.
+    let tool = ctl.latest().tool;
+    let mut cell = teleassist::cell::CellModel::floor_only();
+    cell.obstacles.push(teleassist::cell::CellObstacle {
+        number: 1,
+        name: "ONTO".into(),
+        shape: teleassist::memory::ObstacleShape::Sphere { radius: 40.0 },
+        centre: tool.coords + Vector3::new(0.0, 0.0, -0.03),
+        rotation: nalgebra::UnitQuaternion::identity(),
+        held: false,
+    });
+    ctl.set_cell(cell).unwrap();
+    ctl.advance(0.1);
+    let s = ctl.latest();
+    assert!(s.stopped && s.cell_stop.is_some(), "the cell's stop");
+    assert_eq!(s.stop_epoch, stop_epoch + 1, "a latch of its own");
+    // The second REPRISE, naming the STOP, comes now: the cell's stop stands.
+    let _: Vec<Event> = std::iter::from_fn(|| ctl.poll_event()).collect();
+    ctl.send(Request::Resume { epoch: stop_epoch }).unwrap();
+    assert_eq!(
+        ctl.poll_event(),
+        Some(Event::ResumeOutdated { named: stop_epoch, current: stop_epoch + 1 })
+    );
+    assert!(ctl.latest().stopped && ctl.latest().cell_stop.is_some());
 }
 
 /// A port that loses every event but the starts (as a full channel would).

@@ -1,9 +1,11 @@
 //! The command line, over the GUI-free core (crate `teleassist-core`): `teleassist run` (a
-//! command script in simulated time), `teleassist kin fk|ik` (kinematics as JSON) and
-//! `teleassist robot urdf|meshes`. The renderer (`run --snapshot`, `robot meshes`) comes with
+//! command script in simulated time), `teleassist kin fk|ik` (kinematics as JSON),
+//! `teleassist robot urdf|meshes`, `teleassist serve` (the controller node) and `teleassist
+//! cell-keys` (a cell's security). The renderer (`run --snapshot`, `robot meshes`) comes with
 //! the `render` feature. [`run`] takes the arguments and the output streams, so that the tests
 //! drive it in-process.
 
+mod cell_keys;
 mod kin;
 mod pose_json;
 mod remote_run;
@@ -19,7 +21,7 @@ use std::path::PathBuf;
 use anyhow::Context as _;
 use clap::{Parser, Subcommand};
 
-use teleassist_core::{control, interpreter, memory, robot};
+use teleassist_core::{cell, control, interpreter, memory, robot};
 
 use crate::robot::data::RobotData;
 use crate::robot::{ArmModel, urdf};
@@ -51,6 +53,9 @@ enum Command {
     /// Run the controller and the arm (simulated for now) as a node on the network, headless,
     /// in real time: consoles connect to it (`--connect`).
     Serve(serve::ServeArgs),
+    /// Make a cell's security: its authority, the node's and each user's certificate and
+    /// password, and the node's and each console's Zenoh configuration.
+    CellKeys(cell_keys::CellKeysArgs),
     /// The arm model itself.
     Robot {
         #[command(subcommand)]
@@ -110,6 +115,7 @@ fn execute(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Resul
     match &cli.command {
         Command::Run(args) => run::run(args, &model, out, err),
         Command::Serve(args) => serve::run(args, &model, err),
+        Command::CellKeys(args) => cell_keys::run(args, out),
         Command::Kin { which } => kin::run(which, &model, out),
         Command::Robot { which: RobotCommand::Urdf } => {
             write!(out, "{}", urdf::to_urdf(&model))?;

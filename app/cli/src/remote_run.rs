@@ -3,15 +3,15 @@
 //! script engine and the session do not know the controller is remote). The console takes
 //! control first (a node held by another console refuses it, and says who holds it), starts
 //! from `--memory`, else from the memory the node keeps, else from the characteristic
-//! elements, relays its lines to the observers, leaves its memory with the node, and hands
-//! control back at the end.
+//! elements, takes the node's work cell (the node's to decide), relays its lines to the
+//! observers, leaves its memory with the node, and hands control back at the end.
 
 use std::io::Write;
 use std::time::Duration;
 
 use clap::Args;
 use teleassist_node::LeaseAsk;
-use teleassist_node::keys::{CellKeys, console_id};
+use teleassist_node::keys::{CellKeys, user_name};
 use teleassist_node::remote::{RemoteLink, RemoteOptions, RemotePort};
 
 use super::run::RunArgs;
@@ -52,7 +52,7 @@ pub(super) fn connect(
 ) -> anyhow::Result<(RemotePort, RemoteLink)> {
     let keys = CellKeys::new(&remote.cell).map_err(|e| UsageError(format!("--cell: {e}")))?;
     let name = remote.user.clone().unwrap_or_else(|| format!("console-{}", std::process::id()));
-    let user = console_id(&name).map_err(|e| UsageError(format!("--user: {e}")))?;
+    let user = user_name(&name).map_err(|e| UsageError(format!("--user: {e}")))?;
     let options = RemoteOptions {
         endpoints: remote.connect.clone(),
         zenoh_config: remote.zenoh.clone(),
@@ -108,6 +108,22 @@ pub(super) fn run(
             .unwrap_or_else(|| SpaceMemory::new(model.gripper_centre_in_ra * 1e3)),
     };
     let mut session = Session::new(model.clone(), memory, port, Waiting::Script);
+    // The cell is the node's: the script runs with it, whatever the memory said.
+    if link.status().insecure {
+        writeln!(
+            err,
+            "the node is INSECURE: no authentication, anyone on its network can take control"
+        )?;
+    }
+    if link.wait_for(Duration::from_secs(2), |_| link.node_cell().is_some())
+        && let Some((version, cell)) = link.node_cell()
+        && session.adopt_cell(&cell)
+    {
+        writeln!(
+            err,
+            "the node's work cell (number {version}) differs from this memory's: taken from the node"
+        )?;
+    }
     let answers: &mut dyn Write = if args.json { err } else { out };
     let mut run = ScriptRun::new(&args.script.display().to_string(), text);
     let mut written = Ok(());

@@ -1,4 +1,5 @@
-//! Control as a lease (SPEC §8): one console at a time holds it, takes it when nobody does,
+//! Control as a lease (SPEC §8): one console session at a time holds it (two sessions of one
+//! user are two consoles), takes it when nobody does,
 //! hands it back, or takes it over deliberately (the holder is told); every other console
 //! observes. The holder proves it is alive with every message (a heartbeat at least every
 //! 50 ms); after [`LINK_TIMEOUT_SECS`] of silence the lease is lost, and the node takes a
@@ -138,7 +139,7 @@ mod tests {
     use super::*;
 
     fn id(name: &str) -> ConsoleId {
-        ConsoleId(name.to_owned())
+        ConsoleId { user: name.to_owned(), session: "s1".to_owned() }
     }
 
     #[test]
@@ -159,6 +160,20 @@ mod tests {
         assert!(lease.state().generation > generation, "the holder sees the number move");
         assert_eq!(lease.ask(&b, LeaseAsk::HandBack, 0.04), Ok(Some(LeaseChange::HandedBack(b))));
         assert_eq!(lease.state().holder, None);
+    }
+
+    #[test]
+    fn a_second_session_of_the_holders_user_keeps_nothing_alive() {
+        let mut lease = Lease::new();
+        let alice = id("alice");
+        let other_window = ConsoleId { user: "alice".to_owned(), session: "s2".to_owned() };
+        lease.ask(&alice, LeaseAsk::Take, 0.0).unwrap();
+        for k in 1..=10 {
+            lease.heard(&other_window, f64::from(k) * 0.05);
+        }
+        assert!(!lease.holds(&other_window));
+        assert_eq!(lease.expire(0.21), Some(LeaseChange::Lost(alice)));
+        assert_eq!(lease.ask(&other_window, LeaseAsk::HandBack, 0.3), Err(LeaseError::NotHolder));
     }
 
     #[test]

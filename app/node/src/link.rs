@@ -33,6 +33,17 @@ pub enum LinkError {
     /// the port is taken).
     #[error("{0}")]
     Open(String),
+    /// A node would listen beyond this machine with neither authentication nor access control.
+    #[error(
+        "the node would listen on {endpoints} without authentication and access control: anyone \
+         who reaches it could take control and move the arm. Make the cell's keys \
+         (teleassist cell-keys DIR --node HOST --users …) and serve with --zenoh DIR/node.json5, \
+         listen on 127.0.0.1 only, or give --insecure to take the risk knowingly"
+    )]
+    Exposed {
+        /// Where it would listen.
+        endpoints: String,
+    },
 }
 
 /// Which side of the link.
@@ -51,6 +62,14 @@ pub enum Role {
 /// [`LinkError`] when the file, an endpoint or the session fails.
 pub fn open(role: Role, config: Option<&Path>, endpoints: &[String]) -> Result<Session, LinkError> {
     let config = session_config(role, config, endpoints)?;
+    open_with(role, config, endpoints)
+}
+
+/// Opens a session in `role` with a configuration [`session_config`] made.
+///
+/// # Errors
+/// [`LinkError::Open`] when the session fails.
+pub fn open_with(role: Role, config: Config, endpoints: &[String]) -> Result<Session, LinkError> {
     zenoh::open(config).wait().map_err(|e| {
         let what = match role {
             Role::Node => "the node could not open its session",
@@ -80,6 +99,7 @@ pub fn session_config(
     config: Option<&Path>,
     endpoints: &[String],
 ) -> Result<Config, LinkError> {
+    let config_path = config;
     let mut config = match config {
         Some(path) => Config::from_file(path)
             .map_err(|e| LinkError::Config { path: path.display().to_string(), why: words(&e) })?,
@@ -88,7 +108,16 @@ pub fn session_config(
     let set = |config: &mut Config, key: &str, value: &str| {
         config.insert_json5(key, value).map_err(|e| LinkError::Open(format!("{key}: {e}")))
     };
+    if let Some(folder) = config_path.and_then(Path::parent) {
+        resolve_paths(&mut config, folder)?;
+    }
     set(&mut config, "scouting/multicast/enabled", "false")?;
+    // Never Zenoh's 1 GiB default: a message is at most what the other side may send.
+    let largest = match role {
+        Role::Node => NODE_MAX_MESSAGE_BYTES,
+        Role::Console => CONSOLE_MAX_MESSAGE_BYTES,
+    };
+    set(&mut config, "transport/link/rx/max_message_size", &largest.to_string())?;
     let list = serde_json::to_string(endpoints).unwrap_or_else(|_| "[]".to_owned());
     for endpoint in endpoints {
         // Zenoh's parse, one endpoint at a time, so that the error names it.
@@ -127,6 +156,125 @@ pub fn session_config(
     Ok(config)
 }
 
+/// The largest message a node takes, bytes: the holder's largest (a memory of space).
+pub const NODE_MAX_MESSAGE_BYTES: usize = crate::node::HOLDER_MAX_BYTES + 64 * 1024;
+/// The largest message a console takes, bytes: the node's memory message.
+pub const CONSOLE_MAX_MESSAGE_BYTES: usize = crate::node::HOLDER_MAX_BYTES + 64 * 1024;
+
+/// The configuration's keys that name files.
+const PATH_KEYS: [&str; 6] = [
+    "transport/link/tls/root_ca_certificate",
+    "transport/link/tls/listen_certificate",
+    "transport/link/tls/listen_private_key",
+    "transport/link/tls/connect_certificate",
+    "transport/link/tls/connect_private_key",
+    "transport/auth/usrpwd/dictionary_file",
+];
+
+/// The files a configuration names, relative to its own folder when they are relative (so
+/// that a cell's configuration works from wherever it is run).
+fn resolve_paths(config: &mut Config, folder: &Path) -> Result<(), LinkError> {
+    for key in PATH_KEYS {
+        let Ok(json) = config.get_json(key) else { continue };
+        let Ok(serde_json::Value::String(path)) = serde_json::from_str::<serde_json::Value>(&json)
+        else {
+            continue;
+        };
+        if Path::new(&path).is_relative() {
+            let full = folder.join(&path);
+            let value = serde_json::to_string(&full.display().to_string()).unwrap_or_default();
+            config.insert_json5(key, &value).map_err(|e| LinkError::Open(format!("{key}: {e}")))?;
+        }
+    }
+    Ok(())
+}
+
+/// How open a node's configuration leaves it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Exposure {
+    endpoints: Vec<String>,
+    insecure: bool,
+}
+
+impl Exposure {
+    /// Where it listens.
+    #[must_use]
+    pub fn endpoints(&self) -> &[String] {
+        &self.endpoints
+    }
+
+    /// Whether it listens beyond this machine without authentication and access control (it
+    /// was told `--insecure`).
+    #[must_use]
+    pub fn insecure(&self) -> bool {
+        self.insecure
+    }
+
+    /// What the node says on its log about it, if anything.
+    #[must_use]
+    pub fn warning(&self) -> Option<String> {
+        self.insecure.then(|| {
+            format!(
+                "INSECURE: listening on {} without authentication and access control (--insecure): \
+                 anyone who reaches this machine can take control and move the arm",
+                self.endpoints.join(", ")
+            )
+        })
+    }
+}
+
+/// Whether an endpoint's address is this machine alone.
+fn is_loopback(endpoint: &str) -> bool {
+    let address = endpoint.split_once('/').map_or(endpoint, |(_, a)| a);
+    let address = address.split(['#', '?']).next().unwrap_or_default();
+    let host = match address.rsplit_once(':') {
+        Some((host, _port)) => host,
+        None => address,
+    };
+    let host = host.trim_start_matches('[').trim_end_matches(']');
+    host == "localhost" || host.parse::<std::net::IpAddr>().is_ok_and(|ip| ip.is_loopback())
+}
+
+/// How open the node's session `config` is: a node listens beyond this machine only with
+/// authentication (user and password, or client certificates) and access control that denies
+/// by default, or when told `insecure`.
+///
+/// # Errors
+/// [`LinkError::Exposed`] for a node that would listen beyond this machine, unauthenticated,
+/// without `insecure`.
+pub fn exposure(config: &Config, insecure: bool) -> Result<Exposure, LinkError> {
+    let get = |key: &str| {
+        config
+            .get_json(key)
+            .ok()
+            .and_then(|j| serde_json::from_str::<serde_json::Value>(&j).ok())
+            .unwrap_or(serde_json::Value::Null)
+    };
+    let endpoints: Vec<String> = match get("listen/endpoints") {
+        serde_json::Value::Array(list) => {
+            list.iter().filter_map(|v| v.as_str().map(str::to_owned)).collect()
+        }
+        // Zenoh's per-mode form: { router: [...], peer: [...] }.
+        serde_json::Value::Object(modes) => modes
+            .get("peer")
+            .and_then(|v| v.as_array())
+            .map(|l| l.iter().filter_map(|v| v.as_str().map(str::to_owned)).collect())
+            .unwrap_or_default(),
+        _ => Vec::new(),
+    };
+    let beyond_loopback = endpoints.iter().any(|e| !is_loopback(e));
+    let passwords = get("transport/auth/usrpwd/dictionary_file").is_string();
+    let certificates = get("transport/link/tls/enable_mtls").as_bool() == Some(true)
+        && endpoints.iter().all(|e| e.starts_with("tls/"));
+    let access = get("access_control/enabled").as_bool() == Some(true)
+        && get("access_control/default_permission").as_str() == Some("deny");
+    let secured = (passwords || certificates) && access;
+    if beyond_loopback && !secured && !insecure {
+        return Err(LinkError::Exposed { endpoints: endpoints.join(", ") });
+    }
+    Ok(Exposure { insecure: beyond_loopback && !secured, endpoints })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -144,6 +292,53 @@ mod tests {
         let e = session_config(Role::Node, None, &[]).unwrap_err();
         assert!(e.to_string().contains("no endpoint to listen on"), "{e}");
         assert!(session_config(Role::Node, None, &["tcp/127.0.0.1:7447".to_owned()]).is_ok());
+    }
+
+    #[test]
+    fn a_node_beyond_loopback_needs_authentication_and_access_control_or_insecure() {
+        let node =
+            |endpoint: &str| session_config(Role::Node, None, &[endpoint.to_owned()]).unwrap();
+        for local in ["tcp/127.0.0.1:7447", "tcp/localhost:7447", "tcp/[::1]:7447"] {
+            assert!(!exposure(&node(local), false).unwrap().insecure(), "{local}");
+        }
+        let open = node("tcp/0.0.0.0:7447");
+        let e = exposure(&open, false).unwrap_err();
+        assert!(e.to_string().contains("cell-keys"), "{e}");
+        let insecure = exposure(&open, true).unwrap();
+        assert!(insecure.insecure() && insecure.warning().unwrap().contains("INSECURE"));
+        // Passwords and a deny-by-default access control make it secure.
+        let mut secured = node("tls/0.0.0.0:7447");
+        secured
+            .insert_json5("transport/auth/usrpwd/dictionary_file", "\"/x/passwords.txt\"")
+            .unwrap();
+        secured.insert_json5("access_control/enabled", "true").unwrap();
+        secured.insert_json5("access_control/default_permission", "\"deny\"").unwrap();
+        assert!(!exposure(&secured, false).unwrap().insecure());
+        // Access control alone is not enough.
+        let mut half = node("tcp/0.0.0.0:7447");
+        half.insert_json5("access_control/enabled", "true").unwrap();
+        half.insert_json5("access_control/default_permission", "\"deny\"").unwrap();
+        assert!(exposure(&half, false).is_err());
+        // And Zenoh's default maximum message of 1 GiB is never left.
+        let size = open.get_json("transport/link/rx/max_message_size").unwrap();
+        assert_eq!(size, NODE_MAX_MESSAGE_BYTES.to_string());
+    }
+
+    #[test]
+    fn a_configurations_files_are_found_beside_it() {
+        let dir =
+            std::env::temp_dir().join(format!("teleassist-link-paths-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("node.json5");
+        std::fs::write(
+            &file,
+            "{ listen: { endpoints: [\"tcp/127.0.0.1:0\"] }, transport: { auth: { usrpwd: { dictionary_file: \"passwords.txt\" } } } }",
+        )
+        .unwrap();
+        let config = session_config(Role::Node, Some(&file), &[]).unwrap();
+        let path = config.get_json("transport/auth/usrpwd/dictionary_file").unwrap();
+        assert!(path.contains(&dir.join("passwords.txt").display().to_string()), "{path}");
+        let _ = std::fs::remove_dir_all(&dir);
     }
 
     #[test]

@@ -1,38 +1,82 @@
-//! The controller node's rules over any controller port, transport aside: each console's
-//! message is admitted against the lease (the holder drives; anyone may STOP, as any pendant's
-//! emergency stop works; an observer's other requests are refused in words), the holder's
-//! silence past [`LINK_TIMEOUT_SECS`](crate::LINK_TIMEOUT_SECS) loses the lease and takes a
-//! latched protective stop, and the state every console is sent carries who holds control.
-//! A console that loses control, hands it back or is taken over stops driving the sticks:
-//! they fall silent, and the controller's stick timeout holds the arm where it is; handed back
-//! while a motion runs, the arm takes the protective stop, as nobody would watch it. Stop
-//! numbers are the node's: a console's REPRISE names the last stop it saw in the node's state,
-//! so that a stop from any console that it had not seen is never undone by it.
+//! The controller node's rules over any leased controller port, transport aside (SPEC §8.1: the
+//! node decides, the consoles ask). Each console session's message is admitted against the
+//! lease: the holder drives; only the node's operators may take control; anyone may STOP (on a
+//! key of its own, taken by the transport before anything here); an observer's other requests
+//! are refused in words, and a message too large for what its sender may send is refused before
+//! it is read. Every change of hands is told to the controller out of band (the lease's
+//! generation): a motion asked under an ended lease is refused, and one running is stopped, on
+//! the controller's own thread, whatever is still queued. The holder's silence past
+//! [`LINK_TIMEOUT_SECS`](crate::LINK_TIMEOUT_SECS) loses the lease and takes a latched protective
+//! stop (and the controller thread's own watch takes it too, should this loop stall). The cell
+//! is the node's ([`NodeCell`]): a console's cell is merged into it. The state every console is
+//! sent carries who holds control, the stop epoch, the cell's number and whether the node is
+//! insecure.
 
 use std::collections::VecDeque;
 
 use teleassist_core::control::runtime::web_messages::ToWorker;
-use teleassist_core::control::runtime::{ControllerPort, Event, MotionKind, PortError, Request};
+use teleassist_core::control::runtime::{Event, HolderWatch, LeasedPort, PortError, holder_token};
 use teleassist_core::control::sticks::STICKS;
 use teleassist_core::memory::file;
 
 use crate::lease::{Lease, LeaseChange};
-use crate::wire::{ConsoleId, FromNode, ToNode, decode_to_node};
+use crate::owned_cell::NodeCell;
+use crate::wire::{ConsoleId, FromNode};
 
 /// How many of the latest events every state message carries again.
 pub const EVENTS_KEPT: usize = 32;
 /// Why an observer's memory or lines are not kept.
 pub const OBSERVERS_KEEP_NOTHING: &str =
     "this console observes: only the operator's memory and lines are kept";
+/// Why an observer's requests are refused.
+pub const OBSERVES: &str =
+    "this console observes: take control first (another console may hold it)";
+
+/// Why a large message of a console that does not hold control is refused unread.
+#[must_use]
+pub fn observers_message_unread(bytes: usize) -> String {
+    format!(
+        "this console observes: its message of {bytes} bytes was not read (only the console \
+         holding control sends its memory, its lines or its cell)"
+    )
+}
 /// The largest memory of space the node keeps, bytes of JSON.
 pub const MEMORY_MAX_BYTES: usize = 16 << 20;
+/// The largest message the holder may send, bytes (a memory and its envelope).
+pub const HOLDER_MAX_BYTES: usize = MEMORY_MAX_BYTES + 4096;
+/// The largest message a console that does not hold control may send, bytes: a heartbeat, a
+/// question about the lease (anything larger is refused unread).
+pub const OBSERVER_MAX_BYTES: usize = 512;
 /// The most lines one message may carry.
 pub const LINES_MAX: usize = 256;
 
-/// The node: the controller's port, the lease, and what the consoles are sent.
-pub struct Node<P: ControllerPort> {
+/// Who may take control.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Operators {
+    /// These users (the node's own list, beside its access control).
+    Only(Vec<String>),
+    /// Any user: a node on this machine alone, or one started `--insecure`.
+    Anyone,
+}
+
+impl Operators {
+    fn admits(&self, user: &str) -> bool {
+        match self {
+            Self::Only(users) => users.iter().any(|u| u == user),
+            Self::Anyone => true,
+        }
+    }
+}
+
+/// The node: the controller's port, the lease, the cell, and what the consoles are sent.
+pub struct Node<P: LeasedPort> {
     port: P,
     lease: Lease,
+    operators: Operators,
+    /// The controller thread's own watch of the holder's silence, if it has one.
+    watch: Option<HolderWatch>,
+    cell: NodeCell,
+    insecure: bool,
     /// The holder's stick counters already forwarded (reset when control changes hands).
     sticks_seen: [u64; STICKS],
     /// The latest events and their numbers.
@@ -47,12 +91,17 @@ pub struct Node<P: ControllerPort> {
     hurry: bool,
 }
 
-impl<P: ControllerPort> Node<P> {
-    /// A node over `port`, nobody holding control.
-    pub fn new(port: P) -> Self {
+impl<P: LeasedPort> Node<P> {
+    /// A node over `port`, whose controller guards `cell` already (set before its first tick);
+    /// nobody holds control, anyone may take it until [`Node::with_operators`] says who.
+    pub fn new(port: P, cell: NodeCell) -> Self {
         Self {
             port,
             lease: Lease::new(),
+            operators: Operators::Anyone,
+            watch: None,
+            cell,
+            insecure: false,
             sticks_seen: [0; STICKS],
             events: VecDeque::with_capacity(EVENTS_KEPT),
             events_numbered: 0,
@@ -60,6 +109,28 @@ impl<P: ControllerPort> Node<P> {
             run: 0,
             hurry: false,
         }
+    }
+
+    /// Only `operators` may take control.
+    #[must_use]
+    pub fn with_operators(mut self, operators: Operators) -> Self {
+        self.operators = operators;
+        self
+    }
+
+    /// The controller thread watches the holder's silence with `watch`: the node tells it who
+    /// holds control.
+    #[must_use]
+    pub fn with_watch(mut self, watch: HolderWatch) -> Self {
+        self.watch = Some(watch);
+        self
+    }
+
+    /// The node listens beyond this machine without authentication: every state says so.
+    #[must_use]
+    pub fn insecure(mut self, insecure: bool) -> Self {
+        self.insecure = insecure;
+        self
     }
 
     /// Whether a stop or a request went to the controller since the last call.
@@ -93,78 +164,27 @@ impl<P: ControllerPort> Node<P> {
         &mut self.port
     }
 
+    /// The controller's port, the node done with.
+    pub fn into_port(self) -> P {
+        self.port
+    }
+
     /// The lease.
     #[must_use]
     pub fn lease(&self) -> &Lease {
         &self.lease
     }
 
-    /// A message `text` from `console` (as the transport authenticated it) at `now`, seconds of
-    /// the node's clock; what to send: a refusal (to that console), or the memory of space or
-    /// the operator's lines (to every console).
-    pub fn receive(&mut self, console: &ConsoleId, text: &str, now: f64) -> Option<FromNode> {
-        let message = match decode_to_node(text) {
-            Ok(m) => m,
-            Err(e) => {
-                let reason = format!("the node could not read the message: {e}");
-                return Some(FromNode::Refused { console: console.clone(), reason, motion: None });
-            }
-        };
-        let motion = match &message {
-            ToNode::Controller(ToWorker::Request(Request::Motion { id, .. })) => Some(*id),
-            _ => None,
-        };
-        let refuse =
-            |reason: String| Some(FromNode::Refused { console: console.clone(), reason, motion });
-        // A holder silent too long has lost control before its late message counts.
-        self.watch(now);
-        self.lease.heard(console, now);
-        match message {
-            ToNode::Heartbeat => None,
-            ToNode::Lease(ask) => match self.lease.ask(console, ask, now) {
-                Ok(change) => {
-                    if change.is_some() {
-                        self.sticks_seen = [0; STICKS];
-                    }
-                    // Handed back while the arm moves: nobody would watch it. Taken over: the
-                    // new holder did not start what runs, and its console does not show it.
-                    if matches!(
-                        change,
-                        Some(LeaseChange::HandedBack(_) | LeaseChange::TakenOver { .. })
-                    ) && self.port.latest().motion != MotionKind::Idle
-                    {
-                        let _ = self.port.stop();
-                    }
-                    None
-                }
-                Err(e) => refuse(e.to_string()),
-            },
-            // What runs the controller's clock and life is the node's, not a console's.
-            ToNode::Controller(ToWorker::Request(Request::Advance { .. } | Request::Shutdown)) => {
-                refuse(
-                    "the node runs its controller in real time: no console can advance or end it"
-                        .to_owned(),
-                )
-            }
-            ToNode::Memory(_) | ToNode::Lines(_) if !self.lease.holds(console) => {
-                refuse(OBSERVERS_KEEP_NOTHING.to_owned())
-            }
-            ToNode::Memory(json) => self.keep_memory(json).err().and_then(refuse),
-            ToNode::Lines(lines) if lines.len() > LINES_MAX => {
-                refuse(format!("at most {LINES_MAX} lines a message"))
-            }
-            ToNode::Lines(lines) => Some(FromNode::Lines { from: console.clone(), lines }),
-            // Anyone may stop the arm; the rest is the holder's.
-            ToNode::Controller(m)
-                if !matches!(m, ToWorker::Stop { .. }) && !self.lease.holds(console) =>
-            {
-                refuse(
-                    "this console observes: take control first (another console may hold it)"
-                        .to_owned(),
-                )
-            }
-            ToNode::Controller(m) => self.forward(m).err().and_then(|e| refuse(port_words(e))),
-        }
+    /// The node's cell.
+    #[must_use]
+    pub fn cell(&self) -> &NodeCell {
+        &self.cell
+    }
+
+    /// The largest message `console` may send now, bytes.
+    #[must_use]
+    pub fn max_bytes(&self, console: &ConsoleId) -> usize {
+        if self.lease.holds(console) { HOLDER_MAX_BYTES } else { OBSERVER_MAX_BYTES }
     }
 
     /// Keeps the operator's memory of space if it reads as a memory file.
@@ -206,9 +226,10 @@ impl<P: ControllerPort> Node<P> {
         self.hurry = true;
     }
 
-    fn forward(&mut self, message: ToWorker) -> Result<(), PortError> {
-        self.hurry |= matches!(message, ToWorker::Stop { .. } | ToWorker::Request(_));
-        match message {
+    fn forward(&mut self, message: &ToWorker) -> Result<(), PortError> {
+        self.hurry |= matches!(message, ToWorker::Request(_));
+        let generation = self.lease.state().generation;
+        match *message {
             ToWorker::Stop { .. } => self.port.stop().map(|_| ()),
             ToWorker::Sticks(slots) => {
                 for (stick, sample) in slots.fresh(&mut self.sticks_seen) {
@@ -216,9 +237,25 @@ impl<P: ControllerPort> Node<P> {
                 }
                 Ok(())
             }
-            ToWorker::Request(request) => self.port.send(request),
-            ToWorker::Cell(cell) => self.port.set_cell(cell),
+            ToWorker::Request(request) => self.port.send_as(generation, request),
+            ToWorker::Cell(_) => Ok(()),
         }
+    }
+
+    /// Control changed hands: the controller hears the new generation before anything sent
+    /// after it (a motion of the old one is refused or stopped there), the thread's watch hears
+    /// who to watch, and the new holder's sticks start afresh.
+    fn lease_changed(&mut self) {
+        let lease = self.lease.state();
+        self.port.set_authority(lease.generation);
+        if let Some(watch) = &self.watch {
+            match &lease.holder {
+                Some(holder) => watch.hold(holder_token(&holder.path())),
+                None => watch.release(),
+            }
+        }
+        self.sticks_seen = [0; STICKS];
+        self.hurry = true;
     }
 
     /// At `now`: a holder silent too long loses control, and the arm takes a protective stop
@@ -226,14 +263,14 @@ impl<P: ControllerPort> Node<P> {
     /// anything.
     pub fn watch(&mut self, now: f64) -> Option<LeaseChange> {
         let change = self.lease.expire(now)?;
-        self.sticks_seen = [0; STICKS];
         // A controller gone has stopped its drives already.
         let _ = self.port.stop();
+        self.lease_changed();
         Some(change)
     }
 
     /// The state every console is sent: the latest snapshot, the latest [`EVENTS_KEPT`] events
-    /// with their numbers, the lease, the memory's number.
+    /// with their numbers, the lease, the memory's and the cell's numbers.
     pub fn state(&mut self) -> FromNode {
         let snapshot = self.port.latest();
         while let Some(event) = self.port.poll_event() {
@@ -249,6 +286,8 @@ impl<P: ControllerPort> Node<P> {
             events: self.events.iter().copied().collect(),
             lease: self.lease.state(),
             memory_version: self.memory.as_ref().map_or(0, |(v, _)| *v),
+            cell_version: self.cell.version(),
+            insecure: self.insecure,
         }
     }
 
@@ -258,6 +297,12 @@ impl<P: ControllerPort> Node<P> {
         self.memory
             .as_ref()
             .map(|(version, json)| FromNode::Memory { version: *version, json: json.clone() })
+    }
+
+    /// The cell in force as sent to every console.
+    #[must_use]
+    pub fn cell_message(&self) -> FromNode {
+        FromNode::Cell { version: self.cell.version(), cell: self.cell.in_force().clone() }
     }
 }
 
@@ -278,6 +323,8 @@ pub fn check_memory(json: &str) -> Result<(), String> {
 fn port_words(e: PortError) -> String {
     format!("the controller refused it: {e}")
 }
+
+mod receive;
 
 #[cfg(test)]
 mod tests;

@@ -2,12 +2,16 @@
 //! nothing above the port knows the controller is remote, and [`RemoteLink`] is what the
 //! console shows and does about the link itself (connected or not, round trip, age of the last
 //! state, who holds control; take, hand back, take over; the memory of space and the
-//! operator's lines). Three publishers on the console's own key: STOP, the requests, the cell
+//! operator's lines). The console is a session of its own (two windows of one user are two
+//! consoles): its keys carry its user and its Zenoh session. STOP goes on the session's STOP key,
+//! from a thread and a publisher of its own (`remote/stop`), so that it never waits behind
+//! anything and never holds up the console's loop. On the request key: the requests, the cell
 //! and the lease go at Zenoh's real-time priority and are never dropped; the sticks and the
 //! heartbeat go below it and may be dropped under congestion (a lost heartbeat errs towards the
 //! stop); the memory and the lines go lowest, never dropped. The heartbeat says the console is
-//! alive only while its own loop reads the state or the link (a hung window stops beating). A link thread beats every [`HEARTBEAT_SECS`], measures the round trip and fetches the
-//! memory when the node's is newer. A node not heard for [`NODE_SILENT_SECS`] shows as
+//! alive only while its own loop reads the state or the link (a hung window stops beating). A
+//! link thread beats every [`HEARTBEAT_SECS`], measures the round trip and fetches the memory
+//! and the cell when the node's are newer. A node not heard for [`NODE_SILENT_SECS`] shows as
 //! [`Fault::NodeSilent`] until its next state; the session reconnects by itself. A console that
 //! observes keeps its tool and cell to itself (the operator's are the node's); they go when
 //! it gains control.
@@ -21,7 +25,7 @@ use std::time::{Duration, Instant};
 use teleassist_core::cell::CellModel;
 use teleassist_core::control::runtime::web_messages::ToWorker;
 use teleassist_core::control::runtime::{
-    ControllerPort, Event, Fault, PortError, Request, Snapshot, StickSlots, check_stick,
+    ControllerPort, Event, Fault, PortError, Request, Snapshot, StickSlots, StopSignal, check_stick,
 };
 use teleassist_core::control::sticks::StickSample;
 use zenoh::Wait as _;
@@ -29,11 +33,14 @@ use zenoh::pubsub::{Publisher, Subscriber};
 use zenoh::qos::{CongestionControl, Priority};
 use zenoh::sample::Sample;
 
-use crate::keys::CellKeys;
+use crate::keys::{CellKeys, Channel, console_id};
 use crate::link::{self, LinkError, Role};
 mod handle;
 mod inbox;
+mod stop;
 mod threads;
+
+pub use stop::RemoteStop;
 
 use crate::wire::{ConsoleId, LeaseAsk, LeaseState, ToNode, decode_from_node, encode_to_node};
 use inbox::Inbox;
@@ -62,8 +69,8 @@ pub struct RemoteOptions {
     pub zenoh_config: Option<std::path::PathBuf>,
     /// The cell's keys.
     pub keys: CellKeys,
-    /// Who this console is (the user it authenticates as).
-    pub user: ConsoleId,
+    /// The user this console authenticates as (its session is its own).
+    pub user: String,
 }
 
 /// The link as the console shows it.
@@ -85,6 +92,10 @@ pub struct LinkStatus {
     pub events_missed: u64,
     /// The number of the memory of space the node keeps (0: none).
     pub memory_version: u64,
+    /// The number of the node's cell in force (0: none heard yet).
+    pub cell_version: u64,
+    /// The node listens beyond its machine without authentication (`serve --insecure`).
+    pub insecure: bool,
     /// Bytes received from the node (payloads).
     pub bytes_received: u64,
 }
@@ -173,8 +184,7 @@ pub struct RemotePort {
     _subscribers: Vec<Subscriber<()>>,
     link_thread: Option<JoinHandle<()>>,
     bulk_thread: Option<JoinHandle<()>>,
-    /// The last stop this port asked for, and in which run of the node.
-    own_stop: Option<(Option<u64>, u64)>,
+    stop_thread: stop::StopThread,
 }
 
 /// The link itself, for the console to show and act on (a handle beside the port).
@@ -196,7 +206,19 @@ impl RemotePort {
             link::open(Role::Console, options.zenoh_config.as_deref(), &options.endpoints)?;
         let zenoh = |e: zenoh::Error| LinkError::Open(e.to_string());
         let keys = options.keys.clone();
-        let request_key = keys.request(&options.user);
+        // The session's own name: Zenoh's id of it, unique to this console's run.
+        let me = console_id(&options.user, &session.zid().to_string())
+            .map_err(|e| LinkError::Open(e.to_string()))?;
+        let request_key = keys.console(&me, Channel::Request);
+        let stop_publisher = session
+            .declare_publisher(keys.console(&me, Channel::Stop))
+            .congestion_control(CongestionControl::Block)
+            .priority(Priority::RealTime)
+            .express(true)
+            .wait()
+            .map_err(zenoh)?;
+        let stop_thread = stop::StopThread::start(stop_publisher)
+            .map_err(|e| LinkError::Open(format!("the stop thread: {e}")))?;
         let urgent = session
             .declare_publisher(request_key.clone())
             .congestion_control(CongestionControl::Block)
@@ -220,35 +242,20 @@ impl RemotePort {
         let shared = Arc::new(Shared {
             session: session.clone(),
             keys: keys.clone(),
-            me: options.user.clone(),
+            me: me.clone(),
             urgent,
             droppable,
             bulk,
-            inbox: Mutex::new(Inbox {
-                latest: initial,
-                events: VecDeque::new(),
-                run: None,
-                seen_event: 0,
-                events_missed: 0,
-                lease: LeaseState::default(),
-                heard: None,
-                states: 0,
-                silent_told: false,
-                refusals: VecDeque::new(),
-                lines: VecDeque::new(),
-                memory: None,
-                memory_have: 0,
-                node_memory_version: 0,
-                round_trip: None,
-                bytes: 0,
-            }),
+            inbox: Mutex::new(Inbox::new(&initial)),
             running: AtomicBool::new(true),
             alive: Mutex::new(Instant::now()),
             outbox: Mutex::new(Outbox::default()),
             outbox_ready: Condvar::new(),
         });
         let mut subscribers = Vec::new();
-        for key in [keys.state(), keys.reply(&options.user), keys.lines(), keys.memory()] {
+        for key in
+            [keys.state(), keys.reply(&me), keys.lines(), keys.memory(), keys.cell_in_force()]
+        {
             let shared = Arc::clone(&shared);
             let subscriber = session
                 .declare_subscriber(key)
@@ -274,7 +281,7 @@ impl RemotePort {
                 _subscribers: subscribers,
                 link_thread: Some(link_thread),
                 bulk_thread: Some(bulk_thread),
-                own_stop: None,
+                stop_thread,
             },
             link,
         ))
@@ -288,14 +295,31 @@ impl RemotePort {
 }
 
 impl ControllerPort for RemotePort {
+    /// Hands the STOP to the stop thread (it never waits here); says the link is down when no
+    /// state came for [`NODE_SILENT_SECS`], the STOP still queued for when it comes back.
     fn stop(&mut self) -> Result<u64, PortError> {
-        let (run, seq) = {
+        let (seq, heard) = {
             let inbox = self.shared.inbox();
-            (inbox.run, inbox.latest.stop_seq + 1)
+            let heard = inbox.heard.is_some_and(|t| t.elapsed().as_secs_f64() < NODE_SILENT_SECS);
+            (inbox.latest.stop_seq + 1, heard)
         };
-        self.shared.put_urgent(&ToNode::Controller(ToWorker::Stop { seq }))?;
-        self.own_stop = Some((run, seq));
-        Ok(seq)
+        self.stop_thread.signal().ask();
+        if heard && !self.stop_thread.signal().failed() {
+            Ok(seq)
+        } else {
+            Err(PortError::Disconnected)
+        }
+    }
+
+    fn stop_failure(&self) -> String {
+        "the node has not been heard from for half a second: the STOP waits to go when the link \
+         comes back. The node stops the arm by itself 200 ms after it last heard the console \
+         that holds control; if the arm moves, use the cell's emergency stop"
+            .to_owned()
+    }
+
+    fn stop_signal(&self) -> Option<Arc<dyn StopSignal>> {
+        Some(Arc::new(self.stop_thread.signal()))
     }
 
     fn stick(&mut self, stick: usize, sample: StickSample) -> Result<(), PortError> {
@@ -309,18 +333,7 @@ impl ControllerPort for RemotePort {
         if matches!(request, Request::SetTool { .. }) && !self.holds() {
             return Ok(());
         }
-        // Stop numbers are the node's: REPRISE undoes the stops this console has seen in the
-        // node's state (its own, another console's, the lease's), never one it has not, and
-        // never by a number from the node's previous run.
-        let request = match request {
-            Request::Resume { .. } => {
-                let inbox = self.shared.inbox();
-                // This console's own last stop counts too, before a state shows it.
-                let own = self.own_stop.filter(|(run, _)| *run == inbox.run).map_or(0, |(_, n)| n);
-                Request::Resume { after_stop: inbox.latest.stop_seq.max(own) }
-            }
-            other => other,
-        };
+        // REPRISE names the node's stop epoch as the session saw it in the node's state.
         self.shared.put_urgent(&ToNode::Controller(ToWorker::Request(request)))
     }
 

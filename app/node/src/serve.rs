@@ -1,35 +1,44 @@
 //! The controller node on the network (`teleassist serve`): the controller in its real-time
-//! thread, the node's rules ([`Node`]) over it, and a Zenoh session. One loop, outside the
-//! controller's tick, reads every console's messages as they come (the sender is the key they
-//! were put on), watches the operator's silence at least every [`WATCH_SECS`], and puts the
-//! state every [`STATE_PERIOD_SECS`] (50 Hz), the memory of space when it changes and the
-//! operator's lines as they come; the memory is also answered to whoever asks (a console that
-//! joins or rejoins). The arm's joints go to ROS 2 alongside ([`crate::ros2_link`]). What
-//! happens to the lease is written to the log with the controller's clock, so that a test can
-//! set it beside the trace.
+//! thread, the node's rules ([`Node`]) over it, and a Zenoh session. The transport's callbacks
+//! never block: a STOP is taken in its callback, every other message goes into its session's
+//! own bounded mailbox (`serve/mailroom`). One loop, outside the controller's tick, takes the
+//! mail (the holder's first), watches the operator's silence at least every [`WATCH_SECS`]
+//! (and the controller thread watches it too, on its own), and hands the state every
+//! [`STATE_PERIOD_SECS`] (50 Hz), the memory of space and the cell when they change, the
+//! operator's lines and the refusals to a thread that sends them (`serve/outbox`); questions
+//! are answered from there too. The arm's joints go to ROS 2 alongside ([`crate::ros2_link`]).
+//! What happens to the lease is written to the log with the controller's clock, so that a test
+//! can set it beside the trace.
 
 use std::collections::BTreeMap;
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, sync_channel};
-use std::sync::{Arc, Mutex};
+use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender};
 use std::time::{Duration, Instant};
 
-use teleassist_core::control::runtime::{ControllerPort, ControllerThread, TraceSample};
+use teleassist_core::control::runtime::{
+    ControllerPort, ControllerThread, TraceSample, holder_token,
+};
 use zenoh::Wait as _;
-use zenoh::pubsub::{Publisher, Subscriber};
+use zenoh::pubsub::Subscriber;
 use zenoh::qos::{CongestionControl, Priority};
 use zenoh::query::Queryable;
-use zenoh::sample::Sample;
 
-mod arrivals;
+mod mailroom;
+mod memory_check;
+mod outbox;
+mod receive;
 
-use crate::keys::CellKeys;
+use crate::keys::{CellKeys, Channel};
 use crate::link::{self, LinkError, Role};
+use crate::node::Operators;
+use crate::owned_cell::NodeCell;
 use crate::ros2_link::Ros2Publisher;
 use crate::wire::{ConsoleId, FromNode, LeaseState, encode_from_node};
 use crate::{LeaseChange, Node};
-use arrivals::{Arrival, MemoryJob, is_stop, memory_checker};
+use mailroom::{Delivery, Mailbox, Mailroom};
+use memory_check::{MemoryJob, memory_checker};
+use outbox::{Kept, Outbox, Outgoing, answer_later};
 
 /// How often the state is put, seconds (50 Hz).
 pub const STATE_PERIOD_SECS: f64 = 0.02;
@@ -38,8 +47,11 @@ pub const WATCH_SECS: f64 = 0.002;
 /// How soon after a stop or a request the state goes, seconds: the controller's execution
 /// period (it takes them at its next tick) and a millisecond.
 pub const HURRY_SECS: f64 = 0.006;
-/// How many consoles' messages wait for the loop at most.
-const REQUESTS_KEPT: usize = 1024;
+/// Messages the loop takes from the holder's mailbox in one round, and from each other's.
+const HOLDER_ROUND: usize = 256;
+const OTHER_ROUND: usize = 16;
+/// A session not heard for this long has its mailbox let go, seconds.
+const FORGET_SECS: f64 = 30.0;
 
 /// What the node serves.
 #[derive(Debug, Clone)]
@@ -56,12 +68,16 @@ pub struct ServeOptions {
     pub urdf: String,
     /// The ROS 2 domain.
     pub ros_domain: u32,
+    /// Who may take control.
+    pub operators: Operators,
+    /// Listen beyond this machine without authentication and access control all the same.
+    pub insecure: bool,
 }
 
 /// Why the node stopped serving.
 #[derive(Debug, thiserror::Error)]
 pub enum ServeError {
-    /// The session could not be opened.
+    /// The session could not be opened, or would be open to anyone.
     #[error(transparent)]
     Link(#[from] LinkError),
     /// Zenoh refused to declare something.
@@ -76,29 +92,36 @@ fn zenoh_error(e: impl std::fmt::Display) -> ServeError {
     ServeError::Zenoh(e.to_string())
 }
 
-/// Serves `thread` (the controller in its real-time loop) until `running` turns false;
-/// writes what happens to `log` and the trace samples to `trace`.
+/// Serves `thread` (the controller in its real-time loop, guarding `cell` from its first tick)
+/// until `running` turns false; writes what happens to `log` and the trace samples to `trace`.
+/// Returns the controller thread, for the caller to bring the arm to rest before it ends.
 ///
 /// # Errors
-/// [`ServeError`] when the session cannot be opened or used.
+/// [`ServeError`] when the session cannot be opened or used, or would listen beyond this
+/// machine unauthenticated without `insecure`.
 pub fn serve(
     thread: ControllerThread,
+    cell: NodeCell,
     options: &ServeOptions,
     running: &AtomicBool,
     log: &mut dyn Write,
     trace: &mut dyn FnMut(&[TraceSample]),
-) -> Result<(), ServeError> {
-    let mut served = Served::open(thread, options)?;
+) -> Result<ControllerThread, ServeError> {
+    let config =
+        link::session_config(Role::Node, options.zenoh_config.as_deref(), &options.listen)?;
+    let exposure = link::exposure(&config, options.insecure)?;
+    if let Some(warning) = exposure.warning() {
+        writeln!(log, "{warning}")?;
+    }
+    let mut served = Served::open(thread, cell, options, config, exposure.insecure())?;
     writeln!(
         log,
-        "node {} serving cell {} on {}",
+        "node {} serving cell {} on {} (cell {}, {} obstacles)",
         served.session.zid(),
         options.keys.cell(),
-        if options.listen.is_empty() {
-            "the endpoints of its Zenoh configuration".to_owned()
-        } else {
-            options.listen.join(", ")
-        }
+        exposure.endpoints().join(", "),
+        served.node.cell().version(),
+        served.node.cell().in_force().obstacles.len()
     )?;
     log.flush()?;
     let start = Instant::now();
@@ -107,40 +130,41 @@ pub fn serve(
     while running.load(Ordering::Relaxed) {
         let now = start.elapsed().as_secs_f64();
         let wait = (next_state - now).clamp(0.0, WATCH_SECS);
-        let sample = match served.requests.recv_timeout(Duration::from_secs_f64(wait)) {
-            Ok(s) => Some(s),
-            Err(RecvTimeoutError::Timeout) => None,
+        match served.delivery.doorbell.recv_timeout(Duration::from_secs_f64(wait)) {
+            Ok(()) | Err(RecvTimeoutError::Timeout) => {}
             Err(RecvTimeoutError::Disconnected) => {
-                return Err(ServeError::Zenoh("the subscription to the consoles ended".to_owned()));
+                return Err(ServeError::Zenoh("the consoles' callbacks ended".to_owned()));
             }
-        };
+        }
         let now = start.elapsed().as_secs_f64();
         // The silence first, so that a lost lease is logged even when another console's
         // message comes at the moment it is lost (the node would find it lost then too).
         served.watch(now, log)?;
-        if let Some(Arrival { came, sample, stop_taken }) = sample {
-            // When it came, not when the loop got to it: a late loop does not prolong a lease.
-            // Kept in order, so that two consoles' messages never read as the clock going back.
-            let came = came.saturating_duration_since(start).as_secs_f64().max(last_came).min(now);
-            last_came = came;
-            served.receive(&sample, came, now, stop_taken)?;
-            if served.node.take_hurry() {
-                // The state that shows a stop or a request taken goes as soon as the
-                // controller has had a tick for it, not at the next period.
-                next_state = next_state.min(now + HURRY_SECS);
-            }
+        // When each came, not when the loop got to it: a late loop does not prolong a lease;
+        // in order, so that two consoles' messages never read as the clock going back.
+        let mut dated = |came: Instant| {
+            let t = came.saturating_duration_since(start).as_secs_f64().max(last_came).min(now);
+            last_came = t;
+            t
+        };
+        served.take_stops(&mut dated, now);
+        served.deliver(&mut dated, now);
+        if served.node.take_hurry() {
+            // The state that shows a stop or a request taken goes as soon as the controller
+            // has had a tick for it, not at the next period.
+            next_state = next_state.min(now + HURRY_SECS);
         }
         served.watch(now, log)?;
-        served.take_checked_memories()?;
-        served.put_memory()?;
+        served.take_checked_memories();
+        served.put_memory_and_cell();
         if now >= next_state {
             next_state = now + STATE_PERIOD_SECS;
-            served.put_state()?;
+            served.put_state();
             trace(&served.node.port().drain_trace());
         }
     }
-    writeln!(log, "node stopped")?;
-    Ok(())
+    writeln!(log, "node stopping: {} messages dropped in all", served.dropped())?;
+    Ok(served.into_thread())
 }
 
 /// The node and what it declared.
@@ -148,185 +172,163 @@ struct Served {
     session: zenoh::Session,
     keys: CellKeys,
     node: Node<ControllerThread>,
-    /// Every console's messages, with when each came.
-    requests: Receiver<Arrival>,
+    room: std::sync::Arc<Mailroom>,
+    delivery: Delivery,
+    boxes: Vec<Mailbox>,
     /// Large memories to read apart, and what came of it.
     memory_check: SyncSender<MemoryJob>,
     memory_checked: Receiver<(ConsoleId, u64, Result<String, String>)>,
-    _subscriber: Subscriber<()>,
-    state: Publisher<'static>,
-    ros2: Ros2Publisher,
-    /// The memory as last put, for whoever asks, and its number.
-    kept: Arc<Mutex<Option<String>>>,
+    outbox: Outbox,
     memory_put: Option<u64>,
+    cell_put: u64,
     /// The lease as last logged.
     lease: LeaseState,
     /// When each console was last heard, on the controller's clock.
     heard: BTreeMap<ConsoleId, f64>,
-    _answers: [Queryable<()>; 2],
+    _subscribers: [Subscriber<()>; 2],
+    _answers: [Queryable<()>; 3],
 }
 
 impl Served {
-    fn open(thread: ControllerThread, options: &ServeOptions) -> Result<Self, ServeError> {
+    fn open(
+        thread: ControllerThread,
+        cell: NodeCell,
+        options: &ServeOptions,
+        config: zenoh::Config,
+        insecure: bool,
+    ) -> Result<Self, ServeError> {
         let keys = options.keys.clone();
-        let session = link::open(Role::Node, options.zenoh_config.as_deref(), &options.listen)?;
+        let session = link::open_with(Role::Node, config, &options.listen)?;
         let run = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
             .map_or(1, |d| u64::try_from(d.as_nanos()).unwrap_or(u64::MAX));
-        let mut node = Node::new(thread).with_run(run);
+        let watch = thread.holder_watch();
+        let stops = thread.stop_handle();
+        let mut node = Node::new(thread, cell)
+            .with_run(run)
+            .with_operators(options.operators.clone())
+            .with_watch(watch.clone())
+            .insecure(insecure);
         if let Some(json) = &options.memory_json {
             node = node.with_memory(json.clone());
         }
-        // A STOP is taken here, as it comes, never behind the loop; the loop hears of it after.
-        // Bounded: a loop that falls far behind holds the consoles back (down to their
-        // publishers) rather than dropping a message.
-        let (came, requests) = sync_channel(REQUESTS_KEPT);
-        let stops = node.port().stop_handle();
-        let subscriber = session
-            .declare_subscriber(keys.requests())
-            .callback(move |sample| {
-                let at = Instant::now();
-                let stop_taken = is_stop(&sample);
-                if stop_taken {
-                    stops.stop();
-                }
-                let _ = came.send(Arrival { came: at, sample, stop_taken });
-            })
-            .wait()
-            .map_err(zenoh_error)?;
+        let (room, delivery) = Mailroom::new(keys.clone(), stops, watch);
+        let room = std::sync::Arc::new(room);
+        let subscribe = |channel: Channel, room: std::sync::Arc<Mailroom>| {
+            session
+                .declare_subscriber(keys.every_console(channel))
+                .callback(move |sample| match channel {
+                    Channel::Stop => room.stop(&sample),
+                    Channel::Request => room.request(sample),
+                })
+                .wait()
+                .map_err(zenoh_error)
+        };
+        let subscribers = [
+            subscribe(Channel::Stop, std::sync::Arc::clone(&room))?,
+            subscribe(Channel::Request, std::sync::Arc::clone(&room))?,
+        ];
         let state = session
             .declare_publisher(keys.state())
             .congestion_control(CongestionControl::Drop)
             .priority(Priority::InteractiveHigh)
             .wait()
             .map_err(zenoh_error)?;
-        let kept = Arc::new(Mutex::new(node.memory_message().map(|m| encode_from_node(&m))));
-        let memory_answers = {
-            let kept = Arc::clone(&kept);
-            let key = keys.memory();
-            session
-                .declare_queryable(keys.memory())
-                .callback(move |query| {
-                    let text = kept.lock().ok().and_then(|k| k.clone());
-                    if let Some(text) = text {
-                        let _ = query.reply(key.as_str(), text).wait();
-                    }
-                })
-                .wait()
-                .map_err(zenoh_error)?
-        };
-        let ping = session
-            .declare_queryable(keys.ping())
-            .callback(|query| {
-                let _ = query.reply(query.key_expr().clone(), "").wait();
-            })
-            .wait()
-            .map_err(zenoh_error)?;
         let ros_name = format!("teleassist_{}", keys.cell().replace('-', "_"));
         let ros2 = Ros2Publisher::declare(&session, options.ros_domain, &ros_name, &options.urdf)
             .map_err(zenoh_error)?;
-        let memory_put = node.memory().map(|(v, _)| v);
+        let outbox = Outbox::start(session.clone(), state, ros2, &keys)
+            .map_err(|e| ServeError::Zenoh(format!("the sending thread: {e}")))?;
+        let answer = |key: String, what: Kept| {
+            let (out, dropped) = outbox.sender();
+            session
+                .declare_queryable(key)
+                .callback(move |query| answer_later(&out, &dropped, query, what))
+                .wait()
+                .map_err(zenoh_error)
+        };
+        let answers = [
+            answer(keys.memory(), Kept::Memory)?,
+            answer(keys.cell_in_force(), Kept::Cell)?,
+            answer(keys.ping(), Kept::Ping)?,
+        ];
         let (memory_check, memory_checked) = memory_checker()?;
-        Ok(Self {
+        let mut served = Self {
             memory_check,
             memory_checked,
             session,
             keys,
             node,
-            requests,
-            _subscriber: subscriber,
-            state,
-            ros2,
-            kept,
-            memory_put,
+            room,
+            delivery,
+            boxes: Vec::new(),
+            outbox,
+            memory_put: None,
+            cell_put: 0,
             lease: LeaseState::default(),
             heard: BTreeMap::new(),
-            _answers: [memory_answers, ping],
-        })
+            _subscribers: subscribers,
+            _answers: answers,
+        };
+        served.put_memory_and_cell();
+        Ok(served)
     }
 
-    /// A console's message that came at `came` (now is `now`): the sender is the key it came
-    /// on.
-    fn receive(
-        &mut self,
-        sample: &Sample,
-        came: f64,
-        now: f64,
-        stop_taken: bool,
-    ) -> Result<(), ServeError> {
-        let Some(console) = self.keys.console_of(sample.key_expr().as_str()) else {
-            return Ok(());
-        };
-        // On the controller's clock, for the log beside the trace.
+    fn into_thread(self) -> ControllerThread {
+        let Self { node, .. } = self;
+        node.into_port()
+    }
+
+    fn dropped(&self) -> u64 {
+        self.room.dropped.load(Ordering::Relaxed) + self.outbox.dropped.load(Ordering::Relaxed)
+    }
+
+    /// The STOPs the callbacks took: the node hears their consoles.
+    fn take_stops(&mut self, dated: &mut impl FnMut(Instant) -> f64, now: f64) {
+        while let Ok((console, came)) = self.delivery.stops_taken.try_recv() {
+            let came = dated(came);
+            self.note_heard(&console, came, now);
+            self.node.stopped_by(&console, came);
+        }
+    }
+
+    /// The mail: new mailboxes taken in, the holder's read first, then a round of everyone
+    /// else's; a box silent for long let go.
+    fn deliver(&mut self, dated: &mut impl FnMut(Instant) -> f64, now: f64) {
+        while let Ok(mailbox) = self.delivery.new_boxes.try_recv() {
+            self.boxes.push(mailbox);
+        }
+        let holder = self.node.lease().state().holder;
+        let mut order: Vec<usize> = (0..self.boxes.len()).collect();
+        order.sort_by_key(|i| Some(&self.boxes[*i].console) != holder.as_ref());
+        for i in order {
+            let round = if Some(&self.boxes[i].console) == holder.as_ref() {
+                HOLDER_ROUND
+            } else {
+                OTHER_ROUND
+            };
+            for _ in 0..round {
+                let Some(mail) = self.boxes[i].take() else { break };
+                self.boxes[i].last = Instant::now();
+                let console = self.boxes[i].console.clone();
+                self.receive(&console, mail, dated, now);
+            }
+        }
+        self.boxes.retain(|b| b.last.elapsed().as_secs_f64() < FORGET_SECS);
+        self.sync_holder();
+    }
+
+    /// The callbacks' idea of the holder, after the lease moved.
+    fn sync_holder(&self) {
+        let token = self.node.lease().state().holder.map_or(0, |h| holder_token(&h.path()));
+        self.room.holder.store(token, Ordering::SeqCst);
+    }
+
+    /// `console` heard at `came` (now is `now`), noted on the controller's clock for the log
+    /// beside the trace.
+    fn note_heard(&mut self, console: &ConsoleId, came: f64, now: f64) {
         let controller_secs = self.node.port().latest().time_secs - (now - came);
         self.heard.insert(console.clone(), controller_secs);
-        if stop_taken {
-            self.node.stopped_by(&console, came);
-            return Ok(());
-        }
-        let text = sample.payload().try_to_string().unwrap_or_default();
-        if text.starts_with("{\"Memory\"") {
-            // Every memory is read apart, in order, so that the loop goes on watching
-            // meanwhile; only the holder's, and only while it holds control.
-            self.node.heard_from(&console, came);
-            let generation = self.node.lease().state().generation;
-            let refusal = if !self.node.lease().holds(&console) {
-                Some(crate::node::OBSERVERS_KEEP_NOTHING)
-            } else if self
-                .memory_check
-                .try_send((console.clone(), generation, text.into_owned()))
-                .is_err()
-            {
-                Some("the node is still reading the memories sent before: send it again")
-            } else {
-                None
-            };
-            if let Some(reason) = refusal {
-                let refused = FromNode::Refused {
-                    console: console.clone(),
-                    reason: reason.to_owned(),
-                    motion: None,
-                };
-                self.put_reply(&console, &refused)?;
-            }
-            return Ok(());
-        }
-        match self.node.receive(&console, &text, came) {
-            Some(refused @ FromNode::Refused { .. }) => self.put_reply(&console, &refused),
-            Some(lines @ FromNode::Lines { .. }) => self
-                .session
-                .put(self.keys.lines(), encode_from_node(&lines))
-                .wait()
-                .map_err(zenoh_error),
-            _ => Ok(()),
-        }
-    }
-
-    /// The memories read apart: kept if their console held control when it sent them and holds
-    /// it still.
-    fn take_checked_memories(&mut self) -> Result<(), ServeError> {
-        while let Ok((console, generation, checked)) = self.memory_checked.try_recv() {
-            let refused = match checked {
-                Ok(json) => self.node.keep_checked_memory(&console, generation, json),
-                Err(reason) => {
-                    Some(FromNode::Refused { console: console.clone(), reason, motion: None })
-                }
-            };
-            if let Some(refused) = refused {
-                self.put_reply(&console, &refused)?;
-            }
-        }
-        Ok(())
-    }
-
-    /// An answer to one console: above the memory's priority, dropped rather than wait for a
-    /// console that does not read.
-    fn put_reply(&self, console: &ConsoleId, reply: &FromNode) -> Result<(), ServeError> {
-        self.session
-            .put(self.keys.reply(console), encode_from_node(reply))
-            .priority(Priority::InteractiveHigh)
-            .wait()
-            .map_err(zenoh_error)
     }
 
     /// The operator's silence, and the lease's changes to the log.
@@ -347,40 +349,36 @@ impl Served {
             writeln!(log, "lease: {holder} holds control (change {})", lease.generation)?;
             log.flush()?;
             self.lease = lease;
+            self.sync_holder();
         }
         Ok(())
     }
 
-    /// The memory of space, when the operator sent a new one.
-    fn put_memory(&mut self) -> Result<(), ServeError> {
+    /// The memory of space when the operator sent a new one, and the cell when it changed:
+    /// put for every console, and kept for whoever asks.
+    fn put_memory_and_cell(&mut self) {
         let version = self.node.memory().map(|(v, _)| v);
-        if version == self.memory_put {
-            return Ok(());
+        if version != self.memory_put {
+            self.memory_put = version;
+            if let Some(text) = self.node.memory_message().map(|m| encode_from_node(&m)) {
+                self.outbox.shelve(Kept::Memory, text.clone());
+                self.outbox.send(Outgoing::Put { key: self.keys.memory(), text, bulk: true });
+            }
         }
-        self.memory_put = version;
-        let Some(text) = self.node.memory_message().map(|m| encode_from_node(&m)) else {
-            return Ok(());
-        };
-        // Dropped rather than wait for a console that does not read: the state says which
-        // memory the node has, and a console that missed it asks.
-        self.session
-            .put(self.keys.memory(), text.as_str())
-            .congestion_control(CongestionControl::Drop)
-            .priority(Priority::Data)
-            .wait()
-            .map_err(zenoh_error)?;
-        if let Ok(mut kept) = self.kept.lock() {
-            *kept = Some(text);
+        let cell = self.node.cell().version();
+        if cell != self.cell_put {
+            self.cell_put = cell;
+            let text = encode_from_node(&self.node.cell_message());
+            self.outbox.shelve(Kept::Cell, text.clone());
+            self.outbox.send(Outgoing::Put { key: self.keys.cell_in_force(), text, bulk: true });
         }
-        Ok(())
     }
 
     /// The state, to the consoles and to ROS 2.
-    fn put_state(&mut self) -> Result<(), ServeError> {
+    fn put_state(&mut self) {
         let message = self.node.state();
         if let FromNode::State { snapshot, .. } = &message {
-            self.ros2.publish(snapshot).map_err(zenoh_error)?;
+            self.outbox.send(Outgoing::State(encode_from_node(&message), Box::new(*snapshot)));
         }
-        self.state.put(encode_from_node(&message)).wait().map_err(zenoh_error)
     }
 }

@@ -3,23 +3,40 @@
 //! latest values, a queued request, the cell), a heartbeat, a question about the lease, the
 //! operator's memory of space or console lines; [`FromNode`] carries the controller's state,
 //! its recent events (numbered, so that a console that missed a state message misses no event)
-//! and the lease as it stands, the memory of space, the operator's lines, or the answer to one
-//! console. Who sent a message is not in it: the transport says (the key it was put on, which
+//! and the lease as it stands, the memory of space, the work cell in force, the operator's
+//! lines, or the answer to one console. Who sent a message is not in it: the transport says (the key it was put on, which
 //! access control ties to an authenticated user). Numbers that are not finite are refused on
 //! both sides, as the worker's messages are.
 
+use teleassist_core::cell::CellModel;
 use teleassist_core::control::runtime::web_messages::{self, MessageError, ToWorker};
 use teleassist_core::control::runtime::{Event, Snapshot};
 
-/// Who a console is, as the transport authenticated it (a user name, a certificate's name).
+/// Who a console is: the user the transport authenticated (a user name, a certificate's
+/// name) and the console's own session (two windows of one user are two consoles).
 #[derive(
     Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
 )]
-pub struct ConsoleId(pub String);
+pub struct ConsoleId {
+    /// The user.
+    pub user: String,
+    /// The session, a name of the console's own.
+    pub session: String,
+}
+
+impl ConsoleId {
+    /// The key chunks `user/session`, one name for the session.
+    #[must_use]
+    pub fn path(&self) -> String {
+        format!("{}/{}", self.user, self.session)
+    }
+}
 
 impl std::fmt::Display for ConsoleId {
+    /// `alice (session 3f2a9c)`: the user, and enough of the session to tell two apart.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
+        let short: String = self.session.chars().take(6).collect();
+        write!(f, "{} (session {short})", self.user)
     }
 }
 
@@ -79,6 +96,19 @@ pub enum FromNode {
         /// The number of the memory of space the node keeps (0: none yet); a console that
         /// has not read this one asks for it.
         memory_version: u64,
+        /// The number of the work cell in force (from 1, the cell the node started with): a
+        /// console whose cell is not this one asks for it, says so and takes it.
+        cell_version: u64,
+        /// The node listens beyond this machine without authentication and access control
+        /// (`serve --insecure`): every console shows it.
+        insecure: bool,
+    },
+    /// The work cell the node guards and its number.
+    Cell {
+        /// Its number, as in [`FromNode::State`].
+        version: u64,
+        /// The cell.
+        cell: CellModel,
     },
     /// The memory of space the node keeps (a memory file's JSON) and its number.
     Memory {
@@ -131,12 +161,13 @@ pub fn encode_to_node(message: &ToNode) -> String {
 /// finite.
 pub fn decode_from_node(text: &str) -> Result<FromNode, MessageError> {
     let message: FromNode = serde_json::from_str(text)?;
-    if let FromNode::State { snapshot, .. } = &message
-        && !web_messages::snapshot_is_finite(snapshot)
-    {
-        return Err(MessageError::NotFinite);
+    match &message {
+        FromNode::State { snapshot, .. } if !web_messages::snapshot_is_finite(snapshot) => {
+            Err(MessageError::NotFinite)
+        }
+        FromNode::Cell { cell, .. } if !cell.is_valid() => Err(MessageError::InvalidCell),
+        _ => Ok(message),
     }
-    Ok(message)
 }
 
 /// A node's message as the node sends it.

@@ -11,7 +11,7 @@
 use std::time::{Duration, Instant};
 
 use teleassist_node::LeaseAsk;
-use teleassist_node::keys::{CellKeys, console_id};
+use teleassist_node::keys::{CellKeys, user_name};
 use teleassist_node::remote::{LinkStatus, RemoteLink, RemoteOptions, RemotePort};
 
 use super::workstation::Workstation;
@@ -86,6 +86,8 @@ pub struct RemoteState {
     memory_checked: Instant,
     /// The node's memory number last taken in.
     memory_taken: u64,
+    /// The node's cell number last taken in.
+    cell_taken: u64,
     /// Whether this console held control in the last frame.
     held: bool,
 }
@@ -97,7 +99,7 @@ impl Workstation {
     /// In words, when the form or the link fails.
     pub fn connect(&mut self, form: &ConnectForm) -> Result<(), String> {
         let keys = CellKeys::new(form.cell.trim()).map_err(|e| e.to_string())?;
-        let user = console_id(form.user.trim()).map_err(|e| e.to_string())?;
+        let user = user_name(form.user.trim()).map_err(|e| e.to_string())?;
         let zenoh = form.zenoh.trim();
         let options = RemoteOptions {
             endpoints: vec![form.endpoint.trim().to_owned()],
@@ -108,6 +110,7 @@ impl Workstation {
         let (port, link) =
             RemotePort::connect(&options, self.snapshot).map_err(|e| e.to_string())?;
         drop(self.session.replace_port(Box::new(port)));
+        self.port_changed();
         self.restart = None;
         self.remote = Some(RemoteState {
             link,
@@ -116,6 +119,7 @@ impl Workstation {
             memory_sent: None,
             memory_checked: Instant::now(),
             memory_taken: 0,
+            cell_taken: 0,
             held: false,
         });
         self.console.say(
@@ -138,6 +142,7 @@ impl Workstation {
         match super::workstation::simulated_arm_thread(joints) {
             Ok(port) => {
                 drop(self.session.replace_port(port));
+                self.port_changed();
                 self.restart = Some(super::workstation::local_restart());
                 self.snapshot = self.session.port().latest();
                 self.console.say("disconnected: the local simulated arm again".to_owned(), false);
@@ -216,6 +221,22 @@ impl Workstation {
                 Err(e) => self.console.say(format!("the node's memory of space: {e}"), true),
             }
         }
+        // The cell is the node's: a console whose cell differs takes it, and says so.
+        if let Some(remote) = self.remote.as_mut()
+            && let Some((version, cell)) = remote.link.node_cell()
+            && version > remote.cell_taken
+        {
+            remote.cell_taken = version;
+            if self.session.adopt_cell(&cell) {
+                self.console.say(
+                    format!(
+                        "the node's work cell (number {version}) differs from this console's: \
+                         taken from the node (EDITAB OB lists it)"
+                    ),
+                    true,
+                );
+            }
+        }
         if gained {
             self.session.send_to_controller();
             self.console.say("you hold control".to_owned(), false);
@@ -235,6 +256,12 @@ impl Workstation {
             (egui::Color32::from_rgb(255, 90, 80), "NOT CONNECTED")
         };
         ui.colored_label(colour, format!("node {endpoint}: {state}"));
+        if s.insecure {
+            ui.colored_label(
+                egui::Color32::from_rgb(255, 90, 80),
+                "INSECURE NODE: no authentication, anyone on its network can take control",
+            );
+        }
         ui.monospace(link_words(&s));
         ui.horizontal(|ui| {
             let holds = s.holds();
@@ -309,9 +336,17 @@ pub fn link_words(s: &LinkStatus) -> String {
     let rtt = s.round_trip_secs.map_or_else(|| "–".to_owned(), ms);
     let age = s.state_age_secs.map_or_else(|| "none yet".to_owned(), ms);
     let control = match &s.lease.holder {
-        Some(h) if *h == s.me => format!("{h} (this console)"),
-        Some(h) => format!("{h}; this console observes"),
+        Some(h) if *h == s.me => format!("{} (this console)", h.user),
+        Some(h) if h.user == s.me.user => {
+            format!("{h}, another console of this user; this one observes")
+        }
+        Some(h) => format!("{}; this console observes", h.user),
         None => "nobody".to_owned(),
     };
-    format!("round trip {rtt} · last state {age}\ncontrol: {control}")
+    let cell = if s.cell_version == 0 {
+        "none heard yet".to_owned()
+    } else {
+        format!("number {} (the node's)", s.cell_version)
+    };
+    format!("round trip {rtt} · last state {age}\ncontrol: {control}\nwork cell: {cell}")
 }

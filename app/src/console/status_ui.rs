@@ -104,6 +104,11 @@ impl Workstation {
         self.restart = Some(restart);
     }
 
+    /// The session's port was replaced: the gamepad's STOP goes to the new one.
+    pub(super) fn port_changed(&mut self) {
+        self.sticks.gamepad.set_stop_signal(self.session.port().stop_signal());
+    }
+
     /// Starts a new controller in place of the one that died.
     pub fn restart_controller(&mut self) {
         let joints = self.snapshot.joints;
@@ -114,6 +119,7 @@ impl Workstation {
         match restart(&joints) {
             Ok(port) => {
                 drop(self.session.replace_port(port));
+                self.port_changed();
                 if was_stopped {
                     // A stop latched before the old one died stands.
                     let _ = self.session.stop();

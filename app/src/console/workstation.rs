@@ -130,6 +130,8 @@ impl Workstation {
         let snapshot = session.port().latest();
         let mut camera = Camera::default();
         camera.set_view(View::Iso);
+        let mut sticks = SticksState::new(PadMapping::default());
+        sticks.gamepad.set_stop_signal(session.port().stop_signal());
         Ok(Self {
             session,
             model,
@@ -148,7 +150,7 @@ impl Workstation {
             trace: VecDeque::with_capacity(TRACE_LENGTH),
             snapshot,
             tables: TablesState::default(),
-            sticks: SticksState::new(PadMapping::default()),
+            sticks,
             script: None,
             stop_felt: false,
             file: None,
@@ -321,7 +323,8 @@ impl eframe::App for Workstation {
         self.remote_poll();
         self.poll_dialog();
         self.feel_the_cell();
-        // Escape and the gamepad's STOP button, whatever has the focus.
+        // Escape and the gamepad's STOP button, whatever has the focus (the gamepad's thread
+        // gave its STOP to the port already: this ends the coordinations and the script).
         let pad_stop = self.sticks.gamepad.take_stop();
         if ui.input(|i| i.key_pressed(egui::Key::Escape)) || pad_stop {
             self.stop();

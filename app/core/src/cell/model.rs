@@ -23,6 +23,10 @@ pub struct CellObstacle {
     pub held: bool,
 }
 
+/// The most obstacles a cell may have, the floor included: every strategy tick measures each
+/// of them against each body of the arm.
+pub const MAX_OBSTACLES: usize = 128;
+
 /// The work cell: the obstacles and the margins.
 #[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct CellModel {
@@ -51,14 +55,52 @@ impl CellModel {
         Self { obstacles, margins: memory.margins }
     }
 
+    /// The floor alone, with the default margins: what a controller guards before it is given
+    /// a cell.
+    #[must_use]
+    pub fn floor_only() -> Self {
+        Self::with_floor(Vec::new())
+    }
+
+    /// The floor (OB00) and `obstacles`, with the default margins.
+    #[must_use]
+    pub fn with_floor(obstacles: Vec<CellObstacle>) -> Self {
+        let floor = crate::memory::Obstacle::floor();
+        let floor = CellObstacle {
+            number: 0,
+            name: floor.name,
+            shape: floor.shape,
+            centre: floor.centre,
+            rotation: floor.rotation,
+            held: false,
+        };
+        Self {
+            obstacles: std::iter::once(floor).chain(obstacles).collect(),
+            margins: Margins::default(),
+        }
+    }
+
+    /// Whether the floor is in it, as OB00 and only there, where it is (z = 0, not turned,
+    /// not held).
+    #[must_use]
+    pub fn has_floor(&self) -> bool {
+        let floors: Vec<_> =
+            self.obstacles.iter().filter(|o| o.shape == ObstacleShape::Floor).collect();
+        matches!(floors.as_slice(), [f] if f.number == 0
+            && !f.held
+            && f.centre == Vector3::zeros()
+            && f.rotation == UnitQuaternion::identity())
+    }
+
     /// The number of the obstacle the gripper holds, if any.
     #[must_use]
     pub fn held(&self) -> Option<usize> {
         self.obstacles.iter().find(|o| o.held).map(|o| o.number)
     }
 
-    /// Whether every number is finite and every size and margin valid: a cell that is not is
-    /// refused at the port.
+    /// Whether every number is finite and every size and margin valid, the floor in it as
+    /// OB00, at most [`MAX_OBSTACLES`] obstacles, each number once and one held at most: a cell
+    /// that is not is refused at every port.
     #[must_use]
     pub fn is_valid(&self) -> bool {
         // Within 1 km and sizes under 1 km: nothing that f32 distances cannot hold.
@@ -76,7 +118,16 @@ impl CellModel {
             _ => true,
         };
         let vertices: usize = self.obstacles.iter().map(|o| o.shape.mesh_vertices()).sum();
-        self.margins.is_valid()
+        let numbers_once = self
+            .obstacles
+            .iter()
+            .enumerate()
+            .all(|(i, o)| self.obstacles[..i].iter().all(|p| p.number != o.number));
+        self.obstacles.len() <= MAX_OBSTACLES
+            && numbers_once
+            && self.obstacles.iter().filter(|o| o.held).count() <= 1
+            && self.has_floor()
+            && self.margins.is_valid()
             && vertices <= super::mesh::MAX_CELL_VERTICES
             && self.obstacles.iter().all(|o| {
                 o.shape.is_valid()

@@ -173,6 +173,7 @@ pub fn from_json(text: &str, path: Option<&Path>) -> Result<SpaceMemory, FileErr
         (_, Some(ob), Some(margins)) => {
             load_table(&mut memory.ob, ob.iter().map(ObstacleForm::to_obstacle), &at)?;
             obstacles::check_held(&memory.ob, &at)?;
+            obstacles::check_count(&memory.ob, &at)?;
             obstacles::check_mesh_budget(&memory.ob, &at)?;
             memory.margins = margins.to_margins().ok_or_else(|| {
                 invalid(

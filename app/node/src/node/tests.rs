@@ -9,22 +9,25 @@ use teleassist_core::control::sticks::StickSample;
 use teleassist_core::control::strategy::JointGoal;
 use teleassist_core::robot::ArmModel;
 
-use super::Node;
+use super::{Node, Operators};
+use crate::owned_cell::{MarginFloor, NodeCell};
 use crate::wire::{ConsoleId, FromNode, LeaseAsk, ToNode, encode_to_node};
+use teleassist_core::cell::CellModel;
 
 fn node() -> Node<SteppedController<SimulatedArm>> {
     let model = ArmModel::rv80().unwrap();
     let arm = SimulatedArm::new(&model, model.home);
-    let controller = Controller::new(model, ControllerConfig::default(), arm).unwrap();
-    Node::new(SteppedController::new(controller, true))
+    let controller = Controller::new(model.clone(), ControllerConfig::default(), arm).unwrap();
+    let cell = NodeCell::new(&model, CellModel::floor_only(), MarginFloor::default()).unwrap();
+    Node::new(SteppedController::new(controller, true), cell)
 }
 
 fn id(name: &str) -> ConsoleId {
-    ConsoleId(name.to_owned())
+    ConsoleId { user: name.to_owned(), session: "s1".to_owned() }
 }
 
-fn say(
-    node: &mut Node<SteppedController<SimulatedArm>>,
+fn say<P: teleassist_core::control::runtime::LeasedPort>(
+    node: &mut Node<P>,
     who: &ConsoleId,
     m: &ToNode,
     now: f64,
@@ -80,7 +83,7 @@ fn an_observers_requests_are_refused_and_the_holders_carried_out() {
     assert!((n.port().latest().joints[0] - q[0]).abs() < 1e-3, "the holder's motion ran");
     // Bob cannot take what Alice holds; he can take it over, and then Alice observes.
     let refusal = say(&mut n, &bob, &ToNode::Lease(LeaseAsk::Take), now).unwrap();
-    assert!(refusal.contains("alice holds control"), "{refusal}");
+    assert!(refusal.contains("alice (session s1) holds control"), "{refusal}");
     assert_eq!(say(&mut n, &bob, &ToNode::Lease(LeaseAsk::TakeOver), now), None);
     let FromNode::State { lease, .. } = n.state() else { panic!() };
     assert_eq!(lease.holder, Some(bob));
@@ -234,4 +237,128 @@ fn a_take_over_while_the_arm_moves_stops_it_and_a_refused_motion_is_named() {
     }));
     let refused = n.receive(&alice, &encode_to_node(&motion), now);
     assert!(matches!(refused, Some(FromNode::Refused { motion: Some(9), .. })), "{refused:?}");
+}
+
+#[test]
+fn a_second_session_of_the_holders_user_is_another_console() {
+    let mut n = node();
+    let alice = id("alice");
+    let forgotten = ConsoleId { user: "alice".to_owned(), session: "s2".to_owned() };
+    say(&mut n, &alice, &ToNode::Lease(LeaseAsk::Take), 0.0);
+    long_move(&mut n, &alice, 0.0);
+    // Alice's first window hangs; her second, forgotten, beats every 20 ms.
+    let refusal = say(&mut n, &forgotten, &sticks(0.5, 1), 0.01).expect("refused");
+    assert!(refusal.contains("observes"), "its sticks do not drive: {refusal}");
+    let mut now = 0.0;
+    let mut lost = None;
+    while now < 0.5 {
+        say(&mut n, &forgotten, &ToNode::Heartbeat, now);
+        advance(&mut n, 0.005);
+        now += 0.005;
+        if n.watch(now).is_some() {
+            lost.get_or_insert(now);
+        }
+    }
+    let lost = lost.expect("the hung session lost control");
+    assert!(lost <= 0.2 + 0.005 + 1e-9, "lost at {lost} s");
+    assert!(n.port().latest().stopped);
+}
+
+#[test]
+fn only_the_nodes_operators_take_control_and_an_observers_large_message_is_refused_unread() {
+    let mut n = node().with_operators(Operators::Only(vec!["alice".to_owned()]));
+    let (alice, bob) = (id("alice"), id("bob"));
+    let refusal = say(&mut n, &bob, &ToNode::Lease(LeaseAsk::Take), 0.0).unwrap();
+    assert!(refusal.contains("bob may observe only"), "{refusal}");
+    let refusal = say(&mut n, &bob, &ToNode::Lease(LeaseAsk::TakeOver), 0.0).unwrap();
+    assert!(refusal.contains("observe only"), "{refusal}");
+    assert_eq!(say(&mut n, &alice, &ToNode::Lease(LeaseAsk::Take), 0.0), None);
+    // Bob's STOP counts all the same.
+    assert_eq!(say(&mut n, &bob, &ToNode::Controller(ToWorker::Stop { seq: 1 }), 0.01), None);
+    assert!(n.port().latest().stopped);
+    // Anything large from a console that does not hold control is refused before it is read.
+    let big = format!("{{\"Lines\":[\"{}\"]}}", "x".repeat(super::OBSERVER_MAX_BYTES));
+    let refusal = n.receive(&bob, &big, 0.02);
+    assert!(
+        matches!(&refusal, Some(FromNode::Refused { reason, .. }) if reason.contains("was not read")),
+        "{refusal:?}"
+    );
+    assert_eq!(n.max_bytes(&alice), super::HOLDER_MAX_BYTES);
+}
+
+#[test]
+fn a_consoles_cell_cannot_take_the_nodes_floor_away_and_the_state_carries_its_number() {
+    let mut n = node();
+    let alice = id("alice");
+    say(&mut n, &alice, &ToNode::Lease(LeaseAsk::Take), 0.0);
+    let FromNode::State { cell_version, insecure, .. } = n.state() else { panic!() };
+    assert_eq!((cell_version, insecure), (1, false));
+    // A cell without the floor is refused at the boundary.
+    let mut no_floor = CellModel::floor_only();
+    no_floor.obstacles.clear();
+    let refusal = say(&mut n, &alice, &ToNode::Controller(ToWorker::Cell(no_floor)), 0.01);
+    assert!(refusal.unwrap().contains("the floor must be OB00"), "not a valid cell");
+    // A joint move that takes the gripper through the floor: the controller guards it from its
+    // first tick; from the encoder trace, no body of the arm comes within the stop distance.
+    let mut q = n.port().latest().joints;
+    q[1] = 90f64.to_radians();
+    q[2] = 40f64.to_radians();
+    let motion = ToNode::Controller(ToWorker::Request(Request::Motion {
+        id: 4,
+        motion: Motion::Joints(JointGoal { q, speed_fraction: 0.5 }),
+    }));
+    assert_eq!(say(&mut n, &alice, &motion, 0.02), None);
+    run(&mut n, &alice, 0.02, 4.0);
+    let model = ArmModel::rv80().unwrap();
+    let floor = teleassist_core::cell::Monitor::new(&model, &CellModel::floor_only());
+    let nearest = n
+        .port()
+        .take_trace()
+        .iter()
+        .flat_map(|t| floor.proximities(&model, &t.joints))
+        .map(|p| p.distance)
+        .fold(f64::INFINITY, f64::min);
+    // Held off it (slowed by the damper, or stopped): no body nearer than the stop distance
+    // (20 mm beyond the padding) and a millimetre, the goal never reached.
+    let s = n.port().latest();
+    assert!(nearest >= 0.019, "the arm came {:.1} mm from the floor", nearest * 1e3);
+    assert!((s.joints - q).amax() > 1f64.to_radians(), "the arm reached its goal in the floor");
+}
+
+#[test]
+fn a_motion_then_a_hand_back_at_once_never_runs_on_the_real_time_thread() {
+    use teleassist_core::control::runtime::{Clock, ControllerThread};
+    let model = ArmModel::rv80().unwrap();
+    let arm = SimulatedArm::new(&model, model.home);
+    let controller = Controller::new(model.clone(), ControllerConfig::default(), arm).unwrap();
+    let thread = ControllerThread::spawn(controller, Clock::RealTime, 0).unwrap();
+    let cell = NodeCell::new(&model, CellModel::floor_only(), MarginFloor::default()).unwrap();
+    let mut n = Node::new(thread, cell);
+    let alice = id("alice");
+    let start = std::time::Instant::now();
+    let now = || start.elapsed().as_secs_f64();
+    for round in 0..20 {
+        assert_eq!(say(&mut n, &alice, &ToNode::Lease(LeaseAsk::Take), now()), None);
+        let epoch = n.port().latest().stop_epoch;
+        let resume = ToNode::Controller(ToWorker::Request(Request::Resume { epoch }));
+        say(&mut n, &alice, &resume, now());
+        std::thread::sleep(std::time::Duration::from_millis(12));
+        let before = n.port().latest().joints;
+        let mut q = before;
+        q[0] += if round % 2 == 0 { 0.5 } else { -0.5 };
+        let motion = ToNode::Controller(ToWorker::Request(Request::Motion {
+            id: 100 + round,
+            motion: Motion::Joints(JointGoal { q, speed_fraction: 1.0 }),
+        }));
+        // The motion, and the hand-back a few microseconds after: the motion is still queued
+        // for the controller's next tick when control is given up.
+        assert_eq!(say(&mut n, &alice, &motion, now()), None);
+        assert_eq!(say(&mut n, &alice, &ToNode::Lease(LeaseAsk::HandBack), now()), None);
+        // Run, it would have turned joint 1 by degrees in 150 ms (its acceleration's ramp).
+        std::thread::sleep(std::time::Duration::from_millis(150));
+        let s = n.port().latest();
+        let moved = (s.joints - before).amax().to_degrees();
+        assert!(moved < 0.2, "round {round}: moved {moved:.2}° with nobody holding control");
+        assert_eq!(s.motion, teleassist_core::control::runtime::MotionKind::Idle, "round {round}");
+    }
 }

@@ -1,5 +1,6 @@
 //! What the console does with the link itself ([`RemoteLink`]): its status, the lease, the
-//! memory and the lines to send and received, the refusals, and waiting for the link.
+//! memory and the lines to send and received, the node's cell, the refusals, and waiting for
+//! the link.
 
 use std::time::{Duration, Instant};
 
@@ -24,6 +25,8 @@ impl RemoteLink {
             states: inbox.states,
             events_missed: inbox.events_missed,
             memory_version: inbox.node_memory_version,
+            cell_version: inbox.node_cell_version,
+            insecure: inbox.insecure,
             bytes_received: inbox.bytes,
         }
     }
@@ -78,6 +81,12 @@ impl RemoteLink {
     #[must_use]
     pub fn memory(&self) -> Option<(u64, String)> {
         self.shared.inbox().memory.clone()
+    }
+
+    /// The node's cell in force, once fetched, and its number.
+    #[must_use]
+    pub fn node_cell(&self) -> Option<(u64, teleassist_core::cell::CellModel)> {
+        self.shared.inbox().cell.clone()
     }
 
     /// The refusals the node sent this console since the last call, in words.

@@ -1,11 +1,12 @@
 //! What the console has heard from the node: the latest state, the events not yet read (each
 //! once, by its number, none from before this console heard the node), the lease, the
-//! refusals, the operator's lines, the node's memory of space, the round trip; and how a
-//! message from the node changes it.
+//! refusals, the operator's lines, the node's memory of space and its cell in force, the round
+//! trip; and how a message from the node changes it.
 
 use std::collections::VecDeque;
 use std::time::{Duration, Instant};
 
+use teleassist_core::cell::CellModel;
 use teleassist_core::control::runtime::{Event, Snapshot};
 
 use super::KEPT;
@@ -29,21 +30,61 @@ pub(super) struct Inbox {
     /// The node's own number of that memory (0: none yet from this run).
     pub(super) memory_have: u64,
     pub(super) node_memory_version: u64,
+    /// The node's cell in force, as last received, and its number.
+    pub(super) cell: Option<(u64, CellModel)>,
+    pub(super) node_cell_version: u64,
+    pub(super) insecure: bool,
     pub(super) round_trip: Option<Duration>,
     pub(super) bytes: u64,
 }
 
 impl Inbox {
+    /// Nothing heard yet; `initial` stands for the state until the first comes.
+    pub(super) fn new(initial: &Snapshot) -> Self {
+        Self {
+            latest: *initial,
+            events: VecDeque::new(),
+            run: None,
+            seen_event: 0,
+            events_missed: 0,
+            lease: LeaseState::default(),
+            heard: None,
+            states: 0,
+            silent_told: false,
+            refusals: VecDeque::new(),
+            lines: VecDeque::new(),
+            memory: None,
+            memory_have: 0,
+            node_memory_version: 0,
+            cell: None,
+            node_cell_version: 0,
+            insecure: false,
+            round_trip: None,
+            bytes: 0,
+        }
+    }
+
     pub(super) fn on_message(&mut self, me: &ConsoleId, message: FromNode) {
         match message {
-            FromNode::State { run, snapshot, events, lease, memory_version } => {
+            FromNode::State {
+                run,
+                snapshot,
+                events,
+                lease,
+                memory_version,
+                cell_version,
+                insecure,
+            } => {
                 if self.run != Some(run) {
                     // A node (re)started, or the first state: its numbers start again, and what
                     // happened before this console heard it is not replayed.
                     self.run = Some(run);
                     self.seen_event = events.last().map_or(0, |(n, _)| *n);
                     self.memory_have = 0;
+                    self.cell = None;
                 }
+                self.node_cell_version = cell_version;
+                self.insecure = insecure;
                 if let Some((first, _)) = events.first()
                     && self.seen_event > 0
                     && *first > self.seen_event + 1
@@ -79,6 +120,11 @@ impl Inbox {
                 }
             }
             FromNode::Lines { from, lines } => push_bounded(&mut self.lines, (from, lines)),
+            FromNode::Cell { version, cell } => {
+                if self.cell.as_ref().is_none_or(|(v, _)| version > *v) {
+                    self.cell = Some((version, cell));
+                }
+            }
         }
     }
 }

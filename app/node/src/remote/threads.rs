@@ -1,7 +1,7 @@
 //! The console's two threads beside its loop: the link thread beats (while the console's loop
-//! runs), measures the round trip and asks for the node's memory when it has a newer one; the
-//! bulk thread sends the memory and the lines, so that a congested link blocks it and never
-//! the console.
+//! runs), measures the round trip and asks for the node's memory and cell when it has newer
+//! ones; the bulk thread sends the memory and the lines, so that a congested link blocks it and
+//! never the console.
 
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
@@ -45,6 +45,7 @@ pub(super) fn bulk_loop(shared: &Arc<Shared>) {
 pub(super) fn link_loop(shared: &Arc<Shared>) {
     let mut last_ping: Option<Instant> = None;
     let mut memory_asked: Option<(u64, Instant)> = None;
+    let mut cell_asked: Option<(u64, Instant)> = None;
     while shared.running.load(Ordering::Relaxed) {
         let alive = shared.alive.lock().is_ok_and(|t| t.elapsed().as_secs_f64() < ALIVE_SECS);
         if alive {
@@ -64,27 +65,39 @@ pub(super) fn link_loop(shared: &Arc<Shared>) {
                 .callback(move |_reply| answer.inbox().round_trip = Some(sent.elapsed()))
                 .wait();
         }
-        let (wanted, have) = {
+        let (wanted, have, cell_wanted, cell_have) = {
             let inbox = shared.inbox();
-            (inbox.node_memory_version, inbox.memory_have)
+            let cell_have = inbox.cell.as_ref().map_or(0, |(v, _)| *v);
+            (inbox.node_memory_version, inbox.memory_have, inbox.node_cell_version, cell_have)
         };
         // Asked again if the answer was lost.
         let asked = memory_asked.is_some_and(|(v, t)| v == wanted && t.elapsed() < MEMORY_RETRY);
         if wanted > have && !asked {
             memory_asked = Some((wanted, Instant::now()));
-            let answer = Arc::clone(shared);
-            let _ = shared
-                .session
-                .get(shared.keys.memory())
-                .congestion_control(CongestionControl::Drop)
-                .priority(Priority::InteractiveHigh)
-                .callback(move |reply| {
-                    if let Ok(sample) = reply.result() {
-                        answer.receive(sample);
-                    }
-                })
-                .wait();
+            ask(shared, shared.keys.memory());
+        }
+        let asked = cell_asked.is_some_and(|(v, t)| v == cell_wanted && t.elapsed() < MEMORY_RETRY);
+        if cell_wanted > cell_have && !asked {
+            cell_asked = Some((cell_wanted, Instant::now()));
+            ask(shared, shared.keys.cell_in_force());
         }
         std::thread::sleep(Duration::from_secs_f64(HEARTBEAT_SECS));
     }
+}
+
+/// Asks the node for what it keeps under `key` (the memory, the cell); the answer is read as any
+/// message from the node.
+fn ask(shared: &Arc<Shared>, key: String) {
+    let answer = Arc::clone(shared);
+    let _ = shared
+        .session
+        .get(key)
+        .congestion_control(CongestionControl::Drop)
+        .priority(Priority::InteractiveHigh)
+        .callback(move |reply| {
+            if let Ok(sample) = reply.result() {
+                answer.receive(sample);
+            }
+        })
+        .wait();
 }

@@ -1,6 +1,9 @@
 //! The hardware interface of the execution level, in the manner of ros2_control: `read` the
 //! encoders, compute, `write` the velocity setpoints. A real arm's driver implements it; so does
-//! the simulated arm.
+//! the simulated arm. The contract has two parts the controller relies on for safety: a reading
+//! carries the time it was taken (a reading that does not move on is a drive that stopped
+//! answering), and the drives stop by themselves when no command renews the last within
+//! [`COMMAND_TIMEOUT_SECS`] (a controller that hangs or dies leaves no arm moving).
 
 use thiserror::Error;
 
@@ -13,7 +16,15 @@ pub struct JointReading {
     pub position: Joints,
     /// Joint velocities, radians per second.
     pub velocity: Joints,
+    /// When the encoders were read, seconds on the hardware's own clock (only its differences
+    /// mean anything): it moves on with every reading.
+    pub time_secs: f64,
 }
+
+/// How long the drives hold a velocity command that nothing renews, seconds: past it they
+/// brake to zero velocity by themselves, within their deceleration limits. The controller
+/// writes every execution period (5 ms); four periods leave room for a late tick.
+pub const COMMAND_TIMEOUT_SECS: f64 = 0.020;
 
 /// The velocity setpoints sent to the drives.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,9 +45,16 @@ pub enum HardwareError {
     /// The drives stopped answering.
     #[error("the drives stopped answering")]
     Disconnected,
+    /// The encoders' readings stopped moving on: the same time several periods in a row.
+    #[error("the encoders' readings stopped moving on (the same reading several periods in a row)")]
+    Stale,
 }
 
 /// A six-joint arm's drives and encoders.
+///
+/// A driver must stop the drives (brake to zero velocity within their limits) when no
+/// [`JointHardware::write`] renews the last command within [`COMMAND_TIMEOUT_SECS`], by itself:
+/// the controller's own loop may be the thing that stopped.
 pub trait JointHardware: Send {
     /// Reads the encoders.
     ///
@@ -44,7 +62,8 @@ pub trait JointHardware: Send {
     /// [`HardwareError`] when the reading cannot be had or a drive reports a fault.
     fn read(&mut self) -> Result<JointReading, HardwareError>;
 
-    /// Sends velocity setpoints to the drives.
+    /// Sends velocity setpoints to the drives; they hold them until the next write, and
+    /// [`COMMAND_TIMEOUT_SECS`] at most.
     ///
     /// # Errors
     /// [`HardwareError`] when the setpoints cannot be delivered.

@@ -1,11 +1,12 @@
 //! The simulated arm: per joint a velocity loop with a first-order lag and an acceleration limit,
 //! integrated at a fine step, mechanical stops at the joint limits, and encoders that resolve to
-//! the servo model's resolution. It mirrors commands into state, which makes the controller
-//! testable without a robot.
+//! the servo model's resolution; like real drives it brakes to zero velocity when no command
+//! renews the last within [`COMMAND_TIMEOUT_SECS`], and its readings carry its own clock. It
+//! mirrors commands into state, which makes the controller testable without a robot.
 
 use crate::robot::{ArmModel, Joints, ServoModel};
 
-use super::{HardwareError, JointCommand, JointHardware, JointReading};
+use super::{COMMAND_TIMEOUT_SECS, HardwareError, JointCommand, JointHardware, JointReading};
 
 /// Integration step of the simulated dynamics, seconds.
 const SIM_STEP_SECS: f64 = 0.000_5;
@@ -20,6 +21,10 @@ pub struct SimulatedArm {
     velocity: Joints,
     command: Joints,
     hard_stop: Option<usize>,
+    /// The arm's own clock, seconds.
+    time_secs: f64,
+    /// When the last command came, on that clock.
+    commanded_secs: f64,
 }
 
 impl SimulatedArm {
@@ -34,7 +39,21 @@ impl SimulatedArm {
             velocity: Joints::zeros(),
             command: Joints::zeros(),
             hard_stop: None,
+            time_secs: 0.0,
+            commanded_secs: 0.0,
         }
+    }
+
+    /// The arm's own clock, seconds.
+    #[must_use]
+    pub fn time_secs(&self) -> f64 {
+        self.time_secs
+    }
+
+    /// The velocity command the drives hold now (zero once it timed out).
+    #[must_use]
+    pub fn command(&self) -> Joints {
+        self.command
     }
 
     /// The true joint positions (not quantised): what the tests check limits on.
@@ -60,11 +79,16 @@ impl JointHardware for SimulatedArm {
         if let Some(joint) = self.hard_stop {
             return Err(HardwareError::HardStop { joint });
         }
-        Ok(JointReading { position: self.quantise(&self.position), velocity: self.velocity })
+        Ok(JointReading {
+            position: self.quantise(&self.position),
+            velocity: self.velocity,
+            time_secs: self.time_secs,
+        })
     }
 
     fn write(&mut self, command: &JointCommand) -> Result<(), HardwareError> {
         self.command = command.velocity;
+        self.commanded_secs = self.time_secs;
         Ok(())
     }
 
@@ -87,6 +111,11 @@ impl JointHardware for SimulatedArm {
         let h = dt_secs / steps as f64;
         let blend = 1.0 - (-h / self.servo.lag_secs).exp();
         for _ in 0..steps {
+            if self.time_secs - self.commanded_secs > COMMAND_TIMEOUT_SECS {
+                // Nothing renewed the command: the drives brake by themselves.
+                self.command = Joints::zeros();
+            }
+            self.time_secs += h;
             for i in 0..6 {
                 let max_dv = self.servo.accel_rad_s2[i] * h;
                 let dv = ((self.command[i] - self.velocity[i]) * blend).clamp(-max_dv, max_dv);
@@ -106,6 +135,15 @@ impl JointHardware for SimulatedArm {
 mod tests {
     use super::*;
 
+    /// Commands `velocity` for `secs`, renewed every millisecond as a controller would.
+    fn drive(arm: &mut SimulatedArm, velocity: Joints, secs: f64) {
+        let steps = crate::control::periods::periods_in(secs, 0.001);
+        for _ in 0..steps {
+            arm.write(&JointCommand { velocity }).unwrap();
+            arm.elapse(secs / steps as f64);
+        }
+    }
+
     #[test]
     fn velocity_follows_a_step_with_the_lag() {
         let model = ArmModel::rv80().unwrap();
@@ -114,11 +152,10 @@ mod tests {
         // after one lag the velocity is 1 − 1/e ≈ 63 % of the step.
         let mut velocity = Joints::zeros();
         velocity[5] = 0.1;
-        arm.write(&JointCommand { velocity }).unwrap();
-        arm.elapse(model.servo.lag_secs);
+        drive(&mut arm, velocity, model.servo.lag_secs);
         let v = arm.true_velocity()[5];
         assert!((v - 0.1 * (1.0 - (-1.0f64).exp())).abs() < 1e-3, "{v}");
-        arm.elapse(0.2);
+        drive(&mut arm, velocity, 0.2);
         assert!((arm.true_velocity()[5] - 0.1).abs() < 1e-4);
     }
 
@@ -132,6 +169,33 @@ mod tests {
         arm.elapse(0.02);
         let limit = 600f64.to_radians() * 0.02;
         assert!((arm.true_velocity()[5] - limit).abs() < 1e-9, "{}", arm.true_velocity()[5]);
+    }
+
+    #[test]
+    fn drives_left_without_a_command_brake_to_rest_by_themselves() {
+        let model = ArmModel::rv80().unwrap();
+        let mut arm = SimulatedArm::new(&model, model.home);
+        let mut velocity = Joints::zeros();
+        velocity[0] = 0.5;
+        arm.write(&JointCommand { velocity }).unwrap();
+        // Renewed every 5 ms: it keeps its speed.
+        for _ in 0..100 {
+            arm.elapse(0.005);
+            arm.write(&JointCommand { velocity }).unwrap();
+        }
+        assert!((arm.true_velocity()[0] - 0.5).abs() < 1e-6);
+        let t0 = arm.read().unwrap().time_secs;
+        // Then nothing: past the timeout the drives brake, within their deceleration.
+        arm.elapse(COMMAND_TIMEOUT_SECS);
+        assert!(arm.true_velocity()[0] > 0.49, "held until the timeout");
+        arm.elapse(0.5);
+        assert_eq!(arm.command(), Joints::zeros());
+        assert!(arm.true_velocity()[0].abs() < 1e-6, "{}", arm.true_velocity()[0]);
+        let t1 = arm.read().unwrap().time_secs;
+        assert!(
+            (t1 - t0 - COMMAND_TIMEOUT_SECS - 0.5).abs() < 1e-9,
+            "readings carry the arm's time"
+        );
     }
 
     #[test]
@@ -151,8 +215,7 @@ mod tests {
         let mut arm = SimulatedArm::new(&model, model.home);
         let mut velocity = Joints::zeros();
         velocity[2] = 2.0;
-        arm.write(&JointCommand { velocity }).unwrap();
-        arm.elapse(3.0);
+        drive(&mut arm, velocity, 3.0);
         assert!(arm.true_position()[2] <= model.joints[2].max_rad);
         assert_eq!(arm.read(), Err(HardwareError::HardStop { joint: 3 }));
         assert_eq!(arm.clear_fault(), Ok(()));

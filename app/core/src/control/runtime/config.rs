@@ -60,6 +60,17 @@ pub enum ConfigError {
     /// A period, gain or tolerance is not positive.
     #[error("{0} must be positive")]
     NotPositive(&'static str),
+    /// The encoders could not be read at start: the controller starts only from the arm's
+    /// measured position, never from a pose it assumes.
+    #[error(
+        "the encoders could not be read at start ({0}): the controller starts only from the arm's measured position"
+    )]
+    NoReading(crate::control::execution::HardwareError),
+    /// The encoders' first reading had a number that is not finite.
+    #[error(
+        "the encoders' first reading is not a number: the controller starts only from the arm's measured position"
+    )]
+    NonFiniteReading,
 }
 
 impl ControllerConfig {

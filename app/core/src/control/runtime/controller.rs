@@ -1,19 +1,21 @@
 //! The controller: one `tick` per execution period reads the encoders, runs the strategy level
 //! every strategy period, advances the coordination level's reference, runs the joint servos and
 //! writes the drives. The tick allocates nothing and takes no lock. The latched protective stop,
-//! REPRISE and the checks that no number inside is other than finite live in `latch`.
+//! REPRISE and the checks that no number inside is other than finite live in `latch`; the
+//! requests (under which lease they count, a motion started or refused) in `requests`; the work
+//! cell in `cell_guard`.
 
 mod cell_guard;
 mod latch;
+mod requests;
 
 use nalgebra::Point3;
 
-use super::admission::admit;
 use super::{
-    BlockReason, ConfigError, ControllerConfig, Event, Fault, Motion, MotionKind, MotionState,
-    Request, Snapshot, TimingStats, TraceSample,
+    BlockReason, ConfigError, ControllerConfig, Event, Fault, Motion, MotionState, Snapshot,
+    TimingStats, TraceSample,
 };
-use crate::control::coordination::{Coordination, CoordinationReport, Setpoint};
+use crate::control::coordination::{Coordination, CoordinationReport};
 use crate::control::execution::{
     FOLLOWING_ERROR_LIMIT_RAD, JointCommand, JointHardware, JointReading, JointServo,
 };
@@ -30,6 +32,8 @@ const EVENT_CAPACITY: usize = 64;
 #[derive(Debug, Clone, Copy)]
 struct Active {
     id: u64,
+    /// The lease generation it was asked under (see [`Controller::set_authority`]).
+    generation: u64,
     motion: Motion,
     stall: StallWatch,
     /// The stick law's memory, for `Motion::Sticks`.
@@ -52,24 +56,37 @@ pub struct Controller<H: JointHardware> {
     sticks: Sticks,
     snapshot: Snapshot,
     previous_tool: Point3<f64>,
-    /// The work cell kept out of, once one is set.
-    cell: Option<cell_guard::CellGuard>,
+    /// The work cell kept out of: the floor alone until a cell is set.
+    cell: cell_guard::CellGuard,
+    /// The lease generation whose requests count (0 for a console's own controller).
+    authority: u64,
+    /// The time of the last reading, on the hardware's clock, and how many readings in a row
+    /// came with a time that did not move on.
+    last_reading_secs: f64,
+    stale_readings: u32,
 }
 
+/// Readings in a row that may come with a time that does not move on before the drives count
+/// as no longer answering.
+const STALE_READINGS: u32 = 3;
+
 impl<H: JointHardware> Controller<H> {
-    /// A controller for `model` over `hardware`, whose present position becomes the reference.
+    /// A controller for `model` over `hardware`, whose measured position becomes the
+    /// reference; it guards the floor from its first tick (SPEC §7), until a cell is set.
     ///
     /// # Errors
-    /// [`ConfigError`] for a configuration it cannot run.
+    /// [`ConfigError`] for a configuration it cannot run, or encoders that cannot be read: it
+    /// never starts from a pose it assumes (the servo would drive the arm toward it).
     pub fn new(
         model: ArmModel,
         config: ControllerConfig,
         mut hardware: H,
     ) -> Result<Self, ConfigError> {
         let ticks_per_strategy = config.ticks_per_strategy()?;
-        let reading = hardware
-            .read()
-            .unwrap_or(JointReading { position: model.home, velocity: Joints::zeros() });
+        let reading = hardware.read().map_err(ConfigError::NoReading)?;
+        if !latch::finite_reading(&reading) {
+            return Err(ConfigError::NonFiniteReading);
+        }
         let coordination = Coordination::new(
             &model,
             reading.position,
@@ -82,6 +99,7 @@ impl<H: JointHardware> Controller<H> {
         let tool = pose.point_in_world(&tool_in_ra);
         let snapshot =
             Snapshot::at_rest(&pose, reading.position, tool_in_ra, config.execution_period_secs);
+        let cell = cell_guard::CellGuard::floor_only(&model);
         Ok(Self {
             ik: IkSolver::new(&model).ok(),
             servo: JointServo::new(&model),
@@ -97,7 +115,10 @@ impl<H: JointHardware> Controller<H> {
             sticks: Sticks::default(),
             snapshot,
             previous_tool: tool,
-            cell: None,
+            cell,
+            authority: 0,
+            last_reading_secs: reading.time_secs,
+            stale_readings: 0,
         })
     }
 
@@ -135,20 +156,6 @@ impl<H: JointHardware> Controller<H> {
         self.events.drain(..)
     }
 
-    /// Handles a request (`Advance` and `Shutdown` belong to the runtime and are ignored here).
-    pub fn handle(&mut self, request: &Request) {
-        match *request {
-            Request::Motion { id, motion } => self.start(id, &motion),
-            Request::SetTool { point_in_ra } => {
-                if point_in_ra.iter().all(|v| v.is_finite()) {
-                    self.snapshot.tool_in_ra = point_in_ra;
-                }
-            }
-            Request::Resume { after_stop } => self.resume(after_stop),
-            Request::Advance { .. } | Request::Shutdown => {}
-        }
-    }
-
     /// Records a stick's sample, stamped with the controller's time (the runtime reads it from
     /// the port's latest-value slot).
     pub fn record_stick(&mut self, stick: usize, sample: crate::control::sticks::StickSample) {
@@ -161,61 +168,6 @@ impl<H: JointHardware> Controller<H> {
         }
     }
 
-    fn start(&mut self, id: u64, motion: &Motion) {
-        if self.snapshot.fault.is_some() {
-            return self.refuse(id, super::Refusal::Faulted);
-        }
-        if self.snapshot.stopped {
-            return self.refuse(id, super::Refusal::Stopped);
-        }
-        if let Err(refusal) = admit(&self.model, self.ik.as_ref(), motion) {
-            return self.refuse(id, refusal);
-        }
-        let old = self.active.take();
-        if let Some(old) = old {
-            self.push(Event::Stopped(old.id));
-        }
-        let sticks = match motion {
-            Motion::Sticks(g) => {
-                let pose = self.model.forward(&self.coordination.reference());
-                Some(match old {
-                    Some(Active { motion: Motion::Sticks(o), sticks: Some(state), .. }) => {
-                        g.start_after(&pose, &o, &state)
-                    }
-                    _ => g.start(&pose),
-                })
-            }
-            _ => None,
-        };
-        self.snapshot.motion_id = id;
-        let stall = StallWatch::new(self.snapshot.time_secs);
-        self.active = Some(Active { id, motion: *motion, stall, sticks });
-        self.snapshot.motion_state = MotionState::Running;
-        self.snapshot.motion = match motion {
-            Motion::Coincide(_) => MotionKind::Coincide,
-            Motion::Joints(_) => MotionKind::Joints,
-            Motion::Sticks(_) => MotionKind::Sticks,
-        };
-        self.push(Event::Started(id));
-    }
-
-    fn refuse(&mut self, id: u64, refusal: super::Refusal) {
-        // The motion under way, if any, goes on: its number and state stay in the snapshot.
-        if self.active.is_none() {
-            self.snapshot.motion_id = id;
-            self.snapshot.motion_state = MotionState::Refused(refusal);
-        }
-        self.push(Event::Refused(id, refusal));
-    }
-
-    fn end_motion(&mut self) {
-        self.active = None;
-        self.coordination.set_point_cap(None);
-        self.coordination.set_setpoint(Setpoint::Hold);
-        self.ramp.reset();
-        self.snapshot.motion = MotionKind::Idle;
-    }
-
     /// Stops the drives and records a fault; the arm holds until [`Request::Resume`].
     pub fn fault(&mut self, fault: Fault) {
         // Best effort: a failed write leaves nothing better to do than to report.
@@ -226,7 +178,10 @@ impl<H: JointHardware> Controller<H> {
         }
         self.end_motion();
         if self.snapshot.fault.is_none() {
+            // A new latch: the epoch moves (a fault that persists does not move it again).
             self.snapshot.fault = Some(fault);
+            self.snapshot.stop_epoch += 1;
+            self.snapshot.stop_time_secs = self.snapshot.time_secs;
             self.push(Event::Faulted(fault));
         }
     }
@@ -250,22 +205,36 @@ impl<H: JointHardware> Controller<H> {
                 return None;
             }
         };
+        if reading.time_secs > self.last_reading_secs {
+            self.last_reading_secs = reading.time_secs;
+            self.stale_readings = 0;
+        } else {
+            self.stale_readings += 1;
+            if self.stale_readings > STALE_READINGS {
+                self.fault(Fault::Hardware(crate::control::execution::HardwareError::Stale));
+            }
+        }
         self.snapshot.joints = reading.position;
-        let mut trace = None;
+        let strategy = self.snapshot.tick.is_multiple_of(self.ticks_per_strategy);
         if self.snapshot.fault.is_none() {
-            if self.snapshot.tick.is_multiple_of(self.ticks_per_strategy) {
+            if strategy {
                 self.strategy_tick(&reading);
-                trace = Some(TraceSample {
-                    time_secs: self.snapshot.time_secs,
-                    joints: reading.position,
-                    tool: self.snapshot.tool,
-                    rotation: self.snapshot.rotation,
-                });
             }
             self.execution_tick(&reading, dt);
         } else {
             let _ = self.hardware.write(&JointCommand { velocity: Joints::zeros() });
+            if strategy {
+                // Held by a fault, the arm is still measured: what it does then is in the trace.
+                self.measure(&reading);
+            }
         }
+        // Every strategy tick's reading, fault or not: the trace is what the arm did.
+        let trace = strategy.then_some(TraceSample {
+            time_secs: self.snapshot.time_secs,
+            joints: reading.position,
+            tool: self.snapshot.tool,
+            rotation: self.snapshot.rotation,
+        });
         self.hardware.elapse(dt);
         self.advance_clock(dt);
         trace
@@ -282,9 +251,7 @@ impl<H: JointHardware> Controller<H> {
         let present = self.coordination.reference();
         let report = self.coordination.advance(&self.model, dt);
         self.period_report.damped |= report.damped;
-        if let Some(guard) = self.cell.as_mut() {
-            guard.scale = guard.scale.min(report.cell_scale);
-        }
+        self.cell.scale = self.cell.scale.min(report.cell_scale);
         if report.limited_by.is_some() {
             self.period_report.limited_by = report.limited_by;
         }
@@ -310,7 +277,9 @@ impl<H: JointHardware> Controller<H> {
         self.snapshot.joint_rates = rate;
     }
 
-    fn strategy_tick(&mut self, reading: &JointReading) {
+    /// The measured pose into the snapshot, once a strategy period: P, the active OT point, the
+    /// attitude, the OT point's speed, the singularities.
+    fn measure(&mut self, reading: &JointReading) -> crate::robot::ArmPose {
         let period = self.config.strategy_period_secs;
         let measured = self.model.forward(&reading.position);
         let tool = measured.point_in_world(&self.snapshot.tool_in_ra);
@@ -321,10 +290,17 @@ impl<H: JointHardware> Controller<H> {
         s.tool_speed_m_s = (tool - self.previous_tool).norm() / period;
         s.tool = tool;
         s.singularity = measured.singularities();
+        self.previous_tool = tool;
+        measured
+    }
+
+    fn strategy_tick(&mut self, reading: &JointReading) {
+        let period = self.config.strategy_period_secs;
+        let measured = self.measure(reading);
+        let s = &mut self.snapshot;
         s.damped = self.period_report.damped;
         s.limited_by = self.period_report.limited_by.map(|j| j + 1);
         let limited_by = s.limited_by;
-        self.previous_tool = tool;
         self.period_report = CoordinationReport::default();
         self.guard_cell();
 

@@ -12,6 +12,10 @@ use crate::control::execution::HardwareError;
 pub use crate::control::strategy::Motion;
 use crate::robot::{IkError, Joints, Singularity, SingularityReport};
 
+/// The farthest the active OT point may be from the flange (R_A's origin), metres: a tool of a
+/// few metres at most, so that the state stays finite and meaningful.
+pub const MAX_TOOL_OFFSET_M: f64 = 3.0;
+
 /// A request to the controller.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 // Copy, through a channel of preallocated slots: see `Motion`.
@@ -30,12 +34,14 @@ pub enum Request {
         point_in_ra: Vector3<f64>,
     },
     /// The operator's REPRISE: clear the latched protective stop and any fault whose cause is
-    /// gone, taking the arm's present position as the reference. `after_stop` is the number of
-    /// the last stop the operator asked for: a REPRISE that a later stop overtook (it reached the
-    /// controller first) is ignored, so a stop is never undone by a resume sent before it.
+    /// gone, taking the arm's measured position as the reference. `epoch` names the stop it
+    /// resumes from ([`Snapshot::stop_epoch`] as the console last saw it): a REPRISE that names
+    /// another epoch (a latch it never saw came since: a STOP, the cell's stop, the lease's, a
+    /// fault) changes nothing and is answered [`Event::ResumeOutdated`], so that a stop is never
+    /// undone by a resume given before it.
     Resume {
-        /// The last stop's number when REPRISE was given (0: none).
-        after_stop: u64,
+        /// The stop epoch this REPRISE resumes from.
+        epoch: u64,
     },
     /// In simulated time: run this many seconds, as fast as possible.
     Advance {
@@ -107,6 +113,10 @@ pub enum Refusal {
     /// A protective stop is latched; REPRISE first.
     #[error("the arm is held by a protective stop (REPRISE resumes)")]
     Stopped,
+    /// Sent under a lease that has ended (control changed hands since): the node's controller
+    /// moves only for the console that holds control now.
+    #[error("sent by a console that no longer holds control")]
+    NotHolder,
 }
 
 /// The part of a request that was not valid.
@@ -212,6 +222,20 @@ pub enum Event {
     Resumed,
     /// REPRISE could not clear the fault: its cause is still there.
     ResumeRefused(Fault),
+    /// REPRISE named stop epoch `named`, but the controller is at `current`: a stop came since
+    /// that the console had not seen, and it stands.
+    ResumeOutdated {
+        /// The epoch the REPRISE named.
+        named: u64,
+        /// The controller's epoch.
+        current: u64,
+    },
+    /// The active OT point asked for was refused (the one in force stays): this far from the
+    /// flange, metres, over [`MAX_TOOL_OFFSET_M`] (`None`: not a number).
+    ToolRefused(Option<f64>),
+    /// The operator's console holding control fell silent, and the controller's own watch
+    /// took a protective stop.
+    HolderSilent,
     /// The work cell took a protective stop: this pair came within the stop distance.
     CellStop(Proximity),
 }
@@ -255,8 +279,13 @@ pub struct Snapshot {
     pub fault: Option<Fault>,
     /// A protective stop is latched: the drives hold until REPRISE.
     pub stopped: bool,
-    /// The number of the last protective stop asked for that the controller has taken (0: none).
+    /// The number of the last out-of-band stop request the controller has taken (0: none): a
+    /// port's own count, for its STOP's confirmation.
     pub stop_seq: u64,
+    /// The stop epoch: every latch (a STOP, the cell's stop, the lease's, a fault) advances it
+    /// by one, and a REPRISE must name the epoch it resumes from.
+    #[serde(default)]
+    pub stop_epoch: u64,
     /// Controller time when it took that stop, seconds.
     pub stop_time_secs: f64,
     /// Loop timing.
@@ -300,6 +329,7 @@ impl Snapshot {
             fault: None,
             stopped: false,
             stop_seq: 0,
+            stop_epoch: 0,
             stop_time_secs: 0.0,
             timing: TimingStats::new(period_secs),
             nearest: None,

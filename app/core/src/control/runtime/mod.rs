@@ -9,6 +9,7 @@ mod admission;
 pub use admission::admit;
 mod config;
 mod controller;
+mod holder_watch;
 mod messages;
 mod port;
 mod priority;
@@ -23,14 +24,15 @@ mod worker;
 
 pub use config::{ConfigError, ControllerConfig};
 pub use controller::Controller;
+pub use holder_watch::{HolderWatch, holder_token};
 pub use messages::{
-    BlockReason, Event, Fault, InvalidPart, Level, Motion, MotionKind, MotionState, Refusal,
-    Request, Snapshot, TraceSample,
+    BlockReason, Event, Fault, InvalidPart, Level, MAX_TOOL_OFFSET_M, Motion, MotionKind,
+    MotionState, Refusal, Request, Snapshot, TraceSample,
 };
-pub use port::{ControllerPort, PortError, StickSlots, check_stick};
+pub use port::{ControllerPort, PortError, StickSlots, StopSignal, check_stick};
 pub use priority::take_realtime_priority;
 pub use stepped::SteppedController;
 pub use timing::{LoopTiming, TimingStats};
 #[cfg(target_arch = "wasm32")]
 pub use web_port::{WorkerPort, WorkerWatch};
-pub use worker::{Clock, ControllerThread, StopHandle};
+pub use worker::{Clock, ControllerThread, LeasedPort, StopHandle};

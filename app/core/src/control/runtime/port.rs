@@ -64,10 +64,29 @@ pub trait ControllerPort {
     /// The work cell to keep the arm out of: the newest replaces the last, whole.
     ///
     /// # Errors
-    /// [`PortError::Invalid`] for a cell with a number that is not finite or margins that do not
-    /// make sense (the cell in force stays); [`PortError::Disconnected`] when the controller is
-    /// gone.
+    /// [`PortError::Invalid`] for a cell that is not valid (the floor missing, a number that is
+    /// not finite, margins that do not make sense: the cell in force stays);
+    /// [`PortError::Disconnected`] when the controller is gone.
     fn set_cell(&mut self, cell: CellModel) -> Result<(), PortError>;
+
+    /// What is true of the arm when [`ControllerPort::stop`] fails on this port, in words for
+    /// the operator (what stopped it already, and what to do).
+    fn stop_failure(&self) -> String {
+        "the stop could not be delivered".to_owned()
+    }
+
+    /// A STOP that any thread may give without the console's own loop (a gamepad read on a
+    /// thread of its own), if this port has one.
+    fn stop_signal(&self) -> Option<std::sync::Arc<dyn StopSignal>> {
+        None
+    }
+}
+
+/// A STOP given from any thread, never blocking: the console's loop may be the thing that is
+/// stuck (a minimised window, a long computation).
+pub trait StopSignal: Send + Sync {
+    /// Asks for a protective stop; whether it left (a link that is down: it did not).
+    fn stop(&self) -> bool;
 }
 
 /// Checks a stick sample at the port's boundary.
@@ -135,6 +154,14 @@ impl ControllerPort for Box<dyn ControllerPort> {
 
     fn set_cell(&mut self, cell: CellModel) -> Result<(), PortError> {
         (**self).set_cell(cell)
+    }
+
+    fn stop_failure(&self) -> String {
+        (**self).stop_failure()
+    }
+
+    fn stop_signal(&self) -> Option<std::sync::Arc<dyn StopSignal>> {
+        (**self).stop_signal()
     }
 }
 

@@ -74,6 +74,22 @@ impl<H: JointHardware> SteppedController<H> {
     }
 }
 
+impl<H: JointHardware> super::LeasedPort for SteppedController<H> {
+    fn set_authority(&mut self, generation: u64) {
+        self.controller.set_authority(generation);
+        self.events.extend(self.controller.drain_events());
+    }
+
+    fn send_as(&mut self, generation: u64, request: Request) -> Result<(), PortError> {
+        match request {
+            Request::Advance { secs } => self.advance(secs),
+            other => self.controller.handle_as(generation, &other),
+        }
+        self.events.extend(self.controller.drain_events());
+        Ok(())
+    }
+}
+
 impl<H: JointHardware> ControllerPort for SteppedController<H> {
     fn stop(&mut self) -> Result<u64, PortError> {
         self.stops += 1;
@@ -107,5 +123,9 @@ impl<H: JointHardware> ControllerPort for SteppedController<H> {
 
     fn set_cell(&mut self, cell: CellModel) -> Result<(), PortError> {
         if self.controller.set_cell(cell) { Ok(()) } else { Err(PortError::Invalid) }
+    }
+
+    fn stop_failure(&self) -> String {
+        "the stop is taken at once in simulated time; it cannot fail".to_owned()
     }
 }

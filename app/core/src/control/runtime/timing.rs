@@ -24,6 +24,10 @@ pub struct TimingStats {
     pub p99_jitter_us: f64,
     /// Ticks that started more than one period late.
     pub overruns: u64,
+    /// Ticks skipped: their time had passed when the loop came to them (it never runs them in
+    /// a burst).
+    #[serde(default)]
+    pub skipped: u64,
     /// Mean duration of one tick's computation, microseconds.
     pub mean_step_us: f64,
     /// Longest tick, microseconds.
@@ -94,6 +98,11 @@ impl LoopTiming {
     fn read_percentiles(&mut self) {
         self.stats.p50_jitter_us = self.percentile(0.5);
         self.stats.p99_jitter_us = self.percentile(0.99);
+    }
+
+    /// Records `n` ticks skipped.
+    pub fn skipped(&mut self, n: u64) {
+        self.stats.skipped = self.stats.skipped.saturating_add(n);
     }
 
     /// Notes whether the loop runs at a real-time priority.

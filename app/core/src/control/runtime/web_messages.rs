@@ -35,6 +35,12 @@ pub enum MessageError {
     /// A number in it is not finite.
     #[error("a number in the message is not finite")]
     NotFinite,
+    /// A work cell that is not valid.
+    #[error(
+        "the work cell is not valid: the floor must be OB00, every number finite, each obstacle numbered once, one held at most, {} obstacles at most",
+        crate::cell::model::MAX_OBSTACLES
+    )]
+    InvalidCell,
 }
 
 /// Whether every number of a snapshot is finite (what the page shows and the session reads).
@@ -86,7 +92,8 @@ pub fn decode_request(text: &str) -> Result<ToWorker, MessageError> {
 /// valid cell (wherever the message came from: the page, a remote console).
 ///
 /// # Errors
-/// [`MessageError::NotFinite`] for stick values that are not finite or a cell that is not valid.
+/// [`MessageError::NotFinite`] for stick values or a tool that are not finite;
+/// [`MessageError::InvalidCell`] for a cell that is not valid.
 pub fn check_request(message: &ToWorker) -> Result<(), MessageError> {
     if let ToWorker::Sticks(slots) = message
         && !slots.samples.iter().flat_map(|s| s.axes).all(f64::is_finite)
@@ -95,6 +102,11 @@ pub fn check_request(message: &ToWorker) -> Result<(), MessageError> {
     }
     if let ToWorker::Cell(cell) = message
         && !cell.is_valid()
+    {
+        return Err(MessageError::InvalidCell);
+    }
+    if let ToWorker::Request(Request::SetTool { point_in_ra }) = message
+        && !point_in_ra.iter().all(|v| v.is_finite())
     {
         return Err(MessageError::NotFinite);
     }
@@ -155,7 +167,7 @@ mod tests {
             ToWorker::Sticks(slots),
             ToWorker::Request(Request::SetTool { point_in_ra: Vector3::new(0.0, 0.0, 0.26) }),
             ToWorker::Request(Request::Motion { id: 7, motion: Motion::Coincide(goal) }),
-            ToWorker::Request(Request::Resume { after_stop: 3 }),
+            ToWorker::Request(Request::Resume { epoch: 3 }),
         ];
         for r in requests {
             assert_eq!(decode_request(&encode_request(&r)).unwrap(), r);

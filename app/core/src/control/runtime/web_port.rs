@@ -284,6 +284,12 @@ impl ControllerPort for WorkerPort {
     fn poll_event(&mut self) -> Option<Event> {
         self.inbox.borrow_mut().events.pop_front()
     }
+
+    fn stop_failure(&self) -> String {
+        "the controller worker is gone, and the simulated arm with it: nothing moves \
+         (restart it from the status panel)"
+            .to_owned()
+    }
 }
 
 impl Drop for WorkerPort {

@@ -199,6 +199,17 @@ impl<P: ControllerPort> Session<P> {
                     Notice::Say(format!("{}: ended before its goal", sent.command))
                 }
             }
+            other => match self.latch_notice(other) {
+                Some(notice) => notice,
+                None => return,
+            },
+        };
+        self.notices.push(notice);
+    }
+
+    /// What a latch, a REPRISE or the tool's refusal says (the events about no one motion).
+    fn latch_notice(&mut self, event: Event) -> Option<Notice> {
+        Some(match event {
             Event::Faulted(fault) => {
                 // A worker not heard from may well be running them still: its next word says.
                 if matches!(fault, Fault::WorkerSilent | Fault::NodeSilent) {
@@ -214,7 +225,7 @@ impl<P: ControllerPort> Session<P> {
             }
             Event::ProtectiveStop(_) => {
                 self.end_coordinations();
-                return;
+                return None;
             }
             Event::Resumed => Notice::Say(
                 "REPRISE: the protective stop is cleared; the arm stays put until a command moves it"
@@ -231,8 +242,31 @@ impl<P: ControllerPort> Session<P> {
             Event::ResumeRefused(fault) => {
                 Notice::Warn(format!("REPRISE: the fault is still there: {fault}"))
             }
-        };
-        self.notices.push(notice);
+            Event::ResumeOutdated { named, current } => Notice::Warn(format!(
+                "REPRISE: it named stop {named}, but stop {current} came since (the arm is still                  held): look at why, then REPRISE again"
+            )),
+            Event::HolderSilent => {
+                self.end_coordinations();
+                Notice::Warn(
+                    "STOP: the operator's console fell silent while it held control; the arm is                      held by a protective stop"
+                        .to_owned(),
+                )
+            }
+            Event::ToolRefused(offset) => Notice::Warn(match offset {
+                Some(m) => format!(
+                    "the active OT point is {} mm from the flange: the controller keeps the last                      one (at most {} mm)",
+                    super::report::fixed(m * 1e3, 0),
+                    super::report::fixed(crate::control::runtime::MAX_TOOL_OFFSET_M * 1e3, 0)
+                ),
+                None => "the active OT point is not a number: the controller keeps the last one"
+                    .to_owned(),
+            }),
+            Event::Started(_)
+            | Event::Refused(..)
+            | Event::Done(_)
+            | Event::Blocked(..)
+            | Event::Stopped(_) => return None,
+        })
     }
 
     /// How automatic motion `id` went, as far as the session heard.

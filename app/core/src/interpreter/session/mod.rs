@@ -80,8 +80,6 @@ pub struct Session<P: ControllerPort> {
     stop_wait: Option<stop::StopWait>,
     /// How long the last stop took the controller, its own clock, seconds.
     stop_latency: Option<f64>,
-    /// The number of the last stop asked for (REPRISE names it).
-    last_stop: u64,
     /// The work cell as the admission checks a motion's path against it.
     monitor: Option<Monitor>,
 }
@@ -108,7 +106,6 @@ impl<P: ControllerPort> Session<P> {
             notices: Vec::new(),
             stop_wait: None,
             stop_latency: None,
-            last_stop: 0,
             monitor: None,
         };
         session.ik = IkSolver::new(&session.model).ok();
@@ -144,7 +141,6 @@ impl<P: ControllerPort> Session<P> {
             self.record_outcome(&sent, MotionOutcome::Failed(sent.spot.error(&sent.command, why)));
         }
         self.stop_wait = None;
-        self.last_stop = 0;
         self.end_coordinations();
         self.send_to_controller();
         old

@@ -103,6 +103,13 @@ impl<P: ControllerPort> Session<P> {
             }
             None => self.memory.ta.get(0).copied().unwrap_or_else(|_| UnitQuaternion::identity()),
         };
+        let max = crate::cell::model::MAX_OBSTACLES;
+        if self.memory.ob.len() >= max {
+            return Err(whole_line("DEFIOB").error(
+                "DEFIOB",
+                format!("the work cell has {max} obstacles already, the floor among them: delete one first"),
+            ));
+        }
         let n = self.memory.ob.next_number();
         let name = name.unwrap_or_else(|| format!("OB{n:02}"));
         let obstacle = Obstacle { name, shape, centre, rotation, held: false };

@@ -2,7 +2,8 @@
 //! (`ControllerPort::stop`), ends the coordinations and drops a pending question; the console
 //! says the arm is stopped only once the controller's snapshot shows the stop taken, and says so
 //! plainly, with the fault if there is one, when that does not come within two strategy periods.
-//! REPRISE asks the controller to clear the latched stop (and a fault whose cause is gone).
+//! REPRISE asks the controller to clear the latched stop (and a fault whose cause is gone),
+//! naming the stop epoch it resumes from.
 
 use web_time::Instant;
 
@@ -16,6 +17,8 @@ use crate::interpreter::error::{InterpretError, Spot};
 pub(super) struct StopWait {
     /// The stop's number.
     seq: u64,
+    /// The stop epoch before it (the stop is the next latch).
+    epoch_before: u64,
     /// When it was asked for, on the console's clock.
     since: Instant,
     /// When it was asked for, on the controller's clock (its latest snapshot then), seconds.
@@ -39,12 +42,13 @@ impl<P: ControllerPort> Session<P> {
         self.coordinations.clear();
         self.sticks_id = None;
         self.goal = None;
-        let asked_secs = self.port.latest().time_secs;
+        let before = self.port.latest();
+        let (asked_secs, epoch_before) = (before.time_secs, before.stop_epoch);
         match self.port.stop() {
             Ok(seq) => {
-                self.last_stop = seq;
                 let since = Instant::now();
-                self.stop_wait = Some(StopWait { seq, since, asked_secs, warned: false });
+                self.stop_wait =
+                    Some(StopWait { seq, epoch_before, since, asked_secs, warned: false });
                 while let Some(event) = self.port.poll_event() {
                     self.on_event(event);
                 }
@@ -55,10 +59,7 @@ impl<P: ControllerPort> Session<P> {
                     Vec::new()
                 }
             }
-            Err(e) => vec![format!(
-                "STOP: {e}: the stop could not be delivered; its thread or worker is gone and no \
-                 longer drives the arm (restart it from the status panel)"
-            )],
+            Err(_) => vec![format!("STOP: {}", self.port.stop_failure())],
         }
     }
 
@@ -97,10 +98,17 @@ impl<P: ControllerPort> Session<P> {
         }
     }
 
-    /// REPRISE: asks the controller to clear the protective stop and the fault.
+    /// REPRISE: asks the controller to clear the protective stop and the fault, naming the
+    /// stop epoch this console has seen: the latest state's, or the one its own STOP makes while
+    /// that is not confirmed yet (it reaches the controller before the REPRISE: out of band).
+    /// A latch the console has not seen is never undone by it.
     pub(super) fn reprise(&mut self) -> Result<Vec<String>, InterpretError> {
-        let after_stop = self.last_stop;
-        self.port.send(Request::Resume { after_stop }).map_err(|e| {
+        let latest = self.port.latest();
+        let epoch = match self.stop_wait {
+            Some(wait) if latest.stop_seq < wait.seq => wait.epoch_before + 1,
+            _ => latest.stop_epoch,
+        };
+        self.port.send(Request::Resume { epoch }).map_err(|e| {
             Spot { word: "REPRISE".into(), column: 1 }.error("REPRISE", e.to_string())
         })?;
         Ok(Vec::new())

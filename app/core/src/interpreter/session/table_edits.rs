@@ -1,13 +1,15 @@
 //! Edits the console makes in the tables directly (a coordinate or an angle typed into a cell,
 //! a new memory): the same checks as the commands (element 00 stays as it is, the active OT point
-//! and the work cell go to the controller), answered by the line the console prints.
+//! and the work cell go to the controller), answered by the line the console prints; and the
+//! work cell a controller node decides, taken into the OB table as it is.
 
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::Session;
 use super::report::{obstacle_line, point_line, trihedron_line};
+use crate::cell::CellModel;
 use crate::control::runtime::ControllerPort;
-use crate::memory::{MemoryError, SpaceMemory, TableKind};
+use crate::memory::{MemoryError, Obstacle, SpaceMemory, Table, TableKind};
 
 impl<P: ControllerPort> Session<P> {
     /// Sets point `n` of MA (`table` = Ma) or MP to `point_mm`.
@@ -88,4 +90,51 @@ impl<P: ControllerPort> Session<P> {
         self.send_tool();
         self.cell_changed();
     }
+
+    /// Takes `cell` (the work cell a controller node guards: the node's to decide) as the OB
+    /// table and the margins, if it differs from this memory's; nothing goes back to the
+    /// controller. Whether it differed.
+    pub fn adopt_cell(&mut self, cell: &CellModel) -> bool {
+        if same_cell(&CellModel::from_memory(&self.memory), cell) {
+            return false;
+        }
+        let mut ob = Table::new(TableKind::Ob);
+        for o in &cell.obstacles {
+            let obstacle = Obstacle {
+                name: o.name.clone(),
+                shape: o.shape.clone(),
+                centre: o.centre * 1e3,
+                rotation: o.rotation,
+                held: o.held,
+            };
+            if ob.insert_at(o.number, obstacle).is_err() {
+                // A cell that crossed a port is valid: each number once, each obstacle valid.
+                return false;
+            }
+        }
+        self.memory.ob = ob;
+        self.memory.margins = cell.margins;
+        self.monitor = Some(match &self.monitor {
+            Some(m) => m.with_cell(cell),
+            None => crate::cell::Monitor::new(&self.model, cell),
+        });
+        true
+    }
+}
+
+/// Whether two cells are the same to within a micrometre and a microradian (a memory's
+/// millimetres and the wire's metres round differently).
+fn same_cell(a: &CellModel, b: &CellModel) -> bool {
+    a.margins == b.margins
+        && a.obstacles.len() == b.obstacles.len()
+        && a.obstacles.iter().all(|o| {
+            b.obstacles.iter().any(|p| {
+                p.number == o.number
+                    && p.name == o.name
+                    && p.shape == o.shape
+                    && p.held == o.held
+                    && (p.centre - o.centre).norm() < 1e-6
+                    && p.rotation.angle_to(&o.rotation) < 1e-6
+            })
+        })
 }

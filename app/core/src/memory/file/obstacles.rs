@@ -175,6 +175,21 @@ pub(super) fn check_held(ob: &Table<Obstacle>, at: &LineOf<'_>) -> Result<(), Fi
     Ok(())
 }
 
+/// Refuses more obstacles than a cell may have (the floor included), at the first past it.
+pub(super) fn check_count(ob: &Table<Obstacle>, at: &LineOf<'_>) -> Result<(), FileError> {
+    let max = crate::cell::model::MAX_OBSTACLES;
+    match ob.iter().nth(max) {
+        Some((n, _)) => Err(FileError::Invalid {
+            path: None,
+            line: at(TableKind::Ob, n),
+            reason: format!(
+                "OB{n:02}: a work cell has {max} obstacles at most, the floor among them"
+            ),
+        }),
+        None => Ok(()),
+    }
+}
+
 /// Refuses meshes with more vertices in all than a cell may have, at the first that crosses it.
 pub(super) fn check_mesh_budget(ob: &Table<Obstacle>, at: &LineOf<'_>) -> Result<(), FileError> {
     let mut total = 0;

@@ -16,10 +16,11 @@
 //! [`CREEP_M`] in all.
 
 use super::Controller;
-use crate::cell::{CellModel, Monitor, Other, Proximity, damper};
+use crate::cell::prepared::{CellChange, Changed};
+use crate::cell::{CellModel, Monitor, Other, PreparedCell, Proximity, damper};
 use crate::control::execution::JointHardware;
 use crate::control::runtime::Event;
-use crate::memory::ObstacleShape;
+use crate::robot::ArmModel;
 
 /// A pair closes when its distance falls by more than this between two ticks, metres.
 const CLOSING_M: f64 = 1e-5;
@@ -31,6 +32,10 @@ const BRAKING_PERIODS: f64 = 2.0;
 /// is judged: the damper's own limit, held at the reference, leaves the measured geometry's
 /// noise (curvature of a slide, f32) well under this.
 const BRAKING_SLACK_M: f64 = 5e-4;
+
+/// The pairs a tick may see, with room to spare: every body against every obstacle and every
+/// other body.
+const PAIRS_KEPT: usize = (crate::cell::HELD + 1) * (crate::cell::model::MAX_OBSTACLES + 8);
 
 /// The controller's side of the work cell.
 pub(in crate::control::runtime) struct CellGuard {
@@ -70,125 +75,97 @@ struct Seen {
     open: f64,
 }
 
-/// What new cells changed since the last tick.
-#[derive(Debug, Clone, Default)]
-struct Changed {
-    /// The margins (every pair's distances and stop distance).
-    margins: bool,
-    /// The obstacles new, moved, turned or reshaped.
-    obstacles: Vec<usize>,
-}
-
-impl Changed {
-    /// What `new` changes from `old` (everything when there was none).
-    fn between(old: Option<&CellModel>, new: &CellModel) -> Self {
-        let Some(old) = old else { return Self { margins: true, obstacles: Vec::new() } };
-        let obstacles = new
-            .obstacles
-            .iter()
-            .filter(|o| !old.obstacles.iter().any(|p| p == *o))
-            .map(|o| o.number)
-            .collect();
-        Self { margins: old.margins != new.margins, obstacles }
-    }
-
-    /// Both: cells that came before a tick add up.
-    fn and(mut self, later: Self) -> Self {
-        self.margins |= later.margins;
-        self.obstacles.extend(later.obstacles);
-        self
+impl CellGuard {
+    /// The floor alone, guarded from the controller's first tick.
+    pub(super) fn floor_only(model: &ArmModel) -> Self {
+        let cell = CellModel::floor_only();
+        let monitor = Monitor::new(model, &cell);
+        let previous_stop = monitor.stop_distance();
+        let mut changed = Changed::none();
+        changed.margins = true;
+        Self {
+            cell,
+            monitor,
+            previous: Vec::with_capacity(PAIRS_KEPT),
+            near: Vec::with_capacity(PAIRS_KEPT),
+            seen: Vec::with_capacity(PAIRS_KEPT),
+            scratch: crate::cell::Scratch::default(),
+            previous_stop,
+            handed_over: None,
+            changed,
+            scale: 1.0,
+        }
     }
 
     /// Whether `p`'s distance changed by an edit: its obstacle, or the held part if it moved.
-    fn covers(&self, p: &Proximity, held: Option<usize>) -> bool {
-        let moved = |n: usize| self.obstacles.contains(&n);
-        self.margins
-            || matches!(p.other, Other::Obstacle(n) if moved(n))
-            || (p.body == crate::cell::HELD && held.is_some_and(moved))
+    fn edited(&self, p: &Proximity) -> bool {
+        let held = self.cell.held();
+        self.changed.margins
+            || matches!(p.other, Other::Obstacle(n) if self.changed.covers_obstacle(n))
+            || (p.body == crate::cell::HELD
+                && held.is_some_and(|n| self.changed.covers_obstacle(n)))
     }
-}
-
-/// Obstacle `n` of `cell` as far as its pairs go: its name and the kind of its shape (a
-/// number that names another obstacle starts its pairs afresh).
-fn identity(
-    cell: &CellModel,
-    n: usize,
-) -> Option<(&String, std::mem::Discriminant<ObstacleShape>)> {
-    let o = cell.obstacles.iter().find(|o| o.number == n)?;
-    Some((&o.name, std::mem::discriminant(&o.shape)))
 }
 
 impl<H: JointHardware> Controller<H> {
     /// The work cell to keep the arm out of (the newest one replaces the last); `false` and no
-    /// change if it has a number that is not finite or margins that do not make sense.
+    /// change if it is not valid ([`CellModel::is_valid`]: the floor missing, a number that is
+    /// not finite, margins that do not make sense). Builds its monitor here, in the caller's
+    /// thread: the real-time thread's port prepares it apart ([`PreparedCell`]).
     pub fn set_cell(&mut self, cell: CellModel) -> bool {
         if !cell.is_valid() {
             return false;
         }
-        let monitor = match &self.cell {
-            Some(g) => g.monitor.with_cell(&cell),
-            None => Monitor::new(&self.model, &cell),
-        };
-        self.set_monitored_cell(cell, monitor);
+        let prepared =
+            PreparedCell::new(&self.model, Some(&self.cell.cell), Some(&self.cell.monitor), cell);
+        drop(self.set_prepared_cell(prepared));
         true
     }
 
-    /// The same, with its monitor built already (off the real-time loop, by the thread's port).
-    pub fn set_monitored_cell(&mut self, cell: CellModel, monitor: Monitor) {
+    /// Swaps in a cell prepared off the real-time loop (checked valid by whoever prepared it);
+    /// returns the one it replaces, with its monitor, for the caller to drop where dropping costs
+    /// nothing. Allocates nothing.
+    pub fn set_prepared_cell(&mut self, prepared: PreparedCell) -> (CellModel, Monitor) {
+        let PreparedCell { cell, monitor, change } = prepared;
+        let CellChange { changed, held_changed, handed_over, .. } = &change;
+        let guard = &mut self.cell;
         // The distances seen stay, so that an obstacle moved toward the arm closes its pair; but
         // not those of an obstacle whose number now names another (a new name or kind of
         // shape), nor the held part's when what is held changed.
-        let change = Changed::between(self.cell.as_ref().map(|g| &g.cell), &cell);
-        let (mut previous, previous_stop, handed_over, changed) = match self.cell.take() {
-            Some(g) => {
-                // Cells that come before a tick add up: the stop distance and the exemptions are
-                // those since the last tick.
-                let handed_over = (g.cell.held() != cell.held())
-                    .then(|| g.cell.held().or(cell.held()))
-                    .flatten()
-                    .or(g.handed_over);
-                let same = |n: usize| {
-                    identity(&g.cell, n).is_some_and(|old| identity(&cell, n) == Some(old))
-                };
-                let kept = g
-                    .previous
-                    .into_iter()
-                    .filter(|seen| {
-                        (seen.body != crate::cell::HELD || g.cell.held() == cell.held())
-                            && match &seen.other {
-                                Other::Obstacle(n) => same(*n),
-                                Other::Body(_) => true,
-                            }
-                    })
-                    .collect();
-                (kept, g.previous_stop, handed_over, g.changed.and(change))
-            }
-            None => (Vec::new(), monitor.stop_distance(), None, change),
-        };
-        previous.shrink_to_fit();
-        self.cell = Some(CellGuard {
-            cell,
-            monitor,
-            previous,
-            previous_stop,
-            handed_over,
-            changed,
-            near: Vec::new(),
-            seen: Vec::new(),
-            scratch: crate::cell::Scratch::default(),
-            scale: 1.0,
+        guard.previous.retain(|seen| {
+            let obstacle = match seen.other {
+                Other::Obstacle(n) => Some(n),
+                Other::Body(_) => None,
+            };
+            change.keeps(seen.body, obstacle)
         });
+        // Cells that come before a tick add up: the exemptions are those since the last tick.
+        if *held_changed {
+            guard.handed_over = handed_over.or(guard.handed_over);
+        }
+        guard.changed.absorb(changed);
+        let old_cell = std::mem::replace(&mut guard.cell, cell);
+        let old_monitor = std::mem::replace(&mut guard.monitor, monitor);
+        // `change`'s own lists go with it: they were made apart, and are a few numbers.
+        drop(change);
+        (old_cell, old_monitor)
     }
 
     /// The cell in force.
     #[must_use]
-    pub fn cell(&self) -> Option<&CellModel> {
-        self.cell.as_ref().map(|g| &g.cell)
+    pub fn cell(&self) -> &CellModel {
+        &self.cell.cell
+    }
+
+    /// The cell in force and its monitor (for a port that prepares the next apart).
+    #[must_use]
+    pub fn cell_and_monitor(&self) -> (&CellModel, &Monitor) {
+        (&self.cell.cell, &self.cell.monitor)
     }
 
     /// One strategy tick of the cell: distances, the damper's limits, the stop.
     pub(super) fn guard_cell(&mut self) {
-        let Some(guard) = self.cell.as_mut() else { return };
+        let guard = &mut self.cell;
         let q = self.coordination.reference();
         let mut near = std::mem::take(&mut guard.near);
         guard.monitor.proximities_into(&self.model, &q, &mut guard.scratch, &mut near);
@@ -200,9 +177,8 @@ impl<H: JointHardware> Controller<H> {
         self.snapshot.cell_scale = guard.scale;
         guard.scale = 1.0;
         let handed_over = guard.handed_over.take();
-        let changed = std::mem::take(&mut guard.changed);
-        let held = guard.cell.held();
         let period = self.config.strategy_period_secs;
+        let guard = &self.cell;
         let stop_at: Option<Proximity> = near
             .iter()
             .find(|p| {
@@ -220,7 +196,7 @@ impl<H: JointHardware> Controller<H> {
                         let closing = d - p.distance;
                         // Put within the stop distance by the cell's change (an obstacle moved
                         // onto the arm, the distance raised past the pair).
-                        let edited = changed.covers(p, held);
+                        let edited = guard.edited(p);
                         let newly_within = edited
                             && d > guard.previous_stop + CLOSING_M
                             && !p.resting
@@ -238,6 +214,8 @@ impl<H: JointHardware> Controller<H> {
                 }
             })
             .copied();
+        let guard = &mut self.cell;
+        guard.changed.clear();
         let mut seen = std::mem::take(&mut guard.seen);
         seen.clear();
         seen.extend(near.iter().map(|p| {
@@ -258,8 +236,7 @@ impl<H: JointHardware> Controller<H> {
         if let Some(p) = stop_at
             && !self.snapshot.stopped
         {
-            let seq = self.snapshot.stop_seq;
-            self.protective_stop(seq);
+            self.latch();
             self.snapshot.cell_stop = Some(p);
             self.push(Event::CellStop(p));
         }

@@ -37,8 +37,16 @@ pub(super) fn finite_setpoint(s: &Setpoint) -> bool {
 impl<H: JointHardware> Controller<H> {
     /// Takes a protective stop, latched: the motion under way ends, the sticks are released, the
     /// reference freezes and the drives hold it until [`crate::control::runtime::Request::Resume`].
-    /// `seq` is the stop's number, reported in the snapshot once taken.
+    /// `seq` is the out-of-band stop request's number (the port's count), reported in the
+    /// snapshot once taken; the stop epoch advances whether or not a stop was latched already.
     pub fn protective_stop(&mut self, seq: u64) {
+        self.snapshot.stop_seq = self.snapshot.stop_seq.max(seq);
+        self.latch();
+    }
+
+    /// Latches a protective stop and advances the stop epoch (a STOP, the cell's stop, the
+    /// lease's).
+    pub(super) fn latch(&mut self) {
         self.sticks.release_all();
         if let Some(old) = self.active.take() {
             self.push(Event::Stopped(old.id));
@@ -46,22 +54,40 @@ impl<H: JointHardware> Controller<H> {
         }
         self.end_motion();
         self.snapshot.stopped = true;
-        self.snapshot.stop_seq = self.snapshot.stop_seq.max(seq);
+        self.snapshot.stop_epoch += 1;
         self.snapshot.stop_time_secs = self.snapshot.time_secs;
-        self.push(Event::ProtectiveStop(seq));
+        self.push(Event::ProtectiveStop(self.snapshot.stop_epoch));
     }
 
-    /// REPRISE: clears the protective stop, and the fault if its cause is gone (the hardware's
-    /// own fault cleared, a finite reading); the arm's present position becomes the reference.
-    pub(super) fn resume(&mut self, after_stop: u64) {
-        if after_stop < self.snapshot.stop_seq {
-            // Sent before a stop that overtook it: the stop stands.
-            return;
+    /// The operator's console fell silent while it held control (the thread's own watch, so
+    /// that no host loop stands between the silence and the stop): a protective stop, latched.
+    pub fn holder_silent(&mut self) {
+        self.latch();
+        self.push(Event::HolderSilent);
+    }
+
+    /// REPRISE from stop epoch `epoch`: clears the protective stop, and the fault if its cause is
+    /// gone (the hardware's own fault cleared, a finite reading); the arm's measured position
+    /// becomes the reference once the reference has braked to rest, so that an arm that came to
+    /// rest elsewhere stays where it is. A REPRISE naming another epoch changes nothing.
+    pub(super) fn resume(&mut self, epoch: u64) {
+        let current = self.snapshot.stop_epoch;
+        if epoch != current {
+            // A latch came since the console last looked: the stop stands.
+            return self.push(Event::ResumeOutdated { named: epoch, current });
         }
         if let Some(fault) = self.snapshot.fault
             && let Err(refused) = self.clear_fault(fault)
         {
             return self.push(Event::ResumeRefused(refused));
+        }
+        // Once the reference has braked to rest, the arm is where it came to rest, not where
+        // the reference froze: that becomes the reference (a braked arm never snaps back). A
+        // reference still braking is left to brake, the arm following it.
+        if self.snapshot.stopped && self.coordination.rate().amax() < 1e-12 {
+            let measured = self.snapshot.joints;
+            self.coordination.reset(measured);
+            self.servo.reset();
         }
         self.snapshot.stopped = false;
         self.snapshot.cell_stop = None;
@@ -156,6 +182,23 @@ mod tests {
         assert!(s.joints.iter().all(|v| v.is_finite()), "a NaN in the snapshot");
         let v = c.hardware().arm.true_velocity();
         assert!(v.iter().all(|w| w.is_finite() && w.abs() < 1e-3), "the arm still turns: {v}");
+    }
+
+    #[test]
+    fn reprise_after_a_stop_takes_the_measured_joints_as_the_reference() {
+        let mut c = moving();
+        c.protective_stop(1);
+        // Braked to rest: the reference still, the arm where it came to rest.
+        for _ in 0..200 {
+            c.tick();
+        }
+        assert!(c.coordination.rate().amax() < 1e-12, "the reference at rest");
+        let measured = c.snapshot().joints;
+        assert_ne!(c.coordination.reference(), measured, "the encoders resolve 0.001°");
+        let epoch = c.snapshot().stop_epoch;
+        c.handle(&Request::Resume { epoch });
+        assert!(!c.snapshot().stopped);
+        assert_eq!(c.coordination.reference(), measured);
     }
 
     #[test]

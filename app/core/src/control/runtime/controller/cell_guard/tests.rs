@@ -7,7 +7,7 @@ use super::*;
 use crate::cell::CellObstacle;
 use crate::control::execution::SimulatedArm;
 use crate::control::runtime::ControllerConfig;
-use crate::memory::Margins;
+use crate::memory::{Margins, ObstacleShape};
 use crate::robot::ArmModel;
 
 /// A table `gap` (padded) under the fingertips (z 1460 mm at home).
@@ -23,7 +23,10 @@ fn table(gap: f64) -> CellObstacle {
 }
 
 fn cell(obstacles: Vec<CellObstacle>, stop_mm: f64) -> CellModel {
-    CellModel { obstacles, margins: Margins { stop_mm, ..Margins::default() } }
+    CellModel {
+        margins: Margins { stop_mm, ..Margins::default() },
+        ..CellModel::with_floor(obstacles)
+    }
 }
 
 fn ticks(c: &mut Controller<SimulatedArm>, n: u32) {
@@ -48,7 +51,7 @@ fn over_a_table(gap: f64) -> Controller<SimulatedArm> {
 
 /// As if the pairs had been `m` farther at the last tick.
 fn seen_farther(c: &mut Controller<SimulatedArm>, m: f64) {
-    for entry in &mut c.cell.as_mut().unwrap().previous {
+    for entry in &mut c.cell.previous {
         entry.distance += m;
     }
 }
@@ -113,8 +116,8 @@ fn a_pair_within_the_stop_distance_creeping_nearer_too_slowly_for_any_tick_stops
     assert!(c.set_cell(cell(vec![table(0.015)], 20.0)));
     ticks(&mut c, 8);
     assert!(c.snapshot().stopped, "found within ds at once");
-    let seq = c.snapshot().stop_seq;
-    c.handle(&crate::control::runtime::Request::Resume { after_stop: seq });
+    let epoch = c.snapshot().stop_epoch;
+    c.handle(&crate::control::runtime::Request::Resume { epoch });
     ticks(&mut c, 8);
     assert!(!c.snapshot().stopped);
     // As if the arm crept 8 µm nearer every tick (under the 10 µm a tick that counts as
@@ -123,11 +126,9 @@ fn a_pair_within_the_stop_distance_creeping_nearer_too_slowly_for_any_tick_stops
     let mut crept = 0.0;
     while crept < 0.001 && !c.snapshot().stopped {
         seen_farther(&mut c, 0.000_008);
-        if let Some(g) = c.cell.as_mut() {
-            for s in &mut g.previous {
-                if s.open.is_finite() {
-                    s.open += 0.000_008;
-                }
+        for s in &mut c.cell.previous {
+            if s.open.is_finite() {
+                s.open += 0.000_008;
             }
         }
         crept += 0.000_008;
