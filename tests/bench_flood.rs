@@ -121,9 +121,10 @@ fn flood(ep: &str, key: String, running: &Arc<AtomicBool>, flooded: &Arc<AtomicU
     let session = raw_client(ep);
     let (running, flooded) = (Arc::clone(running), Arc::clone(flooded));
     std::thread::spawn(move || {
+        // No question about the lease: a flooder that asks takes control whenever the
+        // operator's lease is lost between rounds (the test asks; here it would end the bench).
         let messages: Vec<Vec<u8>> = vec![
             HEARTBEAT.as_bytes().to_vec(),
-            TAKE.as_bytes().to_vec(),
             b"{not json at all".repeat(20),
             vec![b'x'; 10 * 1024],
         ];

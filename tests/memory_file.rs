@@ -65,7 +65,8 @@ fn busy_memory() -> SpaceMemory {
             rng.random_range(-3.2..3.2),
         );
         let name = format!("OBSTACLE_{i}");
-        m.ob.add(Obstacle { name, shape, centre, rotation, held: i == 7 }).unwrap();
+        m.ob.add(Obstacle { name, shape, centre, rotation, held: i == 7, movable: i % 2 == 0 })
+            .unwrap();
     }
     m.ob.remove(12).unwrap();
     m.margins = Margins { influence_mm: 212.25, stop_mm: 17.5, padding_mm: 4.0 };

@@ -180,7 +180,11 @@ fn the_operator_killed_during_a_joint_move_stops_the_arm_within_200_ms_and_one_h
     );
     std::thread::sleep(Duration::from_millis(500));
     alice.kill();
-    assert!(wait_until(3.0, || node.log_text().contains("lease lost")), "{}", node.log_text());
+    assert!(
+        wait_until(3.0, || lease_lost_times(&node.log_text()).is_some()),
+        "{}",
+        node.log_text()
+    );
     std::thread::sleep(Duration::from_millis(700));
     let (heard, asked, _) = lease_lost_times(&node.log_text()).unwrap();
     // The lease is lost 200 ms after the last word, to within the node's watch (and the

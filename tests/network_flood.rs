@@ -1,6 +1,7 @@
 //! A node no flood can blind (issue 22): two sessions with the right to put flood the node with
 //! everything they may send (heartbeats, questions about the lease, unreadable text, payloads
-//! over their size) while the operator, a separate process, holds a stick. The operator keeps
+//! over their size; one of them under a new session name every time, past the node's room for
+//! sessions) while the operator, a separate process, holds a stick. The operator keeps
 //! control through the flood; killed, the node takes the protective stop within 200 ms and a
 //! little more of its last word; an observer's STOP is taken within a tenth of a second. Loose
 //! bounds here (the machine is shared); `cargo bench -p teleassist-tests --bench network`
@@ -18,8 +19,18 @@ use teleassist_tests::network_support::{
 };
 use zenoh::Wait as _;
 
-/// Floods `key` from a session of its own until `running` turns false; counts what it put.
-fn flood(endpoint: &str, key: String, running: Arc<AtomicBool>, sent: Arc<AtomicU64>) {
+/// Floods from a session of its own until `running` turns false, on `user`'s request keys of
+/// `sessions` session names in turn (a new name each put, past the node's room for sessions,
+/// when there are many); counts what it put.
+fn flood(
+    endpoint: &str,
+    user: &str,
+    sessions: usize,
+    running: Arc<AtomicBool>,
+    sent: Arc<AtomicU64>,
+) {
+    let keys: Vec<String> =
+        (0..sessions).map(|s| format!("teleassist/fl/console/{user}/s{s}/request")).collect();
     let session = raw_client(endpoint);
     let messages: Vec<Vec<u8>> = vec![
         b"\"Heartbeat\"".to_vec(),
@@ -30,7 +41,8 @@ fn flood(endpoint: &str, key: String, running: Arc<AtomicBool>, sent: Arc<Atomic
     std::thread::spawn(move || {
         let mut i = 0;
         while running.load(Ordering::Relaxed) {
-            let _ = session.put(key.as_str(), messages[i % messages.len()].clone()).wait();
+            let key = keys[i % keys.len()].as_str();
+            let _ = session.put(key, messages[i % messages.len()].clone()).wait();
             sent.fetch_add(1, Ordering::Relaxed);
             i += 1;
         }
@@ -55,9 +67,9 @@ fn two_flooding_sessions_blind_neither_the_operators_watch_nor_a_stop() {
     );
     let running = Arc::new(AtomicBool::new(true));
     let sent = Arc::new(AtomicU64::new(0));
-    for eve in ["eve1", "eve2"] {
-        let key = format!("teleassist/fl/console/{eve}/s1/request");
-        flood(&ep, key, Arc::clone(&running), Arc::clone(&sent));
+    // One session flooding, and one flooding under 500 session names in turn.
+    for (eve, sessions) in [("eve1", 1), ("eve2", 500)] {
+        flood(&ep, eve, sessions, Arc::clone(&running), Arc::clone(&sent));
     }
     // Two seconds of flood: the operator keeps control.
     std::thread::sleep(Duration::from_secs(2));
@@ -68,7 +80,11 @@ fn two_flooding_sessions_blind_neither_the_operators_watch_nor_a_stop() {
     assert!(bob.status().lease.holder.is_some_and(|h| h.user == "alice"));
     // Killed: the protective stop within 200 ms of her last word, and a little (loose).
     alice.kill();
-    assert!(wait_until(3.0, || node.log_text().contains("lease lost")), "{}", node.log_text());
+    assert!(
+        wait_until(3.0, || lease_lost_times(&node.log_text()).is_some()),
+        "{}",
+        node.log_text()
+    );
     let (heard, asked, line) = lease_lost_times(&node.log_text()).unwrap();
     println!("silence to stop under flood: {:.1} ms", (asked - heard) * 1e3);
     // Not before 200 ms (to the execution period the log's clock is read to), nor long after.

@@ -140,7 +140,11 @@ fn of_two_sessions_of_one_user_the_hung_one_loses_control_whatever_the_other_say
     // The first window hangs (its loop stops reading); the second beats on.
     drop(alive_first);
     let hung_at = Instant::now();
-    assert!(wait_until(3.0, || node.log_text().contains("lease lost")), "{}", node.log_text());
+    assert!(
+        wait_until(3.0, || lease_lost_times(&node.log_text()).is_some()),
+        "{}",
+        node.log_text()
+    );
     let (heard, asked, line) = lease_lost_times(&node.log_text()).unwrap();
     println!("{line} ({:.0} ms after the hang)", hung_at.elapsed().as_secs_f64() * 1e3);
     // Its heartbeat thread beats while its loop read within 150 ms; then 200 ms of silence.

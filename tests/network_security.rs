@@ -56,7 +56,7 @@ fn only_the_authenticated_operator_moves_the_arm_the_observer_stops_it_and_stran
     cell_keys(&dir, "other", port);
     #[cfg(unix)]
     for private in [
-        "keys/ca-key.pem",
+        "keys/authority/ca-key.pem",
         "keys/passwords.txt",
         "keys/alice/alice-key.pem",
         "keys/alice/console.json5",

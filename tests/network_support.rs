@@ -226,7 +226,9 @@ pub fn nearest_over(
 /// asked the stop, seconds of the controller's clock, and the line that says so.
 #[must_use]
 pub fn lease_lost_times(log: &str) -> Option<(f64, f64, String)> {
-    let line = log.lines().find(|l| l.contains("lease lost"))?;
+    // A whole line (the node may be writing it still).
+    let line =
+        log.lines().find(|l| l.contains("lease lost") && l.ends_with("(controller clock)"))?;
     let number = |after: &str| -> Option<f64> {
         let rest = &line[line.find(after)? + after.len()..];
         rest.split_whitespace().next()?.parse().ok()

@@ -6,8 +6,9 @@
 //! password, access control that denies by default, lets every user watch and STOP, and lets
 //! the operators alone put requests, each on its own keys) and one per user
 //! (`DIR/USER/console.json5`, with that user's certificate, key and password beside it: the
-//! folder to hand to that user). Keys, passwords and configurations are written readable by
-//! their owner alone; an existing DIR is never written over.
+//! folder to hand to that user). The authority's key goes apart (`DIR/authority/`), to keep off
+//! the node. Keys, passwords and configurations are written readable by their owner alone, in a
+//! folder the command makes itself: an existing one is never written into.
 
 use std::fmt::Write as _;
 use std::io::Write;
@@ -29,7 +30,7 @@ const VALID_DAYS: i64 = 825;
 
 #[derive(Debug, Args)]
 pub(super) struct CellKeysArgs {
-    /// The folder to make (it must not exist, or be empty).
+    /// The folder to make (it must not exist).
     dir: PathBuf,
     /// The node's host name or address, as the consoles will connect to it.
     #[arg(long, value_name = "HOST")]
@@ -122,9 +123,10 @@ fn node_config(
     let cell = keys.cell();
     let quoted =
         |list: &[String]| list.iter().map(|u| format!("\"{u}\"")).collect::<Vec<_>>().join(", ");
+    let node = format!("teleassist/{cell}/node");
     let mut rules = format!(
-        r#"      {{ id: "watch-in", messages: ["declare_subscriber", "query", "declare_liveliness_subscriber", "liveliness_query"], flows: ["ingress"], permission: "allow", key_exprs: ["teleassist/{cell}/node/**"] }},
-      {{ id: "watch-out", messages: ["put", "reply", "declare_subscriber", "declare_queryable", "liveliness_token"], flows: ["egress"], permission: "allow", key_exprs: ["teleassist/{cell}/**"] }},
+        r#"      {{ id: "watch-in", messages: ["declare_subscriber", "query"], flows: ["ingress"], permission: "allow", key_exprs: ["{node}/state", "{node}/memory", "{node}/cell", "{node}/lines", "{node}/ping"] }},
+      {{ id: "watch-out", messages: ["put", "reply", "declare_subscriber", "declare_queryable"], flows: ["egress"], permission: "allow", key_exprs: ["teleassist/{cell}/**"] }},
 "#
     );
     let mut policies = format!(
@@ -138,7 +140,11 @@ fn node_config(
             rules,
             r#"      {{ id: "stop-{user}", messages: ["put"], flows: ["ingress"], permission: "allow", key_exprs: ["{stop}"] }},"#
         );
-        let mut own = format!("\"stop-{user}\"");
+        let _ = writeln!(
+            rules,
+            r#"      {{ id: "replies-{user}", messages: ["declare_subscriber"], flows: ["ingress"], permission: "allow", key_exprs: ["{node}/reply/{user}/**"] }},"#
+        );
+        let mut own = format!("\"stop-{user}\", \"replies-{user}\"");
         if operators.contains(user) {
             let request = keys.user_sessions(user, Channel::Request);
             let _ = writeln!(
@@ -244,18 +250,16 @@ pub(super) fn run(args: &CellKeysArgs, out: &mut dyn Write) -> anyhow::Result<u8
     if args.node.trim().is_empty() {
         return Err(UsageError("--node: the host or address consoles connect to".to_owned()).into());
     }
-    let fresh = std::fs::read_dir(&args.dir).map_or(true, |mut d| d.next().is_none());
-    if !fresh {
+    if args.dir.exists() {
         return Err(UsageError(format!(
-            "{} exists and is not empty: a cell's keys are never written over",
+            "{} exists: a cell's keys are made in a folder of their own, never over another",
             args.dir.display()
         ))
         .into());
     }
-    if !args.dir.exists() {
-        make_private_dir(&args.dir)?;
-    }
+    make_private_dir(&args.dir)?;
     let dir = &args.dir;
+    make_private_dir(&dir.join("authority"))?;
 
     // The authority.
     let ca_key = KeyPair::generate().context("the authority's key")?;
@@ -265,7 +269,7 @@ pub(super) fn run(args: &CellKeysArgs, out: &mut dyn Write) -> anyhow::Result<u8
     let ca_cert = ca.self_signed(&ca_key).context("the authority's certificate")?;
     let issuer = Issuer::new(ca, &ca_key);
     write_private(&dir.join("ca.pem"), &ca_cert.pem())?;
-    write_private(&dir.join("ca-key.pem"), &ca_key.serialize_pem())?;
+    write_private(&dir.join("authority/ca-key.pem"), &ca_key.serialize_pem())?;
 
     // The node: a server (and a client, as Zenoh peers are both).
     let node_key = KeyPair::generate().context("the node's key")?;
@@ -297,6 +301,11 @@ pub(super) fn run(args: &CellKeysArgs, out: &mut dyn Write) -> anyhow::Result<u8
     write_private(&dir.join("passwords.txt"), &dictionary)?;
     write_private(&dir.join("node.json5"), &node_config(args, &keys, &users, &operators))?;
     writeln!(out, "made the keys of cell {} in {}", args.cell, dir.display())?;
+    writeln!(
+        out,
+        "  keep {}/authority/ off the node and safe: its key makes certificates any node of the cell trusts",
+        dir.display()
+    )?;
     writeln!(
         out,
         "  on the node:  teleassist serve --zenoh {}/node.json5 --cell {} --operators {}",

@@ -6,7 +6,7 @@
 //! wall clock by itself, as a real one does. It listens beyond this machine only with
 //! authentication and access control (`teleassist cell-keys` makes them), or `--insecure`, said
 //! on stderr and in every state. SIGINT and SIGTERM stop the arm and wait for it to come to rest
-//! before the node ends. What happens to the lease goes to stderr with the controller's clock;
+//! before the node ends (a failure of the transport too, which then exits with an error). What happens to the lease goes to stderr with the controller's clock;
 //! `--trace` writes every strategy tick as `run --trace` does, as it goes, so that a test can
 //! read it while the node runs.
 
@@ -91,14 +91,15 @@ fn node_cell(args: &ServeArgs, model: &ArmModel) -> anyhow::Result<(NodeCell, Op
         }
         None => MarginFloor::default(),
     };
-    let (cell, memory_json) = match &args.memory {
+    let (cell, movable, memory_json) = match &args.memory {
         Some(path) => {
             let memory = file::load(path).map_err(|e| UsageError(format!("--memory: {e}")))?;
-            (crate::cell::CellModel::from_memory(&memory), Some(file::to_json(&memory)))
+            let movable = memory.ob.iter().filter(|(_, o)| o.movable).map(|(n, _)| n).collect();
+            (crate::cell::CellModel::from_memory(&memory), movable, Some(file::to_json(&memory)))
         }
-        None => (crate::cell::CellModel::floor_only(), None),
+        None => (crate::cell::CellModel::floor_only(), Vec::new(), None),
     };
-    let cell = NodeCell::new(model, cell, floor)
+    let cell = NodeCell::new(model, cell, floor, movable)
         .map_err(|e| UsageError(format!("the node's cell: {e}")))?;
     Ok((cell, memory_json))
 }
@@ -197,15 +198,20 @@ pub(super) fn run(args: &ServeArgs, model: &ArmModel, log: &mut dyn Write) -> an
         running.store(false, Ordering::Relaxed);
         served
     });
-    let mut thread = result?;
-    bring_to_rest(&mut thread, log, &mut write_trace)?;
+    let mut ended = result?;
+    bring_to_rest(&mut ended.thread, log, &mut write_trace)?;
+    if let Some(failure) = ended.failure {
+        return Err(anyhow::Error::new(failure).context("the node stopped serving"));
+    }
     if let Some(e) = trace_error {
         return Err(anyhow::Error::new(e).context("the trace could not be written"));
     }
     Ok(0)
 }
 
-/// SIGINT and SIGTERM, as a flag (the node ends cleanly, the arm stopped first).
+/// SIGINT and SIGTERM, as a flag (the node ends cleanly, the arm stopped first). SIGHUP is
+/// left as it is (`nohup` ignores it; otherwise the process ends at once, and the drives stop by
+/// themselves 20 ms after the last command).
 fn interrupts() -> anyhow::Result<Arc<AtomicBool>> {
     let flag = Arc::new(AtomicBool::new(false));
     #[cfg(unix)]

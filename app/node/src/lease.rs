@@ -117,6 +117,14 @@ impl Lease {
         Ok(Some(change))
     }
 
+    /// The holder loses control now, whenever it was last heard (the controller's own watch
+    /// found it silent first).
+    pub fn lose(&mut self) -> Option<LeaseChange> {
+        let (c, _) = self.holder.take()?;
+        self.generation += 1;
+        Some(LeaseChange::Lost(c))
+    }
+
     /// At `now`: the holder silent for longer than [`LINK_TIMEOUT_SECS`] loses control (and so
     /// does one last heard later than `now`: the clock went back).
     pub fn expire(&mut self, now: f64) -> Option<LeaseChange> {

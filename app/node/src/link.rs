@@ -193,6 +193,8 @@ fn resolve_paths(config: &mut Config, folder: &Path) -> Result<(), LinkError> {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Exposure {
     endpoints: Vec<String>,
+    /// The links beyond this machine (listened on or dialled).
+    open: Vec<String>,
     insecure: bool,
 }
 
@@ -215,16 +217,19 @@ impl Exposure {
     pub fn warning(&self) -> Option<String> {
         self.insecure.then(|| {
             format!(
-                "INSECURE: listening on {} without authentication and access control (--insecure): \
-                 anyone who reaches this machine can take control and move the arm",
-                self.endpoints.join(", ")
+                "INSECURE: open on {} without authentication and access control (--insecure): \
+                 anyone who reaches it can take control and move the arm",
+                self.open.join(", ")
             )
         })
     }
 }
 
-/// Whether an endpoint's address is this machine alone.
+/// Whether an endpoint's address is this machine alone (a Unix socket is).
 fn is_loopback(endpoint: &str) -> bool {
+    if endpoint.starts_with("unixsock-stream/") {
+        return true;
+    }
     let address = endpoint.split_once('/').map_or(endpoint, |(_, a)| a);
     let address = address.split(['#', '?']).next().unwrap_or_default();
     let host = match address.rsplit_once(':') {
@@ -250,29 +255,39 @@ pub fn exposure(config: &Config, insecure: bool) -> Result<Exposure, LinkError> 
             .and_then(|j| serde_json::from_str::<serde_json::Value>(&j).ok())
             .unwrap_or(serde_json::Value::Null)
     };
-    let endpoints: Vec<String> = match get("listen/endpoints") {
-        serde_json::Value::Array(list) => {
-            list.iter().filter_map(|v| v.as_str().map(str::to_owned)).collect()
+    let list = |key: &str| -> Vec<String> {
+        match get(key) {
+            serde_json::Value::Array(list) => {
+                list.iter().filter_map(|v| v.as_str().map(str::to_owned)).collect()
+            }
+            // Zenoh's per-mode form: { router: [...], peer: [...] }.
+            serde_json::Value::Object(modes) => modes
+                .get("peer")
+                .and_then(|v| v.as_array())
+                .map(|l| l.iter().filter_map(|v| v.as_str().map(str::to_owned)).collect())
+                .unwrap_or_default(),
+            _ => Vec::new(),
         }
-        // Zenoh's per-mode form: { router: [...], peer: [...] }.
-        serde_json::Value::Object(modes) => modes
-            .get("peer")
-            .and_then(|v| v.as_array())
-            .map(|l| l.iter().filter_map(|v| v.as_str().map(str::to_owned)).collect())
-            .unwrap_or_default(),
-        _ => Vec::new(),
     };
-    let beyond_loopback = endpoints.iter().any(|e| !is_loopback(e));
+    let endpoints = list("listen/endpoints");
+    // A node that dials out joins whatever is there: those links count as much as its own.
+    let links: Vec<String> = endpoints.iter().cloned().chain(list("connect/endpoints")).collect();
+    let open: Vec<&String> = links.iter().filter(|e| !is_loopback(e)).collect();
     let passwords = get("transport/auth/usrpwd/dictionary_file").is_string();
-    let certificates = get("transport/link/tls/enable_mtls").as_bool() == Some(true)
-        && endpoints.iter().all(|e| e.starts_with("tls/"));
+    let certificates = get("transport/link/tls/enable_mtls").as_bool() == Some(true);
     let access = get("access_control/enabled").as_bool() == Some(true)
         && get("access_control/default_permission").as_str() == Some("deny");
-    let secured = (passwords || certificates) && access;
-    if beyond_loopback && !secured && !insecure {
-        return Err(LinkError::Exposed { endpoints: endpoints.join(", ") });
+    // Beyond this machine every link is TLS (a password over plain TCP is anyone's to read), a
+    // console proves who it is, and access control denies by default.
+    let secured =
+        open.iter().all(|e| e.starts_with("tls/")) && (passwords || certificates) && access;
+    if !open.is_empty() && !secured && !insecure {
+        let named = open.iter().map(|e| e.as_str()).collect::<Vec<_>>().join(", ");
+        return Err(LinkError::Exposed { endpoints: named });
     }
-    Ok(Exposure { insecure: beyond_loopback && !secured, endpoints })
+    let insecure = !open.is_empty() && !secured;
+    let open = open.into_iter().cloned().collect();
+    Ok(Exposure { endpoints, open, insecure })
 }
 
 #[cfg(test)]
@@ -314,6 +329,19 @@ mod tests {
         secured.insert_json5("access_control/enabled", "true").unwrap();
         secured.insert_json5("access_control/default_permission", "\"deny\"").unwrap();
         assert!(!exposure(&secured, false).unwrap().insecure());
+        // Passwords over plain TCP are not: anyone on the path reads them.
+        let mut plain = node("tcp/0.0.0.0:7447");
+        plain
+            .insert_json5("transport/auth/usrpwd/dictionary_file", "\"/x/passwords.txt\"")
+            .unwrap();
+        plain.insert_json5("access_control/enabled", "true").unwrap();
+        plain.insert_json5("access_control/default_permission", "\"deny\"").unwrap();
+        assert!(exposure(&plain, false).is_err());
+        // Nor is dialling out to a router elsewhere from a node that listens on 127.0.0.1.
+        let mut dials = node("tcp/127.0.0.1:7447");
+        dials.insert_json5("connect/endpoints", "[\"tcp/192.0.2.1:7447\"]").unwrap();
+        let e = exposure(&dials, false).unwrap_err();
+        assert!(e.to_string().contains("192.0.2.1"), "{e}");
         // Access control alone is not enough.
         let mut half = node("tcp/0.0.0.0:7447");
         half.insert_json5("access_control/enabled", "true").unwrap();

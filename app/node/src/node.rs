@@ -42,8 +42,9 @@ pub fn observers_message_unread(bytes: usize) -> String {
 }
 /// The largest memory of space the node keeps, bytes of JSON.
 pub const MEMORY_MAX_BYTES: usize = 16 << 20;
-/// The largest message the holder may send, bytes (a memory and its envelope).
-pub const HOLDER_MAX_BYTES: usize = MEMORY_MAX_BYTES + 4096;
+/// The largest message the holder may send, bytes: a memory, its quotes escaped (at most twice
+/// its size), and its envelope.
+pub const HOLDER_MAX_BYTES: usize = 2 * MEMORY_MAX_BYTES + 4096;
 /// The largest message a console that does not hold control may send, bytes: a heartbeat, a
 /// question about the lease (anything larger is refused unread).
 pub const OBSERVER_MAX_BYTES: usize = 512;
@@ -89,7 +90,12 @@ pub struct Node<P: LeasedPort> {
     /// A stop or a request went to the controller since the last state: the consoles should
     /// see its effect soon rather than at the next state period.
     hurry: bool,
+    /// The leases lost and not yet told to the log, with the controller's clock then.
+    lost: VecDeque<(LeaseChange, f64)>,
 }
+
+/// How many lost leases wait for the log at most.
+const LOST_KEPT: usize = 16;
 
 impl<P: LeasedPort> Node<P> {
     /// A node over `port`, whose controller guards `cell` already (set before its first tick);
@@ -108,6 +114,7 @@ impl<P: LeasedPort> Node<P> {
             memory: None,
             run: 0,
             hurry: false,
+            lost: VecDeque::new(),
         }
     }
 
@@ -247,13 +254,14 @@ impl<P: LeasedPort> Node<P> {
     /// who to watch, and the new holder's sticks start afresh.
     fn lease_changed(&mut self) {
         let lease = self.lease.state();
-        self.port.set_authority(lease.generation);
+        // The thread's watch first: its silence must never revoke the new generation's lease.
         if let Some(watch) = &self.watch {
             match &lease.holder {
                 Some(holder) => watch.hold(holder_token(&holder.path())),
                 None => watch.release(),
             }
         }
+        self.port.set_authority(lease.generation);
         self.sticks_seen = [0; STICKS];
         self.hurry = true;
     }
@@ -262,11 +270,25 @@ impl<P: LeasedPort> Node<P> {
     /// (latched: nothing moves until a console holding control resumes). What changed, if
     /// anything.
     pub fn watch(&mut self, now: f64) -> Option<LeaseChange> {
-        let change = self.lease.expire(now)?;
+        // The controller thread's own watch found the holder silent first (its clock and this
+        // loop's differ by a few milliseconds): lost here too, at once.
+        let watched_out = self.lease.state().holder.is_some()
+            && self.watch.as_ref().is_some_and(|w| w.holder().is_none());
+        let change = if watched_out { self.lease.lose() } else { self.lease.expire(now) }?;
         // A controller gone has stopped its drives already.
         let _ = self.port.stop();
         self.lease_changed();
+        if self.lost.len() < LOST_KEPT {
+            let asked_secs = self.port.latest().time_secs;
+            self.lost.push_back((change.clone(), asked_secs));
+        }
         Some(change)
+    }
+
+    /// The leases lost since the last call (in a message's own reading too), each with the
+    /// controller's clock when the stop was asked, for the log.
+    pub fn take_lost(&mut self) -> Vec<(LeaseChange, f64)> {
+        self.lost.drain(..).collect()
     }
 
     /// The state every console is sent: the latest snapshot, the latest [`EVENTS_KEPT`] events

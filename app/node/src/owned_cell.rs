@@ -1,9 +1,10 @@
 //! The work cell as the node owns it (SPEC §8.1): loaded at start (the floor always in it) and
 //! guarded from the controller's first tick; a console's cell is a request, merged into the
 //! node's. The node's own obstacles stay as the node has them: a console cannot remove, move,
-//! reshape or rename them. The gripper may take one of them (PRISE) only with the arm still and
-//! the obstacle within [`GRASP_M`] of link 6, and set it down (LACHE) with the arm still: the
-//! node then places it with its own reading of the arm, not the console's numbers. A console
+//! reshape or rename them. The gripper may take one of them (PRISE) only if the node's cell marks
+//! it a part (`MOBILE`) that the gripper can hold (within [`GRASPABLE_MM`]), with the arm still
+//! and the part within [`GRASP_M`] of link 6, and set it down (LACHE) with the arm still: the node then
+//! places it with its own reading of the arm, not the console's numbers. A console
 //! may add obstacles of its own (each new one checked clear of the arm, as DEFIOB does) and
 //! remove those. The margins have a floor no console can go under. What the node did not take
 //! is said in words; the cell in force has a number that every state carries, so that a console
@@ -17,6 +18,9 @@ use teleassist_core::robot::{ArmModel, ArmPose, Joints};
 /// The farthest an obstacle may be from link 6 for the gripper to take it, metres (the padded
 /// distance: fingers round a part are well within it).
 pub const GRASP_M: f64 = 0.030;
+/// The largest of the node's obstacles the gripper may take: one that a sphere of this radius
+/// about its centre holds, mm (a part; never a table, a column, a fence).
+pub const GRASPABLE_MM: f64 = 150.0;
 /// The arm counts as still below this speed of the active OT point, m/s.
 pub const STILL_M_S: f64 = 0.002;
 /// Differences of pose under these are the same place (a console's rounding), metres and
@@ -79,6 +83,8 @@ pub struct NodeCell {
     monitor: Monitor,
     /// The numbers of the node's own obstacles (the floor's among them).
     own: Vec<usize>,
+    /// Those of them marked as parts the gripper may take (`MOBILE`).
+    movable: Vec<usize>,
     floor: MarginFloor,
     in_force: CellModel,
     version: u64,
@@ -89,8 +95,9 @@ pub struct NodeCell {
 pub struct Merged {
     /// What the node did not take of it, in words (empty: all of it).
     pub notes: Vec<String>,
-    /// The cell in force changed.
-    pub changed: bool,
+    /// The cell to put in force, if it differs from the one in force: the node's once the
+    /// controller has taken it ([`NodeCell::commit`]).
+    pub cell: Option<CellModel>,
 }
 
 fn label(o: &CellObstacle) -> String {
@@ -102,11 +109,17 @@ fn same_place(a: &CellObstacle, b: &CellObstacle) -> bool {
 }
 
 impl NodeCell {
-    /// The node's cell `cell` for the arm `model`, every obstacle in it the node's own.
+    /// The node's cell `cell` for the arm `model`, every obstacle in it the node's own; those
+    /// numbered in `movable` are parts the gripper may take.
     ///
     /// # Errors
     /// [`CellError`] for a cell that is not valid or whose margins are under `floor`.
-    pub fn new(model: &ArmModel, cell: CellModel, floor: MarginFloor) -> Result<Self, CellError> {
+    pub fn new(
+        model: &ArmModel,
+        cell: CellModel,
+        floor: MarginFloor,
+        movable: Vec<usize>,
+    ) -> Result<Self, CellError> {
         if !cell.is_valid() {
             return Err(CellError::Invalid);
         }
@@ -119,6 +132,7 @@ impl NodeCell {
             monitor: Monitor::new(model, &cell),
             model: model.clone(),
             own: cell.obstacles.iter().map(|o| o.number).collect(),
+            movable,
             floor,
             in_force: cell,
             version: 1,
@@ -144,8 +158,10 @@ impl NodeCell {
     }
 
     /// Merges a console's cell `asked` (checked valid by the caller) into the node's, the arm
-    /// as `arm` says; the cell in force is then [`NodeCell::in_force`].
-    pub fn merge(&mut self, asked: &CellModel, arm: &ArmNow) -> Merged {
+    /// as `arm` says: what was not taken, and the cell to put in force if it changed (the
+    /// caller commits it once the controller has it).
+    #[must_use]
+    pub fn merge(&self, asked: &CellModel, arm: &ArmNow) -> Merged {
         let mut notes = Vec::new();
         let pose = self.model.forward(&arm.joints);
         let mut obstacles = Vec::with_capacity(asked.obstacles.len() + self.own.len());
@@ -200,12 +216,26 @@ impl NodeCell {
         }
         let margins = self.margins(asked.margins, &mut notes);
         let cell = CellModel { obstacles, margins };
-        let changed = cell != self.in_force;
-        if changed {
-            self.in_force = cell;
-            self.version += 1;
+        if cell == self.in_force {
+            return Merged { notes, cell: None };
         }
-        Merged { notes, changed }
+        if !cell.is_valid() {
+            // The node's obstacles and the console's together (their meshes, say) are more
+            // than a cell may hold.
+            notes.push(
+                "together with the node's obstacles it would not be a valid cell (too many \
+                 obstacles or mesh vertices): the node keeps the cell in force"
+                    .to_owned(),
+            );
+            return Merged { notes, cell: None };
+        }
+        Merged { notes, cell: Some(cell) }
+    }
+
+    /// `cell` ([`Merged::cell`]) is in force: the controller has taken it.
+    pub fn commit(&mut self, cell: CellModel) {
+        self.in_force = cell;
+        self.version += 1;
     }
 
     /// One of the node's obstacles as a console's cell asks for it: taken, set down, or as the
@@ -221,6 +251,25 @@ impl NodeCell {
         let world_from_ra = pose.world_from_ra;
         match (mine.held, theirs.held) {
             (false, true) => {
+                if !self.movable.contains(&mine.number) {
+                    notes.push(format!(
+                        "PRISE {}: the node's obstacle is fixed (its cell marks the parts the \
+                         gripper may take MOBILE): it stays where it is",
+                        label(mine)
+                    ));
+                    return mine.clone();
+                }
+                let size = mine.shape.bounding_radius_mm();
+                if size > GRASPABLE_MM {
+                    notes.push(format!(
+                        "PRISE {}: the node's obstacle is no part the gripper can hold ({:.0} mm \
+                         across, {:.0} mm at most): it stays where it is",
+                        label(mine),
+                        (2.0 * size).min(1e9),
+                        2.0 * GRASPABLE_MM
+                    ));
+                    return mine.clone();
+                }
                 if !arm.still {
                     notes.push(format!("PRISE {}: only with the arm still", label(mine)));
                     return mine.clone();

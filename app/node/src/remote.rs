@@ -118,6 +118,8 @@ struct Shared {
     /// memory never holds up a STOP.
     bulk: Publisher<'static>,
     inbox: Mutex<Inbox>,
+    /// The node's run, its count of stops taken, the round trip (the stop thread reads them).
+    node_heard: Arc<stop::NodeHeard>,
     running: AtomicBool,
     /// When the console's own loop last read the state or the link: the heartbeat says the
     /// console is alive only while its loop runs.
@@ -173,6 +175,10 @@ impl Shared {
         inbox.bytes += text.len() as u64;
         if let Ok(message) = message {
             inbox.on_message(&self.me, message);
+            if let Some(run) = inbox.run {
+                self.node_heard.run.store(run, Ordering::SeqCst);
+                self.node_heard.stops.store(inbox.latest.stop_seq, Ordering::SeqCst);
+            }
         }
     }
 }
@@ -217,7 +223,8 @@ impl RemotePort {
             .express(true)
             .wait()
             .map_err(zenoh)?;
-        let stop_thread = stop::StopThread::start(stop_publisher)
+        let node_heard = Arc::new(stop::NodeHeard::default());
+        let stop_thread = stop::StopThread::start(stop_publisher, Arc::clone(&node_heard))
             .map_err(|e| LinkError::Open(format!("the stop thread: {e}")))?;
         let urgent = session
             .declare_publisher(request_key.clone())
@@ -243,6 +250,7 @@ impl RemotePort {
             session: session.clone(),
             keys: keys.clone(),
             me: me.clone(),
+            node_heard,
             urgent,
             droppable,
             bulk,
@@ -295,15 +303,14 @@ impl RemotePort {
 }
 
 impl ControllerPort for RemotePort {
-    /// Hands the STOP to the stop thread (it never waits here); says the link is down when no
-    /// state came for [`NODE_SILENT_SECS`], the STOP still queued for when it comes back.
+    /// Hands the STOP to the stop thread (it never waits here), which sends it until the node
+    /// shows it taken; says the link is down when no state came for [`NODE_SILENT_SECS`].
     fn stop(&mut self) -> Result<u64, PortError> {
-        let (seq, heard) = {
+        let heard = {
             let inbox = self.shared.inbox();
-            let heard = inbox.heard.is_some_and(|t| t.elapsed().as_secs_f64() < NODE_SILENT_SECS);
-            (inbox.latest.stop_seq + 1, heard)
+            inbox.heard.is_some_and(|t| t.elapsed().as_secs_f64() < NODE_SILENT_SECS)
         };
-        self.stop_thread.signal().ask();
+        let seq = self.stop_thread.signal().ask();
         if heard && !self.stop_thread.signal().failed() {
             Ok(seq)
         } else {
@@ -312,9 +319,10 @@ impl ControllerPort for RemotePort {
     }
 
     fn stop_failure(&self) -> String {
-        "the node has not been heard from for half a second: the STOP waits to go when the link \
-         comes back. The node stops the arm by itself 200 ms after it last heard the console \
-         that holds control; if the arm moves, use the cell's emergency stop"
+        "the node has not been heard from for half a second: the STOP goes again every 100 ms \
+         until the node shows it taken (for 10 s). The node stops the arm by itself 200 ms \
+         after it last heard the console that holds control; if the arm moves, use the cell's \
+         emergency stop"
             .to_owned()
     }
 

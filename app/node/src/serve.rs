@@ -38,7 +38,7 @@ use crate::wire::{ConsoleId, FromNode, LeaseState, encode_from_node};
 use crate::{LeaseChange, Node};
 use mailroom::{Delivery, Mailbox, Mailroom};
 use memory_check::{MemoryJob, memory_checker};
-use outbox::{Kept, Outbox, Outgoing, answer_later};
+use outbox::{Kept, Outbox, Outgoing};
 
 /// How often the state is put, seconds (50 Hz).
 pub const STATE_PERIOD_SECS: f64 = 0.02;
@@ -92,13 +92,22 @@ fn zenoh_error(e: impl std::fmt::Display) -> ServeError {
     ServeError::Zenoh(e.to_string())
 }
 
+/// How serving ended: the controller thread (its arm stopped, for the caller to watch come to
+/// rest), and what failed if it was not `running` that ended it.
+pub struct Ended {
+    /// The controller.
+    pub thread: ControllerThread,
+    /// Why the node stopped serving, if not because it was told to.
+    pub failure: Option<ServeError>,
+}
+
 /// Serves `thread` (the controller in its real-time loop, guarding `cell` from its first tick)
 /// until `running` turns false; writes what happens to `log` and the trace samples to `trace`.
-/// Returns the controller thread, for the caller to bring the arm to rest before it ends.
 ///
 /// # Errors
-/// [`ServeError`] when the session cannot be opened or used, or would listen beyond this
-/// machine unauthenticated without `insecure`.
+/// [`ServeError`] when the session cannot be opened, or would listen beyond this machine
+/// unauthenticated without `insecure` (nothing has moved the arm then); a failure once serving
+/// comes back in [`Ended`], the arm stopped first.
 pub fn serve(
     thread: ControllerThread,
     cell: NodeCell,
@@ -106,7 +115,7 @@ pub fn serve(
     running: &AtomicBool,
     log: &mut dyn Write,
     trace: &mut dyn FnMut(&[TraceSample]),
-) -> Result<ControllerThread, ServeError> {
+) -> Result<Ended, ServeError> {
     let config =
         link::session_config(Role::Node, options.zenoh_config.as_deref(), &options.listen)?;
     let exposure = link::exposure(&config, options.insecure)?;
@@ -114,7 +123,9 @@ pub fn serve(
         writeln!(log, "{warning}")?;
     }
     let mut served = Served::open(thread, cell, options, config, exposure.insecure())?;
-    writeln!(
+    // From here on nothing ends the loop but `running`: a log that cannot be written (stderr
+    // gone, say) is not a reason to stop guarding the arm.
+    let _ = writeln!(
         log,
         "node {} serving cell {} on {} (cell {}, {} obstacles)",
         served.session.zid(),
@@ -122,24 +133,26 @@ pub fn serve(
         exposure.endpoints().join(", "),
         served.node.cell().version(),
         served.node.cell().in_force().obstacles.len()
-    )?;
-    log.flush()?;
+    );
+    let _ = log.flush();
     let start = Instant::now();
     let mut next_state = 0.0;
     let mut last_came = 0.0_f64;
+    let mut failure = None;
     while running.load(Ordering::Relaxed) {
         let now = start.elapsed().as_secs_f64();
         let wait = (next_state - now).clamp(0.0, WATCH_SECS);
-        match served.delivery.doorbell.recv_timeout(Duration::from_secs_f64(wait)) {
-            Ok(()) | Err(RecvTimeoutError::Timeout) => {}
-            Err(RecvTimeoutError::Disconnected) => {
-                return Err(ServeError::Zenoh("the consoles' callbacks ended".to_owned()));
-            }
+        if let Err(RecvTimeoutError::Disconnected) =
+            served.delivery.doorbell.recv_timeout(Duration::from_secs_f64(wait))
+        {
+            // The session's callbacks are gone: nothing can reach the node any more.
+            failure = Some(ServeError::Zenoh("the consoles' callbacks ended".to_owned()));
+            break;
         }
         let now = start.elapsed().as_secs_f64();
         // The silence first, so that a lost lease is logged even when another console's
         // message comes at the moment it is lost (the node would find it lost then too).
-        served.watch(now, log)?;
+        served.watch(now, log);
         // When each came, not when the loop got to it: a late loop does not prolong a lease;
         // in order, so that two consoles' messages never read as the clock going back.
         let mut dated = |came: Instant| {
@@ -147,14 +160,14 @@ pub fn serve(
             last_came = t;
             t
         };
-        served.take_stops(&mut dated, now);
-        served.deliver(&mut dated, now);
+        served.take_stops(&mut dated);
+        served.deliver(&mut dated);
         if served.node.take_hurry() {
             // The state that shows a stop or a request taken goes as soon as the controller
             // has had a tick for it, not at the next period.
             next_state = next_state.min(now + HURRY_SECS);
         }
-        served.watch(now, log)?;
+        served.watch(now, log);
         served.take_checked_memories();
         served.put_memory_and_cell();
         if now >= next_state {
@@ -163,8 +176,11 @@ pub fn serve(
             trace(&served.node.port().drain_trace());
         }
     }
-    writeln!(log, "node stopping: {} messages dropped in all", served.dropped())?;
-    Ok(served.into_thread())
+    // The arm first, before anything is let go of.
+    let _ = served.node.port().stop();
+    let why = failure.as_ref().map_or_else(String::new, |e| format!(" ({e})"));
+    let _ = writeln!(log, "node stopping{why}: {} messages dropped in all", served.dropped());
+    Ok(Ended { thread: served.into_thread(), failure })
 }
 
 /// The node and what it declared.
@@ -240,10 +256,10 @@ impl Served {
         let outbox = Outbox::start(session.clone(), state, ros2, &keys)
             .map_err(|e| ServeError::Zenoh(format!("the sending thread: {e}")))?;
         let answer = |key: String, what: Kept| {
-            let (out, dropped) = outbox.sender();
+            let questions = outbox.questions();
             session
                 .declare_queryable(key)
-                .callback(move |query| answer_later(&out, &dropped, query, what))
+                .callback(move |query| questions.ask(query, what))
                 .wait()
                 .map_err(zenoh_error)
         };
@@ -284,17 +300,17 @@ impl Served {
     }
 
     /// The STOPs the callbacks took: the node hears their consoles.
-    fn take_stops(&mut self, dated: &mut impl FnMut(Instant) -> f64, now: f64) {
+    fn take_stops(&mut self, dated: &mut impl FnMut(Instant) -> f64) {
         while let Ok((console, came)) = self.delivery.stops_taken.try_recv() {
+            self.note_heard(&console, came);
             let came = dated(came);
-            self.note_heard(&console, came, now);
             self.node.stopped_by(&console, came);
         }
     }
 
     /// The mail: new mailboxes taken in, the holder's read first, then a round of everyone
     /// else's; a box silent for long let go.
-    fn deliver(&mut self, dated: &mut impl FnMut(Instant) -> f64, now: f64) {
+    fn deliver(&mut self, dated: &mut impl FnMut(Instant) -> f64) {
         while let Ok(mailbox) = self.delivery.new_boxes.try_recv() {
             self.boxes.push(mailbox);
         }
@@ -311,10 +327,16 @@ impl Served {
                 let Some(mail) = self.boxes[i].take() else { break };
                 self.boxes[i].last = Instant::now();
                 let console = self.boxes[i].console.clone();
-                self.receive(&console, mail, dated, now);
+                self.receive(&console, mail, dated);
             }
         }
-        self.boxes.retain(|b| b.last.elapsed().as_secs_f64() < FORGET_SECS);
+        self.boxes.retain(|b| !b.gone && b.last.elapsed().as_secs_f64() < FORGET_SECS);
+        // When each was last heard, kept for the sessions the node still reads (a STOP from a
+        // new session name every time grows nothing).
+        let holder = self.node.lease().state().holder;
+        let read: std::collections::HashSet<&ConsoleId> =
+            self.boxes.iter().map(|b| &b.console).collect();
+        self.heard.retain(|c, _| Some(c) == holder.as_ref() || read.contains(c));
         self.sync_holder();
     }
 
@@ -324,34 +346,34 @@ impl Served {
         self.room.holder.store(token, Ordering::SeqCst);
     }
 
-    /// `console` heard at `came` (now is `now`), noted on the controller's clock for the log
-    /// beside the trace.
-    fn note_heard(&mut self, console: &ConsoleId, came: f64, now: f64) {
-        let controller_secs = self.node.port().latest().time_secs - (now - came);
+    /// `console` heard at `came`, as the transport's callback dated it, noted on the
+    /// controller's clock for the log beside the trace.
+    pub(super) fn note_heard(&mut self, console: &ConsoleId, came: Instant) {
+        let controller_secs = self.node.port().latest().time_secs - came.elapsed().as_secs_f64();
         self.heard.insert(console.clone(), controller_secs);
     }
 
-    /// The operator's silence, and the lease's changes to the log.
-    fn watch(&mut self, now: f64, log: &mut dyn Write) -> Result<(), ServeError> {
-        if let Some(LeaseChange::Lost(who)) = self.node.watch(now) {
-            let s = self.node.port().latest();
+    /// The operator's silence, and the lease's changes to the log (as best it can be written).
+    fn watch(&mut self, now: f64, log: &mut dyn Write) {
+        let _ = self.node.watch(now);
+        // Every lease lost, here or as a message was read.
+        for (lost, asked_secs) in self.node.take_lost() {
+            let LeaseChange::Lost(who) = lost else { continue };
             let last = self.heard.get(&who).copied().unwrap_or(f64::NAN);
-            writeln!(
+            let _ = writeln!(
                 log,
-                "lease lost: {who} silent since {last:.3} s; protective stop asked at {:.3} s (controller clock)",
-                s.time_secs
-            )?;
+                "lease lost: {who} silent since {last:.3} s; protective stop asked at {asked_secs:.3} s (controller clock)"
+            );
         }
         let lease = self.node.lease().state();
         if lease != self.lease {
             let holder =
                 lease.holder.as_ref().map_or_else(|| "nobody".to_owned(), ToString::to_string);
-            writeln!(log, "lease: {holder} holds control (change {})", lease.generation)?;
-            log.flush()?;
+            let _ = writeln!(log, "lease: {holder} holds control (change {})", lease.generation);
+            let _ = log.flush();
             self.lease = lease;
             self.sync_holder();
         }
-        Ok(())
     }
 
     /// The memory of space when the operator sent a new one, and the cell when it changed:
@@ -361,16 +383,14 @@ impl Served {
         if version != self.memory_put {
             self.memory_put = version;
             if let Some(text) = self.node.memory_message().map(|m| encode_from_node(&m)) {
-                self.outbox.shelve(Kept::Memory, text.clone());
-                self.outbox.send(Outgoing::Put { key: self.keys.memory(), text, bulk: true });
+                self.outbox.shelve_and_put(Kept::Memory, self.keys.memory(), text);
             }
         }
         let cell = self.node.cell().version();
         if cell != self.cell_put {
             self.cell_put = cell;
             let text = encode_from_node(&self.node.cell_message());
-            self.outbox.shelve(Kept::Cell, text.clone());
-            self.outbox.send(Outgoing::Put { key: self.keys.cell_in_force(), text, bulk: true });
+            self.outbox.shelve_and_put(Kept::Cell, self.keys.cell_in_force(), text);
         }
     }
 

@@ -221,13 +221,14 @@ impl Workstation {
                 Err(e) => self.console.say(format!("the node's memory of space: {e}"), true),
             }
         }
-        // The cell is the node's: a console whose cell differs takes it, and says so.
+        // The cell is the node's: a console whose cell differs takes it; the operator's says so
+        // (the node did not take all it was sent), an observer's follows it quietly.
         if let Some(remote) = self.remote.as_mut()
             && let Some((version, cell)) = remote.link.node_cell()
             && version > remote.cell_taken
         {
             remote.cell_taken = version;
-            if self.session.adopt_cell(&cell) {
+            if self.session.adopt_cell(&cell) && holds {
                 self.console.say(
                     format!(
                         "the node's work cell (number {version}) differs from this console's: \

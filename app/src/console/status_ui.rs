@@ -185,7 +185,8 @@ fn singularity_status(ui: &mut egui::Ui, s: &crate::control::runtime::Snapshot) 
 }
 
 /// The controller loop's timing: its clock, the lateness of its wake-ups (median, 99th
-/// percentile, maximum), its tick, its overruns, and whether it has a real-time priority.
+/// percentile, maximum), its tick, its overruns and the ticks it skipped (their time had
+/// passed), and whether it has a real-time priority.
 fn controller_timing_ui(
     ui: &mut egui::Ui,
     time_secs: f64,
@@ -199,7 +200,12 @@ fn controller_timing_ui(
         fixed(t.p99_jitter_us, 0),
         fixed(t.max_jitter_us, 0)
     ));
-    ui.monospace(format!("tick {} µs mean · {} overruns", fixed(t.mean_step_us, 1), t.overruns));
+    ui.monospace(format!(
+        "tick {} µs mean · {} overruns · {} skipped",
+        fixed(t.mean_step_us, 1),
+        t.overruns,
+        t.skipped
+    ));
     // A browser has no such thing to ask for; a desktop or a node may.
     #[cfg(not(target_arch = "wasm32"))]
     if t.ticks > 0 {

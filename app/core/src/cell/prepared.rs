@@ -134,6 +134,17 @@ fn identity(
     Some((&o.name, std::mem::discriminant(&o.shape)))
 }
 
+/// A cell the controller's tick has swapped out, with what came with its successor: handed back
+/// whole, to be dropped off the real-time loop.
+pub struct RetiredCell {
+    /// The cell that was in force.
+    pub cell: CellModel,
+    /// Its monitor.
+    pub monitor: Monitor,
+    /// What its successor changed (its lists were made off the loop too).
+    pub change: CellChange,
+}
+
 /// A cell ready to be swapped in by the controller's tick.
 pub struct PreparedCell {
     /// The cell.

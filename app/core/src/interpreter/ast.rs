@@ -188,9 +188,16 @@ pub enum Command {
     Manche { stick: usize, axes: [f64; 3], secs: Option<f64> },
     /// `ATTEND secs`.
     Attend(f64),
-    /// `DEFIOB {BOITE|CYLIND|SPHERE} {CO x y z | MA ij} sizes [TA kl] [NOM name]`.
-    Defiob { shape: ObstacleShape, at: ObstacleAt, trihedron: Option<Ref>, name: Option<String> },
-    /// `DEFIOB MAILLE file.obj [{CO x y z | MA ij}] [TA kl] [NOM name]`: the file as written,
+    /// `DEFIOB {BOITE|CYLIND|SPHERE} {CO x y z | MA ij} sizes [TA kl] [NOM name] [MOBILE]`.
+    Defiob {
+        shape: ObstacleShape,
+        at: ObstacleAt,
+        trihedron: Option<Ref>,
+        name: Option<String>,
+        /// `MOBILE`: a part the gripper may take.
+        movable: bool,
+    },
+    /// `DEFIOB MAILLE file.obj [{CO x y z | MA ij}] [TA kl] [NOM name] [MOBILE]`: the file as written,
     /// where it stands, and the placement of the mesh's own frame (R0 itself when none).
     DefiobMesh {
         file: String,
@@ -198,6 +205,8 @@ pub enum Command {
         at: Option<ObstacleAt>,
         trihedron: Option<Ref>,
         name: Option<String>,
+        /// `MOBILE`: a part the gripper may take.
+        movable: bool,
     },
     /// `MODIOB {X|Y|Z} ij ±uvw`: a shift along X, Y or Z of R0, mm.
     Modiob { target: Ref, axis: Axis, amount: f64 },

@@ -35,15 +35,16 @@ DEFITR {AB|PI} {A|P} ij {X|Y|Z} ±uvw   new trihedron = trihedron ij turned by u
             "MODITR {X|Y|Z} {A|P} ij ±uvw\n  Turn trihedron ij itself by uvw degrees about its own X, Y or Z.\n  Example: MODITR Z A 02 +45"
         }
         "DEFIOB" => {
-            "DEFIOB BOITE {CO x y z | MA ij} dx dy dz [TA kl] [NOM name]   a box of sides dx dy dz (mm)\n\
-DEFIOB CYLIND {CO x y z | MA ij} r h [TA kl] [NOM name]      a cylinder of radius r, height h along Z of TAkl\n\
-DEFIOB SPHERE {CO x y z | MA ij} r [NOM name]                a sphere of radius r\n\
-DEFIOB MAILLE file.obj [{CO x y z | MA ij}] [TA kl] [NOM name] a mesh (OBJ, mm)\n  \
+            "DEFIOB BOITE {CO x y z | MA ij} dx dy dz [TA kl] [NOM name] [MOBILE]   a box of sides dx dy dz (mm)\n\
+DEFIOB CYLIND {CO x y z | MA ij} r h [TA kl] [NOM name] [MOBILE]      a cylinder of radius r, height h along Z of TAkl\n\
+DEFIOB SPHERE {CO x y z | MA ij} r [NOM name] [MOBILE]                a sphere of radius r\n\
+DEFIOB MAILLE file.obj [{CO x y z | MA ij}] [TA kl] [NOM name] [MOBILE] a mesh (OBJ, mm)\n  \
 A new obstacle of the work cell (table OB), centred at x y z of R0 or on point MAij, turned by\n  \
 trihedron TAkl (TA00 by default); sizes are positive, in mm. It takes the lowest free number and,\n  \
 without NOM, the name OBij. OB00 is the floor (z = 0), always there. A mesh is read from an OBJ\n  \
 file (relative to the working folder), decomposed into at most 32 convex pieces and kept as\n  \
-those; its own origin is placed at x y z (R0's origin without CO or MA).\n  \
+those; its own origin is placed at x y z (R0's origin without CO or MA). MOBILE marks a part the\n  \
+gripper may take (a controller node lets a console take only its own obstacles so marked).\n  \
 Examples: DEFIOB BOITE CO 1500 0 325 600 1300 650 NOM TABLE\n            \
 DEFIOB MAILLE assets/cell/bracket.obj CO 1400 300 650 NOM BRACKET"
         }

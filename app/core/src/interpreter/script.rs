@@ -1,6 +1,7 @@
 //! The script engine: one command a line, as the operator would type them, over a clock. Each
 //! automatic motion is waited for before the next line (at most 60 s of the clock, then a
-//! protective stop), `ATTEND` lets time pass, `MANCHE` holds a stick for its duration and then
+//! protective stop), and so is the controller's confirmation of a STOP (so that a REPRISE after
+//! it names the stop it resumes from), `ATTEND` lets time pass, `MANCHE` holds a stick for its duration and then
 //! releases it with a zero. The first failing line ends the script and says where.
 //!
 //! The engine never waits itself: [`ScriptRun::step`] says what to do now, given the time. The
@@ -19,6 +20,9 @@ use crate::interpreter::{InterpretError, MotionOutcome, SCRIPT_MOTION_LIMIT_SECS
 
 pub use clock::{RealTime, ScriptClock, ScriptOutput, SimulatedTime, run_to_end};
 
+/// How long a script waits for the controller to confirm its STOP, seconds.
+pub const STOP_CONFIRM_LIMIT_SECS: f64 = 2.0;
+
 /// How often a held stick is sent again, seconds, so that it never reads as silent.
 pub const STICK_REFRESH_SECS: f64 = 0.05;
 
@@ -34,6 +38,12 @@ enum Wait {
     },
     /// This time (ATTEND).
     Until(f64),
+    /// The controller to confirm the STOP that line `line` gave (at `since`): a REPRISE after
+    /// it names the stop it resumes from.
+    Stop {
+        line: usize,
+        since: f64,
+    },
     /// A stick held (MANCHE) until this time.
     Stick {
         stick: usize,
@@ -146,7 +156,7 @@ impl ScriptRun {
         match self.wait {
             Wait::Until(t) => (t - now).clamp(0.0, max),
             Wait::Stick { until, .. } => (until - now).clamp(0.0, max.min(STICK_REFRESH_SECS)),
-            Wait::Nothing | Wait::Motion { .. } => max,
+            Wait::Nothing | Wait::Motion { .. } | Wait::Stop { .. } => max,
         }
     }
 
@@ -157,6 +167,8 @@ impl ScriptRun {
             let id = session.last_motion_id();
             if id != before && session.motion_outcome(id) != MotionOutcome::NotAwaited {
                 self.wait = Wait::Motion { id, line, since: now };
+            } else if session.stop_pending() {
+                self.wait = Wait::Stop { line, since: now };
             }
         }
         let held = self.held_stick().map(|(stick, _)| stick);
@@ -181,6 +193,17 @@ impl ScriptRun {
                 Some(Ok(())) => {}
             },
             Wait::Until(t) if now < t => return ScriptStep::Waiting,
+            Wait::Stop { line, since } if session.stop_pending() => {
+                if now - since > STOP_CONFIRM_LIMIT_SECS {
+                    return ScriptStep::Failed(ScriptFailure {
+                        line,
+                        message: format!(
+                            "the controller did not confirm the STOP within {STOP_CONFIRM_LIMIT_SECS} s"
+                        ),
+                    });
+                }
+                return ScriptStep::Waiting;
+            }
             Wait::Stick { stick, axes, until } => {
                 let still = now < until;
                 let sample = if still { StickSample { axes } } else { StickSample::default() };
@@ -192,7 +215,7 @@ impl ScriptRun {
                     return ScriptStep::Waiting;
                 }
             }
-            Wait::Nothing | Wait::Until(_) => {}
+            Wait::Nothing | Wait::Until(_) | Wait::Stop { .. } => {}
         }
         self.wait = Wait::Nothing;
         self.next_line(session, now)

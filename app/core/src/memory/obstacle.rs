@@ -66,6 +66,21 @@ impl ObstacleShape {
         }
     }
 
+    /// The radius of the smallest sphere about its centre that holds it, mm (infinite for the
+    /// floor): what a gripper would have to close round.
+    #[must_use]
+    pub fn bounding_radius_mm(&self) -> f64 {
+        match self {
+            Self::Floor => f64::INFINITY,
+            Self::Box { size } => size.norm() / 2.0,
+            Self::Cylinder { radius, height } => radius.hypot(height / 2.0),
+            Self::Sphere { radius } => *radius,
+            Self::Mesh { pieces, .. } => {
+                pieces.iter().flatten().map(nalgebra::Vector3::norm).fold(0.0, f64::max)
+            }
+        }
+    }
+
     /// How many vertices its convex pieces have (none but a mesh's).
     #[must_use]
     pub fn mesh_vertices(&self) -> usize {
@@ -135,6 +150,9 @@ pub struct Obstacle {
     pub rotation: UnitQuaternion<f64>,
     /// Held by the gripper (`PRISE`): it moves with R_A.
     pub held: bool,
+    /// A part the gripper may take (`DEFIOB … MOBILE`); a controller node lets a console take
+    /// only its own obstacles so marked.
+    pub movable: bool,
 }
 
 impl Obstacle {
@@ -147,6 +165,7 @@ impl Obstacle {
             centre: Vector3::zeros(),
             rotation: UnitQuaternion::identity(),
             held: false,
+            movable: false,
         }
     }
 }

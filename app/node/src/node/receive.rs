@@ -102,11 +102,12 @@ impl<P: LeasedPort> Node<P> {
         let s = self.port.latest();
         let still = s.tool_speed_m_s < STILL_M_S && s.motion == MotionKind::Idle;
         let arm = ArmNow { joints: s.joints, reference: s.joints_reference, still };
-        let merged = self.cell.merge(asked, &arm);
-        if merged.changed
-            && let Err(e) = self.port.set_cell(self.cell.in_force().clone())
-        {
-            return vec![port_words(e)];
+        let mut merged = self.cell.merge(asked, &arm);
+        if let Some(cell) = merged.cell.take() {
+            match self.port.set_cell(cell.clone()) {
+                Ok(()) => self.cell.commit(cell),
+                Err(e) => merged.notes.push(port_words(e)),
+            }
         }
         merged.notes
     }

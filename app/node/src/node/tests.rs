@@ -18,7 +18,8 @@ fn node() -> Node<SteppedController<SimulatedArm>> {
     let model = ArmModel::rv80().unwrap();
     let arm = SimulatedArm::new(&model, model.home);
     let controller = Controller::new(model.clone(), ControllerConfig::default(), arm).unwrap();
-    let cell = NodeCell::new(&model, CellModel::floor_only(), MarginFloor::default()).unwrap();
+    let cell =
+        NodeCell::new(&model, CellModel::floor_only(), MarginFloor::default(), vec![]).unwrap();
     Node::new(SteppedController::new(controller, true), cell)
 }
 
@@ -332,7 +333,8 @@ fn a_motion_then_a_hand_back_at_once_never_runs_on_the_real_time_thread() {
     let arm = SimulatedArm::new(&model, model.home);
     let controller = Controller::new(model.clone(), ControllerConfig::default(), arm).unwrap();
     let thread = ControllerThread::spawn(controller, Clock::RealTime, 0).unwrap();
-    let cell = NodeCell::new(&model, CellModel::floor_only(), MarginFloor::default()).unwrap();
+    let cell =
+        NodeCell::new(&model, CellModel::floor_only(), MarginFloor::default(), vec![]).unwrap();
     let mut n = Node::new(thread, cell);
     let alice = id("alice");
     let start = std::time::Instant::now();

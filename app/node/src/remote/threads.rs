@@ -62,7 +62,12 @@ pub(super) fn link_loop(shared: &Arc<Shared>) {
                 // Never waits behind a large memory on a slow link: the heartbeats would.
                 .congestion_control(CongestionControl::Drop)
                 .priority(Priority::InteractiveHigh)
-                .callback(move |_reply| answer.inbox().round_trip = Some(sent.elapsed()))
+                .callback(move |_reply| {
+                    let took = sent.elapsed();
+                    answer.inbox().round_trip = Some(took);
+                    let us = u64::try_from(took.as_micros()).unwrap_or(u64::MAX);
+                    answer.node_heard.round_trip_us.store(us, Ordering::SeqCst);
+                })
                 .wait();
         }
         let (wanted, have, cell_wanted, cell_have) = {

@@ -6,7 +6,8 @@
 //! heard for the controller thread's own watch, then goes into that session's own bounded
 //! mailbox (`try_send`): a session that floods fills its own box and loses its own messages, and
 //! one that does not hold control may queue a few small messages only — anything larger is
-//! refused unread. The node's loop takes the holder's mail first.
+//! refused unread; a user has a few sessions' boxes at most (its newest takes the place of its
+//! least used). The node's loop takes the holder's mail first.
 
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
@@ -24,6 +25,8 @@ use crate::wire::ConsoleId;
 /// The most console sessions with a mailbox; past it, a new session's requests are dropped
 /// (its STOP still counts).
 pub(super) const MAX_SESSIONS: usize = 64;
+/// The most sessions of one user with a mailbox at once.
+const SESSIONS_PER_USER: usize = 8;
 /// Messages one session's mailbox holds.
 const MAILBOX_MESSAGES: usize = 256;
 /// Bytes waiting in the holder's mailbox at most (two memories of the largest size).
@@ -39,8 +42,9 @@ pub(super) enum Mail {
     Text {
         /// When the callback had it.
         came: Instant,
-        /// The payload (UTF-8 checked by the loop).
-        sample: Sample,
+        /// The payload, copied out of the transport's buffer (so that what waits is what is
+        /// counted; UTF-8 checked by the loop).
+        bytes: Vec<u8>,
     },
     /// It was larger than its sender may send: refused unread.
     TooLarge {
@@ -59,14 +63,23 @@ pub(super) struct Mailbox {
     pub(super) waiting: Arc<AtomicUsize>,
     /// When the loop last took mail from it.
     pub(super) last: Instant,
+    /// Its session's place in the mailroom went to another session: once empty it is let go.
+    pub(super) gone: bool,
 }
 
 impl Mailbox {
     /// The next message, if any, its bytes taken off the count.
-    pub(super) fn take(&self) -> Option<Mail> {
-        let mail = self.mail.try_recv().ok()?;
+    pub(super) fn take(&mut self) -> Option<Mail> {
+        let mail = match self.mail.try_recv() {
+            Ok(mail) => mail,
+            Err(std::sync::mpsc::TryRecvError::Empty) => return None,
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                self.gone = true;
+                return None;
+            }
+        };
         let bytes = match &mail {
-            Mail::Text { sample, .. } => sample.payload().len(),
+            Mail::Text { bytes, .. } => bytes.len(),
             Mail::TooLarge { .. } => 0,
         };
         self.waiting.fetch_sub(bytes, Ordering::SeqCst);
@@ -78,6 +91,8 @@ impl Mailbox {
 struct Slot {
     tx: SyncSender<Mail>,
     waiting: Arc<AtomicUsize>,
+    /// When it last had a message: a user's least used gives way to its newest.
+    used: Instant,
 }
 
 impl Slot {
@@ -170,18 +185,31 @@ impl Mailroom {
         } else {
             (OBSERVER_MAX_BYTES, OBSERVER_BUDGET)
         };
-        let mail = if bytes > limit {
-            Mail::TooLarge { came, bytes }
-        } else {
-            Mail::Text { came, sample }
-        };
-        let counted = if matches!(mail, Mail::Text { .. }) { bytes } else { 0 };
+
+        let counted = if bytes > limit { 0 } else { bytes };
         let mut slots = self.slots.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
         // A box the loop let go of (its session silent for long) is made anew.
         if slots.get(&console).is_some_and(Slot::waiting_on_nobody) {
             slots.remove(&console);
         }
         if !slots.contains_key(&console) {
+            if slots.len() >= MAX_SESSIONS {
+                // The boxes the loop has let go of make room.
+                slots.retain(|_, slot| !slot.waiting_on_nobody());
+            }
+            // One user's sessions are few: its newest takes the place of its oldest (never the
+            // holder's), so that no user can fill the room with session names.
+            let holder = self.holder.load(Ordering::SeqCst);
+            let own: Vec<(Instant, ConsoleId)> = slots
+                .iter()
+                .filter(|(c, _)| c.user == console.user && holder_token(&c.path()) != holder)
+                .map(|(c, slot)| (slot.used, c.clone()))
+                .collect();
+            if own.len() >= SESSIONS_PER_USER
+                && let Some((_, oldest)) = own.into_iter().min_by_key(|(used, _)| *used)
+            {
+                slots.remove(&oldest);
+            }
             if slots.len() >= MAX_SESSIONS {
                 return self.drop_one();
             }
@@ -192,16 +220,25 @@ impl Mailroom {
                 mail: rx,
                 waiting: Arc::clone(&waiting),
                 last: came,
+                gone: false,
             };
             if self.new_boxes.try_send(mailbox).is_err() {
                 return self.drop_one();
             }
-            slots.insert(console.clone(), Slot { tx, waiting });
+            slots.insert(console.clone(), Slot { tx, waiting, used: came });
         }
-        let Some(slot) = slots.get(&console) else { return self.drop_one() };
+        let Some(slot) = slots.get_mut(&console) else { return self.drop_one() };
+        slot.used = came;
         if slot.waiting.load(Ordering::SeqCst) + counted > budget {
             return self.drop_one();
         }
+        // Copied only once it has room: a refused message is never copied.
+        let mail = if bytes > limit {
+            Mail::TooLarge { came, bytes }
+        } else {
+            Mail::Text { came, bytes: sample.payload().to_bytes().into_owned() }
+        };
+        drop(sample);
         slot.waiting.fetch_add(counted, Ordering::SeqCst);
         if slot.tx.try_send(mail).is_err() {
             slot.waiting.fetch_sub(counted, Ordering::SeqCst);

@@ -1,18 +1,23 @@
-//! Everything the node sends goes from a thread of its own, so that neither the node's loop
-//! nor a transport callback ever waits on the network: the state (to the consoles and to ROS 2),
-//! the memory of space, the cell in force, the operator's lines, the answers to one console,
-//! and the answers to questions (the memory, the cell, the round trip), which the queryables'
-//! callbacks only hand over. What the loop hands over waits in a bounded queue and is dropped
-//! when it is full (counted): the state goes again 20 ms later, and a console that misses the
-//! memory or the cell asks again.
+//! Everything the node sends goes from threads of their own, so that neither the node's loop
+//! nor a transport callback ever waits on the network. One thread puts the state (to the
+//! consoles and to ROS 2), the memory of space, the cell in force, the operator's lines and the
+//! answers to one console, every put dropped rather than waiting for a console that does not
+//! read. Another answers questions (the memory, the cell, the round trip), which the
+//! queryables' callbacks only hand over: a reply goes as the question asked (Zenoh's reply
+//! takes the query's congestion control), so a console that asks and then stops reading holds
+//! up that thread alone, never the state. What waits is bounded and dropped when full
+//! (counted): the state goes again 20 ms later, and a console that misses the memory or the cell
+//! asks again. The memory and the cell are kept as Zenoh bytes, shared by every put and answer,
+//! never copied.
 
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
+use std::sync::mpsc::{SyncSender, sync_channel};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
 use teleassist_core::control::runtime::Snapshot;
 use zenoh::Wait as _;
+use zenoh::bytes::ZBytes;
 use zenoh::pubsub::Publisher;
 use zenoh::qos::{CongestionControl, Priority};
 use zenoh::query::Query;
@@ -20,25 +25,24 @@ use zenoh::query::Query;
 use crate::keys::CellKeys;
 use crate::ros2_link::Ros2Publisher;
 
-/// Messages waiting to be sent at most.
+/// Messages waiting to be put at most.
 const WAITING: usize = 256;
+/// Questions waiting to be answered at most.
+const QUESTIONS: usize = 64;
 
 /// What the node asks to be sent.
 pub(super) enum Outgoing {
     /// The state (its text) and the snapshot it carries (for ROS 2).
     State(String, Box<Snapshot>),
-    /// A put on `key`, dropped rather than wait for a console that does not read; at the
-    /// memory's low priority when `bulk`.
+    /// A put on `key`; at the memory's low priority when `bulk`.
     Put {
         /// Where.
         key: String,
         /// What.
-        text: String,
+        payload: ZBytes,
         /// The memory and the cell go below the state's priority.
         bulk: bool,
     },
-    /// A question to answer with what is kept.
-    Answer(Query, Kept),
     /// End the thread.
     End,
 }
@@ -56,32 +60,47 @@ pub(super) enum Kept {
 
 /// The texts kept for whoever asks.
 #[derive(Default)]
-pub(super) struct Shelf {
-    pub(super) memory: Option<String>,
-    pub(super) cell: Option<String>,
+struct Shelf {
+    memory: Option<ZBytes>,
+    cell: Option<ZBytes>,
 }
 
-/// The loop's side of the sending thread.
+/// The queryables' side: hands a question to the answering thread, never waits.
+#[derive(Clone)]
+pub(super) struct Questions {
+    tx: SyncSender<(Query, Kept)>,
+    dropped: Arc<AtomicU64>,
+}
+
+impl Questions {
+    /// A question to answer; dropped (and counted) when too many wait.
+    pub(super) fn ask(&self, query: Query, what: Kept) {
+        if self.tx.try_send((query, what)).is_err() {
+            self.dropped.fetch_add(1, Ordering::Relaxed);
+        }
+    }
+}
+
+/// The loop's side of the sending threads.
 pub(super) struct Outbox {
     tx: SyncSender<Outgoing>,
-    pub(super) shelf: Arc<Mutex<Shelf>>,
+    questions: Questions,
+    shelf: Arc<Mutex<Shelf>>,
     pub(super) dropped: Arc<AtomicU64>,
     thread: Option<JoinHandle<()>>,
 }
 
 impl Outbox {
-    /// Starts the thread that sends on `session` with `state` and `ros2`.
+    /// Starts the threads that send on `session` with `state` and `ros2`.
     pub(super) fn start(
         session: zenoh::Session,
         state: Publisher<'static>,
         mut ros2: Ros2Publisher,
         keys: &CellKeys,
     ) -> std::io::Result<Self> {
-        let (tx, rx): (SyncSender<Outgoing>, Receiver<Outgoing>) = sync_channel(WAITING);
+        let (tx, rx) = sync_channel(WAITING);
         let shelf = Arc::new(Mutex::new(Shelf::default()));
         let dropped = Arc::new(AtomicU64::new(0));
-        let (memory_key, cell_key) = (keys.memory(), keys.cell_in_force());
-        let kept = Arc::clone(&shelf);
         let thread =
             std::thread::Builder::new().name("teleassist-outbox".to_owned()).spawn(move || {
                 for out in rx {
@@ -90,41 +109,48 @@ impl Outbox {
                             let _ = ros2.publish(&snapshot);
                             let _ = state.put(text).wait();
                         }
-                        Outgoing::Put { key, text, bulk } => {
+                        Outgoing::Put { key, payload, bulk } => {
                             let priority =
                                 if bulk { Priority::Data } else { Priority::InteractiveHigh };
                             let _ = session
-                                .put(key, text)
+                                .put(key, payload)
                                 .congestion_control(CongestionControl::Drop)
                                 .priority(priority)
                                 .wait();
-                        }
-                        Outgoing::Answer(query, what) => {
-                            let (key, text) = {
-                                let shelf =
-                                    kept.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-                                match what {
-                                    Kept::Memory => (memory_key.clone(), shelf.memory.clone()),
-                                    Kept::Cell => (cell_key.clone(), shelf.cell.clone()),
-                                    Kept::Ping => {
-                                        (query.key_expr().to_string(), Some(String::new()))
-                                    }
-                                }
-                            };
-                            if let Some(text) = text {
-                                let _ = query.reply(key, text).wait();
-                            }
                         }
                         Outgoing::End => return,
                     }
                 }
             })?;
-        Ok(Self { tx, shelf, dropped, thread: Some(thread) })
+        let (qtx, qrx) = sync_channel::<(Query, Kept)>(QUESTIONS);
+        let (memory_key, cell_key) = (keys.memory(), keys.cell_in_force());
+        let kept = Arc::clone(&shelf);
+        // Detached: a reply held up by a console that asked and stopped reading must not hold
+        // up the node's end; the thread ends when its queue does.
+        drop(std::thread::Builder::new().name("teleassist-answers".to_owned()).spawn(
+            move || {
+                for (query, what) in qrx {
+                    let (key, payload) = {
+                        let shelf = kept.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+                        match what {
+                            Kept::Memory => (memory_key.clone(), shelf.memory.clone()),
+                            Kept::Cell => (cell_key.clone(), shelf.cell.clone()),
+                            Kept::Ping => (query.key_expr().to_string(), Some(ZBytes::new())),
+                        }
+                    };
+                    if let Some(payload) = payload {
+                        let _ = query.reply(key, payload).wait();
+                    }
+                }
+            },
+        )?);
+        let questions = Questions { tx: qtx, dropped: Arc::clone(&dropped) };
+        Ok(Self { tx, questions, shelf, dropped, thread: Some(thread) })
     }
 
-    /// A sender for the queryables' callbacks.
-    pub(super) fn sender(&self) -> (SyncSender<Outgoing>, Arc<AtomicU64>) {
-        (self.tx.clone(), Arc::clone(&self.dropped))
+    /// The queryables' side, for their callbacks.
+    pub(super) fn questions(&self) -> Questions {
+        self.questions.clone()
     }
 
     /// Hands `out` over; dropped (and counted) when too much waits.
@@ -134,35 +160,28 @@ impl Outbox {
         }
     }
 
-    /// Keeps the memory's or the cell's text for whoever asks.
-    pub(super) fn shelve(&self, what: Kept, text: String) {
-        let mut shelf = self.shelf.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-        match what {
-            Kept::Memory => shelf.memory = Some(text),
-            Kept::Cell => shelf.cell = Some(text),
-            Kept::Ping => {}
+    /// Keeps the memory's or the cell's text for whoever asks, and puts it for every console.
+    pub(super) fn shelve_and_put(&self, what: Kept, key: String, text: String) {
+        let payload = ZBytes::from(text);
+        {
+            let mut shelf = self.shelf.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+            match what {
+                Kept::Memory => shelf.memory = Some(payload.clone()),
+                Kept::Cell => shelf.cell = Some(payload.clone()),
+                Kept::Ping => {}
+            }
         }
+        self.send(Outgoing::Put { key, payload, bulk: true });
     }
 }
 
 impl Drop for Outbox {
     fn drop(&mut self) {
-        // What waits goes first; the thread then ends.
+        // What waits goes first (every put is dropped rather than wait: it drains); the thread
+        // then ends.
         let _ = self.tx.send(Outgoing::End);
         if let Some(thread) = self.thread.take() {
             let _ = thread.join();
         }
-    }
-}
-
-/// A queryable's callback: hands the question over, never waits.
-pub(super) fn answer_later(
-    out: &SyncSender<Outgoing>,
-    dropped: &AtomicU64,
-    query: Query,
-    what: Kept,
-) {
-    if out.try_send(Outgoing::Answer(query, what)).is_err() {
-        dropped.fetch_add(1, Ordering::Relaxed);
     }
 }

@@ -16,12 +16,11 @@ impl Served {
         console: &ConsoleId,
         mail: Mail,
         dated: &mut impl FnMut(Instant) -> f64,
-        now: f64,
     ) {
         let (came, text) = match mail {
             Mail::TooLarge { came, bytes } => {
+                self.note_heard(console, came);
                 let came = dated(came);
-                self.note_heard(console, came, now);
                 let reason = if self.node.lease().holds(console) {
                     format!("a message of {bytes} bytes is not read")
                 } else {
@@ -34,11 +33,11 @@ impl Served {
                     motion: None,
                 });
             }
-            Mail::Text { came, sample } => {
-                (dated(came), sample.payload().try_to_string().map(std::borrow::Cow::into_owned))
+            Mail::Text { came, bytes } => {
+                self.note_heard(console, came);
+                (dated(came), String::from_utf8(bytes))
             }
         };
-        self.note_heard(console, came, now);
         let Ok(text) = text else {
             let reason = "the node could not read the message: not UTF-8 text".to_owned();
             self.node.heard_from(console, came);
@@ -74,7 +73,7 @@ impl Served {
             Some(refused @ FromNode::Refused { .. }) => self.reply(&refused),
             Some(lines @ FromNode::Lines { .. }) => self.outbox.send(Outgoing::Put {
                 key: self.keys.lines(),
-                text: encode_from_node(&lines),
+                payload: encode_from_node(&lines).into(),
                 bulk: false,
             }),
             _ => {}
@@ -101,6 +100,7 @@ impl Served {
     pub(super) fn reply(&self, reply: &FromNode) {
         let FromNode::Refused { console, .. } = reply else { return };
         let key = self.keys.reply(console);
-        self.outbox.send(Outgoing::Put { key, text: encode_from_node(reply), bulk: false });
+        let payload = encode_from_node(reply).into();
+        self.outbox.send(Outgoing::Put { key, payload, bulk: false });
     }
 }

@@ -8,7 +8,7 @@
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::thread::JoinHandle;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use super::super::stick_inputs::PadAxis;
 use super::{read_axes, stop_presses};
@@ -17,11 +17,14 @@ use crate::control::runtime::StopSignal;
 /// How often the thread reads the gamepad.
 pub const READ_EVERY: Duration = Duration::from_millis(2);
 
-/// What the pad says: its name (or why there is none) and its axes.
-type Reading = (String, Option<Vec<(PadAxis, f64)>>);
+/// What the pad says: its name (or why there is none), its axes, and when the thread read it.
+type Reading = (String, Option<Vec<(PadAxis, f64)>>, Instant);
+
+/// A reading older than this is no reading: the thread is not reading any more (stuck in the
+/// platform's gamepad code, or gone), and the pad's axes count as released.
+pub const STALE: Duration = Duration::from_millis(100);
 
 /// What the thread and the window share.
-#[derive(Default)]
 struct Shared {
     running: AtomicBool,
     /// The pad's name, or why there is none; its axes.
@@ -49,7 +52,14 @@ impl Gamepad {
     /// Opens the platform's gamepad support on a thread of its own.
     #[must_use]
     pub fn new() -> Self {
-        let shared = Arc::new(Shared { running: AtomicBool::new(true), ..Shared::default() });
+        let shared = Arc::new(Shared {
+            running: AtomicBool::new(true),
+            read: Mutex::new(("opening the gamepad".to_owned(), None, Instant::now())),
+            signal: Mutex::new(None),
+            presses: AtomicU64::new(0),
+            taken: AtomicU64::new(0),
+            feel: Mutex::new((0.0, false)),
+        });
         let reader = Arc::clone(&shared);
         let thread = std::thread::Builder::new()
             .name("teleassist-gamepad".to_owned())
@@ -80,7 +90,12 @@ impl Gamepad {
     /// What the reader has: the gamepad's name, or why there is none.
     #[must_use]
     pub fn status(&self) -> String {
-        lock(&self.shared.read).0.clone()
+        let read = lock(&self.shared.read);
+        let reading = self.thread.as_ref().is_some_and(|t| !t.is_finished());
+        if read.2.elapsed() > STALE && reading {
+            return format!("{}: its reader is not answering (the pad counts as released)", read.0);
+        }
+        read.0.clone()
     }
 
     /// Whether the STOP button was pressed since the last call (its STOP went to the port as
@@ -90,9 +105,14 @@ impl Gamepad {
         self.shared.taken.swap(presses, Ordering::SeqCst) < presses
     }
 
-    /// The axes of the first connected gamepad, or `None` without one.
+    /// The axes of the first connected gamepad, or `None` without one, or when its reader has
+    /// not read it for [`STALE`]: a stuck reader never holds a stick deflected.
     pub fn poll(&mut self) -> Option<Vec<(PadAxis, f64)>> {
-        lock(&self.shared.read).1.clone()
+        let read = lock(&self.shared.read);
+        if read.2.elapsed() > STALE {
+            return None;
+        }
+        read.1.clone()
     }
 }
 
@@ -105,16 +125,23 @@ impl Drop for Gamepad {
     }
 }
 
-/// The thread: opens gilrs, then reads every [`READ_EVERY`] until the window lets it go.
+/// The thread: opens gilrs, then reads every [`READ_EVERY`] until the window lets it go; a
+/// panic in the platform's gamepad code ends it, the pad released.
 fn read_loop(shared: &Shared) {
+    let read = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| read_pad(shared)));
+    if read.is_err() {
+        *lock(&shared.read) = ("the gamepad's reader failed".to_owned(), None, Instant::now());
+    }
+}
+
+fn read_pad(shared: &Shared) {
     let mut gilrs = match gilrs::Gilrs::new() {
         Ok(g) => g,
         Err(e) => {
-            lock(&shared.read).0 = format!("no gamepad support: {e}");
+            *lock(&shared.read) = (format!("no gamepad support: {e}"), None, Instant::now());
             return;
         }
     };
-    "no gamepad connected".clone_into(&mut lock(&shared.read).0);
     let mut motors: Option<super::super::rumble::Motors> = None;
     let mut played = None;
     while shared.running.load(Ordering::SeqCst) {
@@ -126,7 +153,8 @@ fn read_loop(shared: &Shared) {
             }
             shared.presses.fetch_add(presses, Ordering::SeqCst);
         }
-        *lock(&shared.read) = read_axes(&gilrs);
+        let (status, axes) = read_axes(&gilrs);
+        *lock(&shared.read) = (status, axes, Instant::now());
         let (strength, pulse) = {
             let mut feel = lock(&shared.feel);
             (feel.0, std::mem::take(&mut feel.1))

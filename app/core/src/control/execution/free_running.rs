@@ -19,8 +19,9 @@ const STEP: Duration = Duration::from_millis(1);
 /// The longest span one integration covers (a thread that was not scheduled for a while does
 /// not jump the arm).
 const MAX_STEP_SECS: f64 = 0.01;
-/// How long a REPRISE waits for the arm's thread to clear the drives' fault.
-const CLEAR_WAIT: Duration = Duration::from_millis(20);
+/// How long a REPRISE waits for the arm's thread to clear the drives' fault (a few of its
+/// steps, well under the drives' command timeout).
+const CLEAR_WAIT: Duration = Duration::from_millis(5);
 
 /// What the arm truly did, as its thread last integrated it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -83,6 +84,9 @@ impl FreeRunningArm {
             let (probe, running) = (probe.clone(), Arc::clone(&running));
             let (asked, done) = (Arc::clone(&clears_asked), Arc::clone(&clears_done));
             std::thread::Builder::new().name("teleassist-arm".to_owned()).spawn(move || {
+                // The arm's own time runs at the controller's priority where the user may have
+                // one: a busy machine must not starve the arm the controller reads.
+                let _ = crate::control::runtime::take_realtime_priority();
                 let mut seen = 0;
                 let mut last = Instant::now();
                 while running.load(Ordering::Relaxed) {
@@ -143,15 +147,26 @@ impl JointHardware for FreeRunningArm {
     fn clear_fault(&mut self) -> Result<(), HardwareError> {
         let asked = self.clears_asked.fetch_add(1, Ordering::SeqCst) + 1;
         let start = Instant::now();
+        let late = || start.elapsed() > CLEAR_WAIT;
         while self.clears_done.load(Ordering::SeqCst) < asked {
-            if start.elapsed() > CLEAR_WAIT {
+            if late() {
                 return Err(HardwareError::Disconnected);
             }
-            std::thread::sleep(Duration::from_micros(200));
+            std::thread::sleep(Duration::from_micros(100));
         }
-        // The next reading is the one taken after it.
-        std::thread::sleep(STEP * 2);
-        self.read().map(|_| ())
+        // The reading to be had now may be the one written before the clear: the next one is
+        // after it.
+        let seen = self.readings.read().map_or(f64::NEG_INFINITY, |r| r.time_secs);
+        loop {
+            let reading = *self.readings.read();
+            if reading.as_ref().map_or(true, |r| r.time_secs > seen) {
+                return reading.map(|_| ());
+            }
+            if late() {
+                return Err(HardwareError::Disconnected);
+            }
+            std::thread::sleep(Duration::from_micros(100));
+        }
     }
 
     /// Its time passes by itself.

@@ -67,7 +67,8 @@ pub struct Controller<H: JointHardware> {
 }
 
 /// Readings in a row that may come with a time that does not move on before the drives count
-/// as no longer answering.
+/// as no longer answering (15 ms); meanwhile each such tick holds: the drives are told zero
+/// velocity and the reference does not move on, so nothing is driven from an old reading.
 const STALE_READINGS: u32 = 3;
 
 impl<H: JointHardware> Controller<H> {
@@ -117,7 +118,8 @@ impl<H: JointHardware> Controller<H> {
             previous_tool: tool,
             cell,
             authority: 0,
-            last_reading_secs: reading.time_secs,
+            // The first tick's reading may be the one read here: no time has passed yet.
+            last_reading_secs: f64::NEG_INFINITY,
             stale_readings: 0,
         })
     }
@@ -212,7 +214,13 @@ impl<H: JointHardware> Controller<H> {
             self.stale_readings += 1;
             if self.stale_readings > STALE_READINGS {
                 self.fault(Fault::Hardware(crate::control::execution::HardwareError::Stale));
+            } else {
+                // An old reading: hold, drive nothing from it.
+                let _ = self.hardware.write(&JointCommand { velocity: Joints::zeros() });
             }
+            self.hardware.elapse(dt);
+            self.advance_clock(dt);
+            return None;
         }
         self.snapshot.joints = reading.position;
         let strategy = self.snapshot.tick.is_multiple_of(self.ticks_per_strategy);

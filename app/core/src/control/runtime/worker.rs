@@ -20,6 +20,7 @@ use std::thread::JoinHandle;
 use super::holder_watch::HolderWatch;
 use super::port::{StickSlots, check_stick};
 use super::{Controller, ControllerPort, Event, Fault, PortError, Request, Snapshot, TraceSample};
+use crate::cell::prepared::RetiredCell;
 use crate::cell::{CellModel, Monitor, PreparedCell};
 use crate::control::execution::JointHardware;
 use crate::control::sticks::{STICKS, StickSample};
@@ -42,6 +43,11 @@ const EVENT_CAPACITY: usize = 1024;
 /// Cells the worker has replaced and not yet handed back to be dropped.
 const RETIRED_CAPACITY: usize = 4;
 
+/// The lease generation no request is sent under: the controller's own watch of the holder's
+/// silence puts it in force, so that the silent holder's requests are refused until the host
+/// names a new lease.
+pub const REVOKED: u64 = u64::MAX;
+
 /// A request as it waits for the worker: the lease generation it was sent under, and itself.
 type Tagged = (u64, Request);
 
@@ -53,7 +59,7 @@ pub struct ControllerThread {
     watch: HolderWatch,
     cell: Arc<Mutex<Option<PreparedCell>>>,
     /// The cells the worker replaced, to be dropped here.
-    retired: Receiver<(CellModel, Monitor)>,
+    retired: Receiver<RetiredCell>,
     /// The arm, to build a new cell's monitor here rather than in the real-time loop.
     model: ArmModel,
     /// The last cell handed to the worker, and its monitor (the next is prepared against it).
@@ -115,6 +121,7 @@ impl ControllerThread {
             watch: watch.clone(),
             cell: Arc::clone(&cell),
             retire,
+            unretired: Vec::with_capacity(RETIRED_CAPACITY),
             sticks: stick_rx,
             sticks_seen: [0; STICKS],
             requests: request_rx,

@@ -28,10 +28,10 @@ fn coordinate(c: &mut Cursor<'_>, what: &str) -> Result<f64, InterpretError> {
     Ok(v)
 }
 
-/// `DEFIOB BOITE {CO x y z | MA ij} dx dy dz [TA kl] [NOM name]`,
-/// `DEFIOB CYLIND {CO x y z | MA ij} r h [TA kl] [NOM name]`,
-/// `DEFIOB SPHERE {CO x y z | MA ij} r [NOM name]`,
-/// `DEFIOB MAILLE file.obj [{CO x y z | MA ij}] [TA kl] [NOM name]`.
+/// `DEFIOB BOITE {CO x y z | MA ij} dx dy dz [TA kl] [NOM name] [MOBILE]`,
+/// `DEFIOB CYLIND {CO x y z | MA ij} r h [TA kl] [NOM name] [MOBILE]`,
+/// `DEFIOB SPHERE {CO x y z | MA ij} r [NOM name] [MOBILE]`,
+/// `DEFIOB MAILLE file.obj [{CO x y z | MA ij}] [TA kl] [NOM name] [MOBILE]`.
 pub fn defiob(c: &mut Cursor<'_>) -> Parsed {
     let (kind, _) = c.choice(&["BOITE", "CYLIND", "SPHERE", "MAILLE"])?;
     if kind == "MAILLE" {
@@ -39,8 +39,8 @@ pub fn defiob(c: &mut Cursor<'_>) -> Parsed {
         // The file's name as written: paths keep their case.
         let file = spot.word.clone();
         let at = placement(c)?;
-        let (trihedron, name) = options(c, false)?;
-        return Ok(Command::DefiobMesh { file, file_spot: spot, at, trihedron, name });
+        let (trihedron, name, movable) = options(c, false)?;
+        return Ok(Command::DefiobMesh { file, file_spot: spot, at, trihedron, name, movable });
     }
     let Some(at) = placement(c)? else { return Err(c.expected("CO x y z or MA ij")) };
     let shape = match kind.as_str() {
@@ -58,8 +58,8 @@ pub fn defiob(c: &mut Cursor<'_>) -> Parsed {
         _ => ObstacleShape::Sphere { radius: size(c, "r (mm)")? },
     };
     let sphere = matches!(shape, ObstacleShape::Sphere { .. });
-    let (trihedron, name) = options(c, sphere)?;
-    Ok(Command::Defiob { shape, at, trihedron, name })
+    let (trihedron, name, movable) = options(c, sphere)?;
+    Ok(Command::Defiob { shape, at, trihedron, name, movable })
 }
 
 /// `CO x y z` or `MA ij`, if one is next.
@@ -76,12 +76,13 @@ fn placement(c: &mut Cursor<'_>) -> Result<Option<ObstacleAt>, InterpretError> {
     }
 }
 
-/// `[TA kl] [NOM name]`, in either order, each once (no TA for a sphere).
-fn options(
-    c: &mut Cursor<'_>,
-    sphere: bool,
-) -> Result<(Option<crate::interpreter::ast::Ref>, Option<String>), InterpretError> {
-    let (mut trihedron, mut name) = (None, None);
+/// What may follow an obstacle's shape: its trihedron, its name, whether it is a part the
+/// gripper may take.
+type Options = (Option<crate::interpreter::ast::Ref>, Option<String>, bool);
+
+/// `[TA kl] [NOM name] [MOBILE]`, in any order, each once (no TA for a sphere).
+fn options(c: &mut Cursor<'_>, sphere: bool) -> Result<Options, InterpretError> {
+    let (mut trihedron, mut name, mut movable) = (None, None, false);
     loop {
         let spot = c.spot();
         match c.peek_word() {
@@ -101,10 +102,17 @@ fn options(
                 c.accept("NOM");
                 name = Some(obstacle_name(c)?);
             }
+            Some("MOBILE") if movable => {
+                return Err(spot.error(&c.command, "MOBILE given twice"));
+            }
+            Some("MOBILE") => {
+                c.accept("MOBILE");
+                movable = true;
+            }
             _ => break,
         }
     }
-    Ok((trihedron, name))
+    Ok((trihedron, name, movable))
 }
 
 /// An obstacle's name after NOM.

@@ -235,11 +235,12 @@ impl<P: ControllerPort> Session<P> {
             Command::Charge(path, spot) => self.charge(&path, &spot),
             Command::Manche { .. } => Err(session_ops::script_only("MANCHE")),
             Command::Attend(_) => Err(session_ops::script_only("ATTEND")),
-            Command::Defiob { shape, at, trihedron, name } => {
-                self.defiob(shape, Some(&at), trihedron.as_ref(), name)
+            Command::Defiob { shape, at, trihedron, name, movable } => {
+                self.defiob(shape, Some(&at), trihedron.as_ref(), name, movable)
             }
-            Command::DefiobMesh { file, file_spot, at, trihedron, name } => {
-                self.defiob_mesh(&file, &file_spot, at.as_ref(), trihedron.as_ref(), name)
+            Command::DefiobMesh { file, file_spot, at, trihedron, name, movable } => {
+                let placed = (at.as_ref(), trihedron.as_ref());
+                self.defiob_mesh(&file, &file_spot, placed, name, movable)
             }
             Command::Modiob { target, axis, amount } => self.modiob(&target, axis, amount),
             Command::Prise(r) => self.prise(&r),

@@ -89,6 +89,7 @@ impl<P: ControllerPort> Session<P> {
         at: Option<&ObstacleAt>,
         trihedron: Option<&Ref>,
         name: Option<String>,
+        movable: bool,
     ) -> Answer {
         let centre = match at {
             None => Vector3::zeros(),
@@ -112,7 +113,7 @@ impl<P: ControllerPort> Session<P> {
         }
         let n = self.memory.ob.next_number();
         let name = name.unwrap_or_else(|| format!("OB{n:02}"));
-        let obstacle = Obstacle { name, shape, centre, rotation, held: false };
+        let obstacle = Obstacle { name, shape, centre, rotation, held: false, movable };
         if !obstacle.is_valid() {
             return Err(whole_line("DEFIOB").error(
                 "DEFIOB",
@@ -135,9 +136,9 @@ impl<P: ControllerPort> Session<P> {
         &mut self,
         file: &str,
         file_spot: &Spot,
-        at: Option<&ObstacleAt>,
-        trihedron: Option<&Ref>,
+        (at, trihedron): (Option<&ObstacleAt>, Option<&Ref>),
         name: Option<String>,
+        movable: bool,
     ) -> Answer {
         let error = |e: crate::cell::mesh::MeshError| file_spot.error("DEFIOB", e.to_string());
         // The decomposition takes up to a few tenths of a second, in which the console (and its
@@ -169,7 +170,7 @@ impl<P: ControllerPort> Session<P> {
                 ),
             ));
         }
-        self.defiob(shape, at, trihedron, name)
+        self.defiob(shape, at, trihedron, name, movable)
     }
 
     pub(super) fn modiob(&mut self, target: &Ref, axis: Axis, amount: f64) -> Answer {

@@ -70,6 +70,9 @@ pub fn obstacle_line(n: usize, o: &Obstacle) -> String {
         ObstacleShape::Sphere { .. } => format!("{head} at ({}) mm{frame}", mm3(&o.centre)),
         _ => format!("{head} at ({}) mm{frame}, {}", mm3(&o.centre), attitude(&o.rotation, false)),
     };
+    if o.movable {
+        line.push_str(", movable");
+    }
     if o.held {
         line.push_str(", held");
     }

@@ -12,13 +12,14 @@ use super::{Session, Waiting};
 use crate::control::runtime::{ControllerPort, Request};
 use crate::interpreter::error::{InterpretError, Spot};
 
+/// How long a STOP waits for its confirmation before the session stops waiting, seconds.
+const STOP_FORGET_SECS: f64 = 3.0;
+
 /// A stop asked for, waiting for the controller's confirmation.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct StopWait {
     /// The stop's number.
     seq: u64,
-    /// The stop epoch before it (the stop is the next latch).
-    epoch_before: u64,
     /// When it was asked for, on the console's clock.
     since: Instant,
     /// When it was asked for, on the controller's clock (its latest snapshot then), seconds.
@@ -42,13 +43,11 @@ impl<P: ControllerPort> Session<P> {
         self.coordinations.clear();
         self.sticks_id = None;
         self.goal = None;
-        let before = self.port.latest();
-        let (asked_secs, epoch_before) = (before.time_secs, before.stop_epoch);
+        let asked_secs = self.port.latest().time_secs;
         match self.port.stop() {
             Ok(seq) => {
                 let since = Instant::now();
-                self.stop_wait =
-                    Some(StopWait { seq, epoch_before, since, asked_secs, warned: false });
+                self.stop_wait = Some(StopWait { seq, since, asked_secs, warned: false });
                 while let Some(event) = self.port.poll_event() {
                     self.on_event(event);
                 }
@@ -87,6 +86,15 @@ impl<P: ControllerPort> Session<P> {
                 "STOP: every coordination ended, the sticks released; the arm is held by a \
                  protective stop{after}. REPRISE resumes"
             )));
+        } else if elapsed > STOP_FORGET_SECS {
+            // Never confirmed (a controller that restarted counts its stops afresh): the state
+            // the console shows is all it knows; REPRISE names that.
+            self.stop_wait = None;
+            self.notices.push(Notice::Warn(format!(
+                "STOP: no confirmation in {} s; the controller's state shows the arm {}",
+                super::report::fixed(STOP_FORGET_SECS, 0),
+                if s.stopped { "held by a protective stop" } else { "not stopped" }
+            )));
         } else if !wait.warned && elapsed > Self::stop_confirm_secs() {
             wait.warned = true;
             self.stop_wait = Some(wait);
@@ -98,16 +106,24 @@ impl<P: ControllerPort> Session<P> {
         }
     }
 
+    /// Whether a STOP this session gave is not confirmed yet by the controller's state.
+    pub fn stop_pending(&mut self) -> bool {
+        self.check_stop();
+        self.stop_wait.is_some()
+    }
+
     /// REPRISE: asks the controller to clear the protective stop and the fault, naming the
-    /// stop epoch this console has seen: the latest state's, or the one its own STOP makes while
-    /// that is not confirmed yet (it reaches the controller before the REPRISE: out of band).
-    /// A latch the console has not seen is never undone by it.
+    /// stop epoch of the latest state, which this console has seen. Refused while its own STOP
+    /// is not confirmed: its epoch is not known yet, and a latch the console has not seen is
+    /// never undone by it.
     pub(super) fn reprise(&mut self) -> Result<Vec<String>, InterpretError> {
-        let latest = self.port.latest();
-        let epoch = match self.stop_wait {
-            Some(wait) if latest.stop_seq < wait.seq => wait.epoch_before + 1,
-            _ => latest.stop_epoch,
-        };
+        if self.stop_pending() {
+            return Err(Spot { word: "REPRISE".into(), column: 1 }.error(
+                "REPRISE",
+                "the controller has not confirmed the STOP yet: REPRISE once it says the arm is held",
+            ));
+        }
+        let epoch = self.port.latest().stop_epoch;
         self.port.send(Request::Resume { epoch }).map_err(|e| {
             Spot { word: "REPRISE".into(), column: 1 }.error("REPRISE", e.to_string())
         })?;

@@ -100,12 +100,20 @@ impl<P: ControllerPort> Session<P> {
         }
         let mut ob = Table::new(TableKind::Ob);
         for o in &cell.obstacles {
+            // The mark of a part the gripper may take is the memory's: kept for the same
+            // obstacle.
+            let movable = self
+                .memory
+                .ob
+                .get(o.number)
+                .is_ok_and(|mine| mine.movable && mine.name == o.name && mine.shape == o.shape);
             let obstacle = Obstacle {
                 name: o.name.clone(),
                 shape: o.shape.clone(),
                 centre: o.centre * 1e3,
                 rotation: o.rotation,
                 held: o.held,
+                movable,
             };
             if ob.insert_at(o.number, obstacle).is_err() {
                 // A cell that crossed a port is valid: each number once, each obstacle valid.
@@ -122,8 +130,9 @@ impl<P: ControllerPort> Session<P> {
     }
 }
 
-/// Whether two cells are the same to within a micrometre and a microradian (a memory's
-/// millimetres and the wire's metres round differently).
+/// Whether two cells are the same to within a tenth of a millimetre and a ten-thousandth of a
+/// radian (a memory's millimetres and the wire's metres round differently, and a part the node
+/// placed by its own reading of the arm may sit a rounding away from where the console put it).
 fn same_cell(a: &CellModel, b: &CellModel) -> bool {
     a.margins == b.margins
         && a.obstacles.len() == b.obstacles.len()
@@ -133,8 +142,8 @@ fn same_cell(a: &CellModel, b: &CellModel) -> bool {
                     && p.name == o.name
                     && p.shape == o.shape
                     && p.held == o.held
-                    && (p.centre - o.centre).norm() < 1e-6
-                    && p.rotation.angle_to(&o.rotation) < 1e-6
+                    && (p.centre - o.centre).norm() < 1e-4
+                    && p.rotation.angle_to(&o.rotation) < 1e-4
             })
         })
 }

@@ -20,6 +20,9 @@ pub(super) struct ObstacleForm {
     centre_mm: [f64; 3],
     quaternion_wxyz: [f64; 4],
     held: bool,
+    /// Written only when true: files without it (and older ones) load as fixed.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    movable: bool,
 }
 
 /// A shape and its sizes, mm.
@@ -97,6 +100,7 @@ impl ObstacleForm {
             centre_mm: [o.centre.x, o.centre.y, o.centre.z],
             quaternion_wxyz: [q.w, q.i, q.j, q.k],
             held: o.held,
+            movable: o.movable,
         }
     }
 
@@ -152,6 +156,7 @@ impl ObstacleForm {
             centre: Vector3::new(x, y, z),
             rotation,
             held: self.held,
+            movable: self.movable,
         })
     }
 }

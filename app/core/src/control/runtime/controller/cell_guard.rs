@@ -16,7 +16,7 @@
 //! [`CREEP_M`] in all.
 
 use super::Controller;
-use crate::cell::prepared::{CellChange, Changed};
+use crate::cell::prepared::{CellChange, Changed, RetiredCell};
 use crate::cell::{CellModel, Monitor, Other, PreparedCell, Proximity, damper};
 use crate::control::execution::JointHardware;
 use crate::control::runtime::Event;
@@ -123,9 +123,9 @@ impl<H: JointHardware> Controller<H> {
     }
 
     /// Swaps in a cell prepared off the real-time loop (checked valid by whoever prepared it);
-    /// returns the one it replaces, with its monitor, for the caller to drop where dropping costs
-    /// nothing. Allocates nothing.
-    pub fn set_prepared_cell(&mut self, prepared: PreparedCell) -> (CellModel, Monitor) {
+    /// returns the one it replaces, with its monitor and the change's lists, for the caller to
+    /// drop where dropping costs nothing. Allocates and frees nothing.
+    pub fn set_prepared_cell(&mut self, prepared: PreparedCell) -> RetiredCell {
         let PreparedCell { cell, monitor, change } = prepared;
         let CellChange { changed, held_changed, handed_over, .. } = &change;
         let guard = &mut self.cell;
@@ -146,9 +146,7 @@ impl<H: JointHardware> Controller<H> {
         guard.changed.absorb(changed);
         let old_cell = std::mem::replace(&mut guard.cell, cell);
         let old_monitor = std::mem::replace(&mut guard.monitor, monitor);
-        // `change`'s own lists go with it: they were made apart, and are a few numbers.
-        drop(change);
-        (old_cell, old_monitor)
+        RetiredCell { cell: old_cell, monitor: old_monitor, change }
     }
 
     /// The cell in force.

@@ -185,6 +185,31 @@ mod tests {
     }
 
     #[test]
+    fn readings_that_stop_moving_on_are_held_then_a_fault_after_15_ms() {
+        // The drives answer with the same reading, its time frozen, from the start.
+        struct Frozen(JointReading);
+        impl JointHardware for Frozen {
+            fn read(&mut self) -> Result<JointReading, HardwareError> {
+                Ok(self.0)
+            }
+            fn write(&mut self, _: &JointCommand) -> Result<(), HardwareError> {
+                Ok(())
+            }
+            fn elapse(&mut self, _: f64) {}
+        }
+        let model = ArmModel::rv80().unwrap();
+        let reading = SimulatedArm::new(&model, model.home).read().unwrap();
+        let mut c = Controller::new(model, ControllerConfig::default(), Frozen(reading)).unwrap();
+        // The first reading is new; the three after it are held.
+        for _ in 0..4 {
+            c.tick();
+        }
+        assert_eq!(c.snapshot().fault, None, "a late driver is not a dead one");
+        c.tick();
+        assert_eq!(c.snapshot().fault, Some(Fault::Hardware(HardwareError::Stale)));
+    }
+
+    #[test]
     fn reprise_after_a_stop_takes_the_measured_joints_as_the_reference() {
         let mut c = moving();
         c.protective_stop(1);

@@ -9,7 +9,7 @@
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, TryRecvError};
+use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender, TryRecvError, TrySendError};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -19,7 +19,8 @@ use super::super::{
     Controller, Event, Fault, LoopTiming, Request, Snapshot, TimingStats, TraceSample,
 };
 use super::{Clock, Tagged};
-use crate::cell::{CellModel, Monitor, PreparedCell};
+use crate::cell::PreparedCell;
+use crate::cell::prepared::RetiredCell;
 use crate::control::execution::JointHardware;
 use crate::control::periods::periods_in;
 use crate::control::sticks::STICKS;
@@ -31,7 +32,10 @@ pub(super) struct Worker<H: JointHardware> {
     pub(super) authority: Arc<AtomicU64>,
     pub(super) watch: HolderWatch,
     pub(super) cell: Arc<Mutex<Option<PreparedCell>>>,
-    pub(super) retire: SyncSender<(CellModel, Monitor)>,
+    pub(super) retire: SyncSender<RetiredCell>,
+    /// Cells replaced that the port has not taken back yet (room kept: pushing allocates
+    /// nothing).
+    pub(super) unretired: Vec<RetiredCell>,
     pub(super) sticks: triple_buffer::Output<StickSlots>,
     pub(super) sticks_seen: [u64; STICKS],
     pub(super) requests: Receiver<Tagged>,
@@ -140,19 +144,41 @@ impl<H: JointHardware> Worker<H> {
         if seq > self.controller.snapshot().stop_seq {
             self.guarded(|c| c.protective_stop(seq))?;
         }
+        if clock == Clock::RealTime && self.watch.take_silence() {
+            // The silent holder's lease counts no more, here, whatever the host's loop still
+            // thinks: its requests are refused until the host names a new lease.
+            let held = self.controller.authority();
+            let _ = self.authority.compare_exchange(
+                held,
+                super::REVOKED,
+                Ordering::SeqCst,
+                Ordering::SeqCst,
+            );
+            self.guarded(Controller::holder_silent)?;
+        }
         let authority = self.authority.load(Ordering::SeqCst);
         if authority != self.controller.authority() {
             self.guarded(|c| c.set_authority(authority))?;
-        }
-        if clock == Clock::RealTime && self.watch.take_silence() {
-            self.guarded(Controller::holder_silent)?;
         }
         // Never waits: a console writing the slot now is read at the next tick.
         let new_cell = self.cell.try_lock().ok().and_then(|mut slot| slot.take());
         if let Some(prepared) = new_cell {
             let replaced = self.guarded(|c| c.set_prepared_cell(prepared))?;
-            // Dropped by the port's thread; here only if it has not taken the last ones yet.
-            let _ = self.retire.try_send(replaced);
+            if self.unretired.len() < self.unretired.capacity() {
+                self.unretired.push(replaced);
+            } else {
+                // The port has not taken four back: dropped here, the one thing left to do.
+                drop(replaced);
+            }
+        }
+        // Handed back to be dropped by the port's thread, as it has room for them.
+        while let Some(retired) = self.unretired.pop() {
+            if let Err(TrySendError::Full(retired) | TrySendError::Disconnected(retired)) =
+                self.retire.try_send(retired)
+            {
+                self.unretired.push(retired);
+                break;
+            }
         }
         if self.sticks.update() {
             let slots = *self.sticks.output_buffer();

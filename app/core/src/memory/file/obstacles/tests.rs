@@ -7,12 +7,14 @@ use crate::memory::{Margins, Obstacle, ObstacleShape, SpaceMemory};
 fn cell() -> SpaceMemory {
     let mut m = SpaceMemory::new(Vector3::new(0.0, 0.0, 260.0));
     m.ma.add(Vector3::new(1500.0, -300.0, 700.0)).unwrap();
+    // The ball is marked movable: the mark goes round the file too.
     let obstacle = |name: &str, shape, centre, rotation, held| Obstacle {
         name: name.to_owned(),
         shape,
         centre,
         rotation,
         held,
+        movable: name == "BALL",
     };
     m.ob.add(obstacle(
         "TABLE",
@@ -199,6 +201,7 @@ fn meshes_past_the_cells_vertex_budget_are_refused_at_the_one_that_crosses_it() 
             centre: Vector3::new(1000.0 + 300.0 * f64::from(k), 0.0, 500.0),
             rotation: UnitQuaternion::identity(),
             held: false,
+            movable: false,
         })
         .unwrap();
     }
