@@ -53,7 +53,11 @@ fn a_stick_driving_the_gripper_onto_a_table_is_held_short_of_it() {
     assert!(nearest >= STOP_M - 1e-3, "the gripper came {:.1} mm from the table", nearest * 1e3);
     assert!(nearest < 0.04, "it did come down to the table: {:.1} mm", nearest * 1e3);
     let end = s.port().latest();
-    assert!(!end.stopped, "the damper held it without a stop");
+    assert!(
+        !end.stopped,
+        "the damper held it without a stop: {:?} at {}",
+        end.cell_stop, end.stop_time_secs
+    );
     assert!(end.nearest.is_some_and(|p| p.other == Other::Obstacle(1)), "{:?}", end.nearest);
 }
 
@@ -130,6 +134,14 @@ fn an_obstacle_brought_onto_the_arm_stops_it_and_backing_away_works() {
     assert!(nearest >= STOP_M - 1e-3, "closing in again came to {:.1} mm", nearest * 1e3);
 }
 
+/// The clash a path check found.
+fn clash_of(checked: Result<(), teleassist::cell::PathRefusal>) -> teleassist::cell::PathClash {
+    match checked {
+        Err(teleassist::cell::PathRefusal::Clash(c)) => c,
+        other => panic!("no clash: {other:?}"),
+    }
+}
+
 fn column(x: f64, y: f64) -> CellObstacle {
     CellObstacle {
         number: 3,
@@ -161,7 +173,7 @@ fn paths_through_the_column_are_refused_and_clear_ones_admitted() {
         })
     };
     // Sideways through the column (its top is at 1.8 m, the gripper at 1.46 m).
-    let clash = check_path(&monitor, &model, &ik, &home, &goal(0.6)).unwrap_err();
+    let clash = clash_of(check_path(&monitor, &model, &ik, &home, &goal(0.6)));
     assert_eq!(clash.near.other, Other::Obstacle(3), "{clash:?}");
     assert!(clash.near.distance < STOP_M, "{clash:?}");
     assert!(clash.along > 0.1 && clash.along < 0.6, "where: {clash:?}");
@@ -171,7 +183,7 @@ fn paths_through_the_column_are_refused_and_clear_ones_admitted() {
     let mut q = home;
     q[0] = 40f64.to_radians();
     let swing = Motion::Joints(JointGoal { q, speed_fraction: 0.5 });
-    let clash = check_path(&monitor, &model, &ik, &home, &swing).unwrap_err();
+    let clash = clash_of(check_path(&monitor, &model, &ik, &home, &swing));
     assert_eq!(clash.near.other, Other::Obstacle(3), "{clash:?}");
 }
 
@@ -187,7 +199,7 @@ fn a_joint_move_folding_the_arm_onto_its_base_is_refused() {
     let deg = f64::to_radians;
     let q = teleassist::robot::Joints::new(0.0, deg(96.0), deg(65.0), 0.0, deg(90.0), 0.0);
     let fold = Motion::Joints(JointGoal { q, speed_fraction: 0.5 });
-    let clash = check_path(&monitor, &model, &ik, &model.home, &fold).unwrap_err();
+    let clash = clash_of(check_path(&monitor, &model, &ik, &model.home, &fold));
     assert_eq!(clash.near.other, Other::Body(0), "the wrist meets the base: {clash:?}");
     assert!(clash.along < 1.0, "before the end: {clash:?}");
 }
@@ -264,4 +276,26 @@ fn on_the_thread_too_the_table_holds_the_gripper_and_an_obstacle_brought_on_stop
     let snapshot = s.port().latest();
     assert!(snapshot.stopped, "no stop with the table at {top} m");
     assert!(snapshot.cell_stop.is_some_and(|p| p.other == Other::Obstacle(1)), "{snapshot:?}");
+}
+
+#[test]
+fn a_path_through_what_the_arm_cannot_reach_is_refused_not_passed() {
+    // From x = 0.7 m to x = -0.65 m at y = 0.2, z = 0.8, the gripper pointing as at home: both
+    // ends are reachable, the straight line between them passes by the base, where no solution
+    // lies within the joint limits. Nothing could check those samples against the cell.
+    use teleassist::cell::{PathRefusal, check_path};
+    use teleassist::control::runtime::Motion;
+    use teleassist::robot::{ArmModel, IkSolver};
+    let model = rv80();
+    let ik = IkSolver::new(&model).unwrap();
+    let rotation = model.forward(&model.home).rotation();
+    let at = |x: f64| nalgebra::Point3::new(x, 0.2, 0.8);
+    let ra = ArmModel::ra_for_point(&at(0.7), &rotation, &model.gripper_centre_in_ra);
+    let start = ik.solve(&ra).unwrap().nearest_to(&model.home).unwrap().q;
+    let monitor = Monitor::new(&model, &cell(vec![floor()]));
+    let goal = teleassist_tests::coincide(&model, at(-0.65), rotation, 0.5);
+    match check_path(&monitor, &model, &ik, &start, &Motion::Coincide(goal)) {
+        Err(PathRefusal::Unreachable { along }) => assert!(along > 0.0 && along < 1.0, "{along}"),
+        other => panic!("{other:?}"),
+    }
 }

@@ -5,6 +5,8 @@
 //! runs with nobody holding control; of two sessions of one user, the one that hangs loses the
 //! lease within 200 ms and a period, whatever the other says; payloads larger than their sender
 //! may send are refused without the node's memory growing; `kill -INT` stops the arm first.
+//! And motion that stays clear at any speed (issue 23): a box a console puts in a full-speed
+//! joint motion's path 0.3 s after its start is never entered, and the arm holds where it stops.
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
 
 use std::time::{Duration, Instant};
@@ -47,9 +49,8 @@ fn a_node_with_the_demonstration_cell_keeps_motions_out_of_the_floor_and_the_tab
     assert_eq!(link.status().cell_version, 1, "the node's own cell, the one it started with");
     link.ask(LeaseAsk::Take).unwrap();
     assert!(wait_until(5.0, || link.status().holds()));
-    // Into the floor: q2 90°, q3 40° (the gripper would end 290 mm under it), at V 25 (at full
-    // speed the stop does not hold the arm short of its braking: issue 23's).
-    port.send(joint_move(1, joints_deg([0.0, 90.0, 40.0, 0.0, 90.0, 0.0]), 0.25)).unwrap();
+    // Into the floor: q2 90°, q3 40° (the gripper would end 290 mm under it), at full speed.
+    port.send(joint_move(1, joints_deg([0.0, 90.0, 40.0, 0.0, 90.0, 0.0]), 1.0)).unwrap();
     std::thread::sleep(Duration::from_secs(8));
     let s = port.latest();
     let rows = trace_rows(&trace);
@@ -69,7 +70,7 @@ fn a_node_with_the_demonstration_cell_keeps_motions_out_of_the_floor_and_the_tab
     let s = port.latest();
     assert!(home, "back home: {:?} {:?} {:?} {:?}", s.motion_state, s.fault, s.cell_stop, s.joints);
     let from = trace_rows(&trace).len();
-    port.send(joint_move(3, joints_deg([0.0, 45.0, 20.0, 0.0, 25.0, 0.0]), 0.25)).unwrap();
+    port.send(joint_move(3, joints_deg([0.0, 45.0, 20.0, 0.0, 25.0, 0.0]), 1.0)).unwrap();
     std::thread::sleep(Duration::from_secs(6));
     let rows = trace_rows(&trace);
     let (nearest, pair) = nearest_over(&memory, &rows[from..]);
@@ -215,4 +216,61 @@ fn kill_int_stops_the_arm_before_the_node_ends() {
         .fold(0.0, f64::max);
     assert!(drift < 0.005, "the arm still moved as the node ended: {drift}°");
     assert!((last[0] - goal[0].to_degrees()).abs() > 5.0, "it ran to its goal instead");
+}
+
+#[test]
+fn a_box_put_in_a_full_speed_motions_path_through_the_node_is_never_entered() {
+    use teleassist::cell::{CellModel, CellObstacle, Monitor};
+    let dir = test_dir("box-in-path");
+    let ep = endpoint();
+    let trace = dir.join("node.csv");
+    let _node = serve(&dir, "node", &ep, "box", &["--trace", trace.to_str().unwrap()]);
+    let (mut port, link) = console(&ep, "box", "alice", None).unwrap();
+    let _alive = KeepAlive::new(&link);
+    assert!(wait_until(5.0, || link.status().states > 0));
+    link.ask(LeaseAsk::Take).unwrap();
+    assert!(wait_until(5.0, || link.status().holds()));
+    // The issue's case: from home at full speed toward (0, 45°, 20°, 0, 25°, 0); 0.3 s after the
+    // start a 400 × 400 × 100 mm box, its top at z = 600 mm, under the gripper's way down.
+    port.send(joint_move(1, joints_deg([0.0, 45.0, 20.0, 0.0, 25.0, 0.0]), 1.0)).unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    let the_box = CellObstacle {
+        number: 1,
+        name: "BOX".into(),
+        shape: teleassist::memory::ObstacleShape::Box {
+            size: nalgebra::Vector3::new(400.0, 400.0, 100.0),
+        },
+        centre: nalgebra::Vector3::new(1.337, 0.0, 0.55),
+        rotation: nalgebra::UnitQuaternion::identity(),
+        held: false,
+    };
+    let cell = CellModel::with_floor(vec![the_box]);
+    port.set_cell(cell.clone()).unwrap();
+    assert!(wait_until(3.0, || link.status().cell_version >= 2), "the node took the box");
+    std::thread::sleep(Duration::from_secs(5));
+    let rows = trace_rows(&trace);
+    let model = teleassist::robot::ArmModel::rv80().unwrap();
+    let monitor = Monitor::new(&model, &cell);
+    let q_of = |q: &[f64; 6]| Joints::from_iterator(q.iter().map(|d| d.to_radians()));
+    let nearest = rows
+        .iter()
+        .flat_map(|(_, q)| monitor.proximities(&model, &q_of(q)))
+        .filter(|p| !p.resting)
+        .map(|p| p.distance)
+        .fold(f64::INFINITY, f64::min);
+    let tool = |q: &[f64; 6]| model.forward(&q_of(q)).point_in_world(&model.gripper_centre_in_ra);
+    let end = rows.last().unwrap();
+    let drift = rows
+        .iter()
+        .filter(|(t, _)| *t >= end.0 - 1.0)
+        .map(|(_, q)| (tool(q) - tool(&end.1)).norm())
+        .fold(0.0, f64::max);
+    println!(
+        "box in the path through the node: nearest {:.1} mm, {:.3} mm of motion in the last second",
+        nearest * 1e3,
+        drift * 1e3
+    );
+    assert!(nearest >= 0.019, "the arm came {:.1} mm near", nearest * 1e3);
+    assert!(nearest < 0.06, "it did come down to the box: {:.1} mm", nearest * 1e3);
+    assert!(drift <= 1e-4, "it crept {:.3} mm in the last second", drift * 1e3);
 }

@@ -74,6 +74,17 @@ enum RobotCommand {
         #[arg(default_value = "assets/meshes")]
         folder: PathBuf,
     },
+    /// Print, as JSON, which pairs of the arm's bodies the controller checks against each
+    /// other, from the joint ranges sampled (this is how assets/rv80_self_collision.json is
+    /// made).
+    SelfCollision {
+        /// Poses sampled over the joint ranges.
+        #[arg(long, default_value_t = teleassist_core::cell::proximity::SAMPLES)]
+        samples: u32,
+        /// The sampling's seed.
+        #[arg(long, default_value_t = teleassist_core::cell::proximity::SEED)]
+        seed: u64,
+    },
 }
 
 /// Exit code of a usage error (bad arguments).
@@ -119,6 +130,13 @@ fn execute(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Resul
         Command::Kin { which } => kin::run(which, &model, out),
         Command::Robot { which: RobotCommand::Urdf } => {
             write!(out, "{}", urdf::to_urdf(&model))?;
+            Ok(0)
+        }
+        Command::Robot { which: RobotCommand::SelfCollision { samples, seed } } => {
+            let floor = teleassist_core::cell::CellModel::floor_only();
+            let monitor = teleassist_core::cell::Monitor::new(&model, &floor);
+            let matrix = monitor.sample_self_collision(&model, *samples, *seed);
+            writeln!(out, "{}", serde_json::to_string_pretty(&matrix)?)?;
             Ok(0)
         }
         #[cfg(not(feature = "render"))]

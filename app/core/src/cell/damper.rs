@@ -1,11 +1,16 @@
-//! The velocity damper (Faverjon & Tournassoud, 1987): inside the influence distance d_i the
-//! speed at which a body's nearest point approaches what it is near, along the separation
-//! normal, may not exceed ξ·(d − d_s)/(d_i − d_s); at d_s and below it may not approach at all.
+//! The velocity damper (after Faverjon & Tournassoud, 1987): inside the influence distance d_i
+//! the speed at which a body's nearest point approaches what it is near, along the separation
+//! normal, may not exceed ξ·√((d − d_s)/(d_i − d_s)); at d_s and below it may not approach at
+//! all. The square root makes the approach one of constant deceleration, ξ²/(2·(d_i − d_s)),
+//! that comes to rest at d_s in a finite time (their linear law only tends to it, the arm
+//! creeping on for seconds).
 //! Each pair gives one linear limit on the joint rates, aᵀ·q̇ ≥ b, with a = Jᵀ·n (J the
 //! positional Jacobian of the body's nearest point, less the other body's for a pair of the arm
-//! with itself). The rates the coordination level asks for are projected onto these limits,
-//! changed as little as possible: only the approach is cut, sliding along and backing away stay
-//! as they were, in every coordination.
+//! with itself), and the room left before d_s, from which the coordination level bounds the
+//! approach by what the arm can brake ([`crate::control::coordination::envelope`]): pairs come
+//! from as far as the braking takes, not from d_i alone. The coordination level meets the limits
+//! by projection (a stick's motion slides along, only the approach cut) or by slowing the whole
+//! motion in time (an automatic motion keeps its path).
 
 use nalgebra::{Point3, Vector3};
 
@@ -15,13 +20,27 @@ use crate::robot::{ArmPose, Joints};
 /// The damper's speed at the influence distance, m/s (ξ).
 pub const APPROACH_SPEED_M_S: f64 = 0.2;
 
-/// One limit on the joint rates: `a · q̇ ≥ bound` (m/s along the normal).
+/// How far outside d_s an approach comes to rest, metres: within a period the room left is
+/// predicted to first order, and the nearest point moving over a turning body may carry the
+/// reference some micrometres past the prediction; stopping this short keeps it outside d_s.
+pub const ARRIVAL_M: f64 = 2e-4;
+
+/// How fast a pair carried within [`ARRIVAL_M`] of d_s is opened again by a motion that slides
+/// along it, per second of what it is within.
+pub const RECOVERY_PER_S: f64 = 5.0;
+
+/// One limit on the joint rates: `a · q̇ ≥ bound` (m/s along the normal), and the room left.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limit {
     /// The rates' weights: the speed along the normal that each joint gives, m/s per rad/s.
     pub a: Joints,
-    /// The lowest speed along the normal allowed (negative: an approach), m/s.
+    /// The lowest speed along the normal the damper's law allows (negative: an approach), m/s;
+    /// positive within [`ARRIVAL_M`] of d_s (the pair to be opened again), minus infinity beyond
+    /// d_i (where only the braking bounds it).
     pub bound: f64,
+    /// The pair's distance less d_s and [`ARRIVAL_M`] when it was taken, metres (negative:
+    /// within it).
+    pub room: f64,
 }
 
 /// The linear velocity of `point`, carried by body `body` (0 the base, 1–6 the links, the held
@@ -37,11 +56,15 @@ fn point_jacobian(pose: &ArmPose, body: usize, point: &Point3<f64>) -> [Vector3<
     })
 }
 
-/// The limits the proximities at `pose` put on the joint rates; `stop` and `influence` are d_s
-/// and d_i, metres.
-#[must_use]
-pub fn limits(pose: &ArmPose, near: &[Proximity], stop: f64, influence: f64) -> Vec<Limit> {
-    let mut out = Vec::with_capacity(near.len());
+/// The limits the proximities at `pose` put on the joint rates, added to `out`; `stop` and
+/// `influence` are d_s and d_i, metres. Allocates nothing once `out` has grown.
+pub fn limits_into(
+    pose: &ArmPose,
+    near: &[Proximity],
+    stop: f64,
+    influence: f64,
+    out: &mut Vec<Limit>,
+) {
     for p in near {
         let mine = point_jacobian(pose, p.body, &p.point);
         let theirs = match p.other {
@@ -52,28 +75,33 @@ pub fn limits(pose: &ArmPose, near: &[Proximity], stop: f64, influence: f64) -> 
         if a.norm() < 1e-9 {
             continue;
         }
-        let bound = if p.distance <= stop {
-            0.0
+        // Beyond d_i only the braking bounds the approach (the pairs come from as far as it).
+        let room = p.distance - stop - ARRIVAL_M;
+        let bound = if room <= 0.0 {
+            // Carried within it (a slide's curvature, which the rates' first order does not
+            // see): a motion opens it again.
+            -room * RECOVERY_PER_S
+        } else if p.distance > influence {
+            f64::NEG_INFINITY
         } else {
-            -APPROACH_SPEED_M_S * ((p.distance - stop) / (influence - stop)).min(1.0)
+            -APPROACH_SPEED_M_S * (room / (influence - stop)).sqrt()
         };
-        out.push(Limit { a, bound });
+        out.push(Limit { a, bound, room });
     }
-    out
 }
 
-/// `rate` changed as little as possible (in the joint rates' norm) to meet every limit: cyclic
-/// projections, which meet one limit exactly and several to within a hair after a few sweeps.
-/// Returns it unchanged when it meets them all.
+/// `rate` changed as little as possible (in the joint rates' norm) so that `a · q̇ ≥ bound` for
+/// every `(a, bound)`: cyclic projections, which meet one limit exactly and several to within a
+/// hair after a few sweeps. Returns it unchanged when it meets them all.
 #[must_use]
-pub fn damped(rate: &Joints, limits: &[Limit]) -> Joints {
+pub fn projected(rate: &Joints, limits: &(impl Iterator<Item = (Joints, f64)> + Clone)) -> Joints {
     let mut q = *rate;
     for _ in 0..8 {
         let mut changed = false;
-        for l in limits {
-            let speed = l.a.dot(&q);
-            if speed < l.bound {
-                q += l.a * ((l.bound - speed) / l.a.norm_squared());
+        for (a, bound) in limits.clone() {
+            let speed = a.dot(&q);
+            if speed < bound {
+                q += a * ((bound - speed) / a.norm_squared());
                 changed = true;
             }
         }
@@ -91,22 +119,23 @@ mod tests {
     #[test]
     fn only_the_approach_is_cut() {
         let a = Joints::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-        let limit = Limit { a, bound: -0.1 };
+        let limit = [(a, -0.1)];
         // Approaching at 0.5 along the normal while sliding at 0.3: the approach is cut to 0.1,
         // the slide kept.
         let rate = Joints::new(-0.5, 0.3, 0.0, 0.0, 0.0, 0.0);
-        let out = damped(&rate, &[limit]);
+        let out = projected(&rate, &limit.iter().copied());
         assert!((out[0] + 0.1).abs() < 1e-12 && (out[1] - 0.3).abs() < 1e-12, "{out}");
         // Backing away is free.
         let away = Joints::new(0.5, 0.3, 0.0, 0.0, 0.0, 0.0);
-        assert_eq!(damped(&away, &[limit]), away);
+        assert_eq!(projected(&away, &limit.iter().copied()), away);
     }
 
     #[test]
     fn several_limits_are_met_together() {
-        let l1 = Limit { a: Joints::new(1.0, 1.0, 0.0, 0.0, 0.0, 0.0), bound: 0.0 };
-        let l2 = Limit { a: Joints::new(1.0, -1.0, 0.0, 0.0, 0.0, 0.0), bound: 0.0 };
-        let out = damped(&Joints::new(-1.0, 0.2, 0.0, 0.0, 0.0, 0.0), &[l1, l2]);
-        assert!(l1.a.dot(&out) > -1e-3 && l2.a.dot(&out) > -1e-3, "{out}");
+        let (a1, a2) =
+            (Joints::new(1.0, 1.0, 0.0, 0.0, 0.0, 0.0), Joints::new(1.0, -1.0, 0.0, 0.0, 0.0, 0.0));
+        let limits = [(a1, 0.0), (a2, 0.0)];
+        let out = projected(&Joints::new(-1.0, 0.2, 0.0, 0.0, 0.0, 0.0), &limits.iter().copied());
+        assert!(a1.dot(&out) > -1e-3 && a2.dot(&out) > -1e-3, "{out}");
     }
 }

@@ -5,6 +5,7 @@
 
 pub mod body;
 pub mod damper;
+pub mod grasp;
 pub mod mesh;
 pub mod model;
 pub mod path;
@@ -12,6 +13,6 @@ pub mod prepared;
 pub mod proximity;
 
 pub use model::{CellModel, CellObstacle};
-pub use path::{PathClash, check_path};
+pub use path::{PathClash, PathRefusal, check_path};
 pub use prepared::PreparedCell;
 pub use proximity::{HELD, Monitor, Other, Proximity, Scratch};

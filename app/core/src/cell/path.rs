@@ -3,7 +3,8 @@
 //! the inverse kinematics' branch nearest the last sample) or an ARTIC takes (the straight line
 //! in joint space) is sampled, and a motion that would bring a pair within the stop distance, or
 //! closer than it already is inside it, is refused with the pair, the place along the path and
-//! the distance. While it runs, the damper still acts.
+//! the distance; a sample the inverse kinematics cannot reach is refused too (nothing checked
+//! it: the controller would take the path its own way). While it runs, the damper still acts.
 
 use super::proximity::{Monitor, Proximity};
 use crate::control::periods::periods_in;
@@ -28,24 +29,39 @@ pub struct PathClash {
     pub along: f64,
 }
 
+/// Why a path is refused.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum PathRefusal {
+    /// A pair would come too near.
+    Clash(PathClash),
+    /// A sample of the path has no solution within the joint limits near the last one.
+    Unreachable {
+        /// How far along the path, 0 to 1.
+        along: f64,
+    },
+}
+
 /// How many steps of at most about `step` cover `length`, within 1 and [`MOST_SAMPLES`].
 fn sample_count(length: f64, step: f64) -> usize {
     let n = periods_in(length, step) + 1;
     usize::try_from(n).unwrap_or(MOST_SAMPLES).clamp(1, MOST_SAMPLES)
 }
 
-/// The joint positions along `motion` from `start`, sampled; `None` for a motion without a path
-/// of its own (the sticks) or a pose the solver cannot reach (admission refuses that already).
+/// The joint positions along `motion` from `start`, sampled; `Ok(None)` for a motion without a
+/// path of its own (the sticks).
+///
+/// # Errors
+/// How far along the path the first sample lies that the solver cannot reach.
 fn samples(
     model: &ArmModel,
     ik: &IkSolver,
     start: &Joints,
     motion: &Motion,
-) -> Option<Vec<Joints>> {
+) -> Result<Option<Vec<Joints>>, f64> {
     match motion {
         Motion::Joints(goal) => {
             let n = sample_count((goal.q - start).amax(), STEP_RAD);
-            Some((0..=n).map(|i| start + (goal.q - start) * (i as f64 / n as f64)).collect())
+            Ok(Some((0..=n).map(|i| start + (goal.q - start) * (i as f64 / n as f64)).collect()))
         }
         Motion::Coincide(goal) => {
             let pose = model.forward(start);
@@ -60,28 +76,30 @@ fn samples(
                 let point = from + (goal.target - from) * t;
                 let rotation = pose.rotation().slerp(&goal.rotation, t);
                 let ra = ArmModel::ra_for_point(&point, &rotation, &goal.point_in_ra);
-                q = ik.solve(&ra).ok()?.nearest_to(&q)?.q;
+                q = ik.solve(&ra).ok().and_then(|s| s.nearest_to(&q)).ok_or(t)?.q;
                 out.push(q);
             }
-            Some(out)
+            Ok(Some(out))
         }
-        Motion::Sticks(_) => None,
+        Motion::Sticks(_) => Ok(None),
     }
 }
 
 /// Checks the path of `motion` from `start`: the first place where a pair comes within the stop
-/// distance (or closer than it started, inside it).
+/// distance (or closer than it started, inside it), or that the solver cannot reach.
 ///
 /// # Errors
-/// [`PathClash`]: the pair, where along the path, how near.
+/// [`PathRefusal`]: the pair, where along the path, how near; or where it cannot be reached.
 pub fn check_path(
     monitor: &Monitor,
     model: &ArmModel,
     ik: &IkSolver,
     start: &Joints,
     motion: &Motion,
-) -> Result<(), PathClash> {
-    let Some(path) = samples(model, ik, start, motion) else { return Ok(()) };
+) -> Result<(), PathRefusal> {
+    let path =
+        samples(model, ik, start, motion).map_err(|along| PathRefusal::Unreachable { along })?;
+    let Some(path) = path else { return Ok(()) };
     let stop = monitor.stop_distance();
     let at_start = monitor.proximities(model, start);
     let last = path.len().saturating_sub(1).max(1) as f64;
@@ -95,7 +113,7 @@ pub fn check_path(
                 .find(|p| p.body == near.body && p.other == near.other)
                 .map_or(f64::INFINITY, |p| p.distance);
             if near.distance < before - SLACK_M {
-                return Err(PathClash { near, along: i as f64 / last });
+                return Err(PathRefusal::Clash(PathClash { near, along: i as f64 / last }));
             }
         }
     }

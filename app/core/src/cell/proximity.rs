@@ -2,10 +2,11 @@
 //! the part it holds) the nearest point of each obstacle and of each other body in range, with
 //! both points and the normal along which the distance grows. Computed with parry3d between the
 //! body's convex pieces and the obstacles' shapes; the arm's shapes are padded by subtracting the
-//! padding from the distances. Pairs that cannot be apart are skipped, as MoveIt's setup does:
-//! neighbours in the chain, the three bodies of the spherical wrist among themselves, pairs
-//! already within the stop distance at the arm's home pose, the
-//! base and the turret against the floor they stand on, and the held part against the gripper.
+//! padding from the distances. The pairs of the arm with itself checked are those its sampled
+//! reach can bring together (`self_pairs`, as MoveIt's setup assistant decides them) and that are
+//! clear of each other at home; those it never brings near are a stop should they come within
+//! the stop distance all the same; the base and the turret are not checked against the floor they
+//! stand on, nor the held part against the gripper.
 
 // parry3d computes in f32: at the cell's scale (metres) that keeps a fraction of a micrometre.
 #![allow(clippy::cast_possible_truncation)]
@@ -25,9 +26,6 @@ pub const HELD: usize = BODIES;
 
 /// A pair of the arm with itself within this of its distance at home is resting, metres.
 const RESTING_SLACK_M: f64 = 0.005;
-
-/// The first body of the spherical wrist (links 4, 5, 6 turn about P).
-const WRIST: usize = 4;
 
 /// What a body is near.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -80,6 +78,9 @@ pub struct Monitor {
     /// The pairs of bodies checked against each other, with their raw distance at home if it
     /// is in range there.
     self_pairs: Vec<(usize, usize, Option<f64>)>,
+    /// The pairs of bodies the sampling never brought near: not slowed, but a stop should they
+    /// come within the stop distance all the same (a pose the sampling missed).
+    never_pairs: Vec<(usize, usize)>,
     /// The padding, the influence and the stop distances, metres.
     padding: f64,
     influence: f64,
@@ -215,28 +216,29 @@ impl Monitor {
             obstacles,
             fixed,
             self_pairs: Vec::new(),
+            never_pairs: Vec::new(),
             padding: m.padding_mm / 1e3,
             influence: m.influence_mm / 1e3,
             stop: m.stop_mm / 1e3,
         };
-        // Which pairs are checked does not depend on the margins in force: decided with the
-        // default ones, pairs within their stop distance (raw, both padded) at home are left out.
+        // Which pairs are checked does not depend on the margins in force: the arm's sampled
+        // reach decides (with the default margins); each checked pair's distance at home tells
+        // a pair at rest (the upper arm over the base) from one that came nearer.
+        let matrix = monitor.self_collision(model);
         let home = model.forward(&model.home);
         let mut placed = Vec::new();
         monitor.place_bodies(&home, &mut placed);
+        let range = crate::memory::Margins::default().influence_mm / 1e3 + 2.0 * monitor.padding;
+        monitor.never_pairs = matrix.never.iter().map(|&[i, j]| (i, j)).collect();
+        // A pair within the stop distance at home is left out (MoveIt's "default"): the RV80's
+        // proxies of the gripper and the forearm meet at the wrist, and overlap in ordinary
+        // orientations; checking them would forbid those (the arm's real meshes, issue 24).
         let m = crate::memory::Margins::default();
         let (pads, stop) = (2.0 * m.padding_mm / 1e3, m.stop_mm / 1e3);
-        for i in 0..BODIES {
-            for j in i + 2..BODIES {
-                // The wrist's three bodies turn about one point: their proxies overlap in use.
-                if i >= WRIST {
-                    continue;
-                }
-                let range = m.influence_mm / 1e3 + pads;
-                let near = Self::nearest(&placed[i], &placed[j], range);
-                if near.is_none_or(|(d, ..)| d - pads > stop) {
-                    monitor.self_pairs.push((i, j, near.map(|(d, ..)| d)));
-                }
+        for &[i, j] in &matrix.checked {
+            let near = Self::nearest(&placed[i], &placed[j], range);
+            if near.is_none_or(|(d, ..)| d - pads > stop) {
+                monitor.self_pairs.push((i, j, near.map(|(d, ..)| d)));
             }
         }
         monitor
@@ -253,6 +255,7 @@ impl Monitor {
             fixed: Self::fixed_of(&obstacles),
             obstacles,
             self_pairs: self.self_pairs.clone(),
+            never_pairs: self.never_pairs.clone(),
             padding: m.padding_mm / 1e3,
             influence: m.influence_mm / 1e3,
             stop: m.stop_mm / 1e3,
@@ -319,7 +322,10 @@ impl Monitor {
     }
 }
 
+mod reach;
+mod self_pairs;
 mod tick;
+pub use self_pairs::{SAMPLES, SEED, SelfCollisionMatrix, fingerprint};
 pub use tick::Scratch;
 
 #[cfg(test)]

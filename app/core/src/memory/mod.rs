@@ -17,8 +17,8 @@ mod table;
 
 pub use error::MemoryError;
 pub use obstacle::{
-    MAX_EXTENT_MM, MAX_NAME_CHARS, MAX_SOURCE_CHARS, MIN_BAND_MM, Margins, Obstacle, ObstacleShape,
-    extent, is_valid_name,
+    FINE_SPEED_FRACTION, MAX_EXTENT_MM, MAX_NAME_CHARS, MAX_SOURCE_CHARS, MIN_BAND_MM, Margins,
+    Obstacle, ObstacleShape, extent, is_valid_name,
 };
 pub use space::{SpaceMemory, TableKind};
 pub use table::{Element, MAX_ELEMENTS, Table};

@@ -203,7 +203,20 @@ impl Default for Margins {
     }
 }
 
+/// The fastest motion, as a share of its speed, while the margins are fine ([`Margins::is_fine`]):
+/// V 10.
+pub const FINE_SPEED_FRACTION: f64 = 0.10;
+
 impl Margins {
+    /// Whether they are finer than the usual ones (a stop distance or a padding under the
+    /// defaults): margins for a grasp, under which automatic motions go at
+    /// [`FINE_SPEED_FRACTION`] at most, at every port.
+    #[must_use]
+    pub fn is_fine(&self) -> bool {
+        let usual = Self::default();
+        self.stop_mm < usual.stop_mm || self.padding_mm < usual.padding_mm
+    }
+
     /// Whether they make sense: finite, 0 ≤ pad, 0 < ds, and di at least [`MIN_BAND_MM`]
     /// beyond ds (at most 2 m), so that a pair always crosses the band where the approach is
     /// slowed before it reaches ds: the arm moves at most 30 mm in a strategy period.

@@ -42,6 +42,20 @@ impl Monitor {
         scratch: &mut Scratch,
         out: &mut Vec<Proximity>,
     ) {
+        self.proximities_within(model, q, self.influence, scratch, out);
+    }
+
+    /// Every pair within `reach` metres (at least the influence distance) at joints `q`,
+    /// nearest first, into `out` (cleared first), the shapes placed in `scratch`.
+    pub fn proximities_within(
+        &self,
+        model: &ArmModel,
+        q: &Joints,
+        reach: f64,
+        scratch: &mut Scratch,
+        out: &mut Vec<Proximity>,
+    ) {
+        let reach = reach.max(self.influence);
         let pose = model.forward(q);
         let placed = &mut scratch.placed;
         self.place_bodies(&pose, placed);
@@ -52,13 +66,13 @@ impl Monitor {
                 placed[HELD].extend(shapes.iter().map(|(s, at)| (s.clone(), world(at))));
             }
         }
-        let range = self.influence + self.padding;
+        let range = reach + self.padding;
         out.clear();
         let mut push = |body: usize, other: Other, near: Option<Near>, pads: f64, home: f64| {
             if let Some((d, point, other_point, normal)) = near {
                 let distance = d - pads;
                 let resting = d >= home - RESTING_SLACK_M;
-                if distance <= self.influence {
+                if distance <= reach {
                     out.push(Proximity {
                         body,
                         other,
@@ -90,6 +104,13 @@ impl Monitor {
         for &(i, j, home) in &self.self_pairs {
             let near = Self::nearest(&placed[j], &placed[i], range + self.padding);
             push(j, Other::Body(i), near, 2.0 * self.padding, home.unwrap_or(f64::INFINITY));
+        }
+        // The pairs the arm's reach never brings near: only should they come within the stop
+        // distance all the same (the bounding spheres rule nearly all of them out at once).
+        let within = self.stop + 2.0 * self.padding;
+        for &(i, j) in &self.never_pairs {
+            let near = Self::nearest(&placed[j], &placed[i], within).filter(|(d, ..)| *d <= within);
+            push(j, Other::Body(i), near, 2.0 * self.padding, f64::INFINITY);
         }
         if !placed[HELD].is_empty() {
             for i in 0..6 {

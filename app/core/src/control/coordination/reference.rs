@@ -15,10 +15,11 @@
 
 use nalgebra::Vector3;
 
+use super::envelope::Envelope;
 use super::inversion::{Inversion, decoupled_rates};
 use super::limits::{accel_limited, position_limit_scale, speed_limit_scale};
 use super::twist_step::{carried, slowed, twist_of_rates, twist_step};
-use crate::cell::damper::{Limit, damped};
+use crate::cell::damper::Limit;
 use crate::robot::{ArmModel, Joints};
 
 /// The share of each joint's speed and acceleration limits the reference may use: the rest is
@@ -92,8 +93,11 @@ pub struct Coordination {
     /// A point of R_A whose speed the joint rates may not take past a cap (the stick modes'
     /// 250 mm/s): (the point in R_A, metres; the cap, m/s).
     point_cap: Option<(Vector3<f64>, f64)>,
-    /// The work cell's limits on the rates (the velocity damper), for the strategy period.
-    limits: Vec<Limit>,
+    /// The work cell's limits on the rates (the velocity damper within the braking envelope),
+    /// for the strategy period.
+    envelope: Envelope,
+    /// Whether the motion slides along what it nears (a stick's), or is slowed along its path.
+    sliding: bool,
 }
 
 impl Coordination {
@@ -122,7 +126,8 @@ impl Coordination {
             speed: model.speed_limits() * PLANNING_SPEED_FRACTION,
             accel: model.servo.accel_rad_s2 * PLANNING_ACCEL_FRACTION,
             point_cap: None,
-            limits: Vec::new(),
+            envelope: Envelope::new(model.servo.accel_rad_s2 * PLANNING_ACCEL_FRACTION, blend_secs),
+            sliding: false,
         }
     }
 
@@ -134,16 +139,24 @@ impl Coordination {
     }
 
     /// The work cell's limits on the joint rates until the next call (the velocity damper,
-    /// [`crate::cell::damper`]); none: the cell is clear.
+    /// [`crate::cell::damper`], within the braking envelope, [`super::envelope`]); none: the
+    /// cell is clear. Allocates nothing once its buffer has grown.
     pub fn set_limits(&mut self, limits: &[Limit]) {
-        self.limits.clear();
-        self.limits.extend_from_slice(limits);
+        self.envelope.set(limits);
+    }
+
+    /// Whether the motion slides along what it nears (a stick's: only the approach is cut) or
+    /// is slowed along its path (an automatic motion, and the braking after a stop).
+    pub fn set_sliding(&mut self, sliding: bool) {
+        self.sliding = sliding;
     }
 
     /// Puts the reference at `q`, at rest (after a fault, or at start).
     pub fn reset(&mut self, q: Joints) {
         self.reference = q;
         self.rate = Joints::zeros();
+        // The limits were taken at the old reference: the next strategy tick takes them again.
+        self.envelope.set(&[]);
         self.from = Setpoint::Hold;
         self.to = Setpoint::Hold;
         self.moving = None;
@@ -253,10 +266,11 @@ impl Coordination {
             // The stick cap on the active OT point as the joints move it: from the last rate
             // toward this one only as far as the cap allows (within the acceleration too).
             rate = self.toward_under_cap(model, &rate);
-            // The work cell: the approach toward an obstacle cut to what the damper allows.
+            // The work cell: the approach toward an obstacle within what the damper and the
+            // braking allow.
             let mut moving = step.moving;
-            if !self.limits.is_empty() {
-                let damped = damped(&rate, &self.limits);
+            if !self.envelope.is_empty() {
+                let damped = self.envelope.apply(&rate, &self.rate, h, self.sliding);
                 if damped != rate {
                     // Back within every joint's speed limit: a uniform scale keeps the limits
                     // met (each allows no approach beyond a bound that is never positive).
@@ -290,6 +304,7 @@ impl Coordination {
                 (twist, point)
             });
             self.reference += rate * h;
+            self.envelope.advance(&rate, h);
             // Rounding must not carry the reference a hair past a limit.
             for i in 0..6 {
                 self.reference[i] = self.reference[i].clamp(self.min[i], self.max[i]);

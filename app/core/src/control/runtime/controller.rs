@@ -3,9 +3,10 @@
 //! writes the drives. The tick allocates nothing and takes no lock. The latched protective stop,
 //! REPRISE and the checks that no number inside is other than finite live in `latch`; the
 //! requests (under which lease they count, a motion started or refused) in `requests`; the work
-//! cell in `cell_guard`.
+//! cell in `cell_guard`; the following error's limits in `following`.
 
 mod cell_guard;
+mod following;
 mod latch;
 mod requests;
 
@@ -16,9 +17,7 @@ use super::{
     TimingStats, TraceSample,
 };
 use crate::control::coordination::{Coordination, CoordinationReport};
-use crate::control::execution::{
-    FOLLOWING_ERROR_LIMIT_RAD, JointCommand, JointHardware, JointReading, JointServo,
-};
+use crate::control::execution::{JointCommand, JointHardware, JointReading, JointServo};
 use crate::control::sticks::Sticks;
 use crate::control::strategy::{
     ArmState, Guidance, Ramp, StallWatch, StickState, Tolerances, guide, guide_sticks,
@@ -273,10 +272,8 @@ impl<H: JointHardware> Controller<H> {
         if !latch::finite(&out.command.velocity) {
             return self.non_finite(super::Level::Execution);
         }
-        let (joint, error) = out.worst_error;
-        if error > FOLLOWING_ERROR_LIMIT_RAD {
-            let error_deg = error.to_degrees();
-            return self.fault(Fault::FollowingError { joint: joint + 1, error_deg });
+        if let Some(fault) = self.following_error(&present, reading, out.worst_error) {
+            return self.fault(fault);
         }
         if let Err(e) = self.hardware.write(&out.command) {
             return self.fault(Fault::Hardware(e));
@@ -371,6 +368,8 @@ impl<H: JointHardware> Controller<H> {
             (self.snapshot.tool_in_ra, cap)
         });
         self.coordination.set_point_cap(cap);
+        // A stick's motion slides along what it nears; an automatic one is slowed on its path.
+        self.coordination.set_sliding(active.sticks.is_some());
         self.active = Some(active);
         self.coordination.set_setpoint(setpoint);
     }

@@ -153,13 +153,23 @@ pub enum BlockReason {
 /// A condition that stops the arm until it is reset.
 #[derive(Debug, Clone, Copy, PartialEq, Error, serde::Serialize, serde::Deserialize)]
 pub enum Fault {
-    /// The arm is not where the reference is.
-    #[error("following error of {error_deg:.2}° on joint {joint}")]
+    /// The arm is not where the reference is: by more than the stop distance at the tool (the
+    /// arm could be inside it while its reference is clear), or by more than 5° on a joint.
+    #[error(
+        "following error: the tool {error_mm:.1} mm from where it should be ({limit_mm:.0} mm \
+         allowed), joint {joint} {error_deg:.2}° behind"
+    )]
     FollowingError {
-        /// Joint number, 1 to 6.
+        /// Joint number, 1 to 6: the one whose error moves the tool most.
         joint: usize,
-        /// The error, degrees.
+        /// That joint's error, degrees.
         error_deg: f64,
+        /// The error at the active OT point, mm.
+        #[serde(default)]
+        error_mm: f64,
+        /// The error allowed at the active OT point, mm.
+        #[serde(default)]
+        limit_mm: f64,
     },
     /// The hardware reported a failure.
     #[error("hardware: {0}")]

@@ -1,23 +1,29 @@
 //! The work cell in the controller, every strategy tick and never decimated: the distances of
-//! every pair in range at the joint reference (where the arm is going: the measured arm lags
-//! it), the velocity damper's limits handed to the coordination level for the period, and the
-//! protective stop, taken when
+//! every pair at the joint reference (where the arm is going), out to as far as the arm could
+//! travel before it stopped, and at the measured joints (where it is: a lagging or overshooting
+//! arm is guarded too), the smaller of the two deciding; the velocity damper's limits, within the
+//! braking envelope, handed to the coordination level for the period; and the protective stop,
+//! the last resort, taken when
 //! - a pair that is still closing comes within the stop distance;
 //! - a pair is found within it that was not there at the last tick (an obstacle put onto the arm,
 //!   a stop distance raised past a pair, a number reused for another obstacle), other than the
 //!   pairs of a part the gripper has just taken or set down, which nothing moved;
-//! - a pair closes faster than the damper lets it, by the arm's own motion, so fast that its
-//!   braking distance no longer fits: at its speed it would be within the stop distance before
-//!   the next tick and the servo's lag after it have passed (an edit of the cell is not a
-//!   speed: on the tick after one, only the two rules above apply).
+//! - a pair closes faster than the braking envelope allows, by the arm's own motion (an obstacle
+//!   put in its way too near for the braking): it can no longer stop before the stop distance
+//!   (an edit of the cell is not a speed: on the tick after one, only the two rules above apply).
 //!
 //! A pair already within it may open again: motion that increases the distance leaves it; a
 //! pair within it that creeps nearer, however slowly, takes the stop once it has crept
 //! [`CREEP_M`] in all.
 
 use super::Controller;
+use crate::cell::damper::{self, Limit};
 use crate::cell::prepared::{CellChange, Changed, RetiredCell};
-use crate::cell::{CellModel, Monitor, Other, PreparedCell, Proximity, damper};
+use crate::cell::{CellModel, Monitor, Other, PreparedCell, Proximity};
+use crate::control::coordination::PLANNING_ACCEL_FRACTION;
+use crate::control::coordination::envelope::{
+    ENVELOPE_SHARE, FULL_OVER_PLANNED, braking_rate, stopping_speed,
+};
 use crate::control::execution::JointHardware;
 use crate::control::runtime::Event;
 use crate::robot::ArmModel;
@@ -25,13 +31,14 @@ use crate::robot::ArmModel;
 /// A pair closes when its distance falls by more than this between two ticks, metres.
 const CLOSING_M: f64 = 1e-5;
 
-/// The periods a pair's braking takes at its closing speed: the next tick's and the servo's lag.
-const BRAKING_PERIODS: f64 = 2.0;
-
-/// How much faster than the damper allows a pair must close, metres a tick, before its braking
-/// is judged: the damper's own limit, held at the reference, leaves the measured geometry's
+/// How much faster than the braking envelope allows a pair must close, metres a tick, before it
+/// is judged unable to stop: the envelope, held at the reference, leaves the measured geometry's
 /// noise (curvature of a slide, f32) well under this.
 const BRAKING_SLACK_M: f64 = 5e-4;
+
+/// What the measured arm's distances are allowed of noise, metres: the encoders' last count at
+/// the tool (some 0.03 mm) and the servo's settling after a stop (some 0.25 mm).
+const MEASURED_SLACK_M: f64 = 5e-4;
 
 /// The pairs a tick may see, with room to spare: every body against every obstacle and every
 /// other body.
@@ -46,6 +53,8 @@ pub(in crate::control::runtime) struct CellGuard {
     /// This tick's pairs and what they were seen with: kept, so that a tick allocates nothing
     /// once they have grown.
     near: Vec<Proximity>,
+    near_measured: Vec<Proximity>,
+    limits: Vec<Limit>,
     seen: Vec<Seen>,
     scratch: crate::cell::Scratch,
     /// The stop distance at the last tick, metres.
@@ -76,6 +85,11 @@ struct Seen {
 }
 
 impl CellGuard {
+    /// The stop distance in force, metres.
+    pub(super) fn stop_distance(&self) -> f64 {
+        self.monitor.stop_distance()
+    }
+
     /// The floor alone, guarded from the controller's first tick.
     pub(super) fn floor_only(model: &ArmModel) -> Self {
         let cell = CellModel::floor_only();
@@ -88,6 +102,8 @@ impl CellGuard {
             monitor,
             previous: Vec::with_capacity(PAIRS_KEPT),
             near: Vec::with_capacity(PAIRS_KEPT),
+            near_measured: Vec::with_capacity(PAIRS_KEPT),
+            limits: Vec::with_capacity(2 * PAIRS_KEPT),
             seen: Vec::with_capacity(PAIRS_KEPT),
             scratch: crate::cell::Scratch::default(),
             previous_stop,
@@ -146,6 +162,7 @@ impl<H: JointHardware> Controller<H> {
         guard.changed.absorb(changed);
         let old_cell = std::mem::replace(&mut guard.cell, cell);
         let old_monitor = std::mem::replace(&mut guard.monitor, monitor);
+        self.margins_changed();
         RetiredCell { cell: old_cell, monitor: old_monitor, change }
     }
 
@@ -163,19 +180,59 @@ impl<H: JointHardware> Controller<H> {
 
     /// One strategy tick of the cell: distances, the damper's limits, the stop.
     pub(super) fn guard_cell(&mut self) {
+        let period = self.config.strategy_period_secs;
         let guard = &mut self.cell;
         let q = self.coordination.reference();
-        let mut near = std::mem::take(&mut guard.near);
-        guard.monitor.proximities_into(&self.model, &q, &mut guard.scratch, &mut near);
+        let measured = self.snapshot.joints;
         let (stop, influence) = (guard.monitor.stop_distance(), guard.monitor.influence_distance());
+        // As far as any point of the arm could travel before it stopped, were its rates to grow
+        // by a period's acceleration first.
+        let accel = self.model.servo.accel_rad_s2 * PLANNING_ACCEL_FRACTION;
+        let rate = self.coordination.rate();
+        let reachable = rate.abs() + accel * period;
+        let beta = braking_rate(&rate, &accel);
         let pose = self.model.forward(&q);
-        self.coordination.set_limits(&damper::limits(&pose, &near, stop, influence));
-        // What the operator is shown: the nearest pair that is not at rest (sorted nearest first).
-        self.snapshot.nearest = near.iter().find(|p| !p.resting).copied();
+        let speed = guard.monitor.point_speed_bound(&self.model, &q, &pose, &reachable);
+        // A pair just beyond it at this tick may be a period nearer at the next.
+        let reach = stop
+            + damper::ARRIVAL_M
+            + speed
+                * (2.0 * period + 1.0 / (2.0 * ENVELOPE_SHARE * braking_rate(&reachable, &accel)));
+        let mut near = std::mem::take(&mut guard.near);
+        let mut near_measured = std::mem::take(&mut guard.near_measured);
+        guard.monitor.proximities_within(&self.model, &q, reach, &mut guard.scratch, &mut near);
+        guard.monitor.proximities_within(
+            &self.model,
+            &measured,
+            influence,
+            &mut guard.scratch,
+            &mut near_measured,
+        );
+        guard.limits.clear();
+        damper::limits_into(&pose, &near, stop, influence, &mut guard.limits);
+        let measured_pose = self.model.forward(&measured);
+        damper::limits_into(&measured_pose, &near_measured, stop, influence, &mut guard.limits);
+        self.coordination.set_limits(&guard.limits);
+        // Each pair at the nearer of the reference and the measured arm, the measured one less
+        // its tolerance: it decides where it is nearer by more than an encoder's count and the
+        // servo's settling.
+        for m in &near_measured {
+            let m = Proximity { distance: m.distance + MEASURED_SLACK_M, ..*m };
+            match near.iter_mut().find(|p| p.body == m.body && p.other == m.other) {
+                Some(p) if m.distance < p.distance => *p = m,
+                Some(_) => {}
+                None => near.push(m),
+            }
+        }
+        near.sort_unstable_by(|a, b| a.distance.total_cmp(&b.distance));
+        guard.near_measured = near_measured;
+        // What the operator is shown: the nearest pair within the influence distance that is not
+        // at rest (sorted nearest first).
+        self.snapshot.nearest =
+            near.iter().find(|p| !p.resting && p.distance <= influence).copied();
         self.snapshot.cell_scale = guard.scale;
         guard.scale = 1.0;
         let handed_over = guard.handed_over.take();
-        let period = self.config.strategy_period_secs;
         let guard = &self.cell;
         let stop_at: Option<Proximity> = near
             .iter()
@@ -199,15 +256,13 @@ impl<H: JointHardware> Controller<H> {
                             && d > guard.previous_stop + CLOSING_M
                             && !p.resting
                             && !taken_or_set_down;
-                        // Closing faster than the damper lets it, by the arm's own motion: at
-                        // that speed it covers this before it can be held.
-                        let allowed = damper::APPROACH_SPEED_M_S * (d - stop).max(0.0)
-                            / (influence - stop)
-                            * period;
+                        // Closing faster than the joints' full braking could stop it from, by
+                        // the arm's own motion: it can no longer stop before the stop distance.
+                        let allowed =
+                            stopping_speed(d - stop, beta * FULL_OVER_PLANNED, period) * period;
                         let outrunning = !edited && closing > allowed + BRAKING_SLACK_M;
-                        let braking = closing * BRAKING_PERIODS;
                         (p.distance <= stop && (closing > CLOSING_M || newly_within || creeping))
-                            || (outrunning && p.distance - braking < stop)
+                            || outrunning
                     }
                 }
             })

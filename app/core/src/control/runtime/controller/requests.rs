@@ -1,7 +1,8 @@
 //! Requests as the controller takes them: under which lease generation they count (a motion
 //! asked under an ended lease is refused, one running is stopped when control changes hands),
 //! the active OT point within a few metres of the flange, a motion started (admitted first:
-//! the same pure function the session runs) or refused, and a motion ended.
+//! the same pure function the session runs) or refused, and a motion ended. Under fine margins
+//! (a grasp's) an automatic motion goes at V 10 at most, whoever asked it faster.
 
 use super::super::admission::admit;
 use super::super::{Event, MotionKind, MotionState, Refusal, Request};
@@ -74,6 +75,7 @@ impl<H: JointHardware> Controller<H> {
         if let Err(refusal) = admit(&self.model, self.ik.as_ref(), motion) {
             return self.refuse(id, refusal);
         }
+        let motion = &at_most_fine(motion, &self.cell().margins);
         let old = self.active.take();
         if let Some(old) = old {
             self.push(Event::Stopped(old.id));
@@ -102,6 +104,14 @@ impl<H: JointHardware> Controller<H> {
         self.push(Event::Started(id));
     }
 
+    /// The margins of the cell changed: a motion under way goes no faster than they allow.
+    pub(super) fn margins_changed(&mut self) {
+        let margins = self.cell().margins;
+        if let Some(active) = self.active.as_mut() {
+            active.motion = at_most_fine(&active.motion, &margins);
+        }
+    }
+
     fn refuse(&mut self, id: u64, refusal: Refusal) {
         // The motion under way, if any, goes on: its number and state stay in the snapshot.
         if self.active.is_none() {
@@ -114,8 +124,29 @@ impl<H: JointHardware> Controller<H> {
     pub(super) fn end_motion(&mut self) {
         self.active = None;
         self.coordination.set_point_cap(None);
+        self.coordination.set_sliding(false);
         self.coordination.set_setpoint(Setpoint::Hold);
         self.ramp.reset();
         self.snapshot.motion = MotionKind::Idle;
+    }
+}
+
+/// `motion` at [`FINE_SPEED_FRACTION`] of its speed at most when `margins` are fine (the sticks
+/// are capped at their own 250 mm/s).
+fn at_most_fine(motion: &Motion, margins: &crate::memory::Margins) -> Motion {
+    use crate::memory::FINE_SPEED_FRACTION;
+    if !margins.is_fine() {
+        return *motion;
+    }
+    match *motion {
+        Motion::Coincide(mut goal) => {
+            goal.speed_fraction = goal.speed_fraction.min(FINE_SPEED_FRACTION);
+            Motion::Coincide(goal)
+        }
+        Motion::Joints(mut goal) => {
+            goal.speed_fraction = goal.speed_fraction.min(FINE_SPEED_FRACTION);
+            Motion::Joints(goal)
+        }
+        Motion::Sticks(g) => Motion::Sticks(g),
     }
 }

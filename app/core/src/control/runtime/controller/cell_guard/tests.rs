@@ -56,11 +56,27 @@ fn seen_farther(c: &mut Controller<SimulatedArm>, m: f64) {
     }
 }
 
+/// Over a table `gap` under the fingertips, turning fast on joint 1 (the gripper slides over
+/// the table top at some 0.9 m/s, its distance unchanged).
+fn sliding_over_a_table(gap: f64) -> Controller<SimulatedArm> {
+    let mut c = over_a_table(gap);
+    let mut q = c.snapshot().joints;
+    q[0] += 60f64.to_radians();
+    let goal = crate::control::strategy::JointGoal { q, speed_fraction: 1.0 };
+    let motion = crate::control::runtime::Motion::Joints(goal);
+    c.handle(&crate::control::runtime::Request::Motion { id: 1, motion });
+    ticks(&mut c, 48);
+    let s = c.snapshot();
+    assert!(!s.stopped && s.tool_speed_m_s > 0.5, "{s:?}");
+    assert!((s.nearest.unwrap().distance - gap).abs() < 1e-3);
+    c
+}
+
 #[test]
-fn a_pair_closing_faster_than_the_damper_lets_it_stops_before_the_stop_distance() {
-    let mut c = over_a_table(0.025);
-    // Closing 15 mm a tick, where the damper lets it close 0.2 mm: two ticks of it would take
-    // the pair from 25 mm to within 20.
+fn a_pair_closing_faster_than_the_full_braking_could_stop_it_from_stops_before_ds() {
+    let mut c = sliding_over_a_table(0.025);
+    // Closing 15 mm a tick, where braking at the joints' full acceleration from 40 mm would
+    // stop it only for a closing of a few millimetres: it can no longer stop before 20 mm.
     seen_farther(&mut c, 0.015);
     ticks(&mut c, 4);
     let s = c.snapshot();
@@ -80,13 +96,14 @@ fn closing_within_the_dampers_allowance_and_its_slack_does_not_stop() {
 
 #[test]
 fn a_shift_of_the_obstacle_is_an_edit_not_a_speed() {
-    // 4 mm nearer in one edit, to 21 mm: as a speed it would be a stop (two ticks of it reach
-    // 13 mm); as an edit the pair is clear of the stop distance, and the damper has it.
+    // 4 mm nearer in one edit, to 21 mm: as a speed it would be a stop; as an edit the pair is
+    // clear of the stop distance, and the damper has it.
     let mut c = over_a_table(0.025);
     assert!(c.set_cell(cell(vec![table(0.021)], 20.0)));
     ticks(&mut c, 4);
     assert!(!c.snapshot().stopped);
     // Another obstacle's edit does not cover the table's pair: seen closing fast, it stops.
+    let mut c = sliding_over_a_table(0.021);
     let far = CellObstacle { number: 2, centre: Vector3::new(-1.5, 0.0, 0.5), ..table(0.0) };
     assert!(c.set_cell(cell(vec![table(0.021), far], 20.0)));
     seen_farther(&mut c, 0.005);
