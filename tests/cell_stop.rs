@@ -153,12 +153,12 @@ fn a_number_reused_for_another_obstacle_within_the_stop_distance_takes_the_stop(
 #[test]
 fn a_held_part_is_checked_against_the_cell() {
     let mut s = script_session();
-    // A rod 300 mm long hanging 40 mm under the fingertips (z 1460 mm at home), taken in the
-    // gripper; a table 400 mm under its end.
+    // A rod 280 mm long hanging 25 mm under the fingertips (z 1460 mm at home, within the
+    // grasp's 30 mm once padded), taken in the gripper; a table some 475 mm under its end.
     run_lines(
         &mut s,
         &[
-            "DEFIOB BOITE CO 1080 0 1270 40 40 300 NOM ROD",
+            "DEFIOB BOITE CO 1080 0 1295 40 40 280 NOM ROD MOBILE",
             "PRISE OB 01",
             "DEFIOB BOITE CO 1080 0 620 800 800 100 NOM TABLE",
             "TRADRO Z A 00 V V 100",

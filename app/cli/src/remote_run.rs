@@ -127,7 +127,7 @@ pub(super) fn run(
     let answers: &mut dyn Write = if args.json { err } else { out };
     let mut run = ScriptRun::new(&args.script.display().to_string(), text);
     let mut written = Ok(());
-    let result = script::run_to_end(&mut run, &mut session, &mut RealTime::default(), &mut |o| {
+    let result = script::run_script(&mut run, &mut session, &mut RealTime::default(), &mut |o| {
         let line = match o {
             ScriptOutput::Line(_, line) => format!("> {}", line.trim_end()),
             ScriptOutput::Answer(a) => a,

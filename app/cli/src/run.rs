@@ -107,7 +107,7 @@ pub(super) fn run(
     let answers: &mut dyn Write = if args.json { err } else { out };
     let mut run = ScriptRun::new(&args.script.display().to_string(), &text);
     let mut written = Ok(());
-    let result = script::run_to_end(&mut run, &mut session, &mut SimulatedTime, &mut |o| {
+    let result = script::run_script(&mut run, &mut session, &mut SimulatedTime, &mut |o| {
         if written.is_ok() {
             written = match o {
                 ScriptOutput::Line(_, line) => writeln!(answers, "> {}", line.trim_end()),

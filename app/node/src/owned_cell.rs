@@ -2,27 +2,22 @@
 //! guarded from the controller's first tick; a console's cell is a request, merged into the
 //! node's. The node's own obstacles stay as the node has them: a console cannot remove, move,
 //! reshape or rename them. The gripper may take one of them (PRISE) only if the node's cell marks
-//! it a part (`MOBILE`) that the gripper can hold (within [`GRASPABLE_MM`]), with the arm still
-//! and the part within [`GRASP_M`] of link 6, and set it down (LACHE) with the arm still: the node then
-//! places it with its own reading of the arm, not the console's numbers. A console
+//! it a part (`MOBILE`) that the gripper can hold, with the arm still and the part within reach of
+//! link 6 (the core's rule, [`teleassist_core::cell::grasp`]), and set it down (LACHE) with the
+//! arm still: the node then places it with its own reading of the arm, not the console's
+//! numbers. A console
 //! may add obstacles of its own (each new one checked clear of the arm, as DEFIOB does) and
 //! remove those. The margins have a floor no console can go under. What the node did not take
 //! is said in words; the cell in force has a number that every state carries, so that a console
 //! whose cell differs takes the node's.
 
 use nalgebra::{Isometry3, Translation3};
+use teleassist_core::cell::grasp::check_grasp;
 use teleassist_core::cell::{CellModel, CellObstacle, Monitor, Other};
 use teleassist_core::memory::{MIN_BAND_MM, Margins};
 use teleassist_core::robot::{ArmModel, ArmPose, Joints};
 
-/// The farthest an obstacle may be from link 6 for the gripper to take it, metres (the padded
-/// distance: fingers round a part are well within it).
-pub const GRASP_M: f64 = 0.030;
-/// The largest of the node's obstacles the gripper may take: one that a sphere of this radius
-/// about its centre holds, mm (a part; never a table, a column, a fence).
-pub const GRASPABLE_MM: f64 = 150.0;
-/// The arm counts as still below this speed of the active OT point, m/s.
-pub const STILL_M_S: f64 = 0.002;
+pub use teleassist_core::cell::grasp::STILL_M_S;
 /// Differences of pose under these are the same place (a console's rounding), metres and
 /// radians.
 const SAME_M: f64 = 1e-4;
@@ -251,41 +246,13 @@ impl NodeCell {
         let world_from_ra = pose.world_from_ra;
         match (mine.held, theirs.held) {
             (false, true) => {
-                if !self.movable.contains(&mine.number) {
-                    notes.push(format!(
-                        "PRISE {}: the node's obstacle is fixed (its cell marks the parts the \
-                         gripper may take MOBILE): it stays where it is",
-                        label(mine)
-                    ));
-                    return mine.clone();
-                }
-                let size = mine.shape.bounding_radius_mm();
-                if size > GRASPABLE_MM {
-                    notes.push(format!(
-                        "PRISE {}: the node's obstacle is no part the gripper can hold ({:.0} mm \
-                         across, {:.0} mm at most): it stays where it is",
-                        label(mine),
-                        (2.0 * size).min(1e9),
-                        2.0 * GRASPABLE_MM
-                    ));
-                    return mine.clone();
-                }
-                if !arm.still {
-                    notes.push(format!("PRISE {}: only with the arm still", label(mine)));
-                    return mine.clone();
-                }
-                let gap = self.gap_to_gripper(mine, &arm.joints);
-                if gap.is_none_or(|g| g > GRASP_M) {
-                    let far = gap.map_or_else(
-                        || "farther than the influence distance".to_owned(),
-                        |g| format!("{:.0} mm", g * 1e3),
-                    );
-                    notes.push(format!(
-                        "PRISE {}: the gripper takes only what it holds (within {:.0} mm of link \
-                         6); it is {far} from it",
-                        label(mine),
-                        GRASP_M * 1e3
-                    ));
+                let movable = self.movable.contains(&mine.number);
+                let margins = self.in_force.margins;
+                let arm_now = (&arm.joints, arm.still);
+                if let Err(refusal) =
+                    check_grasp(&self.model, &self.monitor, mine, movable, margins, arm_now)
+                {
+                    notes.push(format!("PRISE {}: the node's obstacle: {refusal}", label(mine)));
                     return mine.clone();
                 }
                 let world = Isometry3::from_parts(Translation3::from(mine.centre), mine.rotation);
@@ -318,18 +285,6 @@ impl NodeCell {
                 mine.clone()
             }
         }
-    }
-
-    /// The padded distance from link 6 to `o` at `joints`, if within the influence distance.
-    fn gap_to_gripper(&self, o: &CellObstacle, joints: &Joints) -> Option<f64> {
-        let alone = CellModel { obstacles: vec![o.clone()], margins: self.in_force.margins };
-        let monitor = self.monitor.with_cell(&alone);
-        monitor
-            .proximities(&self.model, joints)
-            .iter()
-            .filter(|p| p.body == 6 && p.other == Other::Obstacle(o.number))
-            .map(|p| p.distance)
-            .reduce(f64::min)
     }
 
     /// Why `o` may not be put where it is: the arm within the stop distance of it at the

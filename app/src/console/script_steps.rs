@@ -26,6 +26,10 @@ impl Workstation {
                     .stick(stick, crate::control::sticks::StickSample::default());
             }
             self.console.say(format!("script {}: {why}", run.name()), false);
+            // Fine margins end with the script, however it ends.
+            if let Some(said) = self.session.restore_usual_margins() {
+                self.console.say(said, false);
+            }
         }
     }
 

@@ -18,7 +18,7 @@ use crate::interpreter::parse::parse_line;
 use crate::interpreter::report::fixed;
 use crate::interpreter::{InterpretError, MotionOutcome, SCRIPT_MOTION_LIMIT_SECS, Session};
 
-pub use clock::{RealTime, ScriptClock, ScriptOutput, SimulatedTime, run_to_end};
+pub use clock::{RealTime, ScriptClock, ScriptOutput, SimulatedTime, run_script, run_to_end};
 
 /// How long a script waits for the controller to confirm its STOP, seconds.
 pub const STOP_CONFIRM_LIMIT_SECS: f64 = 2.0;

@@ -82,6 +82,24 @@ pub enum ScriptOutput {
     Answer(String),
 }
 
+/// Runs the script `run` as a whole, as [`run_to_end`] does, and then, however it ended, puts
+/// back the margins fine ones replaced (SPEC §7: fine margins end with the script).
+///
+/// # Errors
+/// [`ScriptFailure`]: the first failing line and why.
+pub fn run_script<P: ControllerPort, C: ScriptClock<P>>(
+    run: &mut ScriptRun,
+    session: &mut Session<P>,
+    clock: &mut C,
+    out: &mut dyn FnMut(ScriptOutput),
+) -> Result<(), ScriptFailure> {
+    let ended = run_to_end(run, session, clock, out);
+    if let Some(said) = session.restore_usual_margins() {
+        out(ScriptOutput::Answer(said));
+    }
+    ended
+}
+
 /// Runs `run` to its end on `clock`, carrying out each line through `session` and giving what
 /// the console would show to `out`.
 ///

@@ -10,6 +10,7 @@
 mod coordination_ops;
 mod coordinations;
 mod events;
+mod fine_margins;
 mod memory_ops;
 mod motion_ops;
 mod obstacle_ops;
@@ -82,6 +83,9 @@ pub struct Session<P: ControllerPort> {
     stop_latency: Option<f64>,
     /// The work cell as the admission checks a motion's path against it.
     monitor: Option<Monitor>,
+    /// The margins in force before fine ones were set, restored at STOP, at a script's end and
+    /// when a line of it fails ([`Session::restore_usual_margins`]).
+    usual_margins: Option<crate::memory::Margins>,
 }
 
 impl<P: ControllerPort> Session<P> {
@@ -107,6 +111,7 @@ impl<P: ControllerPort> Session<P> {
             stop_wait: None,
             stop_latency: None,
             monitor: None,
+            usual_margins: None,
         };
         session.ik = IkSolver::new(&session.model).ok();
         session.send_tool();

@@ -8,7 +8,7 @@ use nalgebra::{Point3, UnitQuaternion, Vector3};
 use super::events::{Commit, Sent};
 use super::report::{fixed, proximity_words};
 use super::{Session, Waiting, element_error};
-use crate::cell::check_path;
+use crate::cell::{PathRefusal, check_path};
 use crate::control::runtime::{ControllerPort, Event, Motion, Refusal, Request, admit};
 use crate::control::strategy::{CoincideGoal, JointGoal};
 use crate::interpreter::ast::{Direction, Options, Ref};
@@ -260,10 +260,9 @@ impl<P: ControllerPort> Session<P> {
         let (Some(monitor), Some(ik)) = (self.monitor.as_ref(), self.ik.as_ref()) else {
             return Ok(());
         };
-        let clash = check_path(monitor, &self.model, ik, &s.joints_reference, motion).err();
-        match clash {
-            None => Ok(()),
-            Some(c) => {
+        match check_path(monitor, &self.model, ik, &s.joints_reference, motion) {
+            Ok(()) => Ok(()),
+            Err(PathRefusal::Clash(c)) => {
                 let words = proximity_words(&c.near, |n| self.obstacle_label(n));
                 Err(spot.error(
                     command,
@@ -274,6 +273,14 @@ impl<P: ControllerPort> Session<P> {
                     ),
                 ))
             }
+            Err(PathRefusal::Unreachable { along }) => Err(spot.error(
+                command,
+                format!(
+                    "its path leaves what the arm can reach {} % of the way (no solution within \
+                     the joint limits there): nothing could check it against the cell",
+                    fixed(along * 100.0, 0)
+                ),
+            )),
         }
     }
 

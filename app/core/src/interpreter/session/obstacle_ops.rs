@@ -176,16 +176,20 @@ impl<P: ControllerPort> Session<P> {
     pub(super) fn modiob(&mut self, target: &Ref, axis: Axis, amount: f64) -> Answer {
         let error = |e| element_error("MODIOB", &target.spot, &e);
         let mut o = self.memory.ob.get(target.number).map_err(error)?.clone();
+        if o.held {
+            // It is where the gripper holds it: LACHE first.
+            return Err(target.spot.error(
+                "MODIOB",
+                format!(
+                    "OB{:02} {} is held: it moves with the gripper (LACHE sets it down)",
+                    target.number, o.name
+                ),
+            ));
+        }
         let mut shift = Vector3::zeros();
         shift[axis.index()] = amount;
-        if o.held {
-            // Along X, Y or Z of R0 at the present pose, the centre being in R_A.
-            shift = self.pose().rotation().inverse_transform_vector(&shift);
-        }
         o.centre += shift;
-        if !o.held {
-            self.clear_of_arm(target.number, &o, "MODIOB")?;
-        }
+        self.clear_of_arm(target.number, &o, "MODIOB")?;
         self.memory.ob.modify(target.number, o.clone()).map_err(error)?;
         self.cell_changed();
         Ok(vec![obstacle_line(target.number, &o)])
@@ -202,6 +206,34 @@ impl<P: ControllerPort> Session<P> {
                 format!("OB{n:02} {} is held already (LACHE sets it down)", held.name),
             ));
         }
+        // Only a part the gripper holds, with the arm still (the node checks the same).
+        let s = self.port.latest();
+        let still = s.tool_speed_m_s < crate::cell::grasp::STILL_M_S
+            && s.motion == crate::control::runtime::MotionKind::Idle;
+        let as_cell = crate::cell::CellObstacle {
+            number: r.number,
+            name: o.name.clone(),
+            shape: o.shape.clone(),
+            centre: o.centre / 1e3,
+            rotation: o.rotation,
+            held: false,
+        };
+        let monitor = match &self.monitor {
+            Some(m) => m.with_cell(&crate::cell::CellModel::floor_only()),
+            None => crate::cell::Monitor::new(&self.model, &crate::cell::CellModel::floor_only()),
+        };
+        let margins = self.memory.margins;
+        crate::cell::grasp::check_grasp(
+            &self.model,
+            &monitor,
+            &as_cell,
+            o.movable,
+            margins,
+            (&s.joints, still),
+        )
+        .map_err(|refusal| {
+            r.spot.error("PRISE", format!("OB{:02} {}: {refusal}", r.number, o.name))
+        })?;
         let mut taken = o.clone();
         let world_from_ra = self.pose().world_from_ra;
         taken.centre = in_ra(&world_from_ra, &taken.centre);
@@ -222,6 +254,16 @@ impl<P: ControllerPort> Session<P> {
         let Some((n, held)) = self.memory.held_obstacle() else {
             return Err(spot.error("LACHE", "nothing is held (PRISE OB ij takes an obstacle)"));
         };
+        // Set down where it is, with the arm still (the node checks the same): the part's place
+        // is then an obstacle of the cell like any other.
+        let s = self.port.latest();
+        if s.tool_speed_m_s >= crate::cell::grasp::STILL_M_S
+            || s.motion != crate::control::runtime::MotionKind::Idle
+        {
+            return Err(
+                spot.error("LACHE", format!("OB{n:02} {}: only with the arm still", held.name))
+            );
+        }
         let mut set = held.clone();
         let world_from_ra = self.pose().world_from_ra;
         set.centre = in_world(&world_from_ra, &set.centre);
@@ -263,8 +305,17 @@ impl<P: ControllerPort> Session<P> {
         if !margins.is_valid() {
             return Err(di_spot.error("MARGES", "these margins make no sense"));
         }
+        self.scope_margins(&margins);
         self.memory.margins = margins;
         self.cell_changed();
-        Ok(vec![margins_line(&margins)])
+        let mut answer = vec![margins_line(&margins)];
+        if margins.is_fine() {
+            answer.push(
+                "fine margins: automatic motions at V 10 at most, until the usual margins are \
+                 back (at STOP, at the script's end, or when a line of it fails)"
+                    .to_owned(),
+            );
+        }
+        Ok(answer)
     }
 }

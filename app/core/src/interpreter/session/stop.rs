@@ -44,7 +44,7 @@ impl<P: ControllerPort> Session<P> {
         self.sticks_id = None;
         self.goal = None;
         let asked_secs = self.port.latest().time_secs;
-        match self.port.stop() {
+        let mut said = match self.port.stop() {
             Ok(seq) => {
                 let since = Instant::now();
                 self.stop_wait = Some(StopWait { seq, since, asked_secs, warned: false });
@@ -59,7 +59,10 @@ impl<P: ControllerPort> Session<P> {
                 }
             }
             Err(_) => vec![format!("STOP: {}", self.port.stop_failure())],
-        }
+        };
+        // Only once the stop is asked: putting the margins back rebuilds the cell.
+        said.extend(self.restore_usual_margins());
+        said
     }
 
     /// How long the controller took to take the last stop confirmed, on its own clock, seconds.
