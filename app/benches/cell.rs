@@ -1,9 +1,11 @@
 //! Benchmarks of the work cell (`cargo bench -p teleassist --bench cell`): the distances of every
 //! pair in range for one strategy tick, for the demonstration-sized cell (the floor, a table, a
 //! part, a column), for it plus 50 more obstacles and for it plus the bracket read from its OBJ
-//! file, at random poses; the decomposition of that file; and one strategy period of
-//! the controller (four execution ticks, one strategy tick) following a stick, with the cell's
-//! checks on and off, side by side. Results and the machine are in BENCHMARKS.md.
+//! file, at random poses; the decomposition of that file; one strategy period of the controller
+//! (four execution ticks, one strategy tick) following a stick, with the cell's checks on and
+//! off, side by side; and one of a full-speed joint motion among the cell + 50 obstacles (the
+//! distances out to the braking distance, at the reference and the measured joints). Results
+//! and the machine are in BENCHMARKS.md.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)] // a benchmark: failures abort it
 
 use std::hint::black_box;
@@ -190,5 +192,37 @@ fn decomposition(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, distances, decomposition, strategy_period);
+/// One strategy period of a joint motion at full speed back and forth down toward the
+/// demonstration table among 50 more obstacles: the distances taken out to where the arm could
+/// still brake, at the reference and at the measured joints, the braking envelope.
+fn strategy_period_at_full_speed(c: &mut Criterion) {
+    let model = ArmModel::rv80().unwrap();
+    let arm = SimulatedArm::new(&model, model.home);
+    let ctl = Controller::new(model.clone(), ControllerConfig::default(), arm).unwrap();
+    let mut port = SteppedController::new(ctl, false);
+    port.set_cell(cell(50)).unwrap();
+    let deg = |q: [f64; 6]| Joints::from_fn(|i, _| q[i].to_radians());
+    let (down, up) =
+        (deg([-10.0, 60.0, 20.0, 0.0, 60.0, 0.0]), deg([10.0, 0.0, 0.0, 0.0, 90.0, 0.0]));
+    let mut t = 0u64;
+    c.bench_function(
+        "controller: one strategy period of a full-speed joint motion, with the cell + 50 obstacles",
+        |b| {
+            b.iter(|| {
+                // A new goal every 1.5 s, down toward the table and back up.
+                if t.is_multiple_of(75) {
+                    let q = if (t / 75).is_multiple_of(2) { down } else { up };
+                    let goal = teleassist::control::strategy::JointGoal { q, speed_fraction: 1.0 };
+                    let motion = teleassist::control::runtime::Motion::Joints(goal);
+                    port.send(Request::Motion { id: t + 1, motion }).unwrap();
+                }
+                t += 1;
+                port.send(Request::Advance { secs: 0.02 }).unwrap();
+                black_box(port.latest().tick)
+            });
+        },
+    );
+}
+
+criterion_group!(benches, distances, decomposition, strategy_period, strategy_period_at_full_speed);
 criterion_main!(benches);
