@@ -60,6 +60,11 @@ mod tests {
         assert!(said.contains("stop 20.00 mm"), "{said}");
         assert_eq!(s.memory().margins, crate::memory::Margins::default());
         assert_eq!(s.restore_usual_margins(), None);
+        // A memory loaded brings its own margins: nothing is put back over them.
+        s.execute("MARGES 150 5 2").unwrap_or_else(|e| panic!("{e}"));
+        let memory = s.memory().clone();
+        s.replace_memory(memory);
+        assert_eq!(s.restore_usual_margins(), None);
         // Usual margins set by hand are the usual ones from then on.
         s.execute("MARGES 200 30 10").unwrap_or_else(|e| panic!("{e}"));
         s.execute("MARGES 150 5 2").unwrap_or_else(|e| panic!("{e}"));

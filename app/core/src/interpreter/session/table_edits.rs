@@ -84,6 +84,8 @@ impl<P: ControllerPort> Session<P> {
     /// rotation centre are forgotten, the active OT point and the work cell go to the controller.
     pub fn replace_memory(&mut self, memory: SpaceMemory) {
         self.memory = memory;
+        // Its margins are its own: nothing to put back over them.
+        self.usual_margins = None;
         self.last_points = None;
         self.last_trihedra = None;
         self.last_centre = None;
@@ -121,6 +123,10 @@ impl<P: ControllerPort> Session<P> {
             }
         }
         self.memory.ob = ob;
+        if self.memory.margins != cell.margins {
+            // The node's margins now: a grasp's margins of this console's are not put back.
+            self.usual_margins = None;
+        }
         self.memory.margins = cell.margins;
         self.monitor = Some(match &self.monitor {
             Some(m) => m.with_cell(cell),
