@@ -272,8 +272,9 @@ impl Coordination {
             if !self.envelope.is_empty() {
                 let damped = self.envelope.apply(&rate, &self.rate, h, self.sliding);
                 if damped != rate {
-                    // Back within every joint's speed limit: a uniform scale keeps the limits
-                    // met (each allows no approach beyond a bound that is never positive).
+                    // Back within every joint's speed limit: a uniform scale keeps every
+                    // approach within its bound (slowing an approach never breaks one); an
+                    // opening asked within the arrival margin may be slowed with it.
                     let damped = damped * speed_limit_scale(&damped, &self.speed);
                     if rate.norm() > 1e-9 {
                         report.cell_scale = report.cell_scale.min(damped.norm() / rate.norm());

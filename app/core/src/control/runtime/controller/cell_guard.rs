@@ -208,20 +208,22 @@ impl<H: JointHardware> Controller<H> {
             &mut guard.scratch,
             &mut near_measured,
         );
+        // The measured arm less its tolerance: it limits and decides where it is nearer than
+        // the reference by more than an encoder's count and the servo's settling.
+        for m in &mut near_measured {
+            m.distance += MEASURED_SLACK_M;
+        }
         guard.limits.clear();
         damper::limits_into(&pose, &near, stop, influence, &mut guard.limits);
         let measured_pose = self.model.forward(&measured);
         damper::limits_into(&measured_pose, &near_measured, stop, influence, &mut guard.limits);
         self.coordination.set_limits(&guard.limits);
-        // Each pair at the nearer of the reference and the measured arm, the measured one less
-        // its tolerance: it decides where it is nearer by more than an encoder's count and the
-        // servo's settling.
+        // Each pair at the nearer of the reference and the measured arm.
         for m in &near_measured {
-            let m = Proximity { distance: m.distance + MEASURED_SLACK_M, ..*m };
             match near.iter_mut().find(|p| p.body == m.body && p.other == m.other) {
-                Some(p) if m.distance < p.distance => *p = m,
+                Some(p) if m.distance < p.distance => *p = *m,
                 Some(_) => {}
-                None => near.push(m),
+                None => near.push(*m),
             }
         }
         near.sort_unstable_by(|a, b| a.distance.total_cmp(&b.distance));

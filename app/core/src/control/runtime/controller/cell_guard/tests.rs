@@ -86,8 +86,8 @@ fn a_pair_closing_faster_than_the_full_braking_could_stop_it_from_stops_before_d
 
 #[test]
 fn closing_within_the_dampers_allowance_and_its_slack_does_not_stop() {
-    // From 21 mm the damper lets the pair close 0.03 mm a tick; 0.5 mm a tick, twice over from
-    // 20.5 mm, would reach 19.5 mm: within the slack, not a stop (without it, one).
+    // Seen at 21 mm, now at 20.5 mm, the arm at rest: braking could still stop it before
+    // 20 mm (at rest, anything short of ds is), and it is outside ds: not a stop.
     let mut c = over_a_table(0.0205);
     seen_farther(&mut c, 0.0005);
     ticks(&mut c, 4);
