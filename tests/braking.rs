@@ -177,8 +177,7 @@ fn on_the_real_time_thread_too_the_box_is_never_entered() {
 
 /// The demonstration cell's memory (floor, table, part, column).
 fn demo_memory() -> SpaceMemory {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/demo_cell.json");
-    teleassist::memory::file::load(&path).unwrap()
+    teleassist::memory::file::load(&teleassist_tests::network_support::demo_cell_file()).unwrap()
 }
 
 /// A script session over the demonstration memory.

@@ -26,18 +26,20 @@ use zenoh::query::Queryable;
 
 mod mailroom;
 mod memory_check;
+mod options;
 mod outbox;
 mod receive;
 
 use crate::keys::{CellKeys, Channel};
-use crate::link::{self, LinkError, Role};
-use crate::node::Operators;
+use crate::link::{self, Role};
 use crate::owned_cell::NodeCell;
 use crate::ros2_link::Ros2Publisher;
 use crate::wire::{ConsoleId, FromNode, LeaseState, encode_from_node};
 use crate::{LeaseChange, Node};
 use mailroom::{Delivery, Mailbox, Mailroom};
 use memory_check::{MemoryJob, memory_checker};
+use options::zenoh_error;
+pub use options::{Ended, ServeError, ServeOptions};
 use outbox::{Kept, Outbox, Outgoing};
 
 /// How often the state is put, seconds (50 Hz).
@@ -52,54 +54,6 @@ const HOLDER_ROUND: usize = 256;
 const OTHER_ROUND: usize = 16;
 /// A session not heard for this long has its mailbox let go, seconds.
 const FORGET_SECS: f64 = 30.0;
-
-/// What the node serves.
-#[derive(Debug, Clone)]
-pub struct ServeOptions {
-    /// The cell's keys.
-    pub keys: CellKeys,
-    /// Endpoints to listen on.
-    pub listen: Vec<String>,
-    /// Zenoh's own configuration file (security).
-    pub zenoh_config: Option<std::path::PathBuf>,
-    /// The memory of space to start with (a memory file's JSON, checked).
-    pub memory_json: Option<String>,
-    /// The URDF to publish on `robot_description`.
-    pub urdf: String,
-    /// The ROS 2 domain.
-    pub ros_domain: u32,
-    /// Who may take control.
-    pub operators: Operators,
-    /// Listen beyond this machine without authentication and access control all the same.
-    pub insecure: bool,
-}
-
-/// Why the node stopped serving.
-#[derive(Debug, thiserror::Error)]
-pub enum ServeError {
-    /// The session could not be opened, or would be open to anyone.
-    #[error(transparent)]
-    Link(#[from] LinkError),
-    /// Zenoh refused to declare something.
-    #[error("the node's session: {0}")]
-    Zenoh(String),
-    /// The log could not be written.
-    #[error("the log: {0}")]
-    Log(#[from] std::io::Error),
-}
-
-fn zenoh_error(e: impl std::fmt::Display) -> ServeError {
-    ServeError::Zenoh(e.to_string())
-}
-
-/// How serving ended: the controller thread (its arm stopped, for the caller to watch come to
-/// rest), and what failed if it was not `running` that ended it.
-pub struct Ended {
-    /// The controller.
-    pub thread: ControllerThread,
-    /// Why the node stopped serving, if not because it was told to.
-    pub failure: Option<ServeError>,
-}
 
 /// Serves `thread` (the controller in its real-time loop, guarding `cell` from its first tick)
 /// until `running` turns false; writes what happens to `log` and the trace samples to `trace`.

@@ -150,12 +150,12 @@ impl Monitor {
     /// The matrix for this monitor's arm: the shipped one if it was made for this geometry,
     /// else one sampled now, kept for the rest of the process.
     pub(super) fn self_collision(&self, model: &ArmModel) -> SelfCollisionMatrix {
+        static SHIPPED: OnceLock<Option<SelfCollisionMatrix>> = OnceLock::new();
         static SAMPLED: OnceLock<Mutex<Vec<SelfCollisionMatrix>>> = OnceLock::new();
         let print = fingerprint(model);
-        if let Ok(shipped) = serde_json::from_str::<SelfCollisionMatrix>(RV80)
-            && shipped.fingerprint == print
-        {
-            return shipped;
+        let shipped = SHIPPED.get_or_init(|| serde_json::from_str(RV80).ok());
+        if let Some(shipped) = shipped.as_ref().filter(|m| m.fingerprint == print) {
+            return shipped.clone();
         }
         let sampled = SAMPLED.get_or_init(|| Mutex::new(Vec::new()));
         let known = sampled

@@ -11,9 +11,11 @@ pub mod envelope;
 mod inversion;
 mod limits;
 mod reference;
+mod setpoint;
 mod twist_step;
 
 pub use damping::{Damping, damped_solve, smallest_singular_value};
 pub use inversion::{Inversion, block_conditioning, decoupled_rates};
 pub use limits::{SOFT_LIMIT_MARGIN_RAD, accel_limited, position_limit_scale, speed_limit_scale};
-pub use reference::{Coordination, CoordinationReport, PLANNING_ACCEL_FRACTION, Setpoint, Twist};
+pub use reference::{Coordination, PLANNING_ACCEL_FRACTION};
+pub use setpoint::{CoordinationReport, Setpoint, Twist};

@@ -18,6 +18,7 @@ use nalgebra::Vector3;
 use super::envelope::Envelope;
 use super::inversion::{Inversion, decoupled_rates};
 use super::limits::{accel_limited, position_limit_scale, speed_limit_scale};
+use super::setpoint::{CoordinationReport, Setpoint, Twist};
 use super::twist_step::{carried, slowed, twist_of_rates, twist_step};
 use crate::cell::damper::Limit;
 use crate::robot::{ArmModel, Joints};
@@ -32,45 +33,6 @@ pub const PLANNING_ACCEL_FRACTION: f64 = 0.8;
 /// The share of each joint's acceleration that keeping the commanded twist may take (see
 /// `Coordination::twist_step`); the rest is there to change it.
 pub const KEEPING_SHARE: f64 = 0.3;
-
-/// A twist of R_A, both parts in R0: the linear velocity of one point of the end effector
-/// (m/s) and the angular velocity (rad/s).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Twist {
-    /// Linear velocity of the guided point, m/s.
-    pub linear: Vector3<f64>,
-    /// Angular velocity, rad/s.
-    pub angular: Vector3<f64>,
-}
-
-/// What the strategy level asks of the coordination level for its period.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Setpoint {
-    /// Hold the reference still.
-    Hold,
-    /// Move R_A by this twist, the linear part being that of the point `point_in_ra` (in R_A).
-    Twist {
-        /// The twist.
-        twist: Twist,
-        /// The guided point, in R_A, metres.
-        point_in_ra: Vector3<f64>,
-    },
-    /// Move the joints at these rates (joint-space motion), rad/s.
-    JointRates(Joints),
-}
-
-/// What the coordination level tells about its last advance.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct CoordinationReport {
-    /// The damping of a 3×3 block was on (near a singularity).
-    pub damped: bool,
-    /// A joint (0-based) at its position limit held the motion back.
-    pub limited_by: Option<usize>,
-    /// The smallest speed scale applied to respect the joints' speed limits (1: none).
-    pub speed_scale: f64,
-    /// The smallest share of the rates' size the work cell's damper left (1: none cut).
-    pub cell_scale: f64,
-}
 
 /// The coordination level's state: the joint reference and its rate.
 #[derive(Debug, Clone)]

@@ -8,7 +8,7 @@
 //! joints went on along that direction while the pose changed under them, and the centre drifted
 //! by millimetres.)
 
-use super::reference::Twist;
+use super::setpoint::Twist;
 use crate::robot::{ArmPose, Joints};
 
 /// The twist the joint rates `rates` give point `a` (in R0) at the pose.

@@ -218,14 +218,18 @@ impl<P: ControllerPort> Session<P> {
             rotation: o.rotation,
             held: false,
         };
-        let monitor = match &self.monitor {
-            Some(m) => m.with_cell(&crate::cell::CellModel::floor_only()),
-            None => crate::cell::Monitor::new(&self.model, &crate::cell::CellModel::floor_only()),
+        // Any monitor of this arm serves (the rule places the obstacle alone in it).
+        let made;
+        let monitor = if let Some(m) = &self.monitor {
+            m
+        } else {
+            made = crate::cell::Monitor::new(&self.model, &crate::cell::CellModel::floor_only());
+            &made
         };
         let margins = self.memory.margins;
         crate::cell::grasp::check_grasp(
             &self.model,
-            &monitor,
+            monitor,
             &as_cell,
             o.movable,
             margins,
