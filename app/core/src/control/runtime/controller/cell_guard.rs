@@ -14,7 +14,8 @@
 //!
 //! A pair already within it may open again: motion that increases the distance leaves it; a
 //! pair within it that creeps nearer, however slowly, takes the stop once it has crept
-//! [`CREEP_M`] in all.
+//! [`CREEP_M`] in all. While no motion is asked and the reference still comes to rest after a
+//! stop, what it closes is that stop's braking: no second stop is taken for it.
 
 use super::Controller;
 use crate::cell::damper::{self, Limit};
@@ -235,6 +236,10 @@ impl<H: JointHardware> Controller<H> {
         self.snapshot.cell_scale = guard.scale;
         guard.scale = 1.0;
         let handed_over = guard.handed_over.take();
+        // No motion asked, the reference still coming to rest after a stop: what a pair closes
+        // then is the stop's own braking, which another stop could not shorten (a REPRISE given
+        // while it brakes would otherwise be met by a second stop at once).
+        let braking = self.active.is_none() && self.coordination.rate().amax() > 0.0;
         let guard = &self.cell;
         let stop_at: Option<Proximity> = near
             .iter()
@@ -245,7 +250,7 @@ impl<H: JointHardware> Controller<H> {
                         || Some(p.other) == handed_over.map(Other::Obstacle));
                 let seen = guard.previous.iter().find(|s| s.body == p.body && s.other == p.other);
                 // Within the stop distance and nearer in all than its farthest since: a creep.
-                let creeping = seen.is_some_and(|s| p.distance < s.open - CREEP_M);
+                let creeping = !braking && seen.is_some_and(|s| p.distance < s.open - CREEP_M);
                 match seen.map(|s| s.distance) {
                     // In range and within the stop distance at once: put there, not driven.
                     None => p.distance <= stop && !p.resting && !taken_or_set_down,
@@ -262,8 +267,9 @@ impl<H: JointHardware> Controller<H> {
                         // the arm's own motion: it can no longer stop before the stop distance.
                         let allowed =
                             stopping_speed(d - stop, beta * FULL_OVER_PLANNED, period) * period;
-                        let outrunning = !edited && closing > allowed + BRAKING_SLACK_M;
-                        (p.distance <= stop && (closing > CLOSING_M || newly_within || creeping))
+                        let outrunning = !braking && !edited && closing > allowed + BRAKING_SLACK_M;
+                        let driven_in = !braking && closing > CLOSING_M;
+                        (p.distance <= stop && (driven_in || newly_within || creeping))
                             || outrunning
                     }
                 }
@@ -275,8 +281,11 @@ impl<H: JointHardware> Controller<H> {
         seen.clear();
         seen.extend(near.iter().map(|p| {
             let before = guard.previous.iter().find(|s| s.body == p.body && s.other == p.other);
+            // While the stop brakes, a creep counts from where the braking leaves the pair.
             let open = if p.distance > stop {
                 f64::INFINITY
+            } else if braking {
+                p.distance
             } else {
                 before.map_or(p.distance, |s| {
                     if s.open.is_finite() { s.open.max(p.distance) } else { p.distance }
