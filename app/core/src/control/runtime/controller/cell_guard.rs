@@ -114,6 +114,29 @@ impl CellGuard {
         }
     }
 
+    /// Keeps this tick's pairs as the next one's last seen, each with the farthest it has been
+    /// since it came within the stop distance `stop`.
+    fn remember(&mut self, near: &[Proximity], stop: f64, braking: bool) {
+        let mut seen = std::mem::take(&mut self.seen);
+        seen.clear();
+        seen.extend(near.iter().map(|p| {
+            let before = self.previous.iter().find(|s| s.body == p.body && s.other == p.other);
+            // While the stop brakes, a creep counts from where the braking leaves the pair.
+            let open = if p.distance > stop {
+                f64::INFINITY
+            } else if braking {
+                p.distance
+            } else {
+                before.map_or(p.distance, |s| {
+                    if s.open.is_finite() { s.open.max(p.distance) } else { p.distance }
+                })
+            };
+            Seen { body: p.body, other: p.other, distance: p.distance, open }
+        }));
+        // The last tick's buffer becomes the next one's.
+        self.seen = std::mem::replace(&mut self.previous, seen);
+    }
+
     /// Whether `p`'s distance changed by an edit: its obstacle, or the held part if it moved.
     fn edited(&self, p: &Proximity) -> bool {
         let held = self.cell.held();
@@ -277,24 +300,7 @@ impl<H: JointHardware> Controller<H> {
             .copied();
         let guard = &mut self.cell;
         guard.changed.clear();
-        let mut seen = std::mem::take(&mut guard.seen);
-        seen.clear();
-        seen.extend(near.iter().map(|p| {
-            let before = guard.previous.iter().find(|s| s.body == p.body && s.other == p.other);
-            // While the stop brakes, a creep counts from where the braking leaves the pair.
-            let open = if p.distance > stop {
-                f64::INFINITY
-            } else if braking {
-                p.distance
-            } else {
-                before.map_or(p.distance, |s| {
-                    if s.open.is_finite() { s.open.max(p.distance) } else { p.distance }
-                })
-            };
-            Seen { body: p.body, other: p.other, distance: p.distance, open }
-        }));
-        // The last tick's buffer becomes the next one's.
-        guard.seen = std::mem::replace(&mut guard.previous, seen);
+        guard.remember(&near, stop, braking);
         guard.near = near;
         guard.previous_stop = stop;
         if let Some(p) = stop_at
