@@ -11,89 +11,13 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
 
 use nalgebra::{UnitQuaternion, Vector3};
-use teleassist::cell::{CellModel, CellObstacle, Monitor, Other, Proximity};
+use teleassist::cell::{CellModel, CellObstacle};
 use teleassist::control::runtime::{ControllerPort, Motion, Request, TraceSample};
 use teleassist::control::strategy::JointGoal;
 use teleassist::memory::{Margins, ObstacleShape, SpaceMemory};
 use teleassist::robot::{ArmModel, Joints};
+use teleassist_tests::trace_verdict::{Verdict, holds, judge};
 use teleassist_tests::{run_lines, rv80, simulated};
-
-/// What the arm did, from its trace.
-#[derive(Debug)]
-struct Verdict {
-    /// The nearest any pair came, metres, and which.
-    nearest: f64,
-    pair: String,
-    /// How far the tool moved in the second after it came to rest, metres.
-    drift: f64,
-    /// When it came to rest, seconds.
-    rest_secs: f64,
-}
-
-fn describe(p: &Proximity) -> String {
-    let other = match p.other {
-        Other::Obstacle(n) => format!("OB{n:02}"),
-        Other::Body(b) => format!("body {b}"),
-    };
-    format!("body {} to {other}", p.body)
-}
-
-/// The verdict on `trace` in `cell`, the rest judged after `after_secs`.
-fn judge(model: &ArmModel, cell: &CellModel, trace: &[TraceSample], after_secs: f64) -> Verdict {
-    let monitor = Monitor::new(model, cell);
-    let (mut nearest, mut pair) = (f64::INFINITY, String::new());
-    for t in trace {
-        if let Some(p) = monitor.proximities(model, &t.joints).into_iter().find(|p| !p.resting)
-            && p.distance < nearest
-        {
-            nearest = p.distance;
-            pair = describe(&p);
-        }
-    }
-    let tool =
-        |t: &TraceSample| model.forward(&t.joints).point_in_world(&model.gripper_centre_in_ra);
-    // At rest: the tool within 0.05 mm of where it is for the next 0.1 s (a turning point of
-    // an overshoot is not a rest; the encoders' last count is some 0.03 mm at the tool).
-    let rest = trace
-        .windows(6)
-        .find(|w| {
-            w[0].time_secs >= after_secs && w.iter().all(|t| (tool(t) - tool(&w[0])).norm() < 5e-5)
-        })
-        .map(|w| w[0])
-        .expect("the arm comes to rest");
-    let at = tool(&rest);
-    let drift = trace
-        .iter()
-        .filter(|t| t.time_secs >= rest.time_secs && t.time_secs <= rest.time_secs + 1.0)
-        .map(|t| (tool(t) - at).norm())
-        .fold(0.0, f64::max);
-    assert!(
-        trace.last().unwrap().time_secs >= rest.time_secs + 1.0,
-        "the trace goes on a second after the rest"
-    );
-    Verdict { nearest, pair, drift, rest_secs: rest.time_secs }
-}
-
-/// Asserts the issue's bounds on `verdict` for the stop distance `stop` (metres), and prints it.
-fn holds(name: &str, verdict: &Verdict, stop: f64, following: f64) {
-    println!(
-        "{name}: nearest {:.1} mm ({}), at rest at {:.2} s, drift {:.3} mm in the next second, \
-         worst following error {:.1} mm at the tool",
-        verdict.nearest * 1e3,
-        verdict.pair,
-        verdict.rest_secs,
-        verdict.drift * 1e3,
-        following * 1e3
-    );
-    assert!(
-        verdict.nearest >= stop - 1e-3,
-        "{name}: {} came {:.1} mm near, within {:.0} mm − 1",
-        verdict.pair,
-        verdict.nearest * 1e3,
-        stop * 1e3
-    );
-    assert!(verdict.drift <= 1e-4, "{name}: crept {:.3} mm after it stopped", verdict.drift * 1e3);
-}
 
 /// The following error at the tool in this state, metres.
 fn following_error(model: &ArmModel, p: &mut impl ControllerPort) -> f64 {
@@ -148,7 +72,7 @@ fn a_box_put_in_a_fast_joint_motions_path_is_never_entered_and_the_arm_holds() {
     assert_eq!(s.fault, None);
     let trace = c.take_trace();
     let verdict = judge(&model, &the_box(), &trace, 0.3);
-    holds("box in a fast joint motion", &verdict, 0.020, worst);
+    holds("box in a fast joint motion", &verdict, 0.020, Some(worst));
     assert_eq!(verdict.pair, "body 6 to OB01", "it did come down to the box");
     assert!(verdict.nearest < 0.05, "held near the box: {:.1} mm", verdict.nearest * 1e3);
 }
@@ -172,7 +96,7 @@ fn on_the_real_time_thread_too_the_box_is_never_entered() {
     }
     let trace = port.drain_trace();
     let verdict = judge(&model, &the_box(), &trace, 0.3);
-    holds("box in a fast joint motion, thread", &verdict, 0.020, worst);
+    holds("box in a fast joint motion, thread", &verdict, 0.020, Some(worst));
 }
 
 /// The demonstration cell's memory (floor, table, part, column).
@@ -209,7 +133,7 @@ fn a_checked_coincidence_at_v100_meets_a_box_put_under_the_gripper_after_its_sta
     let cell = CellModel::from_memory(s.memory());
     let trace = s.port().take_trace();
     let verdict = judge(&model, &cell, &trace, 0.1);
-    holds("box under a V 100 coincidence", &verdict, 0.020, worst);
+    holds("box under a V 100 coincidence", &verdict, 0.020, Some(worst));
     assert_eq!(s.port().latest().fault, None);
 }
 
@@ -242,7 +166,7 @@ fn into_the_table(margins: Margins) -> (Verdict, f64, f64) {
 #[test]
 fn a_raw_joint_motion_at_full_speed_toward_the_table_stops_short_of_it() {
     let (verdict, worst, fastest) = into_the_table(Margins::default());
-    holds("raw joint motion into the table", &verdict, 0.020, worst);
+    holds("raw joint motion into the table", &verdict, 0.020, Some(worst));
     assert!(fastest > 0.5, "at full speed: {fastest}");
     assert!(verdict.pair.ends_with("OB01"), "it came down to the table: {}", verdict.pair);
     assert!(verdict.nearest < 0.05, "{:.1} mm", verdict.nearest * 1e3);
@@ -252,7 +176,7 @@ fn a_raw_joint_motion_at_full_speed_toward_the_table_stops_short_of_it() {
 fn the_same_under_the_nodes_floor_of_margins_goes_at_v10_and_stops_short_too() {
     let fine = Margins { stop_mm: 5.0, padding_mm: 2.0, ..Margins::default() };
     let (verdict, worst, fastest) = into_the_table(fine);
-    holds("raw joint motion into the table, margins 5/2 mm", &verdict, 0.005, worst);
+    holds("raw joint motion into the table, margins 5/2 mm", &verdict, 0.005, Some(worst));
     assert!(fastest <= 0.1 * 1.05, "V 10 at most under fine margins: {fastest} of a joint's speed");
     assert!(verdict.pair.ends_with("OB01"), "it came down to the table: {}", verdict.pair);
 }
@@ -281,7 +205,7 @@ fn a_stick_at_full_deflection_onto_a_table_is_held_short_of_it() {
     let cell = CellModel::from_memory(s.memory());
     let trace = s.port().take_trace();
     let verdict = judge(&model, &cell, &trace, released);
-    holds("stick onto the table", &verdict, 0.020, worst);
+    holds("stick onto the table", &verdict, 0.020, Some(worst));
     assert!(verdict.nearest < 0.04, "it came down to the table: {:.1} mm", verdict.nearest * 1e3);
 }
 
@@ -311,7 +235,7 @@ fn the_held_part_of_the_demonstration_pick_swung_into_the_column_stops_short_of_
     let cell = CellModel::from_memory(s.memory());
     let trace = s.port().take_trace();
     let verdict = judge(&model, &cell, &trace, 0.0);
-    holds("held part swung into the column", &verdict, 0.020, worst);
+    holds("held part swung into the column", &verdict, 0.020, Some(worst));
     assert!(verdict.pair.ends_with("OB03"), "it came to the column: {}", verdict.pair);
 }
 

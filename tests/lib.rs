@@ -4,6 +4,7 @@
 
 pub mod network_proxy;
 pub mod network_support;
+pub mod trace_verdict;
 pub mod web_build;
 
 use nalgebra::{Point3, UnitQuaternion, Vector3};

@@ -147,7 +147,12 @@ impl Workstation {
         }
         match s.nearest {
             Some(p) => {
-                let t = super::cell_scene::nearness(p.distance, &self.session.memory().margins);
+                let margins = self
+                    .session
+                    .memory()
+                    .margins
+                    .for_pair(crate::cell::proximity::is_own(p.body, p.other));
+                let t = super::cell_scene::nearness(p.distance, &margins);
                 let colour = egui::Color32::from_rgb(255, 220, 120)
                     .lerp_to_gamma(egui::Color32::from_rgb(255, 70, 20), t);
                 let scale = if s.cell_scale < 0.999 {

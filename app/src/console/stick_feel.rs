@@ -26,7 +26,9 @@ impl Workstation {
     pub fn stick_feel(&self, stick: usize) -> StickFeel {
         let s = &self.snapshot;
         let Some(p) = s.nearest else { return StickFeel::default() };
-        let near = nearness(p.distance, &self.session.memory().margins);
+        let margins =
+            self.session.memory().margins.for_pair(crate::cell::proximity::is_own(p.body, p.other));
+        let near = nearness(p.distance, &margins);
         let cut = super::convert::scalar((1.0 - s.cell_scale).clamp(0.0, 1.0));
         let toward: Vector3<f64> = -p.normal;
         let mut resist = [0.0f32; 3];

@@ -291,7 +291,10 @@ impl Workstation {
     /// the cell takes a protective stop.
     pub(super) fn feel_the_cell(&mut self) {
         let margins = self.session.memory().margins;
-        let strength = super::rumble::strength(self.snapshot.nearest.map(|p| p.distance), &margins);
+        let strength = self.snapshot.nearest.map_or(0.0, |p| {
+            let margins = margins.for_pair(crate::cell::proximity::is_own(p.body, p.other));
+            super::rumble::strength(Some(p.distance), &margins)
+        });
         let stopped = self.snapshot.cell_stop.is_some() && self.snapshot.stopped;
         let pulse = stopped && !self.stop_felt;
         self.stop_felt = stopped;

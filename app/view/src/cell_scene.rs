@@ -97,7 +97,10 @@ pub fn add_cell(scene: &mut Scene, cell: &CellInputs<'_>) {
         });
     }
     if let Some(p) = cell.nearest {
-        let t = nearness(p.distance, &memory.margins);
+        let t = nearness(
+            p.distance,
+            &memory.margins.for_pair(crate::cell::proximity::is_own(p.body, p.other)),
+        );
         let (a, b) = (convert::point(&p.point), convert::point(&p.other_point));
         scene.segments.push(Segment { from: a, to: b, colour: tint(PAIR, NEAR, t), radius: 0.004 });
         scene.points.push(PointMarker {

@@ -264,7 +264,9 @@ impl ViewInputs<'_> {
             // The link nearest the cell turns red as it nears.
             let near = self.nearest.filter(|p| p.body == k);
             let colour = near.map_or(base, |p| {
-                tint(base, [0.95, 0.08, 0.04, 1.0], nearness(p.distance, &self.memory.margins))
+                let margins =
+                    self.memory.margins.for_pair(crate::cell::proximity::is_own(p.body, p.other));
+                tint(base, [0.95, 0.08, 0.04, 1.0], nearness(p.distance, &margins))
             });
             let e = ViewElement::Link(k);
             scene.instances.push(MeshInstance {

@@ -37,6 +37,16 @@ pub enum Piece {
 /// How many bodies: the base (0) and links 1 to 6.
 pub const BODIES: usize = 7;
 
+/// How far behind the wrist point the wrist roll body's fork begins, metres (at most four fifths
+/// of the way back to the forearm's tube): far enough that the flange folded back at J5's ends
+/// clears its yoke.
+const YOKE_BEHIND_P_M: f64 = 0.2;
+
+/// How far beyond the wrist point the pitch housing's output ends and the flange's turning body
+/// begins, metres (at most nine tenths of the way to the flange): clear of the fork's cheeks as
+/// J5 turns.
+const NECK_M: f64 = 0.12;
+
 /// A joint housing: a short, fat cylinder along `axis` centred at `at`.
 fn housing(at: Point3<f64>, axis: Vector3<f64>, radius: f64, width: f64) -> Piece {
     Piece::Rod { a: at - axis * (width / 2.0), b: at + axis * (width / 2.0), radius }
@@ -90,13 +100,33 @@ pub fn pieces_at_zero(model: &ArmModel) -> [Vec<Piece>; BODIES] {
         x: e[2],
     });
     world[3].push(rod(foot, split, 0.11));
-    // Link 4: the wrist roll body up to the wrist.
-    world[4].push(rod(split, p - e[3] * 0.06, 0.09));
+    // Link 4: the wrist roll body, ending in a fork whose two cheeks hold the pitch housing at
+    // its ends: the tool swings between them, and folds back toward the fork's yoke at J5's ends.
+    let behind = YOKE_BEHIND_P_M.min((p - split).norm() * 0.8);
+    let yoke = p - e[3] * behind;
+    world[4].push(rod(split, yoke, 0.09));
+    world[4].push(Piece::Block {
+        centre: yoke + e[3] * 0.015,
+        half: Vector3::new(0.125, 0.05, 0.015),
+        z: e[3],
+        x: e[4],
+    });
+    for s in [-1.0, 1.0] {
+        // Half the cheek's length, from the yoke to 30 mm beyond P.
+        let reach = (behind + 0.03) * 0.5;
+        world[4].push(Piece::Block {
+            centre: yoke + e[3] * reach + e[4] * (0.11 * s),
+            half: Vector3::new(0.015, 0.06, reach),
+            z: e[3],
+            x: e[4],
+        });
+    }
     // Link 5: the wrist pitch housing at P.
     world[5].push(housing(p, e[4], 0.085, 0.17));
-    world[5].push(rod(p, p + tool_z * 0.09, 0.065));
+    let neck = p + tool_z * NECK_M.min((flange - p).norm() * 0.9);
+    world[5].push(rod(p, neck, 0.065));
     // Link 6: the flange, the gripper body and two fingers reaching the gripper centre.
-    world[6].push(rod(p + tool_z * 0.09, flange, 0.055));
+    world[6].push(rod(neck, flange, 0.055));
     world[6].push(rod(flange, flange + tool_z * 0.03, 0.09));
     let side = e[4];
     world[6].push(Piece::Block {

@@ -14,7 +14,7 @@
 
 use nalgebra::{Point3, Vector3};
 
-use super::proximity::{HELD, Other, Proximity};
+use super::proximity::{HELD, Monitor, Other, Proximity};
 use crate::robot::{ArmPose, Joints};
 
 /// The damper's speed at the influence distance, m/s (ξ).
@@ -43,6 +43,12 @@ pub struct Limit {
     pub room: f64,
 }
 
+/// The most limits a strategy tick may make, with room to spare: every body against every
+/// obstacle and every other body, at the reference and at the measured joints, and as many again
+/// for the arm's pieces against its own bodies (buffers of this size are never grown in the
+/// real-time loop).
+pub const LIMITS_KEPT: usize = 4 * (HELD + 1) * (crate::cell::model::MAX_OBSTACLES + 8);
+
 /// The linear velocity of `point`, carried by body `body` (0 the base, 1–6 the links, the held
 /// part with link 6), per joint rate: a 3×6 map, as its six columns.
 fn point_jacobian(pose: &ArmPose, body: usize, point: &Point3<f64>) -> [Vector3<f64>; 6] {
@@ -56,16 +62,12 @@ fn point_jacobian(pose: &ArmPose, body: usize, point: &Point3<f64>) -> [Vector3<
     })
 }
 
-/// The limits the proximities at `pose` put on the joint rates, added to `out`; `stop` and
-/// `influence` are d_s and d_i, metres. Allocates nothing once `out` has grown.
-pub fn limits_into(
-    pose: &ArmPose,
-    near: &[Proximity],
-    stop: f64,
-    influence: f64,
-    out: &mut Vec<Limit>,
-) {
+/// The limits the proximities at `pose` put on the joint rates, added to `out`; each pair's d_s
+/// and d_i are those `monitor` judges it against. Allocates nothing once `out` has grown.
+pub fn limits_into(pose: &ArmPose, near: &[Proximity], monitor: &Monitor, out: &mut Vec<Limit>) {
     for p in near {
+        let (stop, influence) =
+            (monitor.stop_for(p.body, p.other), monitor.influence_for(p.body, p.other));
         let mine = point_jacobian(pose, p.body, &p.point);
         let theirs = match p.other {
             Other::Body(i) => point_jacobian(pose, i, &p.other_point),

@@ -108,6 +108,9 @@ pub fn check_path(
             if near.distance >= stop {
                 break; // nearest first
             }
+            if near.distance >= monitor.stop_for(near.body, near.other) {
+                continue; // the arm's own pairs at the default's stop distance at most
+            }
             let before = at_start
                 .iter()
                 .find(|p| p.body == near.body && p.other == near.other)

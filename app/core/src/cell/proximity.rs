@@ -4,9 +4,10 @@
 //! body's convex pieces and the obstacles' shapes; the arm's shapes are padded by subtracting the
 //! padding from the distances. The pairs of the arm with itself checked are those its sampled
 //! reach can bring together (`self_pairs`, as MoveIt's setup assistant decides them) and that are
-//! clear of each other at home; those it never brings near are a stop should they come within
-//! the stop distance all the same; the base and the turret are not checked against the floor they
-//! stand on, nor the held part against the gripper.
+//! clear of each other at home, at the default margins at most ([`own_stop`]); those it never
+//! brings near are a stop should they come within the stop distance all the same; the base and
+//! the turret are not checked against the floor they stand on, nor the held part against the
+//! gripper.
 
 // parry3d computes in f32: at the cell's scale (metres) that keeps a fraction of a micrometre.
 #![allow(clippy::cast_possible_truncation)]
@@ -23,6 +24,22 @@ use crate::robot::ArmModel;
 
 /// The body index of the part the gripper holds (it moves with link 6).
 pub const HELD: usize = BODIES;
+
+/// The stop distance of a pair of the arm with itself when the cell's is `stop`, metres: no more
+/// than the default (and its padding no more than the default's). The arm's own shapes are its
+/// maker's: margins raised to keep clear of the cell (`MARGES 200 80 30`) must not forbid the
+/// wrist the folds it makes at home; margins lowered for a grasp lower it too.
+#[must_use]
+pub fn own_stop(stop: f64) -> f64 {
+    stop.min(crate::memory::Margins::default().stop_mm / 1e3)
+}
+
+/// Whether the pair of `body` with `other` is between two of the arm's own bodies (the held
+/// part is the cell's: its pairs keep the cell's margins).
+#[must_use]
+pub fn is_own(body: usize, other: Other) -> bool {
+    body != HELD && matches!(other, Other::Body(_))
+}
 
 /// A pair of the arm with itself within this of its distance at home is resting, metres.
 const RESTING_SLACK_M: f64 = 0.005;
@@ -230,9 +247,8 @@ impl Monitor {
         monitor.place_bodies(&home, &mut placed);
         let range = crate::memory::Margins::default().influence_mm / 1e3 + 2.0 * monitor.padding;
         monitor.never_pairs = matrix.never.iter().map(|&[i, j]| (i, j)).collect();
-        // A pair within the stop distance at home is left out (MoveIt's "default"): the RV80's
-        // proxies of the gripper and the forearm meet at the wrist, and overlap in ordinary
-        // orientations; checking them would forbid those (the arm's real meshes, issue 24).
+        // A pair within the stop distance at home is left out (MoveIt's "default"): an arm's
+        // shapes that touch where it starts would forbid every motion (none of the RV80's do).
         let m = crate::memory::Margins::default();
         let (pads, stop) = (2.0 * m.padding_mm / 1e3, m.stop_mm / 1e3);
         for &[i, j] in &matrix.checked {
@@ -286,6 +302,32 @@ impl Monitor {
     #[must_use]
     pub fn influence_distance(&self) -> f64 {
         self.influence
+    }
+
+    /// The stop distance the pair of `body` with `other` is judged against, metres: the cell's
+    /// for an obstacle and for the held part; between two of the arm's own bodies
+    /// ([`own_stop`]) no more than the default.
+    #[must_use]
+    pub fn stop_for(&self, body: usize, other: Other) -> f64 {
+        if is_own(body, other) { own_stop(self.stop) } else { self.stop }
+    }
+
+    /// The influence distance of the pair of `body` with `other`, metres: the cell's, but between
+    /// two of the arm's own bodies no more than the default (the cell's is at least 50 mm past
+    /// its stop distance, and so past [`own_stop`]).
+    #[must_use]
+    pub fn influence_for(&self, body: usize, other: Other) -> f64 {
+        if is_own(body, other) {
+            self.influence.min(crate::memory::Margins::default().influence_mm / 1e3)
+        } else {
+            self.influence
+        }
+    }
+
+    /// The padding of each of two of the arm's own bodies, metres: the cell's, no more than the
+    /// default.
+    pub(super) fn own_padding(&self) -> f64 {
+        self.padding.min(crate::memory::Margins::default().padding_mm / 1e3)
     }
 
     /// The nearest pair between two sets of placed shapes within `range` (raw, unpadded):

@@ -208,6 +208,22 @@ impl Default for Margins {
 pub const FINE_SPEED_FRACTION: f64 = 0.10;
 
 impl Margins {
+    /// The margins a pair is judged at: these, or, for a pair of the arm with itself (`own`),
+    /// each no more than the default's (the arm's own shapes are its maker's; see
+    /// `cell::proximity::own_stop`).
+    #[must_use]
+    pub fn for_pair(&self, own: bool) -> Self {
+        if !own {
+            return *self;
+        }
+        let d = Self::default();
+        Self {
+            influence_mm: self.influence_mm.min(d.influence_mm),
+            stop_mm: self.stop_mm.min(d.stop_mm),
+            padding_mm: self.padding_mm.min(d.padding_mm),
+        }
+    }
+
     /// Whether they are finer than the usual ones (a stop distance or a padding under the
     /// defaults): margins for a grasp, under which automatic motions go at
     /// [`FINE_SPEED_FRACTION`] at most, at every port.

@@ -16,6 +16,7 @@ use std::fmt::Write as _;
 use std::sync::{Mutex, OnceLock};
 
 use super::{BODIES, Monitor};
+use crate::cell::body::Piece;
 use crate::memory::Margins;
 use crate::robot::{ArmModel, Joints};
 
@@ -48,7 +49,8 @@ pub struct SelfCollisionMatrix {
     pub always: Vec<[usize; 2]>,
 }
 
-/// The geometry a matrix depends on, as text rounded to 0.1 mm and 0.01°.
+/// The geometry a matrix depends on, as text rounded to 0.1 mm and 0.01°: the joints' origins,
+/// axes and ranges, the gripper centre, and a weighted sum of the bodies' shapes.
 #[must_use]
 pub fn fingerprint(model: &ArmModel) -> String {
     let pose = model.forward(&Joints::zeros());
@@ -71,6 +73,29 @@ pub fn fingerprint(model: &ArmModel) -> String {
     }
     let g = model.gripper_centre_in_ra;
     let _ = write!(out, "{:.4} {:.4} {:.4}", g.x, g.y, g.z);
+    // The bodies' shapes too: a matrix made for other proxies is stale.
+    let mut shapes = 0.0_f64;
+    for (k, body) in crate::cell::body::pieces(model).iter().enumerate() {
+        for (n, piece) in body.iter().enumerate() {
+            let weight = (k * 31 + n + 1) as f64;
+            let numbers: Vec<f64> = match *piece {
+                Piece::Rod { a, b, radius } => {
+                    a.coords.iter().chain(b.coords.iter()).copied().chain([radius]).collect()
+                }
+                Piece::Block { centre, half, z, x } => centre
+                    .coords
+                    .iter()
+                    .chain(half.iter())
+                    .chain(z.iter())
+                    .chain(x.iter())
+                    .copied()
+                    .collect(),
+            };
+            shapes +=
+                weight * numbers.iter().enumerate().map(|(i, v)| (i as f64 + 1.0) * v).sum::<f64>();
+        }
+    }
+    let _ = write!(out, ";shapes {shapes:.3}");
     out
 }
 

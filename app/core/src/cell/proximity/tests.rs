@@ -126,14 +126,13 @@ fn the_arm_at_home_is_clear_of_itself_and_of_the_floor() {
     let cell = CellModel { obstacles: vec![floor], margins: Margins::default() };
     let m = Monitor::new(&model, &cell);
     // The pairs the arm's sampled reach can bring together are checked whatever the margins:
-    // the wrist and the gripper against the base, the gripper against the turret; the gripper
-    // and the forearm meet at the wrist already at home and are left out; the pairs the reach
-    // never brings near are a stop only should they come within ds.
+    // the wrist and the gripper against the base, the gripper against the turret and against
+    // the wrist's fork (clear of it at home); the pairs the reach never brings near are a stop
+    // only should they come within ds.
     let checked = |i: usize, j: usize| m.self_pairs.iter().any(|p| (p.0, p.1) == (i, j));
-    for (i, j) in [(0, 4), (0, 5), (0, 6), (1, 6)] {
+    for (i, j) in [(0, 4), (0, 5), (0, 6), (1, 6), (4, 6)] {
         assert!(checked(i, j), "({i}, {j}) is not checked: {:?}", m.self_pairs);
     }
-    assert!(!checked(4, 6), "{:?}", m.self_pairs);
     assert!(m.never_pairs.contains(&(0, 3)), "{:?}", m.never_pairs);
     let fine = Monitor::new(
         &model,

@@ -4,7 +4,7 @@
 
 use nalgebra::Isometry3;
 
-use super::{HELD, Monitor, Near, Other, Placed, Proximity, RESTING_SLACK_M, pose};
+use super::{HELD, Monitor, Near, Other, Placed, Proximity, RESTING_SLACK_M, own_stop, pose};
 use crate::cell::body::BODIES;
 use crate::robot::{ArmModel, ArmPose, Joints};
 
@@ -101,16 +101,17 @@ impl Monitor {
                 );
             }
         }
+        let own_pads = 2.0 * self.own_padding();
         for &(i, j, home) in &self.self_pairs {
-            let near = Self::nearest(&placed[j], &placed[i], range + self.padding);
-            push(j, Other::Body(i), near, 2.0 * self.padding, home.unwrap_or(f64::INFINITY));
+            let near = Self::nearest(&placed[j], &placed[i], reach + own_pads);
+            push(j, Other::Body(i), near, own_pads, home.unwrap_or(f64::INFINITY));
         }
         // The pairs the arm's reach never brings near: only should they come within the stop
         // distance all the same (the bounding spheres rule nearly all of them out at once).
-        let within = self.stop + 2.0 * self.padding;
+        let within = own_stop(self.stop) + own_pads;
         for &(i, j) in &self.never_pairs {
             let near = Self::nearest(&placed[j], &placed[i], within).filter(|(d, ..)| *d <= within);
-            push(j, Other::Body(i), near, 2.0 * self.padding, f64::INFINITY);
+            push(j, Other::Body(i), near, own_pads, f64::INFINITY);
         }
         if !placed[HELD].is_empty() {
             for i in 0..6 {
@@ -119,5 +120,46 @@ impl Monitor {
             }
         }
         out.sort_unstable_by(|a, b| a.distance.total_cmp(&b.distance));
+    }
+
+    /// For the damper: each piece of either body of a pair of the arm with itself against the
+    /// other body, within `reach` metres, from the shapes the last [`Self::proximities_within`]
+    /// placed in `scratch`, into `out` (cleared first). A pair's nearest points follow its
+    /// nearest pieces only; another piece (the gripper's corner turned by J6 toward the wrist's
+    /// fork, or the fork's other cheek) can close faster from farther, unseen until it is the
+    /// nearest, too late to brake for.
+    pub fn self_pieces_within(&self, reach: f64, scratch: &Scratch, out: &mut Vec<Proximity>) {
+        out.clear();
+        let reach = reach.max(self.influence);
+        let pads = 2.0 * self.own_padding();
+        let placed = &scratch.placed;
+        for &(i, j, _) in &self.self_pairs {
+            let (Some(body), Some(other)) = (placed.get(j), placed.get(i)) else { continue };
+            // Body j's pieces against body i, then body i's against body j (turned round, so
+            // that each reads as body j's pair with body i).
+            for (k, turned) in
+                (0..body.len()).map(|k| (k, false)).chain((0..other.len()).map(|k| (k, true)))
+            {
+                let near = if turned {
+                    Self::nearest(std::slice::from_ref(&other[k]), body, reach + pads)
+                        .map(|(d, p, q, n)| (d, q, p, -n))
+                } else {
+                    Self::nearest(std::slice::from_ref(&body[k]), other, reach + pads)
+                };
+                if let Some((d, point, other_point, normal)) = near
+                    && d - pads <= reach
+                {
+                    out.push(Proximity {
+                        body: j,
+                        other: Other::Body(i),
+                        distance: d - pads,
+                        point,
+                        other_point,
+                        normal,
+                        resting: false,
+                    });
+                }
+            }
+        }
     }
 }

@@ -83,10 +83,8 @@ impl Envelope {
     /// two takings of the distances.
     #[must_use]
     pub fn new(accel: Joints, latency: f64) -> Self {
-        // Room for every pair a tick may see, at the reference and at the measured joints: the
-        // real-time thread never grows it.
-        let most = 2 * (crate::cell::HELD + 1) * (crate::cell::model::MAX_OBSTACLES + 8);
-        Self { guarded: Vec::with_capacity(most), accel, latency }
+        // Room for every limit a tick may make: the real-time thread never grows it.
+        Self { guarded: Vec::with_capacity(crate::cell::damper::LIMITS_KEPT), accel, latency }
     }
 
     /// The limits for the coming period (none: the cell is clear). Allocates nothing once the

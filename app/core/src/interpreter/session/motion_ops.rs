@@ -269,7 +269,7 @@ impl<P: ControllerPort> Session<P> {
                     format!(
                         "its path would come {words}, {} % of the way (the stop distance is {} mm)",
                         fixed(c.along * 100.0, 0),
-                        fixed(self.memory.margins.stop_mm, 0)
+                        fixed(monitor.stop_for(c.near.body, c.near.other) * 1e3, 0)
                     ),
                 ))
             }

@@ -10,6 +10,7 @@ use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
 use super::report::{margins_line, obstacle_line};
 use super::{Session, element_error};
+use crate::cell::Other;
 use crate::control::runtime::ControllerPort;
 use crate::interpreter::ast::{Axis, MarginsArgs, ObstacleAt, Ref};
 use crate::interpreter::error::{InterpretError, Spot};
@@ -69,7 +70,10 @@ impl<P: ControllerPort> Session<P> {
             None => crate::cell::Monitor::new(&self.model, &cell),
         };
         let near = monitor.proximities(&self.model, &q);
-        let Some(p) = near.iter().find(|p| p.distance < monitor.stop_distance()) else {
+        let Some(p) = near
+            .iter()
+            .find(|p| p.other == Other::Obstacle(n) && p.distance < monitor.stop_distance())
+        else {
             return Ok(());
         };
         let words =

@@ -55,6 +55,8 @@ pub(in crate::control::runtime) struct CellGuard {
     /// once they have grown.
     near: Vec<Proximity>,
     near_measured: Vec<Proximity>,
+    /// Each piece of the arm against the bodies it is checked with, for the damper alone.
+    pieces: Vec<Proximity>,
     limits: Vec<Limit>,
     seen: Vec<Seen>,
     scratch: crate::cell::Scratch,
@@ -104,7 +106,8 @@ impl CellGuard {
             previous: Vec::with_capacity(PAIRS_KEPT),
             near: Vec::with_capacity(PAIRS_KEPT),
             near_measured: Vec::with_capacity(PAIRS_KEPT),
-            limits: Vec::with_capacity(2 * PAIRS_KEPT),
+            pieces: Vec::with_capacity(PAIRS_KEPT),
+            limits: Vec::with_capacity(damper::LIMITS_KEPT),
             seen: Vec::with_capacity(PAIRS_KEPT),
             scratch: crate::cell::Scratch::default(),
             previous_stop,
@@ -115,14 +118,14 @@ impl CellGuard {
     }
 
     /// Keeps this tick's pairs as the next one's last seen, each with the farthest it has been
-    /// since it came within the stop distance `stop`.
-    fn remember(&mut self, near: &[Proximity], stop: f64, braking: bool) {
+    /// since it came within its stop distance.
+    fn remember(&mut self, near: &[Proximity], braking: bool) {
         let mut seen = std::mem::take(&mut self.seen);
         seen.clear();
         seen.extend(near.iter().map(|p| {
             let before = self.previous.iter().find(|s| s.body == p.body && s.other == p.other);
             // While the stop brakes, a creep counts from where the braking leaves the pair.
-            let open = if p.distance > stop {
+            let open = if p.distance > self.monitor.stop_for(p.body, p.other) {
                 f64::INFINITY
             } else if braking {
                 p.distance
@@ -224,7 +227,12 @@ impl<H: JointHardware> Controller<H> {
                 * (2.0 * period + 1.0 / (2.0 * ENVELOPE_SHARE * braking_rate(&reachable, &accel)));
         let mut near = std::mem::take(&mut guard.near);
         let mut near_measured = std::mem::take(&mut guard.near_measured);
+        guard.limits.clear();
         guard.monitor.proximities_within(&self.model, &q, reach, &mut guard.scratch, &mut near);
+        // The arm's pieces against its other bodies (a pair's nearest points follow one piece).
+        guard.monitor.self_pieces_within(reach, &guard.scratch, &mut guard.pieces);
+        damper::limits_into(&pose, &near, &guard.monitor, &mut guard.limits);
+        damper::limits_into(&pose, &guard.pieces, &guard.monitor, &mut guard.limits);
         guard.monitor.proximities_within(
             &self.model,
             &measured,
@@ -232,15 +240,15 @@ impl<H: JointHardware> Controller<H> {
             &mut guard.scratch,
             &mut near_measured,
         );
+        guard.monitor.self_pieces_within(influence, &guard.scratch, &mut guard.pieces);
         // The measured arm less its tolerance: it limits and decides where it is nearer than
         // the reference by more than an encoder's count and the servo's settling.
-        for m in &mut near_measured {
+        for m in near_measured.iter_mut().chain(guard.pieces.iter_mut()) {
             m.distance += MEASURED_SLACK_M;
         }
-        guard.limits.clear();
-        damper::limits_into(&pose, &near, stop, influence, &mut guard.limits);
         let measured_pose = self.model.forward(&measured);
-        damper::limits_into(&measured_pose, &near_measured, stop, influence, &mut guard.limits);
+        damper::limits_into(&measured_pose, &near_measured, &guard.monitor, &mut guard.limits);
+        damper::limits_into(&measured_pose, &guard.pieces, &guard.monitor, &mut guard.limits);
         self.coordination.set_limits(&guard.limits);
         // Each pair at the nearer of the reference and the measured arm.
         for m in &near_measured {
@@ -267,6 +275,13 @@ impl<H: JointHardware> Controller<H> {
         let stop_at: Option<Proximity> = near
             .iter()
             .find(|p| {
+                // Each pair at its own stop distance (the arm's own pairs at the default's).
+                let stop = guard.monitor.stop_for(p.body, p.other);
+                let previous_stop = if crate::cell::proximity::is_own(p.body, p.other) {
+                    crate::cell::proximity::own_stop(guard.previous_stop)
+                } else {
+                    guard.previous_stop
+                };
                 // A part just taken or set down: its pairs are new, nothing moved.
                 let taken_or_set_down = handed_over.is_some()
                     && (p.body == crate::cell::HELD
@@ -283,7 +298,7 @@ impl<H: JointHardware> Controller<H> {
                         // onto the arm, the distance raised past the pair).
                         let edited = guard.edited(p);
                         let newly_within = edited
-                            && d > guard.previous_stop + CLOSING_M
+                            && d > previous_stop + CLOSING_M
                             && !p.resting
                             && !taken_or_set_down;
                         // Closing faster than the joints' full braking could stop it from, by
@@ -300,7 +315,7 @@ impl<H: JointHardware> Controller<H> {
             .copied();
         let guard = &mut self.cell;
         guard.changed.clear();
-        guard.remember(&near, stop, braking);
+        guard.remember(&near, braking);
         guard.near = near;
         guard.previous_stop = stop;
         if let Some(p) = stop_at

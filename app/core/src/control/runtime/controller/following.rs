@@ -1,9 +1,10 @@
 //! The following error's limits: the arm may not be farther from its reference, at the active
 //! OT point or at the gripper centre (whichever is farther off: an OT point at P would hide the
-//! wrist's errors), than the stop distance in force (the reference is kept that far from
-//! everything: an arm farther from it could be inside the stop distance unseen between two
-//! ticks), nor more than 5° behind on any joint. The fault names the joint whose error moves the tool most and
-//! the error in millimetres at the tool.
+//! wrist's errors), than the stop distance in force, no more than the default (the reference is
+//! kept that far from everything, and from the arm's own bodies the default's: an arm farther
+//! from it could be inside the stop distance unseen between two ticks), nor more than 5° behind
+//! on any joint. The fault names the joint whose error moves the tool most and the error in
+//! millimetres at the tool.
 
 use super::Controller;
 use crate::control::execution::{FOLLOWING_ERROR_LIMIT_RAD, JointHardware, JointReading};
@@ -29,7 +30,8 @@ impl<H: JointHardware> Controller<H> {
         let (active, centre) =
             (off(&self.snapshot.tool_in_ra), off(&self.model.gripper_centre_in_ra));
         let (at, error_m) = if centre.1 > active.1 { centre } else { active };
-        let limit_m = self.cell.stop_distance();
+        // The arm's own pairs are kept only their own stop distance apart (at most the default).
+        let limit_m = crate::cell::proximity::own_stop(self.cell.stop_distance());
         if error_m <= limit_m && worst_rad <= FOLLOWING_ERROR_LIMIT_RAD {
             return None;
         }
