@@ -4,9 +4,11 @@
 //! are drawn, types a DEFIPT and a COINCI into the console, and checks that the arm moved (a
 //! second screenshot differs where the arm is, and the page's readout says where it is), that the
 //! control loop ran in a dedicated worker, that stick and view keys typed over the 3D view leave
-//! the worker alive and ticking, that Escape stops, that the memory survives a reload, and that a
-//! dead worker is reported and restarted from the status panel. It prints the wasm module's size
-//! and the time to the first frame.
+//! the worker alive and ticking (before them, that a stick held down onto the crate leaves the
+//! arm outside the stop distance and at rest, judged from the worker's encoder trace), that
+//! Escape stops, that the memory survives a reload, and that a dead worker is reported and
+//! restarted from the status panel. It prints the wasm module's size and the time to the first
+//! frame.
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
 
 mod browser_support;
@@ -15,6 +17,9 @@ use std::time::{Duration, Instant};
 
 use browser_support::{H, Page, W, launch};
 use serde_json::{Value, json};
+use teleassist::cell::CellModel;
+use teleassist::control::runtime::TraceSample;
+use teleassist_tests::trace_verdict::{holds, judge};
 use teleassist_tests::web_build::{self, Server};
 
 fn orange(rgba: &[u8]) -> usize {
@@ -106,7 +111,8 @@ fn the_workstation_runs_in_chromium_with_its_controller_in_a_worker() {
         before.chunks(4).zip(after.chunks(4)).filter(|(a, b)| (orange(a) + orange(b)) == 1).count();
     assert!(changed > 1000, "the arm is drawn where it was ({changed} pixels changed)");
 
-    keys_over_the_view_leave_the_worker_alive(&mut page, &first, at);
+    a_stick_held_down_onto_the_crate_stops_short_of_it(&mut page, &first, at);
+    keys_over_the_view_leave_the_worker_alive(&mut page, &first);
 
     // The memory survives a reload (local storage).
     std::thread::sleep(Duration::from_millis(1500));
@@ -126,10 +132,10 @@ fn the_workstation_runs_in_chromium_with_its_controller_in_a_worker() {
 /// Stick and view keys typed over the 3D view (the keys reach the sticks and the view, not the
 /// command line) leave the worker alive and ticking, with a stick coordination in force; then
 /// Escape, still over the view, takes the protective stop.
-fn keys_over_the_view_leave_the_worker_alive(page: &mut Page, first: &Value, at: (f64, f64)) {
+fn keys_over_the_view_leave_the_worker_alive(page: &mut Page, first: &Value) {
     // Stick and view keys typed over the 3D view (the keys reach the sticks and the view, not
-    // the command line) leave the worker alive and ticking, with a stick coordination in force.
-    page.type_line("TRADRO Y A 00 V", at);
+    // the command line) leave the worker alive and ticking, with a stick coordination in force
+    // (the TRADRO Z of the stick held onto the crate, just before).
     let v = &first["view"];
     let (vx, vy) = (
         v[0].as_f64().unwrap() + v[2].as_f64().unwrap() / 2.0,
@@ -174,6 +180,74 @@ fn keys_over_the_view_leave_the_worker_alive(page: &mut Page, first: &Value, at:
             .iter()
             .any(|l| l.as_str().is_some_and(|l| l.starts_with("STOP: every coordination ended")))),
         "{stopped}"
+    );
+}
+
+/// The page's encoder trace (`teleassist_trace`): what the worker's arm did in the last minute.
+fn trace(page: &mut Page) -> Vec<TraceSample> {
+    let text = page.eval("JSON.stringify(window.teleassist_trace())");
+    serde_json::from_str(text.as_str().expect("the page's trace")).unwrap()
+}
+
+/// A key held down over the 3D view, or let go.
+fn key(page: &mut Page, kind: &str, c: char) {
+    page.call(
+        "Input.dispatchKeyEvent",
+        json!({ "type": kind, "key": c.to_lowercase().to_string(), "code": format!("Key{c}"),
+                "windowsVirtualKeyCode": u32::from(c), "text": c.to_lowercase().to_string() }),
+    );
+}
+
+/// Issue 23 on the Web Worker's port: stick 1 held down (A, full deflection) in TRADRO Z at V 100
+/// for 3 s, with the crate 100 mm under the gripper: judged from the worker's own encoder trace
+/// (every pair's distance computed again here from the encoder joints), the arm stays at least
+/// ds − 1 mm from everything and is at rest within 0.1 mm one second after the key is let go.
+fn a_stick_held_down_onto_the_crate_stops_short_of_it(
+    page: &mut Page,
+    first: &Value,
+    at: (f64, f64),
+) {
+    page.type_line("TRADRO Z A 00 V V 100", at);
+    let v = &first["view"];
+    page.click(
+        v[0].as_f64().unwrap() + v[2].as_f64().unwrap() / 2.0,
+        v[1].as_f64().unwrap() + v[3].as_f64().unwrap() / 2.0,
+    );
+    page.wait_for("the click on the view", 10, |s| s["command_line_focused"] == false);
+    // Judged from here: the trace's earlier minute saw motions made before the crate was put.
+    let pushed = trace(page).last().expect("the worker's trace").time_secs;
+    key(page, "keyDown", 'A');
+    std::thread::sleep(Duration::from_secs(3));
+    key(page, "keyUp", 'A');
+    // Judged from when the worker has surely seen the key let go (the sticks go to it once a
+    // frame, and the page's trace is as old as its last message): until then the stick pushed
+    // the arm along the crate's top as the damper lets it.
+    std::thread::sleep(Duration::from_secs(1));
+    let released = trace(page).last().expect("the worker's trace").time_secs;
+    std::thread::sleep(Duration::from_millis(2500));
+    let trace: Vec<TraceSample> =
+        trace(page).into_iter().filter(|t| t.time_secs >= pushed).collect();
+    // The page's cell, made here from the same lines: the demonstration memory and the crate.
+    let model = teleassist_tests::rv80();
+    let memory =
+        teleassist::memory::file::load(&teleassist_tests::network_support::demo_cell_file())
+            .unwrap();
+    let ctl = teleassist_tests::simulated(&model, model.home);
+    let mut s = teleassist::interpreter::Session::new(
+        model.clone(),
+        memory,
+        ctl,
+        teleassist::interpreter::Waiting::Script,
+    );
+    teleassist_tests::run_lines(&mut s, &["DEFIOB BOITE CO 1300 200 950 300 300 100 NOM CRATE"]);
+    let cell = CellModel::from_memory(s.memory());
+    let verdict = judge(&model, &cell, &trace, released);
+    holds("stick held onto the crate, Web Worker", &verdict, 0.020, None);
+    assert!(
+        verdict.nearest < 0.04 && verdict.pair.ends_with("OB04"),
+        "it came down to the crate: {:.1} mm, {}",
+        verdict.nearest * 1e3,
+        verdict.pair
     );
 }
 

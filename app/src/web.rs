@@ -1,8 +1,9 @@
 //! The browser's entry points, exported to JavaScript: `start` runs the workstation in a canvas
 //! with its controller in a Web Worker, `worker_main` is what that worker runs (the same wasm
-//! module, loaded a second time), and `teleassist_status` reads the page's state for tests and
-//! for the curious (the worker's tick counter and scope, the arm, the memory, where the command
-//! line is). No `#[wasm_bindgen(start)]`: the worker must not start the app too.
+//! module, loaded a second time), `teleassist_status` reads the page's state for tests and for the
+//! curious (the worker's tick counter and scope, the arm, the memory, where the command line is),
+//! and `teleassist_trace` the encoder trace of the last minute. No `#[wasm_bindgen(start)]`: the
+//! worker must not start the app too.
 
 use std::cell::RefCell;
 
@@ -11,7 +12,7 @@ use wasm_bindgen::{JsCast, JsValue};
 
 use crate::console::workstation::Workstation;
 use crate::control::execution::SimulatedArm;
-use crate::control::runtime::{Controller, ControllerConfig, WorkerPort};
+use crate::control::runtime::{Controller, ControllerConfig, WorkerPort, WorkerWatch};
 use crate::robot::ArmModel;
 
 /// What the page exposes of itself.
@@ -62,7 +63,7 @@ pub struct PageStatus {
 
 thread_local! {
     static STATUS: RefCell<PageStatus> = RefCell::new(PageStatus::default());
-    static WORKER: RefCell<Option<crate::control::runtime::WorkerWatch>> = const { RefCell::new(None) };
+    static WORKER: RefCell<Option<WorkerWatch>> = const { RefCell::new(None) };
 }
 
 /// Records the workstation's state after a frame.
@@ -109,6 +110,16 @@ pub fn publish(w: &Workstation, view_drawn: bool) {
 #[must_use]
 pub fn teleassist_status() -> String {
     STATUS.with(|s| serde_json::to_string(&*s.borrow()).unwrap_or_default())
+}
+
+/// The encoder trace of the last minute, as the worker sent it, JSON: one row a strategy tick,
+/// oldest first (`time_secs`, `joints` in radians, `tool` in R0 in metres, `rotation` as a
+/// quaternion `[i, j, k, w]`). What the arm did, for tests that judge it and for the curious.
+#[wasm_bindgen]
+#[must_use]
+pub fn teleassist_trace() -> String {
+    let trace = WORKER.with(|w| w.borrow().as_ref().map(WorkerWatch::trace).unwrap_or_default());
+    serde_json::to_string(&trace).unwrap_or_default()
 }
 
 /// Ends the controller's worker as a crash would: the page must notice (for the browser test).

@@ -350,7 +350,7 @@ impl Snapshot {
 }
 
 /// One row of the trajectory trace, at every strategy tick.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TraceSample {
     /// Controller time, seconds.
     pub time_secs: f64,

@@ -5,7 +5,7 @@
 //! is refused on either side. Kept free of any browser API, so that the round trip is tested
 //! natively.
 
-use super::{Event, Request, Snapshot, StickSlots};
+use super::{Event, Request, Snapshot, StickSlots, TraceSample};
 use crate::cell::CellModel;
 
 /// A message from the page to the worker.
@@ -53,6 +53,14 @@ pub fn snapshot_is_finite(s: &Snapshot) -> bool {
         && s.tool_speed_m_s.is_finite()
 }
 
+/// Whether every number of a trace sample is finite.
+#[must_use]
+pub fn trace_is_finite(t: &TraceSample) -> bool {
+    t.time_secs.is_finite()
+        && t.joints.iter().chain(t.tool.coords.iter()).all(|v| v.is_finite())
+        && t.rotation.coords.iter().all(|v| v.is_finite())
+}
+
 /// A message from the worker to the page.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 // Made, serialised and dropped at once: boxing the snapshot would only add an allocation.
@@ -69,12 +77,16 @@ pub enum FromWorker {
         /// The panic's message and place.
         message: String,
     },
-    /// The latest state, and the events since the last message, in order.
+    /// The latest state, and the events and the trace samples since the last message, in
+    /// order.
     State {
         /// The snapshot.
         snapshot: Snapshot,
         /// The events.
         events: Vec<Event>,
+        /// The encoder trace of the strategy ticks run since the last message.
+        #[serde(default)]
+        trace: Vec<TraceSample>,
     },
 }
 
@@ -123,12 +135,12 @@ pub fn encode_request(message: &ToWorker) -> String {
 /// A worker message as the page reads it.
 ///
 /// # Errors
-/// [`MessageError`] for text that is not a worker message, or a snapshot with a number that is
-/// not finite.
+/// [`MessageError`] for text that is not a worker message, or a snapshot or a trace sample with
+/// a number that is not finite.
 pub fn decode(text: &str) -> Result<FromWorker, MessageError> {
     let message: FromWorker = serde_json::from_str(text)?;
-    if let FromWorker::State { snapshot, .. } = &message
-        && !snapshot_is_finite(snapshot)
+    if let FromWorker::State { snapshot, trace, .. } = &message
+        && !(snapshot_is_finite(snapshot) && trace.iter().all(trace_is_finite))
     {
         return Err(MessageError::NotFinite);
     }
@@ -150,7 +162,11 @@ mod tests {
     use crate::control::runtime::{Controller, ControllerConfig, Fault, Motion};
     use crate::control::sticks::StickSample;
     use crate::control::strategy::CoincideGoal;
-    use crate::robot::ArmModel;
+    use crate::robot::{ArmModel, Joints};
+
+    fn model_home() -> Joints {
+        ArmModel::rv80().unwrap().home
+    }
 
     #[test]
     fn requests_and_states_cross_as_json_unchanged() {
@@ -178,7 +194,17 @@ mod tests {
         let mut snapshot = controller.snapshot();
         snapshot.tick = 1234;
         snapshot.fault = Some(Fault::WorkerGone);
-        let m = FromWorker::State { snapshot, events: vec![Event::Done(3), Event::Started(4)] };
+        let sample = TraceSample {
+            time_secs: 1.25,
+            joints: model_home(),
+            tool: Point3::new(1.08, 0.0, 1.46),
+            rotation: UnitQuaternion::from_euler_angles(0.0, 0.5, 0.0),
+        };
+        let m = FromWorker::State {
+            snapshot,
+            events: vec![Event::Done(3), Event::Started(4)],
+            trace: vec![sample, sample],
+        };
         assert_eq!(decode(&encode(&m)).unwrap(), m);
         assert!(decode("{\"nonsense\": 1}").is_err());
     }
@@ -198,10 +224,20 @@ mod tests {
         let controller = Controller::new(model, ControllerConfig::default(), arm).unwrap();
         let mut snapshot = controller.snapshot();
         snapshot.tool_speed_m_s = 0.125;
-        let text = encode(&FromWorker::State { snapshot, events: vec![] });
+        let state = |snapshot, trace| FromWorker::State { snapshot, events: vec![], trace };
+        let text = encode(&state(snapshot, vec![]));
         assert!(decode(&text).is_ok());
         assert!(decode(&text.replace("0.125", "1e999")).is_err());
+        let mut sample = TraceSample {
+            time_secs: 0.5,
+            joints: model_home(),
+            tool: Point3::new(1.08, 0.0, 1.46),
+            rotation: UnitQuaternion::identity(),
+        };
+        assert!(decode(&encode(&state(snapshot, vec![sample]))).is_ok());
+        sample.tool.z = f64::INFINITY;
+        assert!(decode(&encode(&state(snapshot, vec![sample]))).is_err(), "a trace sample too");
         snapshot.joints[2] = f64::NAN;
-        assert!(decode(&encode(&FromWorker::State { snapshot, events: vec![] })).is_err());
+        assert!(decode(&encode(&state(snapshot, vec![]))).is_err());
     }
 }

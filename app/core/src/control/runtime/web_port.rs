@@ -2,7 +2,8 @@
 //! its state and events come back by message and wait here until the console asks. If the worker
 //! dies (an error, a trap in its wasm), the port says so: the snapshot carries
 //! [`Fault::WorkerGone`] and the arm, which lived in the worker, is stopped with it. A worker
-//! that stops answering for 4 s (terminated, or stuck) counts as dead too. A stop is posted at
+//! that stops answering for 4 s (terminated, or stuck) counts as dead too. The encoder trace the
+//! worker sends is kept for its last minute, for the page's `teleassist_trace`. A stop is posted at
 //! once, ahead of whatever waits for the worker's hello; the sticks wait in a latest-value slot
 //! and go at most once a frame (when the console reads the state), so that they never fill the
 //! worker's queue ahead of a stop.
@@ -15,7 +16,10 @@ use wasm_bindgen::JsCast;
 use wasm_bindgen::closure::Closure;
 
 use super::web_messages::{self, FromWorker, ToWorker};
-use super::{ControllerPort, Event, Fault, PortError, Request, Snapshot, StickSlots, check_stick};
+use super::{
+    ControllerPort, Event, Fault, PortError, Request, Snapshot, StickSlots, TraceSample,
+    check_stick,
+};
 use crate::cell::CellModel;
 use crate::control::sticks::StickSample;
 
@@ -29,7 +33,12 @@ struct Inbox {
     heard_ms: f64,
     /// Messages received.
     received: u64,
+    /// The encoder trace of the last [`TRACE_KEPT`] strategy ticks, oldest first.
+    trace: VecDeque<TraceSample>,
 }
+
+/// How many trace samples the page keeps: the last minute at the strategy rate.
+pub const TRACE_KEPT: usize = 3000;
 
 /// A worker not heard for longer than this is shown as not answering, ms (it reports every
 /// 5 ms). Not heard is not dead: a page busy drawing (software WebGL under load, a burst of input)
@@ -85,6 +94,7 @@ impl WorkerPort {
             dead: None,
             heard_ms: now_ms(),
             received: 0,
+            trace: VecDeque::with_capacity(TRACE_KEPT),
         }));
         let on_message = {
             let inbox = Rc::clone(&inbox);
@@ -104,9 +114,15 @@ impl WorkerPort {
                         );
                         inbox.die(format!("the controller panicked: {message}"));
                     }
-                    Ok(FromWorker::State { snapshot, events }) => {
+                    Ok(FromWorker::State { snapshot, events, trace }) => {
                         inbox.latest = snapshot;
                         inbox.events.extend(events);
+                        for sample in trace {
+                            if inbox.trace.len() == TRACE_KEPT {
+                                inbox.trace.pop_front();
+                            }
+                            inbox.trace.push_back(sample);
+                        }
                     }
                     Err(err) => {
                         web_sys::console::error_1(
@@ -164,6 +180,12 @@ impl WorkerWatch {
     #[must_use]
     pub fn received(&self) -> u64 {
         self.inbox.borrow().received
+    }
+
+    /// The encoder trace the worker sent, its last minute, oldest first: what the arm did.
+    #[must_use]
+    pub fn trace(&self) -> Vec<TraceSample> {
+        self.inbox.borrow().trace.iter().copied().collect()
     }
 
     /// Why the worker died, if it did.

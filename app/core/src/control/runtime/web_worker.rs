@@ -1,8 +1,9 @@
 //! The controller's loop in a dedicated Web Worker: the same [`Controller`] as the desktop's
 //! thread, ticked from a 5 ms interval timer that catches up on `performance.now()` (a browser
 //! timer fires late, and a hidden tab's much later: the ticks owed are run at once, at most a
-//! second's worth). Requests arrive by message; after every batch of ticks the state and the
-//! events go back to the page. The page's main thread never runs the control loop.
+//! second's worth). Requests arrive by message; after every batch of ticks the state, the
+//! events and the encoder trace of its strategy ticks go back to the page. The page's main
+//! thread never runs the control loop.
 
 use std::cell::RefCell;
 use std::rc::Rc;
@@ -12,7 +13,7 @@ use wasm_bindgen::closure::Closure;
 use wasm_bindgen::{JsCast, JsValue};
 
 use super::web_messages::{self, FromWorker, ToWorker};
-use super::{Controller, ControllerConfig, LoopTiming};
+use super::{Controller, ControllerConfig, LoopTiming, TraceSample};
 use crate::control::execution::SimulatedArm;
 use crate::robot::ArmModel;
 
@@ -27,6 +28,8 @@ struct Loop {
     timing: LoopTiming,
     /// How many samples of each stick the worker has seen.
     sticks_seen: [u64; crate::control::sticks::STICKS],
+    /// The encoder trace of the strategy ticks since the last message to the page.
+    trace: Vec<TraceSample>,
 }
 
 /// Starts the controller in this worker: answers the page's messages and ticks on a timer.
@@ -55,6 +58,7 @@ pub fn run() -> Result<(), JsValue> {
         period_ms: period_secs * 1e3,
         timing: LoopTiming::new(period_secs),
         sticks_seen: [0; crate::control::sticks::STICKS],
+        trace: Vec::new(),
     }));
 
     let on_message = {
@@ -93,7 +97,9 @@ pub fn run() -> Result<(), JsValue> {
             while s.due_ms <= now && ran < MAX_CATCH_UP {
                 let late = Duration::from_secs_f64(((now - s.due_ms) / 1e3).max(0.0));
                 let started = performance.now();
-                let _ = s.controller.tick();
+                if let Some(sample) = s.controller.tick() {
+                    s.trace.push(sample);
+                }
                 let step = Duration::from_secs_f64(((performance.now() - started) / 1e3).max(0.0));
                 s.timing.record(late, step);
                 s.due_ms += s.period_ms;
@@ -109,7 +115,8 @@ pub fn run() -> Result<(), JsValue> {
             let timing = s.timing.stats();
             s.controller.set_timing(timing);
             let events = s.controller.drain_events().collect();
-            let message = FromWorker::State { snapshot: s.controller.snapshot(), events };
+            let trace = std::mem::take(&mut s.trace);
+            let message = FromWorker::State { snapshot: s.controller.snapshot(), events, trace };
             let _ = scope.post_message(&web_messages::encode(&message).into());
         })
     };
