@@ -107,9 +107,26 @@ impl ArmModel {
             parts;
         let found = joints.len();
         let joints: [Joint; 6] = joints.try_into().map_err(|_| RobotError::JointCount { found })?;
+        let iso_finite = |iso: &Isometry3<f64>| {
+            iso.translation.vector.iter().chain(iso.rotation.coords.iter()).all(|v| v.is_finite())
+        };
         for joint in &joints {
+            if !iso_finite(&joint.origin) || !joint.axis.iter().all(|v| v.is_finite()) {
+                return Err(RobotError::BadValue {
+                    what: format!("{} origin or axis", joint.name),
+                    expected: "finite",
+                    value: f64::NAN,
+                });
+            }
             check(&format!("{} range", joint.name), "positive", joint.max_rad - joint.min_rad)?;
             check(&format!("{} speed", joint.name), "positive", joint.max_speed_rad_s)?;
+        }
+        if !iso_finite(&link6_from_flange) || !gripper_centre_in_ra.iter().all(|v| v.is_finite()) {
+            return Err(RobotError::BadValue {
+                what: "flange or gripper centre".to_owned(),
+                expected: "finite",
+                value: f64::NAN,
+            });
         }
         check("servo lag", "positive", servo.lag_secs)?;
         check("encoder resolution", "positive", servo.encoder_resolution_rad)?;
@@ -186,7 +203,8 @@ impl ArmModel {
                 (d - u * u.dot(&d)).norm()
             })
             .fold(0.0, f64::max);
-        if gap > WRIST_TOLERANCE_M {
+        // A NaN gap (non-finite geometry) is no wrist point either.
+        if gap.is_nan() || gap > WRIST_TOLERANCE_M {
             return Err(RobotError::NoWristPoint { gap_mm: gap * 1000.0 });
         }
         let world_from_link6 = pose.world_from_link[5];

@@ -7,6 +7,8 @@ use std::fmt::Write as _;
 use nalgebra::Isometry3;
 
 #[cfg(feature = "urdf")]
+mod chain;
+#[cfg(feature = "urdf")]
 mod read;
 #[cfg(feature = "urdf")]
 pub use read::from_urdf;

@@ -1,14 +1,15 @@
 //! Reading an arm from a URDF (urdf-rs): the chain of six revolute joints from the root link and
-//! the flange. Behind the core's `urdf` feature: the command line and the node read URDF files,
+//! the flange (found in the tree by `chain`). Behind the core's `urdf` feature: the command line and the node read URDF files,
 //! the browser module has none to read and leaves urdf-rs and its XML reader out.
 
-use nalgebra::{Isometry3, Unit, Vector3};
+use nalgebra::{Unit, Vector3};
 
-use crate::robot::model::{ArmParts, Joint, MotionLimits, ServoModel, isometry_xyz_rpy};
+use crate::robot::model::{ArmParts, Joint, MotionLimits, ServoModel};
 use crate::robot::{ArmModel, Joints, RobotError};
 
-/// Loads an arm from URDF text: the chain of revolute joints from the root link, six of them;
-/// a fixed joint after the sixth, if any, is the flange. What a URDF does not carry (servo model,
+/// Loads an arm from URDF text: the chain of revolute joints from the root link, six of them
+/// (fixed joints along it folded in, side branches of fixed joints left out); the flange is
+/// `tool0` (else `flange`) after the sixth, else link 6's frame. What a URDF does not carry (servo model,
 /// Cartesian limits, home pose, gripper centre) comes from `defaults`.
 ///
 /// # Errors
@@ -18,8 +19,24 @@ use crate::robot::{ArmModel, Joints, RobotError};
 pub fn from_urdf(text: &str, defaults: &ArmModel) -> Result<ArmModel, RobotError> {
     let robot =
         urdf_rs::read_from_string(text).map_err(|e| RobotError::UrdfParse(e.to_string()))?;
-    let children: std::collections::HashSet<&str> =
-        robot.joints.iter().map(|j| j.child.link.as_str()).collect();
+    // A tree: each link the child of one joint at most, none its own parent (the chain's walk
+    // from the root then visits each link once).
+    let mut parent_of: std::collections::HashMap<&str, &str> = std::collections::HashMap::new();
+    for j in &robot.joints {
+        if j.parent.link == j.child.link {
+            return Err(chain_error(format!(
+                "joint {} joins link {} to itself",
+                j.name, j.child.link
+            )));
+        }
+        if let Some(other) = parent_of.insert(j.child.link.as_str(), j.name.as_str()) {
+            return Err(chain_error(format!(
+                "link {} is the child of two joints ({other} and {}): a URDF is a tree",
+                j.child.link, j.name
+            )));
+        }
+    }
+    let children: std::collections::HashSet<&str> = parent_of.keys().copied().collect();
     let roots: Vec<&str> = robot
         .links
         .iter()
@@ -29,56 +46,46 @@ pub fn from_urdf(text: &str, defaults: &ArmModel) -> Result<ArmModel, RobotError
     let [root] = roots.as_slice() else {
         return Err(chain_error(format!("expected one root link, found {}", roots.len())));
     };
-    let mut link = (*root).to_owned();
-    let mut joints = Vec::new();
-    let mut flange = Isometry3::identity();
-    loop {
-        let next: Vec<&urdf_rs::Joint> =
-            robot.joints.iter().filter(|j| j.parent.link == link).collect();
-        let joint = match next.as_slice() {
-            [] => break,
-            [one] => *one,
-            _ => {
-                return Err(chain_error(format!(
-                    "link {link} branches into {} joints",
-                    next.len()
-                )));
-            }
-        };
-        let origin = isometry_xyz_rpy(*joint.origin.xyz, *joint.origin.rpy);
-        match joint.joint_type {
-            urdf_rs::JointType::Revolute if joints.len() < 6 => {
-                let axis = Vector3::from(*joint.axis.xyz);
-                let axis = Unit::try_new(axis, 1e-9)
-                    .ok_or_else(|| chain_error(format!("joint {} has a zero axis", joint.name)))?;
-                joints.push(Joint {
-                    name: joint.name.clone(),
-                    origin,
-                    axis,
-                    min_rad: joint.limit.lower,
-                    max_rad: joint.limit.upper,
-                    max_speed_rad_s: joint.limit.velocity,
-                });
-            }
-            urdf_rs::JointType::Fixed if joints.len() == 6 => {
-                flange = origin;
-                break;
-            }
-            urdf_rs::JointType::Fixed if joints.is_empty() => {
-                return Err(chain_error(format!(
-                    "fixed joint {} before the first revolute joint (not supported)",
-                    joint.name
-                )));
-            }
-            _ => {
-                return Err(chain_error(format!(
-                    "joint {} is neither revolute nor fixed (prismatic, continuous, floating or \
-                     planar); the arm must be six revolute joints in series",
-                    joint.name
-                )));
-            }
+    let chain = super::chain::chain(&robot, root).map_err(chain_error)?;
+    let mut joints = Vec::with_capacity(6);
+    for (joint, origin) in chain.joints {
+        let axis = Vector3::from(*joint.axis.xyz);
+        if !axis.iter().all(|v| v.is_finite()) || !finite_pose(&origin) {
+            return Err(chain_error(format!(
+                "joint {} has an origin or an axis that is not finite numbers",
+                joint.name
+            )));
         }
-        link.clone_from(&joint.child.link);
+        let axis = Unit::try_new(axis, 1e-9)
+            .ok_or_else(|| chain_error(format!("joint {} has a zero axis", joint.name)))?;
+        let (min_rad, max_rad) = (joint.limit.lower, joint.limit.upper);
+        let finite = min_rad.is_finite() && max_rad.is_finite();
+        if !finite || min_rad >= max_rad {
+            return Err(chain_error(format!(
+                "joint {} has no range (its limits are not finite, its lower limit is not below \
+                 its upper one, or it has no limits)",
+                joint.name
+            )));
+        }
+        let speed = joint.limit.velocity;
+        if !speed.is_finite() || speed <= 0.0 {
+            return Err(chain_error(format!(
+                "joint {} has no speed limit (its limit's velocity must be a positive number)",
+                joint.name
+            )));
+        }
+        joints.push(Joint {
+            name: joint.name.clone(),
+            origin,
+            axis,
+            min_rad,
+            max_rad,
+            max_speed_rad_s: joint.limit.velocity,
+        });
+    }
+    let flange = chain.flange;
+    if !finite_pose(&flange) {
+        return Err(chain_error("the flange's origin is not finite numbers".to_owned()));
     }
     let servo: ServoModel = defaults.servo;
     let motion: MotionLimits = defaults.motion;
@@ -101,6 +108,11 @@ fn clamp_home(home: &Joints, joints: &[Joint]) -> Joints {
         Some(j) if j.min_rad <= j.max_rad => home[i].clamp(j.min_rad, j.max_rad),
         _ => home[i],
     })
+}
+
+/// Whether every number of `pose` is finite.
+fn finite_pose(pose: &nalgebra::Isometry3<f64>) -> bool {
+    pose.translation.vector.iter().chain(pose.rotation.coords.iter()).all(|v| v.is_finite())
 }
 
 fn chain_error(reason: String) -> RobotError {
@@ -140,6 +152,26 @@ mod tests {
     #[test]
     fn a_branching_or_short_chain_is_refused() {
         let model = ArmModel::rv80().unwrap();
+        // Not a tree: a link with two parents, a joint on its own link.
+        let twice = to_urdf(&model).replace(
+            "</robot>",
+            "<joint name=\"again\" type=\"fixed\"><parent link=\"link_2\"/><child \
+             link=\"link_4\"/></joint></robot>",
+        );
+        let err = from_urdf(&twice, &model).unwrap_err().to_string();
+        assert!(err.contains("link link_4 is the child of two joints"), "{err}");
+        let looped = to_urdf(&model).replace(
+            "</robot>",
+            "<joint name=\"loop\" type=\"fixed\"><parent link=\"tcp\"/><child \
+             link=\"tcp\"/></joint></robot>",
+        );
+        let err = from_urdf(&looped, &model).unwrap_err().to_string();
+        assert!(err.contains("joins link tcp to itself"), "{err}");
+        // An origin that is not a number.
+        let nan = to_urdf(&model).replacen("<origin xyz=\"0 0 ", "<origin xyz=\"nan 0 ", 1);
+        assert_ne!(nan, to_urdf(&model));
+        let err = from_urdf(&nan, &model).unwrap_err().to_string();
+        assert!(err.contains("not finite"), "{err}");
         let short = to_urdf(&model).replace("type=\"revolute\"", "type=\"prismatic\"");
         let err = from_urdf(&short, &model).unwrap_err().to_string();
         assert!(err.contains("six revolute"), "{err}");

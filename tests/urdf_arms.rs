@@ -1,0 +1,214 @@
+//! Real arms' URDFs, as ROS-Industrial publishes them (PyPI's `rtb-data`, fetched into
+//! `target/arms/` by `.ci/arms`, not committed), and one we wrote from its maker's published
+//! dimensions (`tests/urdf/`): each loads, its forward kinematics agree with a chain of the URDF's
+//! own joint transforms composed independently here, every IK solution of a pose lands on it with
+//! the source among them, and a numerical search from many starts finds no solution the closed
+//! form left out; a 7-axis arm is refused in words (issue 24, first part: the chain in the tree).
+#![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
+
+use nalgebra::{Isometry3, Matrix6, Translation3, UnitQuaternion, Vector3, Vector6};
+use rand::rngs::StdRng;
+use rand::{RngExt, SeedableRng};
+use teleassist::robot::{ArmModel, Joints, urdf};
+use teleassist_tests::rv80;
+
+/// A URDF of ours (`tests/urdf/NAME`) or, with a folder, one fetched from rtb-data
+/// (`target/arms/rtbdata/xacro/PATH`).
+fn text(name: &str) -> String {
+    let tests = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let path = if name.contains('/') {
+        tests.join("../target/arms/rtbdata/xacro").join(name)
+    } else {
+        tests.join("urdf").join(name)
+    };
+    std::fs::read_to_string(&path).unwrap_or_else(|e| {
+        panic!("{}: {e} (the real arms are fetched by `bash .ci/arms`)", path.display())
+    })
+}
+
+/// The URDF's own chain, read here with a few lines of XML matching of our own: the moving
+/// joints from base_link to tool0 (names given), each `origin` then a turn about `axis`.
+fn reference(text: &str, names: &[&str], q: &Joints) -> Isometry3<f64> {
+    let attr = |el: &str, key: &str| -> [f64; 3] {
+        let at = el.find(&format!("{key}=\"")).map(|i| i + key.len() + 2);
+        at.map_or([0.0; 3], |i| {
+            let v: Vec<f64> = el[i..]
+                .split('"')
+                .next()
+                .unwrap()
+                .split_whitespace()
+                .map(|x| x.parse().unwrap())
+                .collect();
+            [v[0], v[1], v[2]]
+        })
+    };
+    let mut pose = Isometry3::identity();
+    for (k, name) in names.iter().enumerate() {
+        let start = text.find(&format!("<joint name=\"{name}\"")).unwrap();
+        let el = &text[start..start + text[start..].find("</joint>").unwrap()];
+        let origin = el.find("<origin").map_or("", |i| &el[i..]);
+        let (xyz, rpy) = (attr(origin, "xyz"), attr(origin, "rpy"));
+        let turn = UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2]);
+        pose *= Isometry3::from_parts(Translation3::new(xyz[0], xyz[1], xyz[2]), turn);
+        if k < 6 {
+            let axis = el.find("<axis").map(|i| attr(&el[i..], "xyz")).unwrap();
+            let axis = nalgebra::Unit::new_normalize(Vector3::from(axis));
+            pose *= UnitQuaternion::from_axis_angle(&axis, q[k]);
+        }
+    }
+    pose
+}
+
+/// Joints that reach `pose` (world from R_A), found by damped Newton steps on the forward
+/// kinematics alone (a finite-difference Jacobian) from `start`: independent of the closed form.
+fn search(model: &ArmModel, pose: &Isometry3<f64>, start: Joints) -> Option<Joints> {
+    let error = |q: &Joints| -> Vector6<f64> {
+        let at = model.forward(q).world_from_ra;
+        let dp = pose.translation.vector - at.translation.vector;
+        let dr = (pose.rotation * at.rotation.inverse()).scaled_axis();
+        Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
+    };
+    let mut q = start;
+    for _ in 0..60 {
+        let e = error(&q);
+        if e.norm() < 1e-11 {
+            return Some(q);
+        }
+        let mut jac = Matrix6::zeros();
+        for i in 0..6 {
+            let mut moved = q;
+            moved[i] += 1e-7;
+            jac.set_column(i, &((e - error(&moved)) / 1e-7));
+        }
+        let damped = jac * jac.transpose() + Matrix6::identity() * 1e-6;
+        let step = jac.transpose() * damped.try_inverse()? * e;
+        q += step.map(|v| v.clamp(-0.3, 0.3));
+    }
+    None
+}
+
+fn check(file: &str, names: &[&str]) {
+    let text = text(file);
+    let model = urdf::from_urdf(&text, &rv80()).unwrap_or_else(|e| panic!("{file}: {e}"));
+    let mut rng = StdRng::seed_from_u64(24);
+    let mut solved = 0;
+    for _ in 0..50 {
+        let q = Joints::from_fn(|i, _| {
+            let j = &model.joints[i];
+            let (lo, hi) = (j.min_rad.max(-3.0), j.max_rad.min(3.0));
+            lo + (hi - lo) * rng.random::<f64>()
+        });
+        let ours = model.forward(&q).world_from_flange;
+        let theirs = reference(&text, names, &q);
+        let gap = (ours.translation.vector - theirs.translation.vector).norm();
+        let turn = ours.rotation.angle_to(&theirs.rotation);
+        assert!(gap < 1e-9 && turn < 1e-9, "{file} at {q:?}: {gap} m, {turn} rad from the URDF");
+        let pose = model.forward(&q).world_from_ra;
+        let Ok(solutions) = model.inverse(&pose) else { continue };
+        solved += 1;
+        let mut source = false;
+        for s in solutions.as_slice() {
+            let at = model.forward(&s.q).world_from_ra;
+            assert!((at.translation.vector - pose.translation.vector).norm() < 1e-6, "{file}");
+            assert!(at.rotation.angle_to(&pose.rotation) < 1e-6, "{file}");
+            source |= (s.q - q).amax() < 1e-6;
+        }
+        assert!(source, "{file}: the source pose is among the solutions at {q:?}");
+        if solved <= 8 {
+            // Every solution a search from 40 random starts converges to within the limits is
+            // one the closed form gave.
+            for _ in 0..40 {
+                let start = Joints::from_fn(|i, _| {
+                    let j = &model.joints[i];
+                    j.min_rad + (j.max_rad - j.min_rad) * rng.random::<f64>()
+                });
+                let Some(found) = search(&model, &pose, start) else { continue };
+                if model.joint_outside_limits(&found).is_some() {
+                    continue;
+                }
+                let known = solutions.as_slice().iter().any(|s| (s.q - found).amax() < 1e-6);
+                assert!(known, "{file}: a search found {found:?}, which the closed form left out");
+            }
+        }
+    }
+    println!("{file}: {} ({} of 50 poses solved)", model.name, solved);
+    assert!(solved >= 45, "{file}: {solved} of 50 poses solved");
+}
+
+const KUKA: [&str; 7] =
+    ["joint_a1", "joint_a2", "joint_a3", "joint_a4", "joint_a5", "joint_a6", "joint_a6-tool0"];
+
+#[test]
+fn the_kuka_kr6_r900_sixx_loads_moves_as_its_urdf_and_inverts() {
+    // Published as a xacro only (expanded by xacrodoc); joint 6 turns ±350°: aliases.
+    check("kuka_description/kuka_kr6/urdf/kr6r900sixx.urdf", &KUKA);
+}
+
+#[test]
+fn the_kuka_kr16_2_loads_moves_as_its_urdf_and_inverts() {
+    // Its `base` frame is a fixed child of base_link beside joint 1; axes 1, 4 and 6 are along
+    // −z and −x; tool0 is turned a quarter about y after joint 6.
+    check("kuka_description/kuka_kr16/urdf/kr16_2.urdf", &KUKA);
+}
+
+#[test]
+fn the_kuka_kr120_r2500_pro_loads_moves_as_its_urdf_and_inverts() {
+    check("kuka_description/kuka_kr120/urdf/kr120r2500pro.urdf", &KUKA);
+}
+
+#[test]
+fn the_kuka_kr210_l150_loads_moves_as_its_urdf_and_inverts() {
+    // A `Link1` frame beside joint 2, offsets along y that cancel at the wrist.
+    let mut names = KUKA;
+    names[6] = "link_6-tool0";
+    check("kuka_description/kuka_kr210/urdf/kr210l150.urdf", &names);
+}
+
+#[test]
+fn the_abb_irb140_loads_moves_as_its_urdf_and_inverts() {
+    // Ours, from ABB's dimensions: a shoulder offset, no elbow offset, flange then tool0.
+    let names = [
+        "joint_1",
+        "joint_2",
+        "joint_3",
+        "joint_4",
+        "joint_5",
+        "joint_6",
+        "joint_6-flange",
+        "flange-tool0",
+    ];
+    check("abb_irb140.urdf", &names);
+}
+
+#[test]
+fn a_wrist_whose_axes_do_not_meet_is_named() {
+    // rtb-data's `irb140.urdf` is not the IRB 140's dimensions: its joint 6 sits 20 mm off joint
+    // 5's axis. No wrist point, said so (the solvers of other wrists are the rest of issue 24).
+    let err = urdf::from_urdf(&text("abb_irb140_description/urdf/irb140.urdf"), &rv80())
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("do not meet"), "{err}");
+}
+
+#[test]
+fn a_seven_axis_arm_is_refused_in_words() {
+    let iiwa = text("kuka_description/kuka_lbr_iiwa/urdf/lbr_iiwa_14_r820.urdf");
+    let err = urdf::from_urdf(&iiwa, &rv80()).unwrap_err().to_string();
+    assert!(err.contains("seventh") && err.contains("joint_a7"), "{err}");
+}
+
+#[test]
+fn two_chains_of_moving_joints_are_refused_naming_them() {
+    let shipped = urdf::to_urdf(&rv80());
+    // A second arm on the base: a revolute joint beside joint 1.
+    let extra = "<link name=\"other\"/><joint name=\"other_axis\" type=\"revolute\"><parent \
+                 link=\"base_link\"/><child link=\"other\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" \
+                 upper=\"1\" velocity=\"1\" effort=\"1\"/></joint></robot>";
+    let two = shipped.replace("</robot>", extra);
+    let err = urdf::from_urdf(&two, &rv80()).unwrap_err().to_string();
+    assert!(err.contains("branches into 2 chains") && err.contains("other_axis"), "{err}");
+    // A joint without limits: continuous.
+    let endless = shipped.replacen("type=\"revolute\"", "type=\"continuous\"", 1);
+    let err = urdf::from_urdf(&endless, &rv80()).unwrap_err().to_string();
+    assert!(err.contains("continuous") && err.contains("no limits"), "{err}");
+}
