@@ -99,7 +99,15 @@ pub fn angle_between_deg(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f6
 pub fn script_session()
 -> teleassist::interpreter::Session<SteppedController<teleassist::control::execution::SimulatedArm>>
 {
-    let model = rv80();
+    script_session_for(rv80())
+}
+
+/// As [`script_session`], on the arm `model`.
+#[must_use]
+pub fn script_session_for(
+    model: ArmModel,
+) -> teleassist::interpreter::Session<SteppedController<teleassist::control::execution::SimulatedArm>>
+{
     let ctl = simulated(&model, model.home);
     let memory = teleassist::memory::SpaceMemory::new(model.gripper_centre_in_ra * 1e3);
     teleassist::interpreter::Session::new(
@@ -156,6 +164,24 @@ pub fn view_scene(
         SteppedController<teleassist::control::execution::SimulatedArm>,
     >,
     view: teleassist_render::View,
+    highlighted: (
+        Option<teleassist::console::scene::ViewElement>,
+        Option<teleassist::console::scene::ViewElement>,
+    ),
+    size: (u32, u32),
+) -> teleassist_render::Scene {
+    let meshes = teleassist::console::arm_meshes::rv80_meshes().expect("the shipped meshes load");
+    view_scene_with(session, &meshes, view, highlighted, size)
+}
+
+/// As [`view_scene`], the arm drawn with `meshes`.
+#[must_use]
+pub fn view_scene_with(
+    session: &mut teleassist::interpreter::Session<
+        SteppedController<teleassist::control::execution::SimulatedArm>,
+    >,
+    meshes: &[std::sync::Arc<teleassist_render::Mesh>; 7],
+    view: teleassist_render::View,
     (hovered, selected): (
         Option<teleassist::console::scene::ViewElement>,
         Option<teleassist::console::scene::ViewElement>,
@@ -163,14 +189,13 @@ pub fn view_scene(
     (width, height): (u32, u32),
 ) -> teleassist_render::Scene {
     use teleassist::control::runtime::ControllerPort as _;
-    let meshes = teleassist::console::arm_meshes::rv80_meshes().expect("the shipped meshes load");
     let latest = session.port().latest();
     let joints = latest.joints;
     let trace: Vec<_> = session.port().trace().iter().map(|t| t.tool).collect();
     let model = session.model().clone();
     let inputs = teleassist::console::scene::ViewInputs {
         model: &model,
-        meshes: &meshes,
+        meshes,
         joints,
         memory: session.memory(),
         coordinations: session.coordinations(),

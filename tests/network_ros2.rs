@@ -117,3 +117,37 @@ fn joint_states_and_the_urdf_reach_a_ros2_subscriber_as_rmw_zenoh_publishes_them
         &urdf[..urdf.len().min(200)]
     );
 }
+
+#[test]
+fn a_node_on_an_arm_of_its_own_publishes_its_urdf_as_given_and_its_joints_names() {
+    // The KUKA KR 16-2 as ROS-Industrial publishes it (fetched by `.ci/arms`).
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../target/arms/rtbdata/xacro/kuka_description/kuka_kr16/urdf/kr16_2.urdf");
+    let given = std::fs::read_to_string(&file)
+        .unwrap_or_else(|e| panic!("{}: {e} (fetched by `bash .ci/arms`)", file.display()));
+    let dir = test_dir("ros2-kr16");
+    let ep = format!("tcp/127.0.0.1:{}", free_port());
+    let robot = file.to_str().unwrap();
+    let _node = serve(&dir, "node", &ep, "kr16", &["--ros-domain", "8", "--robot", robot]);
+    let mut config = zenoh::Config::default();
+    config.insert_json5("mode", "\"client\"").unwrap();
+    config.insert_json5("connect/endpoints", &format!("[\"{ep}\"]")).unwrap();
+    config.insert_json5("scouting/multicast/enabled", "false").unwrap();
+    let ros = zenoh::open(config).wait().unwrap();
+
+    let description_key = topic_key(8, "robot_description", STRING_TYPE);
+    let replies = ros.get(description_key.as_str()).timeout(Duration::from_secs(3)).wait().unwrap();
+    let reply = replies.recv().expect("the URDF is answered");
+    let bytes = reply.result().unwrap().payload().to_bytes().to_vec();
+    let (urdf, _) =
+        cdr_encoding::from_bytes::<String, byteorder::LittleEndian>(&bytes[4..]).unwrap();
+    assert_eq!(urdf, given, "the URDF as given, not one generated from it");
+
+    let joint_key = topic_key(8, "joint_states", JOINT_STATE_TYPE);
+    let subscriber = ros.declare_subscriber(joint_key.as_str()).wait().unwrap();
+    let sample = subscriber.recv_timeout(Duration::from_secs(3)).unwrap().expect("a joint state");
+    let bytes = sample.payload().to_bytes().to_vec();
+    let (state, _) =
+        cdr_encoding::from_bytes::<JointState, byteorder::LittleEndian>(&bytes[4..]).unwrap();
+    assert_eq!(state.name, (1..=6).map(|i| format!("joint_a{i}")).collect::<Vec<_>>());
+}

@@ -12,6 +12,7 @@ use egui::accesskit::{Role, Toggled};
 use egui_kittest::kittest::{NodeT, Queryable};
 use nalgebra::{Point3, Vector3};
 use teleassist::console::scene::ViewElement;
+use teleassist::console::workstation::Workstation;
 use teleassist::control::runtime::MotionState;
 use teleassist::memory::TableKind;
 use workstation_support::{SIZE, fresh, harness, one_at_a_time, said, type_command, type_in, wait};
@@ -328,4 +329,40 @@ fn the_stick_resists_as_the_gripper_nears_a_table() {
     assert!(felt.nearness > 0.5, "the knob turned toward red: {felt:?}");
     let near = h.state().snapshot().nearest.expect("the table is near");
     assert!(near.distance >= 0.019, "held short of the stop distance: {near:?}");
+}
+
+#[test]
+fn an_arm_loaded_from_its_urdf_is_the_one_shown_and_driven() {
+    let _one = one_at_a_time();
+    // The KUKA KR 16-2 as ROS-Industrial publishes it, with its COLLADA meshes (`.ci/arms`).
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../target/arms/rtbdata/xacro/kuka_description/kuka_kr16/urdf/kr16_2.urdf");
+    let arm = teleassist::cli::NamedArm::load(Some(&file), &[]).unwrap();
+    let model = arm.model.clone();
+    let (meshes, drawn_with) = arm.meshes().unwrap();
+    assert_eq!(drawn_with, "the 7 visual elements of its URDF");
+    let mut h = egui_kittest::Harness::builder()
+        .with_size(SIZE)
+        .wgpu()
+        .build_eframe(move |cc| Workstation::from_creation_for(cc, arm.model, meshes).unwrap());
+    wait(&mut h, 0.3);
+    let lines = h.state().console_lines();
+    assert!(said(&h, "teleassist: kuka_kr16_2, the controller"), "{lines:?}");
+    // Not the RV80's demonstration cell: its memory is the arm's own, empty but for the floor.
+    assert!(said(&h, "memory of space: an empty memory"), "{lines:?}");
+    assert!(workstation_support::said_in_status(&h, "Joints · kuka_kr16_2"));
+    // Its meshes drawn: the KUKA's orange fills the view.
+    let image = h.render().unwrap();
+    let orange =
+        image.pixels().filter(|p| p[0] > 180 && p[1] > 60 && p[1] < 170 && p[2] < 60).count();
+    assert!(orange > 3000, "the arm is not drawn ({orange} orange pixels)");
+    type_command(&mut h, "ARTIC 20 -70 80 30 60 40 V 50");
+    wait(&mut h, 4.0);
+    assert!(said(&h, "ARTIC: done in"), "{:?}", h.state().console_lines());
+    let q = nalgebra::Vector6::new(20.0_f64, -70.0, 80.0, 30.0, 60.0, 40.0).map(f64::to_radians);
+    let s = h.state().snapshot();
+    assert!((s.joints - q).amax() < 1e-3, "the joints are at {:?}", s.joints);
+    // The OT point where this arm's own kinematics put it (the RV80's would be metres away).
+    let expected = model.forward(&q).point_in_world(&model.gripper_centre_in_ra);
+    assert!((s.tool - expected).norm() < 1e-3, "the OT point is at {}, not {expected}", s.tool);
 }

@@ -1,10 +1,14 @@
 //! The `teleassist` executable: with no arguments the workstation (a desktop window), with
-//! `--connect ENDPOINT …` the workstation on a remote node, else the command line (see `cli`).
+//! `--robot FILE` alone the workstation on that arm, with `--connect ENDPOINT …` the workstation
+//! on a remote node, else the command line (see `cli`).
 //! Built without the `workstation` feature it is the command line alone (headless: a node
 //! next to the arm).
 
+use std::path::PathBuf;
 use std::process::ExitCode;
 
+#[cfg(feature = "workstation")]
+use teleassist::cli::NamedArm;
 #[cfg(feature = "workstation")]
 use teleassist::console::remote::ConnectForm;
 #[cfg(feature = "workstation")]
@@ -13,7 +17,10 @@ use teleassist::console::workstation::Workstation;
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     if args.is_empty() || args.first().is_some_and(|a| a == "--connect") {
-        return workstation(&args);
+        return workstation(None, &args);
+    }
+    if let Some(arm) = ArmArgs::parse(&args) {
+        return workstation(Some(&arm), &[]);
     }
     let code = teleassist::cli::run(
         std::env::args_os(),
@@ -23,19 +30,64 @@ fn main() -> ExitCode {
     ExitCode::from(code)
 }
 
+/// `--robot FILE` and `--package-path DIR`s alone: the workstation on that arm (a headless build
+/// says it has none).
+#[cfg_attr(not(feature = "workstation"), allow(dead_code))]
+struct ArmArgs {
+    robot: PathBuf,
+    package_paths: Vec<PathBuf>,
+}
+
+impl ArmArgs {
+    /// The arguments, when they are `--robot FILE` and `--package-path DIR`s only (in any
+    /// order; `--flag=value` too).
+    fn parse(args: &[String]) -> Option<Self> {
+        let mut robot = None;
+        let mut package_paths = Vec::new();
+        let mut words = args.iter().flat_map(|a| match a.split_once('=') {
+            Some((flag, value)) if flag.starts_with("--") => vec![flag, value],
+            _ => vec![a.as_str()],
+        });
+        while let Some(flag) = words.next() {
+            let value = PathBuf::from(words.next()?);
+            match flag {
+                "--robot" if robot.is_none() => robot = Some(value),
+                "--package-path" => package_paths.push(value),
+                _ => return None,
+            }
+        }
+        Some(Self { robot: robot?, package_paths })
+    }
+}
+
 /// A build without the workstation says so.
 #[cfg(not(feature = "workstation"))]
-fn workstation(_args: &[String]) -> ExitCode {
+fn workstation(_arm: Option<&ArmArgs>, _args: &[String]) -> ExitCode {
     eprintln!(
         "teleassist: this build is headless (without the workstation feature): teleassist serve, run, kin or robot; --help lists them"
     );
     ExitCode::from(teleassist::cli::USAGE_ERROR)
 }
 
-/// Opens the workstation window, on the node the arguments name if any; returns when it is
-/// closed.
+/// Opens the workstation window, on the arm `arm` names (else the shipped one), on the node the
+/// arguments name if any; returns when it is closed.
 #[cfg(feature = "workstation")]
-fn workstation(args: &[String]) -> ExitCode {
+fn workstation(arm: Option<&ArmArgs>, args: &[String]) -> ExitCode {
+    let loaded = match arm {
+        Some(a) => NamedArm::load(Some(&a.robot), &a.package_paths),
+        None => NamedArm::load(None, &[]),
+    };
+    let told = arm.is_some();
+    let (model, meshes, looks) = match loaded.and_then(|arm| {
+        let (meshes, looks) = arm.meshes()?;
+        Ok((arm.model, meshes, looks))
+    }) {
+        Ok(loaded) => loaded,
+        Err(e) => {
+            eprintln!("teleassist: {e}");
+            return ExitCode::from(teleassist::cli::USAGE_ERROR);
+        }
+    };
     let connect = if args.is_empty() {
         None
     } else {
@@ -50,15 +102,18 @@ fn workstation(args: &[String]) -> ExitCode {
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1280.0, 800.0])
-            .with_title("teleassist — RV80 (proxy geometry)"),
+            .with_title(format!("teleassist — {}", model.name)),
         renderer: eframe::Renderer::Wgpu,
         ..Default::default()
     };
     let started = eframe::run_native(
         "teleassist",
         options,
-        Box::new(move |cc| match Workstation::from_creation(cc) {
+        Box::new(move |cc| match Workstation::from_creation_for(cc, model, meshes) {
             Ok(mut w) => {
+                if told {
+                    w.say(&format!("the arm is drawn with {looks}"));
+                }
                 if let Some(form) = &connect
                     && let Err(e) = w.connect(form)
                 {

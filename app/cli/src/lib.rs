@@ -5,6 +5,7 @@
 //! the `render` feature. [`run`] takes the arguments and the output streams, so that the tests
 //! drive it in-process.
 
+mod arm;
 mod cell_keys;
 mod kin;
 mod pose_json;
@@ -23,12 +24,13 @@ use clap::{Parser, Subcommand};
 
 use teleassist_core::{cell, control, interpreter, memory, robot};
 
-use crate::robot::data::RobotData;
-use crate::robot::{ArmModel, urdf};
+use crate::robot::urdf;
 
+pub use arm::{NamedArm, load_model};
 pub use pose_json::PoseJson;
 
-/// teleassist: assisted teleoperation of a six-axis manipulator (RV80, proxy geometry).
+/// teleassist: assisted teleoperation of a six-axis manipulator (the shipped RV80, or an arm of
+/// your own from its URDF).
 #[derive(Debug, Parser)]
 #[command(name = "teleassist", version, about, long_about = None)]
 struct Cli {
@@ -36,6 +38,10 @@ struct Cli {
     /// shipped RV80.
     #[arg(long, global = true, value_name = "FILE")]
     robot: Option<PathBuf>,
+    /// A folder that holds the packages a URDF's `package://` paths name, or is one
+    /// (repeatable; searched before ROS_PACKAGE_PATH and the URDF's own folder and those above).
+    #[arg(long, global = true, value_name = "DIR")]
+    package_path: Vec<PathBuf>,
     #[command(subcommand)]
     command: Command,
 }
@@ -122,20 +128,21 @@ pub fn run(
 struct UsageError(String);
 
 fn execute(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Result<u8> {
-    let model = load_model(cli.robot.as_ref())?;
+    let arm = NamedArm::load(cli.robot.as_deref(), &cli.package_path)?;
+    let model = &arm.model;
     match &cli.command {
-        Command::Run(args) => run::run(args, &model, out, err),
-        Command::Serve(args) => serve::run(args, &model, err),
+        Command::Run(args) => run::run(args, &arm, out, err),
+        Command::Serve(args) => serve::run(args, model, arm.urdf.clone(), err),
         Command::CellKeys(args) => cell_keys::run(args, out),
-        Command::Kin { which } => kin::run(which, &model, out),
+        Command::Kin { which } => kin::run(which, model, out),
         Command::Robot { which: RobotCommand::Urdf } => {
-            write!(out, "{}", urdf::to_urdf(&model))?;
+            write!(out, "{}", urdf::to_urdf(model))?;
             Ok(0)
         }
         Command::Robot { which: RobotCommand::SelfCollision { samples, seed } } => {
             let floor = teleassist_core::cell::CellModel::floor_only();
-            let monitor = teleassist_core::cell::Monitor::new(&model, &floor);
-            let matrix = monitor.sample_self_collision(&model, *samples, *seed);
+            let monitor = teleassist_core::cell::Monitor::new(model, &floor);
+            let matrix = monitor.sample_self_collision(model, *samples, *seed);
             writeln!(out, "{}", serde_json::to_string_pretty(&matrix)?)?;
             Ok(0)
         }
@@ -147,7 +154,7 @@ fn execute(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Resul
         Command::Robot { which: RobotCommand::Meshes { folder } } => {
             std::fs::create_dir_all(folder)
                 .with_context(|| format!("cannot create {}", folder.display()))?;
-            for (name, text) in teleassist_view::arm_meshes::generate_obj(&model) {
+            for (name, text) in teleassist_view::arm_meshes::generate_obj(model) {
                 let path = folder.join(name);
                 std::fs::write(&path, text)
                     .with_context(|| format!("cannot write {}", path.display()))?;
@@ -156,20 +163,6 @@ fn execute(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Resul
             Ok(0)
         }
     }
-}
-
-fn load_model(path: Option<&PathBuf>) -> anyhow::Result<ArmModel> {
-    let shipped = ArmModel::rv80()?;
-    let Some(path) = path else { return Ok(shipped) };
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| UsageError(format!("cannot read {}: {e}", path.display())))?;
-    let is_urdf = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
-    let model = if is_urdf {
-        urdf::from_urdf(&text, &shipped)
-    } else {
-        RobotData::parse(&text).and_then(|d| d.to_model())
-    };
-    model.map_err(|e| UsageError(format!("{}: {e}", path.display())).into())
 }
 
 /// Parses a finite number (clap's own f64 parser takes "nan" and "inf").

@@ -20,7 +20,6 @@ use crate::interpreter::script::{self, ScriptOutput, ScriptRun, SimulatedTime};
 use crate::interpreter::{Session, Waiting};
 use crate::memory::angles::Angles1;
 use crate::memory::{SpaceMemory, file};
-use crate::robot::ArmModel;
 
 /// The header of `--trace`.
 pub const TRACE_HEADER: &str = "time_s,q1_deg,q2_deg,q3_deg,q4_deg,q5_deg,q6_deg,tool_x_mm,tool_y_mm,tool_z_mm,psi_deg,theta_deg,phi_deg,qw,qx,qy,qz";
@@ -86,10 +85,11 @@ struct ScriptError {
 
 pub(super) fn run(
     args: &RunArgs,
-    model: &ArmModel,
+    arm: &super::NamedArm,
     out: &mut dyn Write,
     err: &mut dyn Write,
 ) -> anyhow::Result<u8> {
+    let model = &arm.model;
     let text = std::fs::read_to_string(&args.script)
         .map_err(|e| super::UsageError(format!("cannot read {}: {e}", args.script.display())))?;
     if !args.remote.connect.is_empty() {
@@ -99,8 +99,8 @@ pub(super) fn run(
         Some(path) => file::load(path).map_err(|e| super::UsageError(format!("--memory: {e}")))?,
         None => SpaceMemory::new(model.gripper_centre_in_ra * 1e3),
     };
-    let arm = SimulatedArm::new(model, model.home);
-    let controller = Controller::new(model.clone(), ControllerConfig::default(), arm)?;
+    let simulated = SimulatedArm::new(model, model.home);
+    let controller = Controller::new(model.clone(), ControllerConfig::default(), simulated)?;
     let stepped =
         SteppedController::new(controller, args.trace.is_some() || args.snapshot.is_some());
     let mut session = Session::new(model.clone(), memory, stepped, Waiting::Script);
@@ -125,7 +125,7 @@ pub(super) fn run(
         write_trace(path, session.port().trace())?;
     }
     if let Some(path) = &args.snapshot {
-        super::snapshot::snapshot(&mut session, model, args, path, answers)?;
+        super::snapshot::snapshot(&mut session, arm, args, path, answers)?;
     }
     if let Some(f) = failure {
         return Err(f.into());

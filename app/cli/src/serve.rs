@@ -29,7 +29,7 @@ use crate::control::runtime::{
     Clock, Controller, ControllerConfig, ControllerPort, ControllerThread, HolderWatch,
 };
 use crate::memory::file;
-use crate::robot::{ArmModel, urdf};
+use crate::robot::ArmModel;
 
 /// The endpoint a node listens on when given none: this machine alone.
 pub const DEFAULT_LISTEN: &str = "tcp/127.0.0.1:7447";
@@ -124,7 +124,13 @@ fn operators(args: &ServeArgs) -> anyhow::Result<Operators> {
     Ok(Operators::Only(names))
 }
 
-pub(super) fn run(args: &ServeArgs, model: &ArmModel, log: &mut dyn Write) -> anyhow::Result<u8> {
+/// Serves `model`, publishing `description` (its URDF, as given) on `robot_description`.
+pub(super) fn run(
+    args: &ServeArgs,
+    model: &ArmModel,
+    description: String,
+    log: &mut dyn Write,
+) -> anyhow::Result<u8> {
     let keys = CellKeys::new(&args.cell).map_err(|e| UsageError(format!("--cell: {e}")))?;
     let (cell, memory_json) = node_cell(args, model)?;
     let operators = operators(args)?;
@@ -146,7 +152,8 @@ pub(super) fn run(args: &ServeArgs, model: &ArmModel, log: &mut dyn Write) -> an
         },
         zenoh_config: args.zenoh.clone(),
         memory_json,
-        urdf: urdf::to_urdf(model),
+        urdf: description,
+        joint_names: model.joints.each_ref().map(|j| j.name.clone()),
         ros_domain: args.ros_domain,
         operators,
         insecure: args.insecure,

@@ -11,12 +11,9 @@ use crate::control::execution::SimulatedArm;
 use crate::control::runtime::ControllerPort;
 use crate::control::runtime::SteppedController;
 use crate::interpreter::Session;
-use crate::robot::ArmModel;
 
 #[cfg(feature = "render")]
 use teleassist_render::View;
-#[cfg(feature = "render")]
-use teleassist_view::arm_meshes;
 #[cfg(feature = "render")]
 use teleassist_view::scene::ViewInputs;
 #[cfg(feature = "render")]
@@ -26,12 +23,13 @@ use teleassist_view::snapshot::{render_view, write_png};
 #[cfg(feature = "render")]
 pub(super) fn snapshot(
     session: &mut Session<SteppedController<SimulatedArm>>,
-    model: &ArmModel,
+    arm: &crate::NamedArm,
     args: &RunArgs,
     path: &Path,
     answers: &mut dyn Write,
 ) -> anyhow::Result<()> {
-    let meshes = arm_meshes::rv80_meshes()?;
+    let model = &arm.model;
+    let (meshes, _) = arm.meshes()?;
     let latest = session.port().latest();
     let joints = latest.joints;
     let trace: Vec<_> = session.port().trace().iter().map(|t| t.tool).collect();
@@ -63,7 +61,7 @@ pub(super) fn snapshot(
 #[cfg(not(feature = "render"))]
 pub(super) fn snapshot(
     _session: &mut Session<SteppedController<SimulatedArm>>,
-    _model: &ArmModel,
+    _arm: &crate::NamedArm,
     _args: &RunArgs,
     _path: &Path,
     _answers: &mut dyn Write,

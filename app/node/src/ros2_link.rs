@@ -20,13 +20,11 @@ use crate::ros2::{
 /// The QoS chunk of `robot_description`: reliable, transient local, keep last 1.
 pub const LATCHED_QOS: &str = ":1:,1:,:,:,,";
 
-/// The URDF's joint names, in the arm's order.
-pub const JOINT_NAMES: [&str; 6] =
-    ["joint_1", "joint_2", "joint_3", "joint_4", "joint_5", "joint_6"];
-
 /// What the node declared for ROS 2.
 pub struct Ros2Publisher {
     joint_states: Publisher<'static>,
+    /// The arm's joint names, in its order.
+    joint_names: [String; 6],
     gid: [u8; 16],
     sequence: i64,
     _tokens: Vec<LivelinessToken>,
@@ -41,7 +39,7 @@ fn now_ns() -> i64 {
 
 impl Ros2Publisher {
     /// Declares the node `node_name`, its publishers and tokens on `session`, in ROS domain
-    /// `domain`; puts the URDF once.
+    /// `domain`; puts the URDF once; the joints are published under `joint_names` (the URDF's).
     ///
     /// # Errors
     /// Zenoh's error when a declaration fails.
@@ -50,6 +48,7 @@ impl Ros2Publisher {
         domain: u32,
         node_name: &str,
         urdf: &str,
+        joint_names: [String; 6],
     ) -> zenoh::Result<Self> {
         let zid = session.zid().to_string();
         let mut gid = [0u8; 16];
@@ -101,7 +100,14 @@ impl Ros2Publisher {
                     .wait();
             })
             .wait()?;
-        Ok(Self { joint_states, gid, sequence: 0, _tokens: tokens, _description: description })
+        Ok(Self {
+            joint_states,
+            joint_names,
+            gid,
+            sequence: 0,
+            _tokens: tokens,
+            _description: description,
+        })
     }
 
     /// Puts the joints of `snapshot`.
@@ -114,7 +120,7 @@ impl Ros2Publisher {
         let state = JointState {
             stamp_ns,
             frame_id: String::new(),
-            name: JOINT_NAMES.iter().map(|n| (*n).to_owned()).collect(),
+            name: self.joint_names.to_vec(),
             position: snapshot.joints.iter().copied().collect(),
             velocity: snapshot.joint_rates.iter().copied().collect(),
             effort: Vec::new(),

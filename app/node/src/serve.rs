@@ -205,8 +205,14 @@ impl Served {
             .wait()
             .map_err(zenoh_error)?;
         let ros_name = format!("teleassist_{}", keys.cell().replace('-', "_"));
-        let ros2 = Ros2Publisher::declare(&session, options.ros_domain, &ros_name, &options.urdf)
-            .map_err(zenoh_error)?;
+        let ros2 = Ros2Publisher::declare(
+            &session,
+            options.ros_domain,
+            &ros_name,
+            &options.urdf,
+            options.joint_names.clone(),
+        )
+        .map_err(zenoh_error)?;
         let outbox = Outbox::start(session.clone(), state, ros2, &keys)
             .map_err(|e| ServeError::Zenoh(format!("the sending thread: {e}")))?;
         let answer = |key: String, what: Kept| {

@@ -5,11 +5,31 @@
 //! beside eframe's), before anything is written over it; the operator is told where.
 
 use crate::memory::{SpaceMemory, file};
+use crate::robot::ArmModel;
 
-/// The storage key of the memory of space.
+/// The storage key of the memory of space of the shipped arm.
 pub const MEMORY_KEY: &str = "teleassist-memory";
-/// The storage key an unreadable stored memory is kept aside under.
-pub const UNREADABLE_KEY: &str = "teleassist-memory-unreadable";
+
+/// The storage key of `model`'s memory: [`MEMORY_KEY`] for the shipped arm, else one of its own
+/// after the arm's name (letters, digits, `-` and `_` kept) and a hash of its geometry (two arms
+/// of one name are two arms), so that a session on another arm never writes over the RV80's
+/// memory, nor the RV80's over it.
+#[must_use]
+pub fn memory_key(model: &ArmModel) -> String {
+    if model.is_shipped() {
+        return MEMORY_KEY.to_owned();
+    }
+    let name: String = model
+        .name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
+        .collect();
+    // FNV-1a: a stable hash (the standard library's is not stable between releases).
+    let hash = crate::cell::proximity::fingerprint(model)
+        .bytes()
+        .fold(0xcbf2_9ce4_8422_2325_u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3));
+    format!("{MEMORY_KEY}:arm:{name}:{hash:016x}")
+}
 
 /// What the start found in the storage.
 pub enum Stored {
@@ -26,10 +46,10 @@ pub enum Stored {
     },
 }
 
-/// Reads the stored memory.
+/// Reads the memory stored under `key`.
 #[must_use]
-pub fn read(storage: Option<&dyn eframe::Storage>) -> Stored {
-    match storage.and_then(|s| s.get_string(MEMORY_KEY)) {
+pub fn read(storage: Option<&dyn eframe::Storage>, key: &str) -> Stored {
+    match storage.and_then(|s| s.get_string(key)) {
         None => Stored::Nothing,
         Some(text) => match file::from_json(&text, None) {
             Ok(m) => Stored::Memory(Box::new(m)),
@@ -55,11 +75,13 @@ pub fn aside_path() -> Option<std::path::PathBuf> {
     }
 }
 
-/// Keeps an unreadable stored memory aside: in a file where there is one, and under
-/// [`UNREADABLE_KEY`]. Returns where, for the operator.
-pub fn keep_aside(storage: &mut dyn eframe::Storage, text: &str) -> String {
-    storage.set_string(UNREADABLE_KEY, text.to_owned());
-    let mut at = format!("the storage key {UNREADABLE_KEY}");
+/// Keeps an unreadable memory stored under `key` aside: in a file where there is one, and under
+/// the key with `-unreadable` after it (`teleassist-memory-unreadable` for the shipped arm's). Returns
+/// where, for the operator.
+pub fn keep_aside(storage: &mut dyn eframe::Storage, key: &str, text: &str) -> String {
+    let aside = format!("{key}-unreadable");
+    storage.set_string(&aside, text.to_owned());
+    let mut at = format!("the storage key {aside}");
     if let Some(path) = aside_path() {
         let written = path.parent().is_some_and(|d| std::fs::create_dir_all(d).is_ok())
             && std::fs::write(&path, text).is_ok();

@@ -32,3 +32,4 @@ mod view_ui;
 mod web_files;
 
 pub mod workstation;
+mod workstation_start;

@@ -139,11 +139,11 @@ impl Workstation {
             return;
         }
         let joints = self.snapshot.joints;
-        match super::workstation::simulated_arm_thread(joints) {
+        match super::workstation_start::simulated_arm_thread(&self.model, joints) {
             Ok(port) => {
                 drop(self.session.replace_port(port));
                 self.port_changed();
-                self.restart = Some(super::workstation::local_restart());
+                self.restart = Some(super::workstation_start::local_restart(self.model.clone()));
                 self.snapshot = self.session.port().latest();
                 self.console.say("disconnected: the local simulated arm again".to_owned(), false);
             }

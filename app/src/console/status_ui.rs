@@ -57,7 +57,8 @@ impl Workstation {
         #[cfg(not(target_arch = "wasm32"))]
         self.link_ui(ui);
         ui.separator();
-        ui.label(egui::RichText::new("Joints").strong());
+        // Which arm, whichever it is (the shipped RV80 or one `--robot` loaded).
+        ui.label(egui::RichText::new(format!("Joints · {}", self.model.name)).strong());
         for (i, joint) in self.model.joints.iter().enumerate() {
             let q = s.joints[i];
             // A bar's fill: 0…1, no precision to lose.

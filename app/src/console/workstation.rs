@@ -2,38 +2,32 @@
 //! controller in its real-time worker thread, and lays out the panels — the menu bar, the 3D view,
 //! the tables, the console, the sticks, the status with its STOP button. The memory of space and
 //! the gamepad mapping are kept by eframe's persistence between runs (and saved on quit); a first
-//! start opens on the demonstration memory shipped in `assets/`.
+//! start opens on the demonstration memory shipped in `assets/` (how it starts:
+//! `workstation_start`).
 
 use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::sync::Arc;
 
 use nalgebra::Point3;
-use teleassist_render::{Camera, Mesh, View};
+use teleassist_render::{Camera, Mesh};
 
-use super::arm_meshes::rv80_meshes;
 use super::console_ui::ConsoleState;
-use super::memory_store::{self, MEMORY_KEY, Stored};
+use super::memory_store;
 use super::menu_ui::PendingDialog;
 use super::pick_cache::PickCache;
 use super::scene::ViewElement;
-use super::scripts::demo_memory;
-use super::stick_inputs::PadMapping;
 use super::sticks_ui::SticksState;
 use super::tables_ui::TablesState;
-use crate::control::execution::SimulatedArm;
-use crate::control::runtime::{
-    Clock, Controller, ControllerConfig, ControllerPort, ControllerThread, Snapshot,
-};
+use crate::control::runtime::{ControllerPort, Snapshot};
+use crate::interpreter::Session;
 use crate::interpreter::script::{RealTime, ScriptRun};
-use crate::interpreter::{Session, Waiting};
-use crate::memory::SpaceMemory;
 use crate::robot::{ArmModel, Joints};
 
 /// The storage key of the gamepad mapping.
-const MAPPING_KEY: &str = "teleassist-gamepad-mapping";
+pub(super) const MAPPING_KEY: &str = "teleassist-gamepad-mapping";
 /// How many positions of the OT point the trace keeps.
-const TRACE_LENGTH: usize = 3000;
+pub(super) const TRACE_LENGTH: usize = 3000;
 
 /// What the 3D view remembers between frames.
 pub struct ViewState {
@@ -59,6 +53,8 @@ pub struct ViewState {
 pub struct Workstation {
     pub(super) session: Session<Box<dyn ControllerPort>>,
     pub(super) model: ArmModel,
+    /// The storage key the memory is kept under (one an arm).
+    pub(super) memory_key: String,
     pub(super) meshes: [Arc<Mesh>; 7],
     pub(super) view: ViewState,
     pub(super) console: ConsoleState,
@@ -104,138 +100,6 @@ pub enum StartError {
 }
 
 impl Workstation {
-    /// A workstation with `memory`, its controller (the simulated arm) in a real-time thread.
-    ///
-    /// # Errors
-    /// [`StartError`] when the robot data or the controller cannot be had.
-    pub fn new(memory: SpaceMemory) -> Result<Self, StartError> {
-        let model = ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))?;
-        let mut w = Self::with_controller(memory, simulated_arm_thread(model.home)?)?;
-        w.restart = Some(local_restart());
-        Ok(w)
-    }
-
-    /// A workstation with `memory` over a controller already running: a thread (another arm's
-    /// driver), or the browser's Web Worker.
-    ///
-    /// # Errors
-    /// [`StartError::Robot`] when the robot data or meshes cannot be had.
-    pub fn with_controller(
-        memory: SpaceMemory,
-        port: Box<dyn ControllerPort>,
-    ) -> Result<Self, StartError> {
-        let model = ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))?;
-        let meshes = rv80_meshes().map_err(|e| StartError::Robot(e.to_string()))?;
-        let mut session = Session::new(model.clone(), memory, port, Waiting::Console);
-        let snapshot = session.port().latest();
-        let mut camera = Camera::default();
-        camera.set_view(View::Iso);
-        let mut sticks = SticksState::new(PadMapping::default());
-        sticks.gamepad.set_stop_signal(session.port().stop_signal());
-        Ok(Self {
-            session,
-            model,
-            meshes,
-            view: ViewState {
-                camera,
-                hovered: None,
-                selected: None,
-                context: None,
-                texture: None,
-                rect: egui::Rect::NOTHING,
-                pixels_per_point: 1.0,
-                fit_pending: true,
-            },
-            console: ConsoleState::default(),
-            trace: VecDeque::with_capacity(TRACE_LENGTH),
-            snapshot,
-            tables: TablesState::default(),
-            sticks,
-            script: None,
-            stop_felt: false,
-            file: None,
-            dialog: None,
-            pick_cache: PickCache::default(),
-            unreadable: None,
-            autosave_error: None,
-            restart: None,
-            restart_rect: None,
-            #[cfg(not(target_arch = "wasm32"))]
-            remote: None,
-            #[cfg(not(target_arch = "wasm32"))]
-            connect_form: None,
-        })
-    }
-
-    /// The workstation as eframe starts it on the desktop, the simulated arm in a real-time
-    /// thread: see [`Workstation::open`].
-    ///
-    /// # Errors
-    /// As [`Workstation::new`].
-    pub fn from_creation(cc: &eframe::CreationContext<'_>) -> Result<Self, StartError> {
-        let model = ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))?;
-        let mut w = Self::open(cc, simulated_arm_thread(model.home)?)?;
-        w.restart = Some(local_restart());
-        Ok(w)
-    }
-
-    /// The workstation as eframe starts it, over `port`: the memory of the last run, else the
-    /// demonstration cell; the gamepad mapping of the last run.
-    ///
-    /// # Errors
-    /// [`StartError::Robot`] when the robot data or meshes cannot be had.
-    pub fn open(
-        cc: &eframe::CreationContext<'_>,
-        port: Box<dyn ControllerPort>,
-    ) -> Result<Self, StartError> {
-        let model = ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))?;
-        let mut unreadable = None;
-        let (memory, origin) = match memory_store::read(cc.storage) {
-            Stored::Memory(m) => (*m, "the memory of the last session".to_owned()),
-            Stored::Unreadable { text, why } => {
-                unreadable = Some(text);
-                (
-                    SpaceMemory::new(model.gripper_centre_in_ra * 1e3),
-                    format!(
-                        "the memory at start. The stored one is unreadable ({why}); it is kept \
-                         aside, not written over (its place is said at the first save)"
-                    ),
-                )
-            }
-            Stored::Nothing => match demo_memory() {
-                Ok(m) => {
-                    (m, "the demonstration work cell (File > New for an empty memory)".to_owned())
-                }
-                Err(e) => (
-                    SpaceMemory::new(model.gripper_centre_in_ra * 1e3),
-                    format!("the memory at start (the demonstration memory is damaged: {e})"),
-                ),
-            },
-        };
-        let mut w = Self::with_controller(memory, port)?;
-        w.unreadable = unreadable;
-        if let Some(mapping) = cc
-            .storage
-            .and_then(|s| s.get_string(MAPPING_KEY))
-            .and_then(|text| serde_json::from_str(&text).ok())
-        {
-            w.sticks.mapping = mapping;
-        }
-        let runs = if cfg!(target_arch = "wasm32") {
-            "in a Web Worker"
-        } else {
-            "in real time in its thread"
-        };
-        w.console.say(
-            format!(
-                "teleassist: RV80 (proxy geometry), the controller running {runs}. HELP lists the commands."
-            ),
-            false,
-        );
-        w.console.say(format!("memory of space: {origin}"), false);
-        Ok(w)
-    }
-
     /// Carries out one command line as the console does.
     pub fn execute(&mut self, line: &str) {
         // The operator's STOP ends the script under way too (a script's own STOP does not).
@@ -265,6 +129,11 @@ impl Workstation {
             self.console.notice(notice);
         }
         done
+    }
+
+    /// Says something in the console, as the workstation's own line.
+    pub fn say(&mut self, text: &str) {
+        self.console.say(text.to_owned(), false);
     }
 
     /// Stops every coordination at once, and the script under way.
@@ -298,22 +167,6 @@ impl Workstation {
             self.trace.push_back(tool);
         }
     }
-}
-
-/// Restarts the local simulated arm where the last one stood.
-pub(super) fn local_restart() -> Restart {
-    Box::new(|q: &Joints| simulated_arm_thread(*q).map_err(|e| e.to_string()))
-}
-
-/// The simulated arm's controller in a real-time thread, the arm at rest at `q`.
-pub(super) fn simulated_arm_thread(q: Joints) -> Result<Box<dyn ControllerPort>, StartError> {
-    let model = ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))?;
-    let arm = SimulatedArm::new(&model, q);
-    let controller = Controller::new(model, ControllerConfig::default(), arm)
-        .map_err(|e| StartError::Controller(e.to_string()))?;
-    let thread = ControllerThread::spawn(controller, Clock::RealTime, 0)
-        .map_err(|e| StartError::Controller(e.to_string()))?;
-    Ok(Box::new(thread))
 }
 
 impl eframe::App for Workstation {
@@ -365,12 +218,12 @@ impl eframe::App for Workstation {
 
     fn save(&mut self, storage: &mut dyn eframe::Storage) {
         if let Some(text) = self.unreadable.take() {
-            let at = memory_store::keep_aside(storage, &text);
+            let at = memory_store::keep_aside(storage, &self.memory_key, &text);
             self.console.say(format!("the unreadable stored memory is kept in {at}"), true);
         }
         match memory_store::checked_text(self.session.memory()) {
             Ok(text) => {
-                storage.set_string(MEMORY_KEY, text);
+                storage.set_string(&self.memory_key, text);
                 self.autosave_error = None;
             }
             Err(why) => {

@@ -109,3 +109,16 @@ pub fn rv80_meshes() -> Result<[Arc<Mesh>; 7], teleassist_render::mesh::ObjError
     }
     Ok(std::array::from_fn(|i| Arc::clone(&out[i])))
 }
+
+/// The meshes the view draws `model` with: the shipped ones for the shipped arm, else generated
+/// from the arm's own geometry (the proxies the cell checks too; an arm's own meshes from its
+/// URDF are the rest of issue 24).
+///
+/// # Errors
+/// As [`rv80_meshes`].
+pub fn for_arm(model: &ArmModel) -> Result<[Arc<Mesh>; 7], teleassist_render::mesh::ObjError> {
+    if model.is_shipped() {
+        return rv80_meshes();
+    }
+    Ok(generate(model).map(Arc::new))
+}

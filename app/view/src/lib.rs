@@ -4,6 +4,8 @@
 //! ([`convert`]) and the headless rendering to PNG ([`snapshot`]). The workstation draws the same
 //! scene live; the command line renders it to a file.
 
+#[cfg(feature = "urdf-files")]
+pub mod arm_files;
 pub mod arm_meshes;
 pub mod cell_scene;
 pub mod convert;

@@ -162,11 +162,31 @@ impl ArmModel {
     pub fn rv80() -> Result<Self, RobotError> {
         RobotData::rv80()?.to_model()
     }
+
+    /// Whether this is the shipped RV80: its name, joints, flange and gripper centre (what the
+    /// shipped meshes, memory and self-collision matrix were made for).
+    #[must_use]
+    pub fn is_shipped(&self) -> bool {
+        Self::rv80().is_ok_and(|rv80| {
+            rv80.name == self.name
+                && rv80.joints == self.joints
+                && rv80.link6_from_flange == self.link6_from_flange
+                && rv80.gripper_centre_in_ra == self.gripper_centre_in_ra
+        })
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_shipped_arm_is_known_and_another_is_not() {
+        let mut model = ArmModel::rv80().unwrap();
+        assert!(model.is_shipped());
+        model.joints[1].origin.translation.vector.z += 0.001;
+        assert!(!model.is_shipped());
+    }
 
     #[test]
     fn shipped_data_parses_into_a_model() {

@@ -9,7 +9,11 @@ use nalgebra::Isometry3;
 #[cfg(feature = "urdf")]
 mod chain;
 #[cfg(feature = "urdf")]
+pub mod packages;
+#[cfg(feature = "urdf")]
 mod read;
+#[cfg(feature = "urdf")]
+pub mod visuals;
 #[cfg(feature = "urdf")]
 pub use read::from_urdf;
 

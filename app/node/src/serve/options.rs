@@ -19,8 +19,10 @@ pub struct ServeOptions {
     pub zenoh_config: Option<std::path::PathBuf>,
     /// The memory of space to start with (a memory file's JSON, checked).
     pub memory_json: Option<String>,
-    /// The URDF to publish on `robot_description`.
+    /// The URDF to publish on `robot_description`, as given.
     pub urdf: String,
+    /// The arm's joint names, in its order (those of `joint_states`).
+    pub joint_names: [String; 6],
     /// The ROS 2 domain.
     pub ros_domain: u32,
     /// Who may take control.
