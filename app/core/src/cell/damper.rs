@@ -41,6 +41,10 @@ pub struct Limit {
     /// The pair's distance less d_s and [`ARRIVAL_M`] when it was taken, metres (negative:
     /// within it).
     pub room: f64,
+    /// Whether a stick's motion may slide along it (projected off the normal): an obstacle's
+    /// pair. One of the arm's own pairs slows the whole motion instead: sliding along the arm's
+    /// own fold would change what the motion is (a rotation would leave its centre).
+    pub slides: bool,
 }
 
 /// The most limits a strategy tick may make, with room to spare: every body against every
@@ -88,7 +92,8 @@ pub fn limits_into(pose: &ArmPose, near: &[Proximity], monitor: &Monitor, out: &
         } else {
             -APPROACH_SPEED_M_S * (room / (influence - stop)).sqrt()
         };
-        out.push(Limit { a, bound, room });
+        let slides = !super::proximity::is_own(p.body, p.other);
+        out.push(Limit { a, bound, room, slides });
     }
 }
 

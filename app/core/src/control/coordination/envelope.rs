@@ -122,24 +122,41 @@ impl Envelope {
     }
 
     /// `rate` within every limit, from `previous`: projected onto them when `slide` (a stick's
-    /// motion slides along), else the whole of it slowed; unchanged when it meets them all.
+    /// motion slides along an obstacle; the arm's own pairs still slow it as a whole), else the
+    /// whole of it slowed; unchanged when it meets them all.
     #[must_use]
     pub fn apply(&self, rate: &Joints, previous: &Joints, h: f64, slide: bool) -> Joints {
-        let beta = braking_rate(rate, &self.accel);
         if slide {
             if rate.amax() < 1e-12 {
                 // Still: nothing moves the arm by itself.
                 return *rate;
             }
-            let bounds =
-                self.guarded.iter().map(|g| (g.limit.a, -self.allowed(g, previous, beta, h)));
-            return projected(rate, &bounds);
+            let beta = braking_rate(rate, &self.accel);
+            let bounds = self
+                .guarded
+                .iter()
+                .filter(|g| g.limit.slides)
+                .map(|g| (g.limit.a, -self.allowed(g, previous, beta, h)));
+            let slid = projected(rate, &bounds);
+            return self.slowed(&slid, previous, h, |g| !g.limit.slides);
         }
+        self.slowed(rate, previous, h, |_| true)
+    }
+
+    /// `rate` slowed as a whole so that it meets the limits `which` picks, from `previous`.
+    fn slowed(
+        &self,
+        rate: &Joints,
+        previous: &Joints,
+        h: f64,
+        which: impl Fn(&Guarded) -> bool,
+    ) -> Joints {
+        let beta = braking_rate(rate, &self.accel);
         // Slowed as a whole, the motion brakes at β of the last rates per unit of rate: the
         // approach of each pair from the last substep, within the planned and the full budget.
         let beta_was = braking_rate(previous, &self.accel);
         let mut scale: f64 = 1.0;
-        for g in &self.guarded {
+        for g in self.guarded.iter().filter(|g| which(g)) {
             let approach = -g.limit.a.dot(rate);
             if approach <= 0.0 || approach <= self.allowed(g, previous, beta, h).max(0.0) {
                 continue;
@@ -176,7 +193,7 @@ mod tests {
     use super::*;
 
     fn limit(room: f64, bound: f64) -> Limit {
-        Limit { a: Joints::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0), bound, room }
+        Limit { a: Joints::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0), bound, room, slides: true }
     }
 
     #[test]
@@ -209,6 +226,22 @@ mod tests {
         let beta = braking_rate(&out, &accel);
         assert!(-out[0] <= envelope_speed(0.8, beta, 0.02) + 1e-9, "{out}");
         assert!(-out[0] > 0.8, "slowed no more than it has to: {out}");
+    }
+
+    #[test]
+    fn a_sticks_motion_slides_along_an_obstacle_and_slows_whole_at_the_arms_own_fold() {
+        let accel = Joints::repeat(4.0);
+        let mut envelope = Envelope::new(accel, 0.02);
+        let rate = Joints::new(-2.0, 1.0, 0.0, 0.0, 0.0, 0.0);
+        // An obstacle's pair: the approach cut, the rest kept (it slides).
+        envelope.set(&[limit(0.1, -0.2)]);
+        let slid = envelope.apply(&rate, &rate, 0.001, true);
+        assert!(slid[0] > rate[0] && (slid[1] - rate[1]).abs() < 1e-12, "{slid}");
+        // One of the arm's own pairs: the whole motion slowed, its direction kept.
+        envelope.set(&[Limit { slides: false, ..limit(0.1, -0.2) }]);
+        let slowed = envelope.apply(&rate, &rate, 0.001, true);
+        let s = slowed[0] / rate[0];
+        assert!(s < 1.0 && (slowed[1] / rate[1] - s).abs() < 1e-12, "{slowed}");
     }
 
     #[test]
