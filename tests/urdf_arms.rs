@@ -2,15 +2,15 @@
 //! `target/arms/` by `.ci/arms`, not committed), and one we wrote from its maker's published
 //! dimensions (`tests/urdf/`): each loads, its forward kinematics agree with a chain of the URDF's
 //! own joint transforms composed independently here, every IK solution of a pose lands on it with
-//! the source among them, and a numerical search from many starts finds no solution the closed
-//! form left out; a 7-axis arm is refused in words (issue 24, first part: the chain in the tree).
+//! the source among them, a numerical search from many starts finds no solution the closed
+//! form left out, and a COINCI stays on its straight line; a 7-axis arm is refused in words (issue 24, first part: the chain in the tree).
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
 
 use nalgebra::{Isometry3, Matrix6, Translation3, UnitQuaternion, Vector3, Vector6};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
 use teleassist::robot::{ArmModel, Joints, urdf};
-use teleassist_tests::rv80;
+use teleassist_tests::{run_lines, rv80, script_session_for};
 
 /// A URDF of ours (`tests/urdf/NAME`) or, with a folder, one fetched from rtb-data
 /// (`target/arms/rtbdata/xacro/PATH`).
@@ -87,9 +87,34 @@ fn search(model: &ArmModel, pose: &Isometry3<f64>, start: Joints) -> Option<Join
     None
 }
 
-fn check(file: &str, names: &[&str]) {
+/// From the pose `start` (an ARTIC line), a COINCI of the gripper centre to a point 216 mm away,
+/// attitude held: the trace of the controller's arm stays within 1 mm of the straight line and
+/// ends on the point.
+fn coinci_stays_straight(model: &ArmModel, file: &str, start: &str) {
+    use teleassist::control::runtime::ControllerPort as _;
+    let mut s = script_session_for(model.clone());
+    run_lines(&mut s, &[start]);
+    let from = s.port().latest().tool;
+    let to = from + Vector3::new(0.1, 0.15, 0.12);
+    let since = s.port().latest().time_secs;
+    let point = format!("DEFIPT AB CO {:.3} {:.3} {:.3}", to.x * 1e3, to.y * 1e3, to.z * 1e3);
+    run_lines(&mut s, &[&point, "COINCI MP 01 MA 01 V 50"]);
+    let line = (to - from).normalize();
+    let mut worst = 0.0_f64;
+    for t in s.port().trace().iter().filter(|t| t.time_secs >= since) {
+        let d = t.tool - from;
+        worst = worst.max((d - line * d.dot(&line)).norm());
+    }
+    let end = s.port().latest().tool;
+    println!("{file}: COINCI 216 mm, {:.3} mm off the line at worst", worst * 1e3);
+    assert!(worst < 1e-3, "{file}: the COINCI left its line by {:.2} mm", worst * 1e3);
+    assert!((end - to).norm() < 5e-4, "{file}: it ended {:.2} mm away", (end - to).norm() * 1e3);
+}
+
+fn check(file: &str, names: &[&str], start: &str) {
     let text = text(file);
     let model = urdf::from_urdf(&text, &rv80()).unwrap_or_else(|e| panic!("{file}: {e}"));
+    coinci_stays_straight(&model, file, start);
     let mut rng = StdRng::seed_from_u64(24);
     let mut solved = 0;
     for _ in 0..50 {
@@ -141,19 +166,19 @@ const KUKA: [&str; 7] =
 #[test]
 fn the_kuka_kr6_r900_sixx_loads_moves_as_its_urdf_and_inverts() {
     // Published as a xacro only (expanded by xacrodoc); joint 6 turns ±350°: aliases.
-    check("kuka_description/kuka_kr6/urdf/kr6r900sixx.urdf", &KUKA);
+    check("kuka_description/kuka_kr6/urdf/kr6r900sixx.urdf", &KUKA, "ARTIC 0 -80 100 0 60 0");
 }
 
 #[test]
 fn the_kuka_kr16_2_loads_moves_as_its_urdf_and_inverts() {
     // Its `base` frame is a fixed child of base_link beside joint 1; axes 1, 4 and 6 are along
     // −z and −x; tool0 is turned a quarter about y after joint 6.
-    check("kuka_description/kuka_kr16/urdf/kr16_2.urdf", &KUKA);
+    check("kuka_description/kuka_kr16/urdf/kr16_2.urdf", &KUKA, "ARTIC 0 -80 100 0 60 0");
 }
 
 #[test]
 fn the_kuka_kr120_r2500_pro_loads_moves_as_its_urdf_and_inverts() {
-    check("kuka_description/kuka_kr120/urdf/kr120r2500pro.urdf", &KUKA);
+    check("kuka_description/kuka_kr120/urdf/kr120r2500pro.urdf", &KUKA, "ARTIC 0 -80 100 0 60 0");
 }
 
 #[test]
@@ -161,7 +186,7 @@ fn the_kuka_kr210_l150_loads_moves_as_its_urdf_and_inverts() {
     // A `Link1` frame beside joint 2, offsets along y that cancel at the wrist.
     let mut names = KUKA;
     names[6] = "link_6-tool0";
-    check("kuka_description/kuka_kr210/urdf/kr210l150.urdf", &names);
+    check("kuka_description/kuka_kr210/urdf/kr210l150.urdf", &names, "ARTIC 0 20 -10 0 60 0");
 }
 
 #[test]
@@ -177,7 +202,7 @@ fn the_abb_irb140_loads_moves_as_its_urdf_and_inverts() {
         "joint_6-flange",
         "flange-tool0",
     ];
-    check("abb_irb140.urdf", &names);
+    check("abb_irb140.urdf", &names, "ARTIC 0 20 -10 0 60 0");
 }
 
 #[test]
