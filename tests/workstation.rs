@@ -365,4 +365,11 @@ fn an_arm_loaded_from_its_urdf_is_the_one_shown_and_driven() {
     // The OT point where this arm's own kinematics put it (the RV80's would be metres away).
     let expected = model.forward(&q).point_in_world(&model.gripper_centre_in_ra);
     assert!((s.tool - expected).norm() < 1e-3, "the OT point is at {}, not {expected}", s.tool);
+    // Not onto a node: its console would draw this arm in the node's arm's joints.
+    let form = teleassist::console::remote::ConnectForm {
+        endpoint: "tcp/127.0.0.1:7447".to_owned(),
+        ..Default::default()
+    };
+    let err = h.state_mut().connect(&form).unwrap_err();
+    assert!(err.contains("this workstation is on kuka_kr16_2"), "{err}");
 }

@@ -98,6 +98,16 @@ impl Workstation {
     /// # Errors
     /// In words, when the form or the link fails.
     pub fn connect(&mut self, form: &ConnectForm) -> Result<(), String> {
+        // The console shows its own arm model with the node's joints: on another arm than the
+        // node's it would draw a pose the arm is not in.
+        if !self.model.is_shipped() {
+            return Err(format!(
+                "this workstation is on {}, and a console on a node draws the RV80 so far (the \
+                 node's own arm, from its robot_description, is still to come): connect from a \
+                 workstation started without --robot",
+                self.model.name
+            ));
+        }
         let keys = CellKeys::new(form.cell.trim()).map_err(|e| e.to_string())?;
         let user = user_name(form.user.trim()).map_err(|e| e.to_string())?;
         let zenoh = form.zenoh.trim();
