@@ -9,27 +9,17 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use k::InverseKinematicsSolver;
 use nalgebra::{Isometry3, Matrix6, UnitQuaternion, Vector3, Vector6};
-use rand::rngs::StdRng;
-use rand::{RngExt, SeedableRng};
 use teleassist::control::coordination::{
     Coordination, Inversion, Setpoint, Twist, decoupled_rates,
 };
 use teleassist::control::strategy::{CoincideGoal, Envelope, Ramp, coincidence_twist};
-use teleassist::robot::{ArmModel, IkSolver, Joints};
+use teleassist::robot::{ArmModel, IkSolver};
+
+mod peer;
+
+use peer::{k_successes, random_configurations, to_k};
 
 const TARGETS: usize = 200;
-
-fn random_configurations(model: &ArmModel, n: usize) -> Vec<Joints> {
-    let mut rng = StdRng::seed_from_u64(1981);
-    (0..n)
-        .map(|_| {
-            Joints::from_fn(|i, _| {
-                let j = &model.joints[i];
-                rng.random_range(j.min_rad..j.max_rad)
-            })
-        })
-        .collect()
-}
 
 /// The same chain in `k`, from the shipped URDF (which a test keeps equal to the one generated
 /// from the data file); its end is link 6.
@@ -43,15 +33,6 @@ fn k_arm() -> k::SerialChain<f64> {
     k::SerialChain::from_end(end)
 }
 
-fn to_k(iso: &Isometry3<f64>) -> k::Isometry3<f64> {
-    let t = iso.translation.vector;
-    let q = iso.rotation.quaternion();
-    k::Isometry3::from_parts(
-        k::Translation3::new(t.x, t.y, t.z),
-        k::UnitQuaternion::from_quaternion(k::nalgebra::Quaternion::new(q.w, q.i, q.j, q.k)),
-    )
-}
-
 fn damped_svd_step(j: &Matrix6<f64>, twist: &Vector6<f64>, lambda: f64) -> Vector6<f64> {
     let svd = j.svd(true, true);
     let (u, v_t) = (svd.u.unwrap(), svd.v_t.unwrap());
@@ -61,7 +42,7 @@ fn damped_svd_step(j: &Matrix6<f64>, twist: &Vector6<f64>, lambda: f64) -> Vecto
 
 fn kinematics(c: &mut Criterion) {
     let model = ArmModel::rv80().unwrap();
-    let configurations = random_configurations(&model, TARGETS);
+    let configurations = random_configurations(&model, TARGETS, f64::INFINITY);
     let q = configurations[0];
     let pose = model.forward(&q);
     let a = pose.point_in_world(&model.gripper_centre_in_ra);
@@ -86,7 +67,7 @@ fn kinematics(c: &mut Criterion) {
 
 fn control(c: &mut Criterion) {
     let model = ArmModel::rv80().unwrap();
-    let q = random_configurations(&model, 1)[0];
+    let q = random_configurations(&model, 1, f64::INFINITY)[0];
     let pose = model.forward(&q);
     let a = pose.point_in_world(&model.gripper_centre_in_ra);
     let inversion = Inversion::default();
@@ -129,7 +110,7 @@ fn control(c: &mut Criterion) {
 
 fn inverse_kinematics(c: &mut Criterion) {
     let model = ArmModel::rv80().unwrap();
-    let configurations = random_configurations(&model, TARGETS);
+    let configurations = random_configurations(&model, TARGETS, f64::INFINITY);
     // Inverse kinematics on the same targets: ours (every solution, closed form) against k's
     // Jacobian solver started from home (one solution, iterative).
     let targets_ra: Vec<Isometry3<f64>> =
@@ -168,13 +149,7 @@ fn inverse_kinematics(c: &mut Criterion) {
             })
         })
         .count();
-    let theirs = targets_link6
-        .iter()
-        .filter(|t| {
-            arm.set_joint_positions_clamped(&home);
-            k_solver.solve(&arm, t).is_ok()
-        })
-        .count();
+    let theirs = k_successes(&arm, &k_solver, &home, &targets_link6);
     let listed: usize =
         targets_ra.iter().filter_map(|t| solver.solve(t).ok()).map(|s| s.as_slice().len()).sum();
     println!("IK success on {TARGETS} random reachable targets: closed form {ours}, k {theirs}");
