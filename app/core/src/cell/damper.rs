@@ -42,8 +42,9 @@ pub struct Limit {
     /// within it).
     pub room: f64,
     /// Whether a stick's motion may slide along it (projected off the normal): an obstacle's
-    /// pair. One of the arm's own pairs slows the whole motion instead: sliding along the arm's
-    /// own fold would change what the motion is (a rotation would leave its centre).
+    /// pair. A pair of two of the arm's bodies (the held part's too) slows the whole motion
+    /// instead: sliding along the arm's own fold would change what the motion is (a rotation
+    /// would leave its centre).
     pub slides: bool,
 }
 
@@ -92,7 +93,9 @@ pub fn limits_into(pose: &ArmPose, near: &[Proximity], monitor: &Monitor, out: &
         } else {
             -APPROACH_SPEED_M_S * (room / (influence - stop)).sqrt()
         };
-        let slides = !super::proximity::is_own(p.body, p.other);
+        // Only an obstacle is slid along: a pair of two of the arm's bodies (the held part's
+        // included, which moves with the gripper) is the arm against itself.
+        let slides = matches!(p.other, Other::Obstacle(_));
         out.push(Limit { a, bound, room, slides });
     }
 }

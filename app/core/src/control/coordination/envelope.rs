@@ -132,13 +132,18 @@ impl Envelope {
                 return *rate;
             }
             let beta = braking_rate(rate, &self.accel);
+            // Slid along obstacles; an own pair to be opened again (within the arrival margin)
+            // is opened by the projection too, since slowing opens nothing.
             let bounds = self
                 .guarded
                 .iter()
-                .filter(|g| g.limit.slides)
+                .filter(|g| g.limit.slides || g.limit.bound > 0.0)
                 .map(|g| (g.limit.a, -self.allowed(g, previous, beta, h)));
             let slid = projected(rate, &bounds);
-            return self.slowed(&slid, previous, h, |g| !g.limit.slides);
+            // Then every limit again on what was slid, at its own braking rate: the projection
+            // may have moved the motion onto joints that brake more slowly, and left a hair over
+            // (its sweeps are finite); the arm's own pairs slow it as a whole.
+            return self.slowed(&slid, previous, h, |_| true);
         }
         self.slowed(rate, previous, h, |_| true)
     }
@@ -242,6 +247,23 @@ mod tests {
         let slowed = envelope.apply(&rate, &rate, 0.001, true);
         let s = slowed[0] / rate[0];
         assert!(s < 1.0 && (slowed[1] / rate[1] - s).abs() < 1e-12, "{slowed}");
+    }
+
+    #[test]
+    fn a_slid_motion_is_judged_at_its_own_braking_rate() {
+        // The projection moves a fast joint's motion partly onto a slow one (accelerations 10 and
+        // 1 rad/s²): the slid rates brake more slowly than the stick's, and must fit the room at
+        // their own braking rate.
+        let accel = Joints::new(10.0, 1.0, 4.0, 4.0, 4.0, 4.0);
+        let mut envelope = Envelope::new(accel, 0.02);
+        let a = Joints::new(-1.0, 1.0, 0.0, 0.0, 0.0, 0.0);
+        envelope.set(&[Limit { a, bound: f64::NEG_INFINITY, room: 0.01, slides: true }]);
+        let rate = Joints::new(1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let out = envelope.apply(&rate, &Joints::zeros(), 0.001, true);
+        let approach = -a.dot(&out);
+        let beta = braking_rate(&out, &accel);
+        assert!(approach > 0.0, "still moving: {out}");
+        assert!(approach <= envelope_speed(0.01, beta, 0.02) + 1e-9, "{approach} m/s at β {beta}");
     }
 
     #[test]
