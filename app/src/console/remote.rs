@@ -103,8 +103,8 @@ impl Workstation {
         if !self.model.is_shipped() {
             return Err(format!(
                 "this workstation is on {}, and a console on a node draws the RV80 so far (the \
-                 node's own arm, from its robot_description, is still to come): connect from a \
-                 workstation started without --robot",
+                 node's own arm, from its robot_description, is still to come): connect to a \
+                 node on the RV80 from a workstation started without --robot",
                 self.model.name
             ));
         }
