@@ -132,12 +132,13 @@ impl Envelope {
                 return *rate;
             }
             let beta = braking_rate(rate, &self.accel);
-            // Slid along obstacles; an own pair to be opened again (within the arrival margin)
-            // is opened by the projection too, since slowing opens nothing.
+            // Slid along obstacles. (An own pair within the arrival margin is not pushed open by
+            // the projection: that moves the wrist faster than it follows, a fault in the soak;
+            // slowed, the motion holds it there, short of the stop distance.)
             let bounds = self
                 .guarded
                 .iter()
-                .filter(|g| g.limit.slides || g.limit.bound > 0.0)
+                .filter(|g| g.limit.slides)
                 .map(|g| (g.limit.a, -self.allowed(g, previous, beta, h)));
             let slid = projected(rate, &bounds);
             // Then every limit again on what was slid, at its own braking rate: the projection
