@@ -29,16 +29,30 @@ struct JointState {
     _effort: Vec<f64>,
 }
 
+/// A Zenoh session of the test's own, as an rmw_zenoh node's, on the node at `ep`.
+fn ros_client(ep: &str) -> zenoh::Session {
+    let mut config = zenoh::Config::default();
+    config.insert_json5("mode", "\"client\"").unwrap();
+    config.insert_json5("connect/endpoints", &format!("[\"{ep}\"]")).unwrap();
+    config.insert_json5("scouting/multicast/enabled", "false").unwrap();
+    zenoh::open(config).wait().unwrap()
+}
+
+/// The URDF on `robot_description` in ROS domain `domain`, asked for as a late joiner does.
+fn description(ros: &zenoh::Session, domain: u32) -> String {
+    let key = topic_key(domain, "robot_description", STRING_TYPE);
+    let replies = ros.get(key.as_str()).timeout(Duration::from_secs(3)).wait().unwrap();
+    let reply = replies.recv().expect("the URDF is answered");
+    let bytes = reply.result().unwrap().payload().to_bytes().to_vec();
+    cdr_encoding::from_bytes::<String, byteorder::LittleEndian>(&bytes[4..]).unwrap().0
+}
+
 #[test]
 fn joint_states_and_the_urdf_reach_a_ros2_subscriber_as_rmw_zenoh_publishes_them() {
     let dir = test_dir("ros2");
     let ep = format!("tcp/127.0.0.1:{}", free_port());
     let _node = serve(&dir, "node", &ep, "ros", &["--ros-domain", "7"]);
-    let mut config = zenoh::Config::default();
-    config.insert_json5("mode", "\"client\"").unwrap();
-    config.insert_json5("connect/endpoints", &format!("[\"{ep}\"]")).unwrap();
-    config.insert_json5("scouting/multicast/enabled", "false").unwrap();
-    let ros = zenoh::open(config).wait().unwrap();
+    let ros = ros_client(&ep);
 
     // Discovery: the node's and its publishers' tokens, as `ros2 topic list` reads them.
     let tokens: Vec<String> = ros
@@ -105,12 +119,7 @@ fn joint_states_and_the_urdf_reach_a_ros2_subscriber_as_rmw_zenoh_publishes_them
     }
 
     // The URDF, asked for late.
-    let description_key = topic_key(7, "robot_description", STRING_TYPE);
-    let replies = ros.get(description_key.as_str()).timeout(Duration::from_secs(3)).wait().unwrap();
-    let reply = replies.recv().expect("the URDF is answered");
-    let bytes = reply.result().unwrap().payload().to_bytes().to_vec();
-    let (urdf, _) =
-        cdr_encoding::from_bytes::<String, byteorder::LittleEndian>(&bytes[4..]).unwrap();
+    let urdf = description(&ros, 7);
     assert!(
         urdf.contains("<robot") && urdf.contains("joint_6"),
         "{}",
@@ -129,18 +138,9 @@ fn a_node_on_an_arm_of_its_own_publishes_its_urdf_as_given_and_its_joints_names(
     let ep = format!("tcp/127.0.0.1:{}", free_port());
     let robot = file.to_str().unwrap();
     let _node = serve(&dir, "node", &ep, "kr16", &["--ros-domain", "8", "--robot", robot]);
-    let mut config = zenoh::Config::default();
-    config.insert_json5("mode", "\"client\"").unwrap();
-    config.insert_json5("connect/endpoints", &format!("[\"{ep}\"]")).unwrap();
-    config.insert_json5("scouting/multicast/enabled", "false").unwrap();
-    let ros = zenoh::open(config).wait().unwrap();
+    let ros = ros_client(&ep);
 
-    let description_key = topic_key(8, "robot_description", STRING_TYPE);
-    let replies = ros.get(description_key.as_str()).timeout(Duration::from_secs(3)).wait().unwrap();
-    let reply = replies.recv().expect("the URDF is answered");
-    let bytes = reply.result().unwrap().payload().to_bytes().to_vec();
-    let (urdf, _) =
-        cdr_encoding::from_bytes::<String, byteorder::LittleEndian>(&bytes[4..]).unwrap();
+    let urdf = description(&ros, 8);
     assert_eq!(urdf, given, "the URDF as given, not one generated from it");
 
     let joint_key = topic_key(8, "joint_states", JOINT_STATE_TYPE);

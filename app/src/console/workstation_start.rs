@@ -40,8 +40,7 @@ impl Workstation {
     /// # Errors
     /// [`StartError`] when the controller cannot be had.
     pub fn for_arm(model: ArmModel, memory: SpaceMemory) -> Result<Self, StartError> {
-        let port = simulated_arm_thread(&model, model.home)?;
-        let restart = local_restart(model.clone());
+        let (port, restart) = local_controller(&model)?;
         let mut w = Self::with_arm(model, memory, port)?;
         w.restart = Some(restart);
         Ok(w)
@@ -133,8 +132,7 @@ impl Workstation {
         model: ArmModel,
         meshes: [Arc<Mesh>; 7],
     ) -> Result<Self, StartError> {
-        let port = simulated_arm_thread(&model, model.home)?;
-        let restart = local_restart(model.clone());
+        let (port, restart) = local_controller(&model)?;
         let mut w = Self::open_arm(cc, model, port)?;
         w.meshes = meshes;
         w.restart = Some(restart);
@@ -220,6 +218,11 @@ impl Workstation {
 /// The shipped arm, the RV80.
 fn shipped_arm() -> Result<ArmModel, StartError> {
     ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))
+}
+
+/// `model` simulated at home in a real-time thread, and how to restart it.
+fn local_controller(model: &ArmModel) -> Result<(Box<dyn ControllerPort>, Restart), StartError> {
+    Ok((simulated_arm_thread(model, model.home)?, local_restart(model.clone())))
 }
 
 /// Restarts the local simulated arm, `model`, where the last one stood.

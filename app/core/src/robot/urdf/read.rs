@@ -153,19 +153,17 @@ mod tests {
     fn a_branching_or_short_chain_is_refused() {
         let model = ArmModel::rv80().unwrap();
         // Not a tree: a link with two parents, a joint on its own link.
-        let twice = to_urdf(&model).replace(
-            "</robot>",
-            "<joint name=\"again\" type=\"fixed\"><parent link=\"link_2\"/><child \
-             link=\"link_4\"/></joint></robot>",
-        );
-        let err = from_urdf(&twice, &model).unwrap_err().to_string();
+        let fixed = |name: &str, parent: &str, child: &str| {
+            let joint = format!(
+                "<joint name=\"{name}\" type=\"fixed\"><parent link=\"{parent}\"/><child \
+                 link=\"{child}\"/></joint></robot>"
+            );
+            let text = to_urdf(&model).replace("</robot>", &joint);
+            from_urdf(&text, &model).unwrap_err().to_string()
+        };
+        let err = fixed("again", "link_2", "link_4");
         assert!(err.contains("link link_4 is the child of two joints"), "{err}");
-        let looped = to_urdf(&model).replace(
-            "</robot>",
-            "<joint name=\"loop\" type=\"fixed\"><parent link=\"tcp\"/><child \
-             link=\"tcp\"/></joint></robot>",
-        );
-        let err = from_urdf(&looped, &model).unwrap_err().to_string();
+        let err = fixed("loop", "tcp", "tcp");
         assert!(err.contains("joins link tcp to itself"), "{err}");
         // An origin that is not a number.
         let nan = to_urdf(&model).replacen("<origin xyz=\"0 0 ", "<origin xyz=\"nan 0 ", 1);
