@@ -7,17 +7,20 @@
 //! may send are refused without the node's memory growing; `kill -INT` stops the arm first.
 //! And motion that stays clear at any speed (issue 23): a box a console puts in a full-speed
 //! joint motion's path 0.3 s after its start is never entered, and the arm holds where it stops.
+//! And a console on another arm than the node's (issue 24) takes nothing of it in and sends it
+//! nothing but a STOP, while one on the node's arm drives it.
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
 
 use std::time::{Duration, Instant};
 
+use teleassist::control::runtime::PortError;
 use teleassist::control::runtime::{ControllerPort, Motion, Request};
 use teleassist::control::strategy::JointGoal;
-use teleassist::robot::Joints;
+use teleassist::robot::{ArmIdentity, ArmModel, Joints};
 use teleassist_node::LeaseAsk;
 use teleassist_tests::network_support::{
-    KeepAlive, console, demo_cell_file, free_port, lease_lost_times, nearest_over, raw_client,
-    resident_kb, serve, test_dir, trace_rows, wait_until,
+    KeepAlive, console, console_on, demo_cell_file, free_port, lease_lost_times, nearest_over,
+    raw_client, resident_kb, serve, teleassist, test_dir, trace_rows, wait_until,
 };
 use zenoh::Wait as _;
 
@@ -273,4 +276,65 @@ fn a_box_put_in_a_full_speed_motions_path_through_the_node_is_never_entered() {
     assert!(nearest >= 0.019, "the arm came {:.1} mm near", nearest * 1e3);
     assert!(nearest < 0.06, "it did come down to the box: {:.1} mm", nearest * 1e3);
     assert!(drift <= 1e-4, "it crept {:.3} mm in the last second", drift * 1e3);
+}
+
+#[test]
+fn a_console_on_another_arm_is_never_the_nodes_console_and_one_on_its_arm_drives_it() {
+    // The KUKA KR 16-2 as ROS-Industrial publishes it (fetched by `.ci/arms`).
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../target/arms/rtbdata/xacro/kuka_description/kuka_kr16/urdf/kr16_2.urdf");
+    let text = std::fs::read_to_string(&file)
+        .unwrap_or_else(|e| panic!("{}: {e} (fetched by `bash .ci/arms`)", file.display()));
+    let kr16 = teleassist::robot::urdf::from_urdf(&text, &ArmModel::rv80().unwrap()).unwrap();
+    let dir = test_dir("other-arm");
+    let ep = endpoint();
+    let trace = dir.join("node.csv");
+    let robot = file.to_str().unwrap();
+    let _node =
+        serve(&dir, "node", &ep, "kr16", &["--robot", robot, "--trace", trace.to_str().unwrap()]);
+
+    // A console on the RV80: it hears the node drives another arm, takes nothing of it in,
+    // and sends it nothing but a STOP.
+    let (mut rv80_port, rv80_link) = console(&ep, "kr16", "rv80", None).unwrap();
+    let _rv80_alive = KeepAlive::new(&rv80_link);
+    assert!(wait_until(5.0, || rv80_link.status().other_arm.is_some()));
+    let theirs = rv80_link.status().other_arm.unwrap();
+    assert_eq!(theirs, ArmIdentity::of(&kr16), "the node says which arm it drives");
+    assert_eq!(rv80_link.status().states, 0, "none of its states taken in");
+    assert_eq!(rv80_link.ask(LeaseAsk::Take), Err(PortError::OtherArm));
+    let goal = joints_deg([30.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    assert_eq!(rv80_port.send(joint_move(1, goal, 0.5)), Err(PortError::OtherArm));
+
+    // The command line's console on the RV80 says so and ends, having sent nothing.
+    let script = dir.join("move.txt");
+    std::fs::write(&script, "ARTIC 30 0 0 0 0 0 V 50\n").unwrap();
+    let out = teleassist()
+        .arg("run")
+        .arg(&script)
+        .args(["--connect", &ep, "--cell", "kr16", "--user", "cli"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success());
+    let told = format!("the node at {ep} drives kuka_kr16_2, and this console is on RV80");
+    assert!(err.contains(&told), "{err}");
+
+    // A console on the KR 16-2: nobody took control, it takes it and drives the arm.
+    let (mut port, link) = console_on(&kr16, &ep, "kr16", "kuka", None).unwrap();
+    let _alive = KeepAlive::new(&link);
+    assert!(wait_until(5.0, || link.status().states > 0));
+    assert_eq!(link.status().other_arm, None);
+    assert_eq!(link.status().lease.holder, None, "the RV80's console never held it");
+    link.ask(LeaseAsk::Take).unwrap();
+    assert!(wait_until(5.0, || link.status().holds()));
+    let mut goal = port.latest().joints;
+    goal[0] += 20f64.to_radians();
+    port.send(joint_move(2, goal, 0.5)).unwrap();
+    assert!(wait_until(10.0, || (port.latest().joints - goal).amax() < 1e-3));
+    // Read from the node's encoder trace: the arm went there (degrees).
+    let rows = trace_rows(&trace);
+    let last = rows.last().unwrap().1;
+    assert!((last[0] - goal[0].to_degrees()).abs() < 0.1, "J1 at {:.2}°", last[0]);
+    // The RV80's console still has nothing of it.
+    assert_eq!(rv80_link.status().states, 0);
 }

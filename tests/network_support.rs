@@ -10,7 +10,7 @@ use std::time::{Duration, Instant};
 
 use teleassist::control::execution::SimulatedArm;
 use teleassist::control::runtime::{Controller, ControllerConfig};
-use teleassist::robot::ArmModel;
+use teleassist::robot::{ArmIdentity, ArmModel};
 use teleassist_node::keys::{CellKeys, user_name};
 use teleassist_node::remote::{RemoteLink, RemoteOptions, RemotePort};
 
@@ -117,14 +117,29 @@ pub fn console(
     user: &str,
     config: Option<&Path>,
 ) -> Result<(RemotePort, RemoteLink), teleassist_node::link::LinkError> {
-    let model = ArmModel::rv80().unwrap();
-    let arm = SimulatedArm::new(&model, model.home);
-    let initial = Controller::new(model, ControllerConfig::default(), arm).unwrap().snapshot();
+    console_on(&ArmModel::rv80().unwrap(), endpoint, cell, user, config)
+}
+
+/// A console on the arm `model`, as [`console`].
+///
+/// # Errors
+/// The link's error when the session does not open.
+pub fn console_on(
+    model: &ArmModel,
+    endpoint: &str,
+    cell: &str,
+    user: &str,
+    config: Option<&Path>,
+) -> Result<(RemotePort, RemoteLink), teleassist_node::link::LinkError> {
+    let arm = SimulatedArm::new(model, model.home);
+    let initial =
+        Controller::new(model.clone(), ControllerConfig::default(), arm).unwrap().snapshot();
     let options = RemoteOptions {
         endpoints: vec![endpoint.to_owned()],
         zenoh_config: config.map(Path::to_path_buf),
         keys: CellKeys::new(cell).unwrap(),
         user: user_name(user).unwrap(),
+        arm: ArmIdentity::of(model),
     };
     RemotePort::connect(&options, initial)
 }

@@ -365,11 +365,23 @@ fn an_arm_loaded_from_its_urdf_is_the_one_shown_and_driven() {
     // The OT point where this arm's own kinematics put it (the RV80's would be metres away).
     let expected = model.forward(&q).point_in_world(&model.gripper_centre_in_ra);
     assert!((s.tool - expected).norm() < 1e-3, "the OT point is at {}, not {expected}", s.tool);
-    // Not onto a node: its console would draw this arm in the node's arm's joints.
+    // The console of a node on this arm (the RV80's workstation is not: workstation_remote.rs).
+    let dir = teleassist_tests::network_support::test_dir("workstation-kr16");
+    let ep = format!("tcp/127.0.0.1:{}", teleassist_tests::network_support::free_port());
+    let robot = file.to_str().unwrap();
+    let _node =
+        teleassist_tests::network_support::serve(&dir, "node", &ep, "kr16ws", &["--robot", robot]);
     let form = teleassist::console::remote::ConnectForm {
-        endpoint: "tcp/127.0.0.1:7447".to_owned(),
-        ..Default::default()
+        endpoint: ep,
+        cell: "kr16ws".to_owned(),
+        user: "alice".to_owned(),
+        zenoh: String::new(),
     };
-    let err = h.state_mut().connect(&form).unwrap_err();
-    assert!(err.contains("this workstation is on kuka_kr16_2"), "{err}");
+    h.state_mut().connect(&form).unwrap();
+    wait(&mut h, 1.5);
+    let status = h.state().link_status().expect("on the node");
+    assert!(status.connected && status.other_arm.is_none(), "{status:?}");
+    // The node's arm, at its home: the joints shown are the node's.
+    let s = h.state().snapshot();
+    assert!((s.joints - model.home).amax() < 1e-3, "the joints are at {:?}", s.joints);
 }

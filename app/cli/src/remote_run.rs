@@ -21,7 +21,7 @@ use crate::control::runtime::{Controller, ControllerConfig, ControllerPort};
 use crate::interpreter::script::{self, RealTime, ScriptOutput, ScriptRun};
 use crate::interpreter::{Session, Waiting};
 use crate::memory::{SpaceMemory, file};
-use crate::robot::ArmModel;
+use crate::robot::{ArmIdentity, ArmModel};
 
 /// How long the console waits for the node's first state.
 const FIRST_STATE: Duration = Duration::from_secs(5);
@@ -58,16 +58,25 @@ pub(super) fn connect(
         zenoh_config: remote.zenoh.clone(),
         keys,
         user,
+        arm: ArmIdentity::of(model),
     };
     let arm = SimulatedArm::new(model, model.home);
     let initial = Controller::new(model.clone(), ControllerConfig::default(), arm)?.snapshot();
     let (port, link) = RemotePort::connect(&options, initial)?;
-    if !link.wait_for(FIRST_STATE, |s| s.states > 0) {
+    if !link.wait_for(FIRST_STATE, |s| s.states > 0 || s.other_arm.is_some()) {
         anyhow::bail!(
             "no state from a node of cell {} at {} within {} s (is it serving that cell? are the credentials accepted?)",
             remote.cell,
             remote.connect.join(", "),
             FIRST_STATE.as_secs()
+        );
+    }
+    if let Some(theirs) = link.status().other_arm {
+        anyhow::bail!(
+            "the node at {} drives {}: a console aims its motions with its own model of the \
+             arm (give --robot the node's URDF)",
+            remote.connect.join(", "),
+            theirs.against(&ArmIdentity::of(model))
         );
     }
     Ok((port, link))

@@ -18,6 +18,7 @@ use teleassist_core::control::runtime::web_messages::ToWorker;
 use teleassist_core::control::runtime::{Event, HolderWatch, LeasedPort, PortError, holder_token};
 use teleassist_core::control::sticks::STICKS;
 use teleassist_core::memory::file;
+use teleassist_core::robot::ArmIdentity;
 
 use crate::lease::{Lease, LeaseChange};
 use crate::owned_cell::NodeCell;
@@ -77,6 +78,8 @@ pub struct Node<P: LeasedPort> {
     /// The controller thread's own watch of the holder's silence, if it has one.
     watch: Option<HolderWatch>,
     cell: NodeCell,
+    /// The arm the node drives, as every state says (a console on another refuses it).
+    arm: ArmIdentity,
     insecure: bool,
     /// The holder's stick counters already forwarded (reset when control changes hands).
     sticks_seen: [u64; STICKS],
@@ -106,6 +109,7 @@ impl<P: LeasedPort> Node<P> {
             lease: Lease::new(),
             operators: Operators::Anyone,
             watch: None,
+            arm: ArmIdentity::of(cell.arm()),
             cell,
             insecure: false,
             sticks_seen: [0; STICKS],
@@ -304,6 +308,7 @@ impl<P: LeasedPort> Node<P> {
         }
         FromNode::State {
             run: self.run,
+            arm: self.arm.clone(),
             snapshot,
             events: self.events.iter().copied().collect(),
             lease: self.lease.state(),

@@ -104,6 +104,12 @@ fn same_place(a: &CellObstacle, b: &CellObstacle) -> bool {
 }
 
 impl NodeCell {
+    /// The arm the cell is guarded for.
+    #[must_use]
+    pub fn arm(&self) -> &ArmModel {
+        &self.model
+    }
+
     /// The node's cell `cell` for the arm `model`, every obstacle in it the node's own; those
     /// numbered in `movable` are parts the gripper may take.
     ///

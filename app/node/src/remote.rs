@@ -28,6 +28,7 @@ use teleassist_core::control::runtime::{
     ControllerPort, Event, Fault, PortError, Request, Snapshot, StickSlots, StopSignal, check_stick,
 };
 use teleassist_core::control::sticks::StickSample;
+use teleassist_core::robot::ArmIdentity;
 use zenoh::Wait as _;
 use zenoh::pubsub::{Publisher, Subscriber};
 use zenoh::qos::{CongestionControl, Priority};
@@ -71,6 +72,8 @@ pub struct RemoteOptions {
     pub keys: CellKeys,
     /// The user this console authenticates as (its session is its own).
     pub user: String,
+    /// The arm this console is on: a node that drives another is refused.
+    pub arm: ArmIdentity,
 }
 
 /// The link as the console shows it.
@@ -98,6 +101,9 @@ pub struct LinkStatus {
     pub insecure: bool,
     /// Bytes received from the node (payloads).
     pub bytes_received: u64,
+    /// The node drives another arm than this console's (this is the node's): nothing of it is
+    /// taken in, nothing sent to it.
+    pub other_arm: Option<ArmIdentity>,
 }
 
 impl LinkStatus {
@@ -156,15 +162,23 @@ impl Shared {
         }
     }
 
+    /// Refused while the node drives another arm than this console's.
+    fn refuse_other_arm(&self) -> Result<(), PortError> {
+        if self.inbox().other_arm.is_some() { Err(PortError::OtherArm) } else { Ok(()) }
+    }
+
     fn put_urgent(&self, message: &ToNode) -> Result<(), PortError> {
+        self.refuse_other_arm()?;
         self.urgent.put(encode_to_node(message)).wait().map_err(|_| PortError::Disconnected)
     }
 
     fn put_bulk(&self, message: &ToNode) -> Result<(), PortError> {
+        self.refuse_other_arm()?;
         self.bulk.put(encode_to_node(message)).wait().map_err(|_| PortError::Disconnected)
     }
 
     fn put_droppable(&self, message: &ToNode) -> Result<(), PortError> {
+        self.refuse_other_arm()?;
         self.droppable.put(encode_to_node(message)).wait().map_err(|_| PortError::Disconnected)
     }
 
@@ -254,7 +268,7 @@ impl RemotePort {
             urgent,
             droppable,
             bulk,
-            inbox: Mutex::new(Inbox::new(&initial)),
+            inbox: Mutex::new(Inbox::new(options.arm.clone(), &initial)),
             running: AtomicBool::new(true),
             alive: Mutex::new(Instant::now()),
             outbox: Mutex::new(Outbox::default()),

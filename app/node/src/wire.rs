@@ -11,6 +11,7 @@
 use teleassist_core::cell::CellModel;
 use teleassist_core::control::runtime::web_messages::{self, MessageError, ToWorker};
 use teleassist_core::control::runtime::{Event, Snapshot};
+use teleassist_core::robot::ArmIdentity;
 
 /// Who a console is: the user the transport authenticated (a user name, a certificate's
 /// name) and the console's own session (two windows of one user are two consoles).
@@ -86,6 +87,9 @@ pub enum FromNode {
         /// Which run of the node this is (its start time, ns since the epoch): a node that
         /// restarted numbers its events from 1 again.
         run: u64,
+        /// The arm the node drives: a console on another arm shows a pose the arm is not in,
+        /// and refuses to be its console.
+        arm: ArmIdentity,
         /// The snapshot.
         snapshot: Snapshot,
         /// The latest events, in order, each with its number (from 1): the same event comes

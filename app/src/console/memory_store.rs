@@ -5,7 +5,7 @@
 //! beside eframe's), before anything is written over it; the operator is told where.
 
 use crate::memory::{SpaceMemory, file};
-use crate::robot::ArmModel;
+use crate::robot::{ArmModel, fnv1a};
 
 /// The storage key of the memory of space of the shipped arm.
 pub const MEMORY_KEY: &str = "teleassist-memory";
@@ -24,10 +24,7 @@ pub fn memory_key(model: &ArmModel) -> String {
         .chars()
         .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
         .collect();
-    // FNV-1a: a stable hash (the standard library's is not stable between releases).
-    let hash = crate::cell::proximity::fingerprint(model)
-        .bytes()
-        .fold(0xcbf2_9ce4_8422_2325_u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3));
+    let hash = fnv1a(&crate::cell::proximity::fingerprint(model));
     format!("{MEMORY_KEY}:arm:{name}:{hash:016x}")
 }
 

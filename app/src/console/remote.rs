@@ -17,6 +17,7 @@ use teleassist_node::remote::{LinkStatus, RemoteLink, RemoteOptions, RemotePort}
 use super::workstation::Workstation;
 use crate::interpreter::report::fixed;
 use crate::memory::file;
+use crate::robot::ArmIdentity;
 
 /// How often the operator's memory is compared with what the node has.
 const MEMORY_CHECK: Duration = Duration::from_millis(500);
@@ -98,16 +99,6 @@ impl Workstation {
     /// # Errors
     /// In words, when the form or the link fails.
     pub fn connect(&mut self, form: &ConnectForm) -> Result<(), String> {
-        // The console shows its own arm model with the node's joints: on another arm than the
-        // node's it would draw a pose the arm is not in.
-        if !self.model.is_shipped() {
-            return Err(format!(
-                "this workstation is on {}, and a console on a node draws the RV80 so far (the \
-                 node's own arm, from its robot_description, is still to come): connect to a \
-                 node on the RV80 from a workstation started without --robot",
-                self.model.name
-            ));
-        }
         let keys = CellKeys::new(form.cell.trim()).map_err(|e| e.to_string())?;
         let user = user_name(form.user.trim()).map_err(|e| e.to_string())?;
         let zenoh = form.zenoh.trim();
@@ -116,6 +107,7 @@ impl Workstation {
             zenoh_config: (!zenoh.is_empty()).then(|| zenoh.into()),
             keys,
             user,
+            arm: ArmIdentity::of(&self.model),
         };
         let (port, link) =
             RemotePort::connect(&options, self.snapshot).map_err(|e| e.to_string())?;
@@ -176,6 +168,23 @@ impl Workstation {
     pub(super) fn remote_poll(&mut self) {
         let Some(remote) = self.remote.as_mut() else { return };
         let status = remote.link.status();
+        // The console draws the node's joints on its own model, and aims its motions with it:
+        // on another arm than the node's it would show a pose the arm is not in.
+        if let Some(theirs) = status.other_arm {
+            let endpoint = remote.endpoint.clone();
+            let ours = ArmIdentity::of(&self.model);
+            self.console.say(
+                format!(
+                    "the node at {endpoint} drives {}: a workstation draws the arm and aims its \
+                     motions with its own model of it, so it is not this node's console (start \
+                     it with --robot and the node's URDF)",
+                    theirs.against(&ours)
+                ),
+                true,
+            );
+            self.disconnect();
+            return;
+        }
         let holds = status.holds();
         let gained = holds && !remote.held;
         remote.held = holds;

@@ -9,6 +9,7 @@
 pub mod data;
 mod error;
 pub mod forward;
+mod identity;
 pub mod inverse;
 pub mod jacobian;
 mod model;
@@ -19,6 +20,7 @@ pub mod urdf;
 
 pub use error::RobotError;
 pub use forward::ArmPose;
+pub use identity::{ArmIdentity, fnv1a};
 pub use inverse::{IkError, IkSolution, IkSolutions, IkSolver};
 pub use model::{ArmModel, ArmParts, Joint, Joints, MotionLimits, ServoModel, isometry_xyz_rpy};
 pub use singularity::{Singularity, SingularityReport};

@@ -8,11 +8,16 @@ use std::time::{Duration, Instant};
 
 use teleassist_core::cell::CellModel;
 use teleassist_core::control::runtime::{Event, Snapshot};
+use teleassist_core::robot::ArmIdentity;
 
 use super::KEPT;
 use crate::wire::{ConsoleId, FromNode, LeaseState};
 
 pub(super) struct Inbox {
+    /// The arm this console is on.
+    pub(super) arm: ArmIdentity,
+    /// The node's arm, when a state said it drives another: nothing of that node is taken in.
+    pub(super) other_arm: Option<ArmIdentity>,
     pub(super) latest: Snapshot,
     pub(super) events: VecDeque<Event>,
     pub(super) run: Option<u64>,
@@ -39,9 +44,12 @@ pub(super) struct Inbox {
 }
 
 impl Inbox {
-    /// Nothing heard yet; `initial` stands for the state until the first comes.
-    pub(super) fn new(initial: &Snapshot) -> Self {
+    /// Nothing heard yet by a console on `arm`; `initial` stands for the state until the first
+    /// comes.
+    pub(super) fn new(arm: ArmIdentity, initial: &Snapshot) -> Self {
         Self {
+            arm,
+            other_arm: None,
             latest: *initial,
             events: VecDeque::new(),
             run: None,
@@ -65,9 +73,20 @@ impl Inbox {
     }
 
     pub(super) fn on_message(&mut self, me: &ConsoleId, message: FromNode) {
+        // A node on another arm: its pose, lease, memory and cell mean other places to this
+        // console's model; none is taken in, and the console is told.
+        if let FromNode::State { arm, .. } = &message
+            && !arm.same_arm(&self.arm)
+        {
+            self.other_arm = Some(arm.clone());
+        }
+        if self.other_arm.is_some() {
+            return;
+        }
         match message {
             FromNode::State {
                 run,
+                arm: _,
                 snapshot,
                 events,
                 lease,

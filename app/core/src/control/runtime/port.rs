@@ -30,6 +30,10 @@ pub enum PortError {
     /// A number was not finite, or a stick is not one of the four.
     #[error("a stick sample that is not a number, or no such stick")]
     Invalid,
+    /// The controller drives another arm than the console's model (a node's): nothing is sent
+    /// to it but a STOP.
+    #[error("the node drives another arm than this console's")]
+    OtherArm,
 }
 
 /// Requests in, snapshots and events out.
