@@ -5,10 +5,10 @@
 //! generated shapes where a link has none.
 
 use std::path::{Path, PathBuf};
-#[cfg(feature = "render")]
 use std::sync::Arc;
 
 use crate::UsageError;
+use crate::robot::collision::ArmCollision;
 use crate::robot::data::RobotData;
 use crate::robot::{ArmModel, urdf};
 
@@ -47,7 +47,10 @@ impl NamedArm {
         } else {
             RobotData::parse(&text).and_then(|d| d.to_model())
         };
-        let model = model.map_err(|e| UsageError(format!("{}: {e}", path.display())))?;
+        let mut model = model.map_err(|e| UsageError(format!("{}: {e}", path.display())))?;
+        if is_urdf {
+            model.collision = collision(&model, &text, path, &package_paths)?.map(Arc::new);
+        }
         Ok(if is_urdf {
             Self { model, urdf: text, urdf_file: Some(path.to_path_buf()), package_paths }
         } else {
@@ -82,6 +85,43 @@ impl NamedArm {
         };
         Ok((look.meshes.map(Arc::new), said))
     }
+}
+
+/// The collision shapes of the arm `model` its URDF `text` (the file `path`) gives, if any: the
+/// cell guards those rather than the shapes it generates.
+#[cfg(feature = "render")]
+fn collision(
+    model: &ArmModel,
+    text: &str,
+    path: &Path,
+    package_paths: &[PathBuf],
+) -> anyhow::Result<Option<ArmCollision>> {
+    use teleassist_core::robot::urdf::packages::PackagePaths;
+    let paths = PackagePaths::for_file(path, package_paths);
+    Ok(teleassist_view::arm_files::collision::from_urdf_file(model, text, &paths)
+        .map_err(|e| UsageError(format!("{} (its collision elements): {e}", path.display())))?)
+}
+
+/// Without the renderer no mesh file is read: an arm whose URDF gives collision elements is
+/// refused rather than guarded with shapes that are not its own.
+#[cfg(not(feature = "render"))]
+fn collision(
+    model: &ArmModel,
+    text: &str,
+    path: &Path,
+    _package_paths: &[PathBuf],
+) -> anyhow::Result<Option<ArmCollision>> {
+    let found = urdf::visuals::collisions(text, model)
+        .map_err(|e| UsageError(format!("{}: {e}", path.display())))?;
+    if found.is_empty() {
+        return Ok(None);
+    }
+    Err(UsageError(format!(
+        "{}: its URDF gives the arm's collision shapes, and this build reads no mesh file (it \
+         was built without its renderer): build teleassist with its default features",
+        path.display()
+    ))
+    .into())
 }
 
 /// The arm `--robot` names (see [`NamedArm::load`]), its model alone.

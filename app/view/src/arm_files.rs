@@ -71,7 +71,16 @@ pub fn from_urdf_file(
     paths: &PackagePaths,
 ) -> Result<ArmLook, ArmFilesError> {
     let mut total = 0_u64;
-    from_urdf(model, text, &mut |filename| {
+    from_urdf(model, text, &mut disk_reader(paths, &mut total))
+}
+
+/// Reads mesh files named as a URDF writes them from the disk, found by `paths`: bounded by
+/// [`MAX_FILE_BYTES`] a file and [`MAX_ARM_BYTES`] in all (counted in `total`).
+pub(crate) fn disk_reader<'a>(
+    paths: &'a PackagePaths,
+    total: &'a mut u64,
+) -> impl FnMut(&str) -> Result<(String, Vec<u8>), String> + 'a {
+    move |filename| {
         let path = paths.resolve(filename)?;
         let known = path
             .extension()
@@ -94,8 +103,8 @@ pub fn from_urdf_file(
                 MAX_FILE_BYTES >> 20
             ));
         }
-        total += bytes.len() as u64;
-        if total > MAX_ARM_BYTES {
+        *total += bytes.len() as u64;
+        if *total > MAX_ARM_BYTES {
             return Err(format!(
                 "{}: the arm's files come to more than {} MB",
                 path.display(),
@@ -103,7 +112,7 @@ pub fn from_urdf_file(
             ));
         }
         Ok((path.display().to_string(), bytes))
-    })
+    }
 }
 
 /// The look of `model` from its URDF `text`, each mesh file's bytes given by `read` (from its name
@@ -146,7 +155,7 @@ pub fn from_urdf(
 }
 
 /// One visual element's mesh in its own frame.
-fn shape_mesh(
+pub(crate) fn shape_mesh(
     v: &BodyVisual,
     read: &mut ReadFile<'_>,
     budget: usize,
@@ -320,5 +329,6 @@ fn flat(mesh: &Mesh) -> Mesh {
 }
 
 mod collada;
+pub mod collision;
 #[cfg(test)]
 mod tests;

@@ -48,31 +48,57 @@ fn block(mesh: &mut Mesh, centre: Vec3, half: Vec3, z: Vec3, x: Vec3) {
     mesh.append(&Mesh::cube(), Mat4::from_scale_rotation_translation(half, rotation, centre));
 }
 
+/// One piece drawn into `mesh`, in the piece's frame.
+fn draw(mesh: &mut Mesh, piece: &Piece) {
+    match piece {
+        Piece::Rod { a, b, radius } => {
+            rod(mesh, convert::point(a), convert::point(b), convert::scalar(*radius));
+        }
+        Piece::Block { centre, half, z, x } => block(
+            mesh,
+            convert::point(centre),
+            convert::vector(half),
+            convert::vector(z),
+            convert::vector(x),
+        ),
+        Piece::Hull(points) => {
+            // Drawn as an obstacle's convex piece is (its points in millimetres).
+            let mm: Vec<nalgebra::Vector3<f64>> = points.iter().map(|p| p.coords * 1e3).collect();
+            mesh.append(&super::mesh_obstacle::mesh_of(&[mm]), Mat4::IDENTITY);
+        }
+        Piece::Ball { centre, radius } => mesh.append(
+            &Mesh::sphere(12, 24),
+            Mat4::from_scale_rotation_translation(
+                Vec3::splat(convert::scalar(*radius)),
+                Quat::IDENTITY,
+                convert::point(centre),
+            ),
+        ),
+    }
+}
+
 /// The seven meshes (base, links 1–6), each in its link's frame, for any arm of the class: the
 /// body's pieces ([`teleassist_core::cell::body`]), which the controller checks against the
-/// obstacles too, drawn.
+/// obstacles too, drawn: an arm's collision shapes where its URDF gives them.
 #[must_use]
 pub fn generate(model: &ArmModel) -> [Mesh; 7] {
+    let mut out: [Mesh; 7] = Default::default();
+    if model.collision.is_some() {
+        for (mesh, pieces) in out.iter_mut().zip(body::pieces(model)) {
+            for piece in &pieces {
+                draw(mesh, piece);
+            }
+        }
+        return out;
+    }
     let pose = model.forward(&Joints::zeros());
     let mut world: [Mesh; 7] = Default::default();
     for (mesh, pieces) in world.iter_mut().zip(body::pieces_at_zero(model)) {
-        for piece in pieces {
-            match piece {
-                Piece::Rod { a, b, radius } => {
-                    rod(mesh, convert::point(&a), convert::point(&b), convert::scalar(radius));
-                }
-                Piece::Block { centre, half, z, x } => block(
-                    mesh,
-                    convert::point(&centre),
-                    convert::vector(&half),
-                    convert::vector(&z),
-                    convert::vector(&x),
-                ),
-            }
+        for piece in &pieces {
+            draw(mesh, piece);
         }
     }
     // Into each link's frame.
-    let mut out: [Mesh; 7] = Default::default();
     for (k, mesh) in world.iter().enumerate() {
         let link_from_world = if k == 0 {
             Mat4::IDENTITY

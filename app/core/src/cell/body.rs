@@ -2,14 +2,19 @@
 //! wrist, flange, gripper and its fingers) laid out from the arm's own geometry at q = 0, each
 //! piece spanning the joints it joins, for any arm of the class. The same pieces are what the 3D
 //! view draws (crate `teleassist-view` makes its meshes from them) and what the controller keeps
-//! away from the obstacles and from each other: what the operator sees is what is checked.
+//! away from the obstacles and from each other: what the operator sees is what is checked. An
+//! arm whose URDF gives collision elements is checked with those ([`pieces`]), the gripper on
+//! link 6 still ours.
 
-use nalgebra::{Point3, Vector3};
+use std::sync::Arc;
 
+use nalgebra::{Isometry3, Point3, Vector3};
+
+use crate::robot::collision::Solid;
 use crate::robot::{ArmModel, Joints};
 
 /// One convex piece of a link, in the world at q = 0 or in its link's frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Piece {
     /// A cylinder of `radius` from `a` to `b`, metres.
     Rod {
@@ -32,7 +37,55 @@ pub enum Piece {
         /// The direction its X is nearest.
         x: Vector3<f64>,
     },
+    /// The convex hull of these points (a collision mesh of the arm's URDF).
+    Hull(Arc<[Point3<f64>]>),
+    /// A ball.
+    Ball {
+        /// Centre.
+        centre: Point3<f64>,
+        /// Radius.
+        radius: f64,
+    },
 }
+
+impl Piece {
+    /// The piece moved by `to`.
+    #[must_use]
+    pub fn moved(&self, to: &Isometry3<f64>) -> Self {
+        match self {
+            Self::Rod { a, b, radius } => Self::Rod { a: to * a, b: to * b, radius: *radius },
+            Self::Block { centre, half, z, x } => {
+                Self::Block { centre: to * centre, half: *half, z: to * z, x: to * x }
+            }
+            Self::Hull(points) => Self::Hull(points.iter().map(|p| to * p).collect()),
+            Self::Ball { centre, radius } => Self::Ball { centre: to * centre, radius: *radius },
+        }
+    }
+
+    /// A collision shape of the arm's URDF as a piece (in the same frame).
+    #[must_use]
+    pub fn of_solid(solid: &Solid) -> Self {
+        match solid {
+            Solid::Hull(points) => Self::Hull(points.as_slice().into()),
+            Solid::Box { at, half } => Self::Block {
+                centre: Point3::from(at.translation.vector),
+                half: *half,
+                z: at.rotation * Vector3::z(),
+                x: at.rotation * Vector3::x(),
+            },
+            Solid::Cylinder { at, radius, length } => Self::Rod {
+                a: at * Point3::new(0.0, 0.0, -length / 2.0),
+                b: at * Point3::new(0.0, 0.0, length / 2.0),
+                radius: *radius,
+            },
+            Solid::Sphere { centre, radius } => Self::Ball { centre: *centre, radius: *radius },
+        }
+    }
+}
+
+/// How many of link 6's generated pieces are the link itself (the neck to the flange): those
+/// after it are the gripper, which no URDF of the arm gives.
+const LINK6_OWN_PIECES: usize = 1;
 
 /// How many bodies: the base (0) and links 1 to 6.
 pub const BODIES: usize = 7;
@@ -148,7 +201,9 @@ pub fn pieces_at_zero(model: &ArmModel) -> [Vec<Piece>; BODIES] {
     world
 }
 
-/// The pieces of each body in its own frame (the base's is R0): they move with it.
+/// The pieces of each body in its own frame (the base's is R0): they move with it. Those of the
+/// arm's URDF's collision elements where it gives them (with the gripper on link 6), else the
+/// generated ones.
 #[must_use]
 pub fn pieces(model: &ArmModel) -> [Vec<Piece>; BODIES] {
     let pose = model.forward(&Joints::zeros());
@@ -156,17 +211,17 @@ pub fn pieces(model: &ArmModel) -> [Vec<Piece>; BODIES] {
     for (k, body) in world.iter_mut().enumerate().skip(1) {
         let link_from_world = pose.world_from_link[k - 1].inverse();
         for piece in body.iter_mut() {
-            *piece = match *piece {
-                Piece::Rod { a, b, radius } => {
-                    Piece::Rod { a: link_from_world * a, b: link_from_world * b, radius }
-                }
-                Piece::Block { centre, half, z, x } => Piece::Block {
-                    centre: link_from_world * centre,
-                    half,
-                    z: link_from_world * z,
-                    x: link_from_world * x,
-                },
-            };
+            *piece = piece.moved(&link_from_world);
+        }
+    }
+    if let Some(collision) = &model.collision {
+        for (k, (body, solids)) in world.iter_mut().zip(&collision.bodies).enumerate() {
+            if solids.is_empty() {
+                continue;
+            }
+            let kept =
+                if k == 6 { body.split_off(LINK6_OWN_PIECES.min(body.len())) } else { vec![] };
+            *body = solids.iter().map(Piece::of_solid).chain(kept).collect();
         }
     }
     world

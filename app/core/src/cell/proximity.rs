@@ -98,6 +98,10 @@ pub struct Monitor {
     /// The pairs of bodies the sampling never brought near: not slowed, but a stop should they
     /// come within the stop distance all the same (a pose the sampling missed).
     never_pairs: Vec<(usize, usize)>,
+    /// The arm's shapes are its maker's (its URDF's collision elements): enveloping hulls
+    /// already, its own pairs are not padded (MoveIt pads none), or its design clearances (a
+    /// KR 6's upper arm passes 25 mm over its base) would forbid the motions it is made for.
+    makers_shapes: bool,
     /// The padding, the influence and the stop distances, metres.
     padding: f64,
     influence: f64,
@@ -131,6 +135,22 @@ fn arc(from: &Vector3<f64>, to: &Vector3<f64>) -> nalgebra::UnitQuaternion<f64> 
 /// A piece as a parry shape and its pose in its body's frame.
 fn piece_shape(piece: &Piece) -> Option<(SharedShape, Isometry3<f64>)> {
     match *piece {
+        Piece::Hull(ref points) => {
+            let v: Vec<Vector> =
+                points.iter().map(|p| Vector::new(p.x as f32, p.y as f32, p.z as f32)).collect();
+            // Flat after all: the ball that holds them, so that nothing of the link goes
+            // unchecked.
+            SharedShape::convex_hull(&v).map(|shape| (shape, Isometry3::identity())).or_else(|| {
+                let n = points.len().max(1) as f64;
+                let c = points.iter().map(|p| p.coords).sum::<Vector3<f64>>() / n;
+                let r = points.iter().map(|p| (p.coords - c).norm()).fold(1e-4, f64::max);
+                Some((SharedShape::ball(r as f32), Isometry3::translation(c.x, c.y, c.z)))
+            })
+        }
+        Piece::Ball { centre, radius } => Some((
+            SharedShape::ball(radius as f32),
+            Isometry3::translation(centre.x, centre.y, centre.z),
+        )),
         Piece::Rod { a, b, radius } => {
             let d = b - a;
             (d.norm() > 1e-6).then(|| {
@@ -234,6 +254,7 @@ impl Monitor {
             fixed,
             self_pairs: Vec::new(),
             never_pairs: Vec::new(),
+            makers_shapes: model.collision.is_some(),
             padding: m.padding_mm / 1e3,
             influence: m.influence_mm / 1e3,
             stop: m.stop_mm / 1e3,
@@ -250,7 +271,8 @@ impl Monitor {
         // A pair within the stop distance at home is left out (MoveIt's "default"): an arm's
         // shapes that touch where it starts would forbid every motion (none of the RV80's do).
         let m = crate::memory::Margins::default();
-        let (pads, stop) = (2.0 * m.padding_mm / 1e3, m.stop_mm / 1e3);
+        let pad = if monitor.makers_shapes { 0.0 } else { m.padding_mm / 1e3 };
+        let (pads, stop) = (2.0 * pad, m.stop_mm / 1e3);
         for &[i, j] in &matrix.checked {
             let near = Self::nearest(&placed[i], &placed[j], range);
             if near.is_none_or(|(d, ..)| d - pads > stop) {
@@ -272,6 +294,7 @@ impl Monitor {
             obstacles,
             self_pairs: self.self_pairs.clone(),
             never_pairs: self.never_pairs.clone(),
+            makers_shapes: self.makers_shapes,
             padding: m.padding_mm / 1e3,
             influence: m.influence_mm / 1e3,
             stop: m.stop_mm / 1e3,
@@ -325,8 +348,11 @@ impl Monitor {
     }
 
     /// The padding of each of two of the arm's own bodies, metres: the cell's, no more than the
-    /// default.
+    /// default; none on the maker's shapes.
     pub(super) fn own_padding(&self) -> f64 {
+        if self.makers_shapes {
+            return 0.0;
+        }
         self.padding.min(crate::memory::Margins::default().padding_mm / 1e3)
     }
 

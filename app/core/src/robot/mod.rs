@@ -6,6 +6,7 @@
 //! Denavit–Hartenberg table ([`data`]), any other arm from a URDF ([`urdf`]). Inside, everything is
 //! metres and radians.
 
+pub mod collision;
 pub mod data;
 mod error;
 pub mod forward;

@@ -71,6 +71,8 @@ pub struct ArmModel {
     pub servo: ServoModel,
     /// The Cartesian motion limits.
     pub motion: MotionLimits,
+    /// The collision shapes its URDF gives, if any (else the cell generates them).
+    pub collision: Option<std::sync::Arc<super::collision::ArmCollision>>,
 }
 
 /// Everything an [`ArmModel`] is built from, but the wrist point, which is found.
@@ -151,6 +153,7 @@ impl ArmModel {
             home,
             servo,
             motion,
+            collision: None,
         };
         model.wrist_in_link6 = model.find_wrist_point()?;
         Ok(model)

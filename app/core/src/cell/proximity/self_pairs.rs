@@ -79,6 +79,12 @@ pub fn fingerprint(model: &ArmModel) -> String {
         for (n, piece) in body.iter().enumerate() {
             let weight = (k * 31 + n + 1) as f64;
             let numbers: Vec<f64> = match *piece {
+                Piece::Hull(ref points) => {
+                    points.iter().flat_map(|p| p.coords.iter().copied()).collect()
+                }
+                Piece::Ball { centre, radius } => {
+                    centre.coords.iter().copied().chain([radius]).collect()
+                }
                 Piece::Rod { a, b, radius } => {
                     a.coords.iter().chain(b.coords.iter()).copied().chain([radius]).collect()
                 }
@@ -123,7 +129,8 @@ impl Monitor {
         seed: u64,
     ) -> SelfCollisionMatrix {
         let m = Margins::default();
-        let within = (m.stop_mm + 2.0 * m.padding_mm) / 1e3;
+        let pad = if self.makers_shapes { 0.0 } else { m.padding_mm / 1e3 };
+        let within = m.stop_mm / 1e3 + 2.0 * pad;
         let pairs: Vec<[usize; 2]> =
             (0..BODIES).flat_map(|i| (i + 2..BODIES).map(move |j| [i, j])).collect();
         let mut hits = vec![0_u32; pairs.len()];

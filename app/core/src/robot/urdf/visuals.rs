@@ -1,4 +1,5 @@
-//! What an arm's URDF says it looks like: each link's `<visual>` elements (a mesh file with its
+//! What an arm's URDF says it looks like, and what its collision shapes are: each link's
+//! `<visual>` (and `<collision>`) elements (a mesh file with its
 //! scale, a box, a cylinder, a capsule, a sphere; a colour where its material gives one), placed on
 //! the arm's seven bodies (the base, links 1 to 6) in the body's frame. A link joined by fixed
 //! joints (the `base` frame, the flange, a `Link1`) belongs to the body it hangs from; one behind a
@@ -76,6 +77,26 @@ pub struct BodyVisual {
 /// [`RobotError::UrdfParse`] for text that is not a URDF, [`RobotError::UrdfChain`] naming the
 /// link when an origin, a scale or a size is not a finite number (sizes: positive).
 pub fn visuals(text: &str, model: &ArmModel) -> Result<Vec<BodyVisual>, RobotError> {
+    elements(text, model, Element::Visual)
+}
+
+/// The collision elements of the arm `model` was loaded from (`text`, its URDF), on its bodies,
+/// as [`visuals`] places the visual ones (no colour).
+///
+/// # Errors
+/// As [`visuals`].
+pub fn collisions(text: &str, model: &ArmModel) -> Result<Vec<BodyVisual>, RobotError> {
+    elements(text, model, Element::Collision)
+}
+
+/// Which of a link's elements.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Element {
+    Visual,
+    Collision,
+}
+
+fn elements(text: &str, model: &ArmModel, which: Element) -> Result<Vec<BodyVisual>, RobotError> {
     let robot =
         urdf_rs::read_from_string(text).map_err(|e| RobotError::UrdfParse(e.to_string()))?;
     let colours: HashMap<&str, [f64; 4]> = robot
@@ -111,15 +132,28 @@ pub fn visuals(text: &str, model: &ArmModel) -> Result<Vec<BodyVisual>, RobotErr
     let mut out = Vec::new();
     for link in &robot.links {
         let Some(&(body, frame)) = placed.get(link.name.as_str()) else { continue };
-        for v in &link.visual {
-            let shape = shape(&v.geometry).map_err(|why| bad(&link.name, why))?;
-            let rgba = v.material.as_ref().and_then(|m| {
-                m.color.as_ref().map(|c| c.rgba.0).or_else(|| colours.get(m.name.as_str()).copied())
-            });
+        let found: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry, Option<[f64; 4]>)> = match which {
+            Element::Visual => link
+                .visual
+                .iter()
+                .map(|v| {
+                    let rgba = v.material.as_ref().and_then(|m| {
+                        let own = m.color.as_ref().map(|c| c.rgba.0);
+                        own.or_else(|| colours.get(m.name.as_str()).copied())
+                    });
+                    (&v.origin, &v.geometry, rgba)
+                })
+                .collect(),
+            Element::Collision => {
+                link.collision.iter().map(|c| (&c.origin, &c.geometry, None)).collect()
+            }
+        };
+        for (origin, geometry, rgba) in found {
+            let shape = shape(geometry).map_err(|why| bad(&link.name, why))?;
             out.push(BodyVisual {
                 body,
                 link: link.name.clone(),
-                body_from_visual: frame * checked_origin(&v.origin, &link.name)?,
+                body_from_visual: frame * checked_origin(origin, &link.name)?,
                 shape,
                 rgba: rgba.filter(|c| c.iter().all(|x| x.is_finite())),
             });
