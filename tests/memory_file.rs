@@ -1,7 +1,8 @@
 //! The memory of space on disk and its trihedra: a save and load gives back the same tables to
 //! the bit; a truncated file is refused and changes nothing; a save interrupted between write and
 //! rename leaves the old file readable; a trihedron entered at θ = 89.9° or 90° reads back to the
-//! same rotation.
+//! same rotation. A memory saved on one arm and loaded on another warns that its points were
+//! taught on that arm.
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
 
 use nalgebra::{UnitQuaternion, Vector3};
@@ -109,9 +110,9 @@ fn a_version_1_file_still_loads_with_the_floor_alone() {
     assert_eq!(m.ob.len(), 1);
     assert_eq!(m.ob.get(0).unwrap(), &Obstacle::floor());
     assert_eq!(m.margins, Margins::default());
-    // It is written back as version 2, which reads back the same.
+    // It is written back as version 3, which reads back the same.
     let text = file::to_json(&m);
-    assert!(text.contains("\"version\": 2"));
+    assert!(text.contains("\"version\": 3"));
     assert_eq!(file::from_json(&text, None).unwrap(), m);
 }
 
@@ -218,4 +219,33 @@ fn every_shipped_script_runs_on_the_memory_it_says_it_needs() {
         run_lines(&mut s, &lines);
         assert!(!script.summary().is_empty(), "{} says what it does", script.name);
     }
+}
+
+#[test]
+fn a_memory_saved_on_one_arm_warns_when_loaded_on_another() {
+    let dir = temp_dir("other-arm");
+    let file = dir.join("kr16.json");
+    let kr16_urdf = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../target/arms/rtbdata/xacro/kuka_description/kuka_kr16/urdf/kr16_2.urdf");
+    let kr16 = teleassist::cli::NamedArm::load(Some(&kr16_urdf), &[]).unwrap().model;
+    let mut on_kr16 = teleassist_tests::script_session_for(kr16.clone());
+    let path = file.display().to_string();
+    run_lines(&mut on_kr16, &["DEFIPT AB CO 1200 0 900", &format!("SAUVE {path}")]);
+    let saved = file::load(&file).unwrap();
+    assert_eq!(saved.made_on, Some(teleassist::robot::ArmIdentity::of(&kr16)));
+    // On the KR 16 again: no warning.
+    let mut again = teleassist_tests::script_session_for(kr16);
+    let said = run_lines(&mut again, &[&format!("CHARGE {path}")]);
+    assert!(!said.iter().any(|l| l.starts_with("warning")), "{said:?}");
+    // On the RV80: loaded, with the warning.
+    let mut on_rv80 = script_session();
+    let said = run_lines(&mut on_rv80, &[&format!("CHARGE {path}")]);
+    let warning = "warning: this memory of space was made with kuka_kr16_2, not RV80 (proxy \
+                   geometry): its points and trihedra were taught on that arm";
+    assert!(said.iter().any(|l| l.starts_with(warning)), "{said:?}");
+    // Saved from the RV80's session, it is the RV80's.
+    let resaved = dir.join("rv80.json");
+    run_lines(&mut on_rv80, &[&format!("SAUVE {}", resaved.display())]);
+    let back = file::load(&resaved).unwrap();
+    assert_eq!(back.made_on, Some(teleassist::robot::ArmIdentity::of(&teleassist_tests::rv80())));
 }

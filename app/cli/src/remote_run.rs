@@ -116,6 +116,9 @@ pub(super) fn run(
         None => node_memory(&link)?
             .unwrap_or_else(|| SpaceMemory::new(model.gripper_centre_in_ra * 1e3)),
     };
+    if let Some(warning) = memory.other_arm_warning(model) {
+        writeln!(err, "teleassist: --memory: {warning}")?;
+    }
     let mut session = Session::new(model.clone(), memory, port, Waiting::Script);
     // The cell is the node's: the script runs with it, whatever the memory said.
     if link.status().insecure {

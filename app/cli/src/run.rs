@@ -99,6 +99,9 @@ pub(super) fn run(
         Some(path) => file::load(path).map_err(|e| super::UsageError(format!("--memory: {e}")))?,
         None => SpaceMemory::new(model.gripper_centre_in_ra * 1e3),
     };
+    if let Some(warning) = memory.other_arm_warning(model) {
+        writeln!(err, "teleassist: --memory: {warning}")?;
+    }
     let simulated = SimulatedArm::new(model, model.home);
     let controller = Controller::new(model.clone(), ControllerConfig::default(), simulated)?;
     let stepped =

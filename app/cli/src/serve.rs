@@ -77,8 +77,13 @@ pub(super) struct ServeArgs {
     for_secs: Option<f64>,
 }
 
-/// The node's cell from `--memory` (the floor alone without it) and the margins' floor.
-fn node_cell(args: &ServeArgs, model: &ArmModel) -> anyhow::Result<(NodeCell, Option<String>)> {
+/// The node's cell from `--memory` (the floor alone without it) and the margins' floor; a
+/// memory made with another arm is said in the log.
+fn node_cell(
+    args: &ServeArgs,
+    model: &ArmModel,
+    log: &mut dyn Write,
+) -> anyhow::Result<(NodeCell, Option<String>)> {
     let floor = match args.min_margins.as_deref() {
         Some(&[stop_mm, padding_mm]) if stop_mm > 0.0 && padding_mm >= 0.0 => {
             MarginFloor { stop_mm, padding_mm }
@@ -94,6 +99,9 @@ fn node_cell(args: &ServeArgs, model: &ArmModel) -> anyhow::Result<(NodeCell, Op
     let (cell, movable, memory_json) = match &args.memory {
         Some(path) => {
             let memory = file::load(path).map_err(|e| UsageError(format!("--memory: {e}")))?;
+            if let Some(warning) = memory.other_arm_warning(model) {
+                writeln!(log, "--memory: {warning}")?;
+            }
             let movable = memory.ob.iter().filter(|(_, o)| o.movable).map(|(n, _)| n).collect();
             (crate::cell::CellModel::from_memory(&memory), movable, Some(file::to_json(&memory)))
         }
@@ -132,7 +140,7 @@ pub(super) fn run(
     log: &mut dyn Write,
 ) -> anyhow::Result<u8> {
     let keys = CellKeys::new(&args.cell).map_err(|e| UsageError(format!("--cell: {e}")))?;
-    let (cell, memory_json) = node_cell(args, model)?;
+    let (cell, memory_json) = node_cell(args, model, log)?;
     let operators = operators(args)?;
     let mut trace_file = match &args.trace {
         Some(path) => {

@@ -199,11 +199,15 @@ impl Workstation {
     }
 
     fn new_memory(&mut self, memory: SpaceMemory, what: &str) {
+        let warning = memory.other_arm_warning(self.session.model());
         self.session.replace_memory(memory);
         self.file = None;
         self.view.selected = None;
         self.view.hovered = None;
         self.console.say(format!("{what}: the memory of space replaced"), false);
+        if let Some(warning) = warning {
+            self.console.say(warning, true);
+        }
     }
 
     /// Takes the answer of a file dialog, once given.

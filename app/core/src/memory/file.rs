@@ -4,7 +4,9 @@
 //! damaged, truncated or foreign file is refused with the reason and, where it has one, the line.
 //!
 //! Version 2 added the work cell: the `ob` table (SPEC §7) and the `margins`; a version 1 file
-//! still loads, with the floor alone in OB and the default margins.
+//! still loads, with the floor alone in OB and the default margins. Version 3 added the `arm` the
+//! memory was made with (its name and the hash of its geometry, [`crate::robot::ArmIdentity`]);
+//! an older file has none.
 
 use std::fs::{self, File};
 use std::io::Write;
@@ -23,7 +25,7 @@ use obstacles::{MarginsForm, ObstacleForm};
 /// The `format` field of a memory file.
 pub const FORMAT: &str = "teleassist-memory";
 /// The version this build writes (and the newest it reads).
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 /// The oldest version this build reads.
 pub const OLDEST_VERSION: u32 = 1;
 
@@ -71,7 +73,21 @@ struct FileForm {
     /// From version 2.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     ob: Option<Vec<ObstacleForm>>,
+    /// From version 3: the arm it was made with.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    arm: Option<ArmForm>,
 }
+
+/// The arm a memory was made with: its name and its geometry's hash, in hexadecimal.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ArmForm {
+    name: String,
+    geometry: String,
+}
+
+/// The longest arm name a memory file may give.
+const MAX_ARM_NAME: usize = 200;
 
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -85,6 +101,32 @@ struct PointForm {
 struct TrihedronForm {
     n: usize,
     quaternion_wxyz: [f64; 4],
+}
+
+/// The arm a file says its memory was made with, checked: a name, a hash, from version 3.
+fn made_on(
+    arm: &ArmForm,
+    version: u32,
+    text: &str,
+    path: Option<&Path>,
+) -> Result<crate::robot::ArmIdentity, FileError> {
+    let geometry = u64::from_str_radix(&arm.geometry, 16).ok().filter(|_| version >= 3);
+    let named = !arm.name.trim().is_empty()
+        && arm.name.chars().count() <= MAX_ARM_NAME
+        && !arm.name.chars().any(char::is_control);
+    match geometry {
+        Some(geometry) if named => {
+            Ok(crate::robot::ArmIdentity { name: arm.name.clone(), geometry })
+        }
+        _ => Err(FileError::Invalid {
+            path: path.map(Path::to_path_buf),
+            line: line_of(text, "\"arm\"").unwrap_or(0),
+            reason: format!(
+                "the arm must have a name (up to {MAX_ARM_NAME} characters) and its geometry's \
+                 hash in hexadecimal (from version 3)"
+            ),
+        }),
+    }
 }
 
 /// The memory as the text of its file.
@@ -107,6 +149,10 @@ pub fn to_json(memory: &SpaceMemory) -> String {
         mp: points(&memory.mp),
         tp: trihedra(&memory.tp),
         ob: Some(memory.ob.iter().map(|(n, o)| ObstacleForm::from_obstacle(n, o)).collect()),
+        arm: memory
+            .made_on
+            .as_ref()
+            .map(|a| ArmForm { name: a.name.clone(), geometry: format!("{:016x}", a.geometry) }),
     };
     // Serialising plain numbers and strings cannot fail.
     let mut text = serde_json::to_string_pretty(&form).unwrap_or_default();
@@ -154,6 +200,7 @@ pub fn from_json(text: &str, path: Option<&Path>) -> Result<SpaceMemory, FileErr
     let form: FileForm =
         serde_json::from_str(text).map_err(|e| invalid(e.line(), json_reason(&e)))?;
     let mut memory = SpaceMemory::empty();
+    memory.made_on = form.arm.as_ref().map(|a| made_on(a, form.version, text, path)).transpose()?;
     let at = |table: TableKind, n: usize| line_of_element(text, table, n);
     load_table(&mut memory.ma, form.ma.iter().map(point), &at)?;
     load_table(&mut memory.ta, form.ta.iter().map(trihedron), &at)?;

@@ -55,6 +55,9 @@ pub struct SpaceMemory {
     pub active_tool: usize,
     /// The speed of the motion commands, percent of the allowed maximum.
     pub speed_percent: f64,
+    /// The arm it was made with, where known (its points were taught on that arm): a session
+    /// on another says so when it takes it in.
+    pub made_on: Option<crate::robot::ArmIdentity>,
 }
 
 /// The speed at start, percent.
@@ -83,6 +86,25 @@ impl SpaceMemory {
         memory
     }
 
+    /// A warning, in words, when this memory was made with another arm than `model`: its points
+    /// and trihedra were taught on that arm, whose reach and joints are not these.
+    #[must_use]
+    pub fn other_arm_warning(&self, model: &crate::robot::ArmModel) -> Option<String> {
+        let made_on = self.made_on.as_ref()?;
+        let ours = crate::robot::ArmIdentity::of(model);
+        (!made_on.same_arm(&ours)).then(|| {
+            let which = if made_on.name == ours.name {
+                format!("another geometry of {}", ours.name)
+            } else {
+                format!("{}, not {}", made_on.name, ours.name)
+            };
+            format!(
+                "warning: this memory of space was made with {which}: its points and trihedra \
+                 were taught on that arm; check each before moving to it"
+            )
+        })
+    }
+
     /// Five empty tables and the default margins (a file being loaded).
     #[must_use]
     pub fn empty() -> Self {
@@ -95,6 +117,7 @@ impl SpaceMemory {
             margins: Margins::default(),
             active_tool: 1,
             speed_percent: DEFAULT_SPEED_PERCENT,
+            made_on: None,
         }
     }
 

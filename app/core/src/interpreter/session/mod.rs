@@ -114,6 +114,8 @@ impl<P: ControllerPort> Session<P> {
             usual_margins: None,
         };
         session.ik = IkSolver::new(&session.model).ok();
+        // A memory saved from this session says which arm it was made with.
+        session.memory.made_on = Some(crate::robot::ArmIdentity::of(&session.model));
         session.send_tool();
         session.cell_changed();
         session

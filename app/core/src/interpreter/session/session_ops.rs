@@ -73,15 +73,18 @@ impl<P: ControllerPort> Session<P> {
     pub(super) fn charge(&mut self, path: &str, spot: &Spot) -> Answer {
         let memory =
             file::load(Path::new(path)).map_err(|e| spot.error("CHARGE", e.to_string()))?;
+        let warning = memory.other_arm_warning(&self.model);
         self.replace_memory(memory);
         let m = &self.memory;
-        Ok(vec![format!(
+        let mut out = vec![format!(
             "memory loaded from {path}: {} MA, {} TA, {} MP, {} TP, {} OB",
             m.ma.len(),
             m.ta.len(),
             m.mp.len(),
             m.tp.len(),
             m.ob.len()
-        )])
+        )];
+        out.extend(warning);
+        Ok(out)
     }
 }

@@ -10,6 +10,7 @@ use super::report::{obstacle_line, point_line, trihedron_line};
 use crate::cell::CellModel;
 use crate::control::runtime::ControllerPort;
 use crate::memory::{MemoryError, Obstacle, SpaceMemory, Table, TableKind};
+use crate::robot::ArmIdentity;
 
 impl<P: ControllerPort> Session<P> {
     /// Sets point `n` of MA (`table` = Ma) or MP to `point_mm`.
@@ -82,7 +83,10 @@ impl<P: ControllerPort> Session<P> {
 
     /// Replaces the whole memory (New, Open, CHARGE): the remembered pairs of COINCI and the
     /// rotation centre are forgotten, the active OT point and the work cell go to the controller.
-    pub fn replace_memory(&mut self, memory: SpaceMemory) {
+    /// It is this session's arm's from now on (a file saved from it says so); whether it was made
+    /// with another is for [`SpaceMemory::other_arm_warning`] to say first.
+    pub fn replace_memory(&mut self, mut memory: SpaceMemory) {
+        memory.made_on = Some(ArmIdentity::of(&self.model));
         self.memory = memory;
         // Its margins are its own: nothing to put back over them.
         self.usual_margins = None;

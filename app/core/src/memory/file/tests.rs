@@ -47,3 +47,21 @@ fn duplicate_and_unnormalised_elements_are_refused_naming_them() {
     let err = from_json(&bad_q, None).unwrap_err().to_string();
     assert!(err.contains("TA00: quaternion_wxyz must be a unit quaternion"), "{err}");
 }
+
+#[test]
+fn the_arm_a_memory_was_made_with_goes_round_and_a_bad_one_is_refused() {
+    let mut m = sample();
+    m.made_on = Some(crate::robot::ArmIdentity { name: "kuka_kr16_2".into(), geometry: 0xfeed });
+    let text = to_json(&m);
+    assert!(text.contains("\"geometry\": \"000000000000feed\""), "{text}");
+    assert_eq!(from_json(&text, None).unwrap(), m);
+    // A version 2 file has none; one that gives an arm must be version 3.
+    let old = to_json(&sample()).replace("\"version\": 3", "\"version\": 2");
+    assert_eq!(from_json(&old, None).unwrap().made_on, None);
+    let early = text.replace("\"version\": 3", "\"version\": 2");
+    assert!(from_json(&early, None).unwrap_err().to_string().contains("from version 3"));
+    let unnamed = text.replace("\"kuka_kr16_2\"", "\" \"");
+    assert!(from_json(&unnamed, None).unwrap_err().to_string().contains("must have a name"));
+    let not_hex = text.replace("000000000000feed", "feed me");
+    assert!(from_json(&not_hex, None).is_err());
+}

@@ -69,10 +69,10 @@ fn refused(text: &str) -> String {
 }
 
 #[test]
-fn a_version_2_file_round_trips_to_the_bit() {
+fn a_file_with_a_work_cell_round_trips_to_the_bit() {
     let m = cell();
     let text = to_json(&m);
-    assert!(text.contains("\"version\": 2") && text.contains("\"kind\": \"cylinder\""));
+    assert!(text.contains("\"version\": 3") && text.contains("\"kind\": \"cylinder\""));
     assert!(
         text.contains("\"kind\": \"mesh\"") && text.contains("\"source\": \"cell/fixture.obj\"")
     );
@@ -96,18 +96,18 @@ fn a_version_1_file_loads_with_the_floor_alone_and_the_default_margins() {
     assert_eq!(back.margins, Margins::default());
     assert_eq!((back.ma, back.ta, back.mp, back.tp), (m.ma, m.ta, m.mp, m.tp));
     // A version 1 file with the version 2 fields is not one.
-    let mixed = to_json(&cell()).replace("\"version\": 2", "\"version\": 1");
+    let mixed = to_json(&cell()).replace("\"version\": 3", "\"version\": 1");
     assert!(refused(&mixed).contains("a version 1 file has no ob or margins"));
-    let future = to_json(&cell()).replace("\"version\": 2", "\"version\": 3");
-    assert!(refused(&future).contains("line 3: version 3 is not one this build reads"));
+    let future = to_json(&cell()).replace("\"version\": 3", "\"version\": 4");
+    assert!(refused(&future).contains("line 3: version 4 is not one this build reads"));
 }
 
 #[test]
-fn a_version_2_file_without_its_work_cell_is_refused() {
+fn a_file_of_version_2_or_later_without_its_work_cell_is_refused() {
     let mut value: serde_json::Value = serde_json::from_str(&to_json(&cell())).unwrap();
     value.as_object_mut().unwrap().remove("margins");
     let text = serde_json::to_string_pretty(&value).unwrap();
-    assert!(refused(&text).contains("a version 2 file has margins, and this one has none"));
+    assert!(refused(&text).contains("a version 3 file has margins, and this one has none"));
     value.as_object_mut().unwrap().remove("ob");
     let text = serde_json::to_string_pretty(&value).unwrap();
     assert!(refused(&text).contains("has an ob table"));
