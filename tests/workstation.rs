@@ -385,3 +385,63 @@ fn an_arm_loaded_from_its_urdf_is_the_one_shown_and_driven() {
     let s = h.state().snapshot();
     assert!((s.joints - model.home).amax() < 1e-3, "the joints are at {:?}", s.joints);
 }
+
+/// A storage as eframe's, in memory.
+#[derive(Default)]
+struct Kept(std::collections::HashMap<String, String>);
+
+impl eframe::Storage for Kept {
+    fn get_string(&self, key: &str) -> Option<String> {
+        self.0.get(key).cloned()
+    }
+    fn set_string(&mut self, key: &str, value: String) {
+        self.0.insert(key.to_owned(), value);
+    }
+    fn remove_string(&mut self, key: &str) {
+        self.0.remove(key);
+    }
+    fn flush(&mut self) {}
+}
+
+#[test]
+fn file_open_arm_puts_the_workstation_on_another_arm_and_back_losing_nothing() {
+    let _one = one_at_a_time();
+    let kr16 = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../target/arms/rtbdata/xacro/kuka_description/kuka_kr16/urdf/kr16_2.urdf");
+    let rv80 = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/rv80.toml");
+    let mut storage = Kept::default();
+    let mut h = fresh();
+    h.step();
+    // The menu offers it.
+    h.get_by_label("File").click();
+    h.step();
+    h.step();
+    let _ = h.get_by_label("Open arm…");
+    h.key_press(egui::Key::Escape);
+    type_command(&mut h, "DEFIPT AB CO 1500 0 900");
+    let name = h.state_mut().open_arm_file(&kr16, Some(&mut storage)).unwrap();
+    assert_eq!(name, "kuka_kr16_2");
+    wait(&mut h, 0.3);
+    let lines = h.state().console_lines();
+    assert!(said(&h, "the arm is now kuka_kr16_2"), "{lines:?}");
+    assert!(lines.iter().any(|l| l.starts_with("> DEFIPT AB CO 1500 0 900")), "the lines stay");
+    assert!(workstation_support::said_in_status(&h, "Joints · kuka_kr16_2"));
+    assert_eq!(h.state().memory().points(true).len(), 1, "the KR 16's own memory: O alone");
+    type_command(&mut h, "ARTIC 20 -70 80 30 60 40 V 50");
+    wait(&mut h, 4.0);
+    assert!(said(&h, "ARTIC: done in"), "{:?}", h.state().console_lines());
+    // Back on the RV80: its memory as it was left, the typed point in it.
+    h.state_mut().open_arm_file(&rv80, Some(&mut storage)).unwrap();
+    wait(&mut h, 0.3);
+    let back = h
+        .state()
+        .memory()
+        .points(true)
+        .iter()
+        .any(|(_, p)| (p - Vector3::new(1500.0, 0.0, 900.0)).norm() < 1e-9);
+    assert!(back, "the RV80's memory came back");
+    // Not from a file that is not an arm: nothing changes.
+    let err = h.state_mut().open_arm_file(std::path::Path::new("/nonexistent.urdf"), None);
+    assert!(err.unwrap_err().contains("cannot read"), "says why");
+    assert!(workstation_support::said_in_status(&h, "Joints · RV80"));
+}

@@ -26,6 +26,9 @@ pub enum DialogPurpose {
     SaveAs,
     /// Run a script file.
     Script,
+    /// Put the workstation on another arm (a URDF or robot data).
+    #[cfg(not(target_arch = "wasm32"))]
+    OpenArm,
 }
 
 /// What a file dialog answered.
@@ -61,6 +64,9 @@ fn ask(purpose: DialogPurpose, current: Option<&PathBuf>) -> PendingDialog {
                 .set_file_name("memory.json")
                 .save_file(),
             DialogPurpose::Script => dialog.add_filter("command script", &["txt"]).pick_file(),
+            DialogPurpose::OpenArm => {
+                dialog.add_filter("arm (URDF or robot data)", &["urdf", "xml", "toml"]).pick_file()
+            }
         };
         let _ = tx.send(path.map(DialogAnswer::Path));
     });
@@ -179,6 +185,14 @@ impl Workstation {
         if ui.button("Save as…").clicked() {
             self.dialog = Some(ask(DialogPurpose::SaveAs, self.file.as_ref()));
         }
+        ui.separator();
+        if ui
+            .button("Open arm…")
+            .on_hover_text("a URDF or robot data file: the workstation on that arm")
+            .clicked()
+        {
+            self.dialog = Some(ask(DialogPurpose::OpenArm, None));
+        }
     }
 
     /// Download and Upload in the browser: the same file format as the desktop's.
@@ -258,6 +272,8 @@ impl Workstation {
                 }
                 Err(e) => self.console.say(format!("{}: {e}", path.display()), true),
             },
+            // Taken in the next frame, which has the storage to keep this arm's memory in.
+            DialogPurpose::OpenArm => self.arm_to_open = Some(path),
         }
     }
 }

@@ -7,6 +7,8 @@
 //! in crate `teleassist-view`, without a GUI, and is re-exported here.
 
 pub use teleassist_view::{arm_meshes, cell_scene, convert, scene, snapshot};
+#[cfg(not(target_arch = "wasm32"))]
+mod arm_switch;
 pub mod completion;
 mod console_ui;
 pub mod fonts;

@@ -83,6 +83,9 @@ pub struct Workstation {
     /// File > Connect…'s form, while open.
     #[cfg(not(target_arch = "wasm32"))]
     pub(super) connect_form: Option<super::remote::ConnectForm>,
+    /// The arm File > Open arm… chose, taken in the next frame.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub(super) arm_to_open: Option<PathBuf>,
 }
 
 /// How the workstation starts a new controller after the one running died.
@@ -175,6 +178,15 @@ impl eframe::App for Workstation {
         #[cfg(not(target_arch = "wasm32"))]
         self.remote_poll();
         self.poll_dialog();
+        #[cfg(not(target_arch = "wasm32"))]
+        if let Some(path) = self.arm_to_open.take() {
+            match self.open_arm_file(&path, frame.storage_mut().map(|s| s as _)) {
+                Ok(name) => ui.ctx().send_viewport_cmd(egui::ViewportCommand::Title(format!(
+                    "teleassist — {name}"
+                ))),
+                Err(e) => self.console.say(format!("{}: {e}", path.display()), true),
+            }
+        }
         self.feel_the_cell();
         // Escape and the gamepad's STOP button, whatever has the focus (the gamepad's thread
         // gave its STOP to the port already: this ends the coordinations and the script).

@@ -108,6 +108,8 @@ impl Workstation {
             remote: None,
             #[cfg(not(target_arch = "wasm32"))]
             connect_form: None,
+            #[cfg(not(target_arch = "wasm32"))]
+            arm_to_open: None,
         })
     }
 
@@ -162,35 +164,7 @@ impl Workstation {
         model: ArmModel,
         port: Box<dyn ControllerPort>,
     ) -> Result<Self, StartError> {
-        let mut unreadable = None;
-        let key = memory_store::memory_key(&model);
-        let shipped = key == memory_store::MEMORY_KEY;
-        let (memory, origin) = match memory_store::read(cc.storage, &key) {
-            Stored::Memory(m) => (*m, "the memory of the last session".to_owned()),
-            Stored::Unreadable { text, why } => {
-                unreadable = Some(text);
-                (
-                    SpaceMemory::new(model.gripper_centre_in_ra * 1e3),
-                    format!(
-                        "the memory at start. The stored one is unreadable ({why}); it is kept \
-                         aside, not written over (its place is said at the first save)"
-                    ),
-                )
-            }
-            Stored::Nothing if !shipped => (
-                SpaceMemory::new(model.gripper_centre_in_ra * 1e3),
-                "an empty memory (the demonstration work cell is laid out for the RV80)".to_owned(),
-            ),
-            Stored::Nothing => match demo_memory() {
-                Ok(m) => {
-                    (m, "the demonstration work cell (File > New for an empty memory)".to_owned())
-                }
-                Err(e) => (
-                    SpaceMemory::new(model.gripper_centre_in_ra * 1e3),
-                    format!("the memory at start (the demonstration memory is damaged: {e})"),
-                ),
-            },
-        };
+        let (memory, origin, unreadable) = start_memory(cc.storage, &model);
         let name = model.name.clone();
         let mut w = Self::with_arm(model, memory, port)?;
         w.unreadable = unreadable;
@@ -215,13 +189,52 @@ impl Workstation {
     }
 }
 
+/// The memory `model` starts with from `storage`: the last session's on that arm, else the
+/// demonstration cell (the RV80's) or an empty one; where it came from, in words; a stored one
+/// that could not be read, kept aside.
+pub(super) fn start_memory(
+    storage: Option<&dyn eframe::Storage>,
+    model: &ArmModel,
+) -> (SpaceMemory, String, Option<String>) {
+    let mut unreadable = None;
+    let key = memory_store::memory_key(model);
+    let shipped = key == memory_store::MEMORY_KEY;
+    let (memory, origin) = match memory_store::read(storage, &key) {
+        Stored::Memory(m) => (*m, "the memory of the last session".to_owned()),
+        Stored::Unreadable { text, why } => {
+            unreadable = Some(text);
+            (
+                SpaceMemory::new(model.gripper_centre_in_ra * 1e3),
+                format!(
+                    "the memory at start. The stored one is unreadable ({why}); it is kept \
+                     aside, not written over (its place is said at the first save)"
+                ),
+            )
+        }
+        Stored::Nothing if !shipped => (
+            SpaceMemory::new(model.gripper_centre_in_ra * 1e3),
+            "an empty memory (the demonstration work cell is laid out for the RV80)".to_owned(),
+        ),
+        Stored::Nothing => match demo_memory() {
+            Ok(m) => (m, "the demonstration work cell (File > New for an empty memory)".to_owned()),
+            Err(e) => (
+                SpaceMemory::new(model.gripper_centre_in_ra * 1e3),
+                format!("the memory at start (the demonstration memory is damaged: {e})"),
+            ),
+        },
+    };
+    (memory, origin, unreadable)
+}
+
 /// The shipped arm, the RV80.
 fn shipped_arm() -> Result<ArmModel, StartError> {
     ArmModel::rv80().map_err(|e| StartError::Robot(e.to_string()))
 }
 
 /// `model` simulated at home in a real-time thread, and how to restart it.
-fn local_controller(model: &ArmModel) -> Result<(Box<dyn ControllerPort>, Restart), StartError> {
+pub(super) fn local_controller(
+    model: &ArmModel,
+) -> Result<(Box<dyn ControllerPort>, Restart), StartError> {
     Ok((simulated_arm_thread(model, model.home)?, local_restart(model.clone())))
 }
 
