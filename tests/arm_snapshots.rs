@@ -21,7 +21,7 @@ fn check(file: &str, motion: &str, name: &str) {
         "{}: missing (the real arms are fetched by `bash .ci/arms`)",
         path.display()
     );
-    let arm = NamedArm::load(Some(&path), &[]).unwrap();
+    let arm = NamedArm::load(Some(&path), &[]).and_then(NamedArm::guarded).unwrap();
     let (meshes, said) = arm.meshes().unwrap();
     println!("{name}: {} drawn with {said}", arm.model.name);
     let mut session = script_session_for(arm.model.clone());

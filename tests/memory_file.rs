@@ -243,9 +243,20 @@ fn a_memory_saved_on_one_arm_warns_when_loaded_on_another() {
     let warning = "warning: this memory of space was made with kuka_kr16_2, not RV80 (proxy \
                    geometry): its points and trihedra were taught on that arm";
     assert!(said.iter().any(|l| l.starts_with(warning)), "{said:?}");
-    // Saved from the RV80's session, it is the RV80's.
-    let resaved = dir.join("rv80.json");
+    // Saved again from the RV80's session, it still says where its points were taught, and
+    // warns again.
+    let resaved = dir.join("again.json");
     run_lines(&mut on_rv80, &[&format!("SAUVE {}", resaved.display())]);
-    let back = file::load(&resaved).unwrap();
-    assert_eq!(back.made_on, Some(teleassist::robot::ArmIdentity::of(&teleassist_tests::rv80())));
+    assert_eq!(file::load(&resaved).unwrap().made_on, saved.made_on);
+    let said = run_lines(&mut on_rv80, &[&format!("CHARGE {}", resaved.display())]);
+    assert!(said.iter().any(|l| l.starts_with(warning)), "{said:?}");
+    // A memory that names no arm (version 2) is the session's from then on.
+    let mut v2 = saved.clone();
+    v2.made_on = None;
+    let mut fresh = script_session();
+    fresh.replace_memory(v2);
+    assert_eq!(
+        fresh.memory().made_on,
+        Some(teleassist::robot::ArmIdentity::of(&teleassist_tests::rv80()))
+    );
 }

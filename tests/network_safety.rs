@@ -301,6 +301,9 @@ fn a_console_on_another_arm_is_never_the_nodes_console_and_one_on_its_arm_drives
     let theirs = rv80_link.status().other_arm.unwrap();
     assert_eq!(theirs, ArmIdentity::of(&kr16), "the node says which arm it drives");
     assert_eq!(rv80_link.status().states, 0, "none of its states taken in");
+    let why = rv80_link.status().refused.unwrap();
+    assert_eq!(why, "the node drives kuka_kr16_2, and this console is on RV80 (proxy geometry)");
+
     assert_eq!(rv80_link.ask(LeaseAsk::Take), Err(PortError::OtherArm));
     let goal = joints_deg([30.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
     assert_eq!(rv80_port.send(joint_move(1, goal, 0.5)), Err(PortError::OtherArm));
@@ -316,7 +319,7 @@ fn a_console_on_another_arm_is_never_the_nodes_console_and_one_on_its_arm_drives
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success());
-    let told = format!("the node at {ep} drives kuka_kr16_2, and this console is on RV80");
+    let told = format!("{ep}: the node drives kuka_kr16_2, and this console is on RV80");
     assert!(err.contains(&told), "{err}");
 
     // A console on the KR 16-2: nobody took control, it takes it and drives the arm.
@@ -335,6 +338,10 @@ fn a_console_on_another_arm_is_never_the_nodes_console_and_one_on_its_arm_drives
     let rows = trace_rows(&trace);
     let last = rows.last().unwrap().1;
     assert!((last[0] - goal[0].to_degrees()).abs() < 0.1, "J1 at {:.2}°", last[0]);
-    // The RV80's console still has nothing of it.
+    // The RV80's console still has nothing of it, but its STOP is never refused: it goes, and
+    // the node takes it.
     assert_eq!(rv80_link.status().states, 0);
+    let stops = port.latest().stop_seq;
+    assert!(rv80_port.stop().is_ok(), "the node is heard: the STOP is said sent");
+    assert!(wait_until(2.0, || port.latest().stop_seq > stops), "the node took the STOP");
 }

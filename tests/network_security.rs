@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use teleassist::control::runtime::{ControllerPort, Request};
 use teleassist_node::LeaseAsk;
 use teleassist_tests::network_support::{
-    KeepAlive, console, free_port, start, teleassist, test_dir, wait_until,
+    KeepAlive, console, console_now, free_port, start, teleassist, test_dir, wait_until,
 };
 
 fn demo_cell() -> PathBuf {
@@ -154,7 +154,8 @@ fn only_the_authenticated_operator_moves_the_arm_the_observer_stops_it_and_stran
         ("no credentials", None, ep.clone()),
         ("plain TCP", None, format!("tcp/127.0.0.1:{port}")),
     ] {
-        let refused = match console(&endpoint, "rv80", "alice", config.as_deref()) {
+        let rv80 = teleassist::robot::ArmModel::rv80().unwrap();
+        let refused = match console_now(&rv80, &endpoint, "rv80", "alice", config.as_deref()) {
             Err(_) => true,
             Ok((_, link)) => !wait_until(2.0, || link.status().states > 0),
         };

@@ -120,11 +120,31 @@ pub fn console(
     console_on(&ArmModel::rv80().unwrap(), endpoint, cell, user, config)
 }
 
-/// A console on the arm `model`, as [`console`].
+/// A console on the arm `model`, as [`console`], once it heard the node (a console sends nothing
+/// but a STOP before a state says the node drives its arm), or after 5 s without.
 ///
 /// # Errors
 /// The link's error when the session does not open.
 pub fn console_on(
+    model: &ArmModel,
+    endpoint: &str,
+    cell: &str,
+    user: &str,
+    config: Option<&Path>,
+) -> Result<(RemotePort, RemoteLink), teleassist_node::link::LinkError> {
+    let (port, link) = console_now(model, endpoint, cell, user, config)?;
+    wait_until(5.0, || {
+        let s = link.status();
+        s.states > 0 || s.refused.is_some()
+    });
+    Ok((port, link))
+}
+
+/// A console on the arm `model`, returned as soon as its session opens.
+///
+/// # Errors
+/// The link's error when the session does not open.
+pub fn console_now(
     model: &ArmModel,
     endpoint: &str,
     cell: &str,

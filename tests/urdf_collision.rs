@@ -26,7 +26,10 @@ fn kr210() -> ArmModel {
     let file =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(KR210).join("urdf/kr210l150.urdf");
     assert!(file.exists(), "{} (fetched by `bash .ci/arms`)", file.display());
-    teleassist::cli::NamedArm::load(Some(&file), &[]).unwrap().model
+    teleassist::cli::NamedArm::load(Some(&file), &[])
+        .and_then(teleassist::cli::NamedArm::guarded)
+        .unwrap()
+        .model
 }
 
 /// A binary STL's triangles, read here: 80 bytes of header, a count, 50 bytes a triangle.
@@ -197,7 +200,10 @@ fn the_makers_shapes_are_not_padded_against_each_other() {
     // the links already, and its own pairs are kept 20 mm apart unpadded (MoveIt pads none).
     let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../target/arms/rtbdata/xacro/kuka_description/kuka_kr6/urdf/kr6r900sixx.urdf");
-    let model = teleassist::cli::NamedArm::load(Some(&file), &[]).unwrap().model;
+    let model = teleassist::cli::NamedArm::load(Some(&file), &[])
+        .and_then(teleassist::cli::NamedArm::guarded)
+        .unwrap()
+        .model;
     assert!(model.collision.is_some());
     let mut session = teleassist_tests::script_session_for(model.clone());
     let said = teleassist_tests::run_lines(&mut session, &["ARTIC 30 -70 80 0 45 0"]);
@@ -212,4 +218,48 @@ fn the_makers_shapes_are_not_padded_against_each_other() {
         .map(|p| p.distance)
         .fold(f64::INFINITY, f64::min);
     assert!(own >= 0.02, "its own bodies {:.1} mm apart", own * 1e3);
+}
+
+#[test]
+fn the_gripper_against_the_wrist_stays_checked_on_the_kukas() {
+    // The maker's hull of link 4 closes over its fork, a few centimetres from link 6: that pair
+    // is checked unpadded rather than left out, and none is within the stop distance in every
+    // pose (left out as "always").
+    for arm in ["kuka_kr6/urdf/kr6r900sixx", "kuka_kr16/urdf/kr16_2", "kuka_kr210/urdf/kr210l150"] {
+        let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join(format!("../target/arms/rtbdata/xacro/kuka_description/{arm}.urdf"));
+        let model = teleassist::cli::NamedArm::load(Some(&file), &[])
+            .and_then(teleassist::cli::NamedArm::guarded)
+            .unwrap()
+            .model;
+        let monitor = Monitor::new(&model, &CellModel::with_floor(vec![]));
+        let matrix = monitor.sample_self_collision(&model, 2000, 1981);
+        assert!(matrix.always.is_empty(), "{arm}: {:?}", matrix.always);
+        assert!(matrix.checked.contains(&[4, 6]), "{arm}: {:?}", matrix.checked);
+        let wrist = monitor
+            .proximities(&model, &model.home)
+            .into_iter()
+            .find(|p| p.body == 6 && p.other == Other::Body(4))
+            .unwrap_or_else(|| panic!("{arm}: the gripper against the wrist is not checked"));
+        assert!(wrist.distance > monitor.stop_for(6, Other::Body(4)), "{arm}: {wrist:?}");
+        // Folded at full speed toward J5's end, it stops short of the stop distance.
+        let mut c = simulated(&model, model.home);
+        let mut goal = model.home;
+        goal[4] = model.joints[4].max_rad - 0.05;
+        let motion = Motion::Joints(JointGoal { q: goal, speed_fraction: 1.0 });
+        c.send(Request::Motion { id: 1, motion }).unwrap();
+        for _ in 0..150 {
+            c.send(Request::Advance { secs: 0.02 }).unwrap();
+        }
+        let trace = c.take_trace();
+        let nearest = trace
+            .iter()
+            .filter_map(|t| monitor.self_distance(&model, &t.joints, 4, 6))
+            .fold(f64::INFINITY, f64::min);
+        println!(
+            "{arm}: J5 folded at full speed, link 6 and the gripper {:.1} mm from link 4",
+            nearest * 1e3
+        );
+        assert!(nearest >= 0.019, "{arm}: {:.1} mm", nearest * 1e3);
+    }
 }

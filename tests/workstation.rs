@@ -337,7 +337,9 @@ fn an_arm_loaded_from_its_urdf_is_the_one_shown_and_driven() {
     // The KUKA KR 16-2 as ROS-Industrial publishes it, with its COLLADA meshes (`.ci/arms`).
     let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../target/arms/rtbdata/xacro/kuka_description/kuka_kr16/urdf/kr16_2.urdf");
-    let arm = teleassist::cli::NamedArm::load(Some(&file), &[]).unwrap();
+    let arm = teleassist::cli::NamedArm::load(Some(&file), &[])
+        .and_then(teleassist::cli::NamedArm::guarded)
+        .unwrap();
     let model = arm.model.clone();
     let (meshes, drawn_with) = arm.meshes().unwrap();
     assert_eq!(drawn_with, "the 7 visual elements of its URDF");

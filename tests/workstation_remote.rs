@@ -88,9 +88,8 @@ fn a_workstation_on_another_arm_than_the_nodes_says_so_and_is_back_on_its_own() 
     wait(&mut h, 1.5);
     assert!(h.state().link_status().is_none(), "no longer on the node");
     let lines = h.state().console_lines();
-    let told = format!(
-        "the node at {ep} drives kuka_kr16_2, and this console is on RV80 (proxy geometry)"
-    );
+    let told =
+        format!("{ep}: the node drives kuka_kr16_2, and this console is on RV80 (proxy geometry)");
     assert!(lines.iter().any(|l| l.starts_with(&told)), "{lines:?}");
     assert!(said(&h, "disconnected: the local simulated arm again"), "{lines:?}");
     // Its own arm where it was, and driven again.

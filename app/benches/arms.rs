@@ -1,8 +1,9 @@
 //! Benchmarks of the arms people have (issue 24; `cargo bench -p teleassist --bench arms`, after
 //! `bash .ci/arms`): the time to load each real arm as `--robot` loads it (its URDF and every mesh
 //! it names, read, placed, simplified), and the closed-form IK with every solution on each, side
-//! by side with the `k` crate's iterative solver on the same URDF and targets. Results in
-//! BENCHMARKS.md.
+//! by side with the `k` crate's iterative solver on the same URDF and targets; and the cell's
+//! distances one tick on each KUKA with its URDF's collision hulls, side by side with the shapes
+//! generated for the RV80 that guarded it before. Results in BENCHMARKS.md.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)] // a benchmark: failures abort it
 
 use std::hint::black_box;
@@ -46,7 +47,9 @@ fn loading(c: &mut Criterion) {
         let file = path(file);
         group.bench_function(format!("{name}: URDF and meshes"), |b| {
             b.iter(|| {
-                let arm = NamedArm::load(Some(black_box(&file)), &[]).unwrap();
+                let arm = NamedArm::load(Some(black_box(&file)), &[])
+                    .and_then(NamedArm::guarded)
+                    .unwrap();
                 arm.meshes().unwrap()
             });
         });
@@ -96,5 +99,40 @@ fn inverse_kinematics(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, loading, inverse_kinematics);
+/// The cell's distances one strategy tick, at random joints: the arm's own hulls (up to 512
+/// vertices each) against the generated rods and blocks, a box beside the arm in the cell.
+fn guarded_shapes(c: &mut Criterion) {
+    use nalgebra::{UnitQuaternion, Vector3};
+    use teleassist::cell::proximity::Monitor;
+    use teleassist::cell::{CellModel, CellObstacle, Scratch};
+    use teleassist::memory::ObstacleShape;
+    let cell = CellModel::with_floor(vec![CellObstacle {
+        number: 1,
+        name: "BOX".into(),
+        shape: ObstacleShape::Box { size: Vector3::new(400.0, 400.0, 600.0) },
+        centre: Vector3::new(0.8, -0.8, 0.8),
+        rotation: UnitQuaternion::identity(),
+        held: false,
+    }]);
+    for (name, file, _) in &ARMS[..4] {
+        let hulls =
+            NamedArm::load(Some(&path(file)), &[]).and_then(NamedArm::guarded).unwrap().model;
+        let mut generated = hulls.clone();
+        generated.collision = None;
+        let q = random_configurations(&hulls, TARGETS, 1.0);
+        for (shapes, model) in [("its URDF's collision hulls", &hulls), ("generated", &generated)] {
+            let monitor = Monitor::new(model, &cell);
+            let (mut scratch, mut out, mut i) = (Scratch::default(), Vec::new(), 0);
+            c.bench_function(&format!("{name}: cell distances, one tick, {shapes}"), |b| {
+                b.iter(|| {
+                    i = (i + 1) % q.len();
+                    monitor.proximities_into(model, &q[i], &mut scratch, &mut out);
+                    black_box(out.len())
+                });
+            });
+        }
+    }
+}
+
+criterion_group!(benches, loading, inverse_kinematics, guarded_shapes);
 criterion_main!(benches);

@@ -74,7 +74,7 @@ fn workstation(_arm: Option<&ArmArgs>, _args: &[String]) -> ExitCode {
 #[cfg(feature = "workstation")]
 fn workstation(arm: Option<&ArmArgs>, args: &[String]) -> ExitCode {
     let loaded = match arm {
-        Some(a) => NamedArm::load(Some(&a.robot), &a.package_paths),
+        Some(a) => NamedArm::load(Some(&a.robot), &a.package_paths).and_then(NamedArm::guarded),
         None => NamedArm::load(None, &[]),
     };
     let told = arm.is_some();

@@ -26,7 +26,7 @@ pub struct NamedArm {
 
 impl NamedArm {
     /// The arm in `path` (the shipped RV80 when none), its files looked for in `package_paths`
-    /// first.
+    /// first: its kinematics ([`NamedArm::guarded`] adds the shapes the cell guards).
     ///
     /// # Errors
     /// A usage error naming the file when it cannot be read or is not an arm teleassist drives.
@@ -47,16 +47,27 @@ impl NamedArm {
         } else {
             RobotData::parse(&text).and_then(|d| d.to_model())
         };
-        let mut model = model.map_err(|e| UsageError(format!("{}: {e}", path.display())))?;
-        if is_urdf {
-            model.collision = collision(&model, &text, path, &package_paths)?.map(Arc::new);
-        }
+        let model = model.map_err(|e| UsageError(format!("{}: {e}", path.display())))?;
         Ok(if is_urdf {
             Self { model, urdf: text, urdf_file: Some(path.to_path_buf()), package_paths }
         } else {
             let urdf = urdf::to_urdf(&model);
             Self { model, urdf, urdf_file: None, package_paths }
         })
+    }
+
+    /// The arm with the shapes the work cell guards: its URDF's collision elements, where it
+    /// gives them (what `run`, `serve` and the workstation need; `kin` does not).
+    ///
+    /// # Errors
+    /// A usage error naming the link and the file when a collision mesh cannot be had, and in a
+    /// build without the renderer for any collision element (no mesh file is read there).
+    pub fn guarded(mut self) -> anyhow::Result<Self> {
+        if let Some(file) = &self.urdf_file {
+            let found = collision(&self.model, &self.urdf, file, &self.package_paths)?;
+            self.model.collision = found.map(Arc::new);
+        }
+        Ok(self)
     }
 
     /// The seven bodies' meshes the view draws, and a sentence saying where they came from.
@@ -103,7 +114,8 @@ fn collision(
 }
 
 /// Without the renderer no mesh file is read: an arm whose URDF gives collision elements is
-/// refused rather than guarded with shapes that are not its own.
+/// refused by the commands that guard it (`run`, `serve`) rather than guarded with shapes that
+/// are not its own.
 #[cfg(not(feature = "render"))]
 fn collision(
     model: &ArmModel,
@@ -118,7 +130,8 @@ fn collision(
     }
     Err(UsageError(format!(
         "{}: its URDF gives the arm's collision shapes, and this build reads no mesh file (it \
-         was built without its renderer): build teleassist with its default features",
+         was built without its renderer), so it cannot guard this arm: build teleassist with its \
+         default features",
         path.display()
     ))
     .into())

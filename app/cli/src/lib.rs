@@ -129,6 +129,14 @@ struct UsageError(String);
 
 fn execute(cli: &Cli, out: &mut dyn Write, err: &mut dyn Write) -> anyhow::Result<u8> {
     let arm = NamedArm::load(cli.robot.as_deref(), &cli.package_path)?;
+    // The commands that guard the arm take the shapes its URDF gives.
+    let guards = matches!(
+        cli.command,
+        Command::Run(_)
+            | Command::Serve(_)
+            | Command::Robot { which: RobotCommand::SelfCollision { .. } }
+    );
+    let arm = if guards { arm.guarded()? } else { arm };
     let model = &arm.model;
     match &cli.command {
         Command::Run(args) => run::run(args, &arm, out, err),

@@ -63,7 +63,7 @@ pub(super) fn connect(
     let arm = SimulatedArm::new(model, model.home);
     let initial = Controller::new(model.clone(), ControllerConfig::default(), arm)?.snapshot();
     let (port, link) = RemotePort::connect(&options, initial)?;
-    if !link.wait_for(FIRST_STATE, |s| s.states > 0 || s.other_arm.is_some()) {
+    if !link.wait_for(FIRST_STATE, |s| s.states > 0 || s.refused.is_some()) {
         anyhow::bail!(
             "no state from a node of cell {} at {} within {} s (is it serving that cell? are the credentials accepted?)",
             remote.cell,
@@ -71,12 +71,11 @@ pub(super) fn connect(
             FIRST_STATE.as_secs()
         );
     }
-    if let Some(theirs) = link.status().other_arm {
+    if let Some(why) = link.status().refused {
         anyhow::bail!(
-            "the node at {} drives {}: a console aims its motions with its own model of the \
-             arm (give --robot the node's URDF)",
-            remote.connect.join(", "),
-            theirs.against(&ArmIdentity::of(model))
+            "{}: {why}: a console aims its motions with its own model of the arm (give --robot \
+             the node's URDF)",
+            remote.connect.join(", ")
         );
     }
     Ok((port, link))

@@ -308,7 +308,7 @@ impl<P: LeasedPort> Node<P> {
         }
         FromNode::State {
             run: self.run,
-            arm: self.arm.clone(),
+            arm: Some(self.arm.clone()),
             snapshot,
             events: self.events.iter().copied().collect(),
             lease: self.lease.state(),

@@ -38,13 +38,15 @@ use crate::keys::{CellKeys, Channel, console_id};
 use crate::link::{self, LinkError, Role};
 mod handle;
 mod inbox;
+mod status;
 mod stop;
 mod threads;
 
 pub use stop::RemoteStop;
 
-use crate::wire::{ConsoleId, LeaseAsk, LeaseState, ToNode, decode_from_node, encode_to_node};
+use crate::wire::{ConsoleId, LeaseAsk, ToNode, decode_from_node, encode_to_node};
 use inbox::Inbox;
+pub use status::LinkStatus;
 use threads::{bulk_loop, link_loop};
 
 /// How often the console proves it is alive, seconds (the node waits 200 ms).
@@ -74,44 +76,6 @@ pub struct RemoteOptions {
     pub user: String,
     /// The arm this console is on: a node that drives another is refused.
     pub arm: ArmIdentity,
-}
-
-/// The link as the console shows it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LinkStatus {
-    /// Who this console is.
-    pub me: ConsoleId,
-    /// A state came within [`NODE_SILENT_SECS`].
-    pub connected: bool,
-    /// The last round trip measured, seconds.
-    pub round_trip_secs: Option<f64>,
-    /// Since the last state, seconds (none yet: `None`).
-    pub state_age_secs: Option<f64>,
-    /// The lease as the node last said.
-    pub lease: LeaseState,
-    /// State messages received.
-    pub states: u64,
-    /// Events the console knows it missed (more were lost than a state message repeats).
-    pub events_missed: u64,
-    /// The number of the memory of space the node keeps (0: none).
-    pub memory_version: u64,
-    /// The number of the node's cell in force (0: none heard yet).
-    pub cell_version: u64,
-    /// The node listens beyond its machine without authentication (`serve --insecure`).
-    pub insecure: bool,
-    /// Bytes received from the node (payloads).
-    pub bytes_received: u64,
-    /// The node drives another arm than this console's (this is the node's): nothing of it is
-    /// taken in, nothing sent to it.
-    pub other_arm: Option<ArmIdentity>,
-}
-
-impl LinkStatus {
-    /// This console holds control.
-    #[must_use]
-    pub fn holds(&self) -> bool {
-        self.lease.holder.as_ref() == Some(&self.me)
-    }
 }
 
 struct Shared {
@@ -162,9 +126,17 @@ impl Shared {
         }
     }
 
-    /// Refused while the node drives another arm than this console's.
+    /// Refused while the node drives another arm than this console's, and until a state says
+    /// it drives this one.
     fn refuse_other_arm(&self) -> Result<(), PortError> {
-        if self.inbox().other_arm.is_some() { Err(PortError::OtherArm) } else { Ok(()) }
+        let inbox = self.inbox();
+        if inbox.refusal().is_some() {
+            Err(PortError::OtherArm)
+        } else if inbox.arm_is_ours() {
+            Ok(())
+        } else {
+            Err(PortError::Disconnected)
+        }
     }
 
     fn put_urgent(&self, message: &ToNode) -> Result<(), PortError> {

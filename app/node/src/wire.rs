@@ -88,8 +88,10 @@ pub enum FromNode {
         /// restarted numbers its events from 1 again.
         run: u64,
         /// The arm the node drives: a console on another arm shows a pose the arm is not in,
-        /// and refuses to be its console.
-        arm: ArmIdentity,
+        /// and refuses to be its console (`None`: a node of an older release, which does not
+        /// say; refused too).
+        #[serde(default)]
+        arm: Option<ArmIdentity>,
         /// The snapshot.
         snapshot: Snapshot,
         /// The latest events, in order, each with its number (from 1): the same event comes
@@ -168,6 +170,9 @@ pub fn decode_from_node(text: &str) -> Result<FromNode, MessageError> {
     match &message {
         FromNode::State { snapshot, .. } if !web_messages::snapshot_is_finite(snapshot) => {
             Err(MessageError::NotFinite)
+        }
+        FromNode::State { arm: Some(arm), .. } if !ArmIdentity::fit_name(&arm.name) => {
+            Err(MessageError::UnfitName)
         }
         FromNode::Cell { cell, .. } if !cell.is_valid() => Err(MessageError::InvalidCell),
         _ => Ok(message),

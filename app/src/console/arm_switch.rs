@@ -31,7 +31,9 @@ impl Workstation {
         if self.script.is_some() {
             return Err("a script is running: stop it first".to_owned());
         }
-        let arm = NamedArm::load(Some(path), &[]).map_err(|e| e.to_string())?;
+        let arm = NamedArm::load(Some(path), &[])
+            .and_then(NamedArm::guarded)
+            .map_err(|e| e.to_string())?;
         let (meshes, looks) = arm.meshes().map_err(|e| e.to_string())?;
         let model = arm.model;
         let mut storage = storage;

@@ -5,7 +5,7 @@
 //! beside eframe's), before anything is written over it; the operator is told where.
 
 use crate::memory::{SpaceMemory, file};
-use crate::robot::{ArmModel, fnv1a};
+use crate::robot::{ArmIdentity, ArmModel};
 
 /// The storage key of the memory of space of the shipped arm.
 pub const MEMORY_KEY: &str = "teleassist-memory";
@@ -24,7 +24,9 @@ pub fn memory_key(model: &ArmModel) -> String {
         .chars()
         .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
         .collect();
-    let hash = fnv1a(&crate::cell::proximity::fingerprint(model));
+    // The geometry's hash, as consoles and memory files name the arm (not the shapes: a change
+    // in how they are read keeps the memory where it was).
+    let hash = ArmIdentity::of(model).geometry;
     format!("{MEMORY_KEY}:arm:{name}:{hash:016x}")
 }
 

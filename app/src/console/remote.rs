@@ -170,15 +170,13 @@ impl Workstation {
         let status = remote.link.status();
         // The console draws the node's joints on its own model, and aims its motions with it:
         // on another arm than the node's it would show a pose the arm is not in.
-        if let Some(theirs) = status.other_arm {
+        if let Some(why) = status.refused {
             let endpoint = remote.endpoint.clone();
-            let ours = ArmIdentity::of(&self.model);
             self.console.say(
                 format!(
-                    "the node at {endpoint} drives {}: a workstation draws the arm and aims its \
-                     motions with its own model of it, so it is not this node's console (start \
-                     it with --robot and the node's URDF)",
-                    theirs.against(&ours)
+                    "{endpoint}: {why}: a workstation draws the arm and aims its motions with its \
+                     own model of it, so it is not this node's console (start it with --robot and \
+                     the node's URDF)"
                 ),
                 true,
             );

@@ -184,7 +184,8 @@ impl eframe::App for Workstation {
                 Ok(name) => ui.ctx().send_viewport_cmd(egui::ViewportCommand::Title(format!(
                     "teleassist — {name}"
                 ))),
-                Err(e) => self.console.say(format!("{}: {e}", path.display()), true),
+                // The error names the file.
+                Err(e) => self.console.say(format!("File > Open arm…: {e}"), true),
             }
         }
         self.feel_the_cell();

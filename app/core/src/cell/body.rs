@@ -201,6 +201,26 @@ pub fn pieces_at_zero(model: &ArmModel) -> [Vec<Piece>; BODIES] {
     world
 }
 
+/// Which bodies are the maker's shapes alone: given by the arm's URDF's collision elements, and
+/// not link 6 (which carries our gripper).
+#[must_use]
+pub fn makers_bodies(model: &ArmModel) -> [bool; BODIES] {
+    let mut out = [false; BODIES];
+    if let Some(collision) = &model.collision {
+        for (k, solids) in collision.bodies.iter().enumerate().take(6) {
+            out[k] = !solids.is_empty();
+        }
+    }
+    out
+}
+
+/// How many of link 6's pieces are the maker's (its URDF's collision elements): [`pieces`] puts
+/// them first, our gripper after.
+#[must_use]
+pub fn makers_pieces_on_link6(model: &ArmModel) -> usize {
+    model.collision.as_ref().map_or(0, |c| c.bodies[6].len())
+}
+
 /// The pieces of each body in its own frame (the base's is R0): they move with it. Those of the
 /// arm's URDF's collision elements where it gives them (with the gripper on link 6), else the
 /// generated ones.

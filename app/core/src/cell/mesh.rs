@@ -280,5 +280,8 @@ pub fn hull_triangles(points: &[Vector3<f64>]) -> Option<TriangleMesh> {
     })
 }
 
+mod bounded;
 #[cfg(test)]
 mod tests;
+
+pub use bounded::bounded_hull;

@@ -13,13 +13,12 @@
 #![allow(clippy::cast_possible_truncation)]
 
 use nalgebra::{Isometry3, Point3, Vector3};
-use parry3d::math::{Pose, Rotation, Vector};
+use parry3d::math::{Pose, Vector};
 use parry3d::query;
 use parry3d::shape::SharedShape;
 
-use super::body::{self, BODIES, Piece};
-use super::model::{CellModel, CellObstacle};
-use crate::memory::ObstacleShape;
+use super::body::{self, BODIES};
+use super::model::CellModel;
 use crate::robot::ArmModel;
 
 /// The body index of the part the gripper holds (it moves with link 6).
@@ -78,8 +77,11 @@ pub struct Proximity {
 /// point of the second, and the normal from the second toward the first.
 type Near = (f64, Point3<f64>, Point3<f64>, Vector3<f64>);
 
+/// A shape placed in R0.
+type Shape = (SharedShape, Pose);
+
 /// Shapes placed in R0.
-type Placed = Vec<(SharedShape, Pose)>;
+type Placed = Vec<Shape>;
 
 /// An obstacle's convex pieces, each with its pose (in R0, or in R_A when held).
 type Pieces = Vec<(SharedShape, Isometry3<f64>)>;
@@ -98,126 +100,26 @@ pub struct Monitor {
     /// The pairs of bodies the sampling never brought near: not slowed, but a stop should they
     /// come within the stop distance all the same (a pose the sampling missed).
     never_pairs: Vec<(usize, usize)>,
-    /// The arm's shapes are its maker's (its URDF's collision elements): enveloping hulls
-    /// already, its own pairs are not padded (MoveIt pads none), or its design clearances (a
-    /// KR 6's upper arm passes 25 mm over its base) would forbid the motions it is made for.
-    makers_shapes: bool,
+    /// Which bodies are the maker's shapes alone (its URDF's collision elements; not link 6,
+    /// which carries our gripper): enveloping hulls already, a pair of two of them is not padded
+    /// (MoveIt pads none), or the arm's design clearances (a KR 6's upper arm passes some 40 mm
+    /// over its base's hull) would forbid the motions it is made for.
+    makers: [bool; BODIES],
+    /// Pairs whose shapes are nearer at home than the stop distance and both paddings, but not
+    /// than the stop distance (a KR 6's link 6 just past its wrist's fork, whose hull closes
+    /// over it): checked unpadded rather than left out, or our gripper folding back onto the
+    /// wrist would go unchecked.
+    unpadded: Vec<[usize; 2]>,
+    /// Bodies whose maker's shapes are near the maker's link 6 at home (a KR 6's wrist fork,
+    /// whose hull closes over the flange): against them only our gripper on link 6 is checked,
+    /// the maker's flange beside its own fork being its maker's design.
+    gripper_only: Vec<usize>,
+    /// Where our gripper's pieces begin among link 6's (after the maker's).
+    gripper_from: usize,
     /// The padding, the influence and the stop distances, metres.
     padding: f64,
     influence: f64,
     stop: f64,
-}
-
-fn pose(iso: &Isometry3<f64>) -> Pose {
-    let t = iso.translation.vector;
-    let q = iso.rotation.quaternion();
-    Pose::from_parts(
-        Vector::new(t.x as f32, t.y as f32, t.z as f32),
-        Rotation::from_xyzw(q.i as f32, q.j as f32, q.k as f32, q.w as f32).normalize(),
-    )
-}
-
-fn vector(v: Vector) -> Vector3<f64> {
-    Vector3::new(f64::from(v.x), f64::from(v.y), f64::from(v.z))
-}
-
-/// The rotation that takes Y (parry's cylinder axis) or Z (a box's) to `to`.
-fn arc(from: &Vector3<f64>, to: &Vector3<f64>) -> nalgebra::UnitQuaternion<f64> {
-    nalgebra::UnitQuaternion::rotation_between(from, to).unwrap_or_else(|| {
-        // Opposite: half a turn about any perpendicular.
-        let axis = nalgebra::Unit::new_normalize(
-            from.cross(&Vector3::x()).try_normalize(1e-9).unwrap_or_else(Vector3::z),
-        );
-        nalgebra::UnitQuaternion::from_axis_angle(&axis, std::f64::consts::PI)
-    })
-}
-
-/// A piece as a parry shape and its pose in its body's frame.
-fn piece_shape(piece: &Piece) -> Option<(SharedShape, Isometry3<f64>)> {
-    match *piece {
-        Piece::Hull(ref points) => {
-            let v: Vec<Vector> =
-                points.iter().map(|p| Vector::new(p.x as f32, p.y as f32, p.z as f32)).collect();
-            // Flat after all: the ball that holds them, so that nothing of the link goes
-            // unchecked.
-            SharedShape::convex_hull(&v).map(|shape| (shape, Isometry3::identity())).or_else(|| {
-                let n = points.len().max(1) as f64;
-                let c = points.iter().map(|p| p.coords).sum::<Vector3<f64>>() / n;
-                let r = points.iter().map(|p| (p.coords - c).norm()).fold(1e-4, f64::max);
-                Some((SharedShape::ball(r as f32), Isometry3::translation(c.x, c.y, c.z)))
-            })
-        }
-        Piece::Ball { centre, radius } => Some((
-            SharedShape::ball(radius as f32),
-            Isometry3::translation(centre.x, centre.y, centre.z),
-        )),
-        Piece::Rod { a, b, radius } => {
-            let d = b - a;
-            (d.norm() > 1e-6).then(|| {
-                let rotation = arc(&Vector3::y(), &d);
-                let centre = a + d / 2.0;
-                let shape = SharedShape::cylinder((d.norm() / 2.0) as f32, radius as f32);
-                (shape, Isometry3::from_parts(centre.coords.into(), rotation))
-            })
-        }
-        Piece::Block { centre, half, z, x } => {
-            let z = z.try_normalize(1e-12)?;
-            let y = z.cross(&x).try_normalize(1e-12).unwrap_or_else(|| {
-                z.cross(&Vector3::x()).try_normalize(1e-12).unwrap_or_else(Vector3::y)
-            });
-            let x = y.cross(&z);
-            let m = nalgebra::Matrix3::from_columns(&[x, y, z]);
-            let rotation = nalgebra::UnitQuaternion::from_rotation_matrix(
-                &nalgebra::Rotation3::from_matrix_unchecked(m),
-            );
-            let shape = SharedShape::cuboid(half.x as f32, half.y as f32, half.z as f32);
-            Some((shape, Isometry3::from_parts(centre.coords.into(), rotation)))
-        }
-    }
-}
-
-/// An obstacle's convex pieces as parry shapes, each with its pose (metres, in R0 or in R_A
-/// when held).
-fn obstacle_shapes(o: &CellObstacle) -> Pieces {
-    let at = Isometry3::from_parts(o.centre.into(), o.rotation);
-    match &o.shape {
-        ObstacleShape::Floor => vec![(SharedShape::halfspace(Vector::Z), at)],
-        ObstacleShape::Box { size } => {
-            let h = size / 2000.0;
-            vec![(SharedShape::cuboid(h.x as f32, h.y as f32, h.z as f32), at)]
-        }
-        ObstacleShape::Cylinder { radius, height } => {
-            let shape = SharedShape::cylinder((height / 2000.0) as f32, (radius / 1000.0) as f32);
-            vec![(shape, at * arc(&Vector3::y(), &Vector3::z()))]
-        }
-        ObstacleShape::Sphere { radius } => {
-            vec![(SharedShape::ball((radius / 1000.0) as f32), at)]
-        }
-        ObstacleShape::Mesh { pieces, .. } => {
-            pieces.iter().map(|p| hull(p)).map(|(shape, local)| (shape, at * local)).collect()
-        }
-    }
-}
-
-/// The convex hull of a mesh piece's vertices (mm) in metres; should they be flat after all,
-/// the ball that holds them, so that nothing of the obstacle goes unchecked (a valid cell has no
-/// flat piece: [`CellModel::is_valid`]).
-fn hull(points_mm: &[Vector3<f64>]) -> (SharedShape, Isometry3<f64>) {
-    let polyhedron = super::mesh::hull_triangles(points_mm).and_then(|h| {
-        let v: Vec<Vector> = h
-            .vertices
-            .iter()
-            .map(|v| Vector::new((v.x / 1e3) as f32, (v.y / 1e3) as f32, (v.z / 1e3) as f32))
-            .collect();
-        SharedShape::convex_mesh(v, &h.triangles)
-    });
-    if let Some(shape) = polyhedron {
-        return (shape, Isometry3::identity());
-    }
-    let n = points_mm.len().max(1) as f64;
-    let centre = points_mm.iter().sum::<Vector3<f64>>() / n / 1e3;
-    let radius = points_mm.iter().map(|p| (p / 1e3 - centre).norm()).fold(1e-4, f64::max);
-    (SharedShape::ball(radius as f32), Isometry3::translation(centre.x, centre.y, centre.z))
 }
 
 /// The nearest pair between a convex shape and a half-space (parry's general contact query
@@ -241,10 +143,13 @@ impl Monitor {
     /// The monitor of `cell` for the arm `model`.
     #[must_use]
     pub fn new(model: &ArmModel, cell: &CellModel) -> Self {
-        let bodies: Vec<Vec<_>> = body::pieces(model)
-            .iter()
-            .map(|pieces| pieces.iter().filter_map(piece_shape).collect())
-            .collect();
+        let pieces = body::pieces(model);
+        let bodies: Vec<Vec<_>> =
+            pieces.iter().map(|pieces| pieces.iter().filter_map(piece_shape).collect()).collect();
+        // The maker's pieces of link 6 that make shapes (they come first).
+        let makers_on_6 = body::makers_pieces_on_link6(model).min(pieces[6].len());
+        let gripper_from =
+            pieces[6][..makers_on_6].iter().filter(|p| piece_shape(p).is_some()).count();
         let obstacles = Self::obstacles_of(cell);
         let fixed = Self::fixed_of(&obstacles);
         let m = cell.margins;
@@ -254,7 +159,10 @@ impl Monitor {
             fixed,
             self_pairs: Vec::new(),
             never_pairs: Vec::new(),
-            makers_shapes: model.collision.is_some(),
+            makers: body::makers_bodies(model),
+            unpadded: Vec::new(),
+            gripper_only: Vec::new(),
+            gripper_from,
             padding: m.padding_mm / 1e3,
             influence: m.influence_mm / 1e3,
             stop: m.stop_mm / 1e3,
@@ -262,19 +170,42 @@ impl Monitor {
         // Which pairs are checked does not depend on the margins in force: the arm's sampled
         // reach decides (with the default margins); each checked pair's distance at home tells
         // a pair at rest (the upper arm over the base) from one that came nearer.
-        let matrix = monitor.self_collision(model);
         let home = model.forward(&model.home);
         let mut placed = Vec::new();
         monitor.place_bodies(&home, &mut placed);
         let range = crate::memory::Margins::default().influence_mm / 1e3 + 2.0 * monitor.padding;
+        let stop = crate::memory::Margins::default().stop_mm / 1e3;
+        let default_pads = 2.0 * crate::memory::Margins::default().padding_mm / 1e3;
+        if monitor.gripper_from > 0 {
+            for i in (0..5).filter(|&i| monitor.makers[i]) {
+                let flange = &placed[6][..monitor.gripper_from.min(placed[6].len())];
+                let near = Self::nearest(&placed[i], flange, range);
+                if near.is_some_and(|(d, ..)| d <= stop + default_pads) {
+                    monitor.gripper_only.push(i);
+                }
+            }
+        }
+        // Only beside the maker's shapes: the generated ones are ours, and a pair of them near at
+        // home is left out as before.
+        let makers_side = |k: usize| monitor.makers[k] || (k == 6 && monitor.gripper_from > 0);
+        for i in 0..BODIES {
+            for j in (i + 2..BODIES).filter(|&j| makers_side(i) || makers_side(j)) {
+                let pads = 2.0 * monitor.default_own_padding(i, j);
+                let (a, b) = monitor.sides(&placed, i, j);
+                let near = Self::nearest(a, b, range).map(|(d, ..)| d);
+                if near.is_some_and(|d| d > stop && d - pads <= stop) {
+                    monitor.unpadded.push([i, j]);
+                }
+            }
+        }
+        let matrix = monitor.self_collision(model);
         monitor.never_pairs = matrix.never.iter().map(|&[i, j]| (i, j)).collect();
         // A pair within the stop distance at home is left out (MoveIt's "default"): an arm's
         // shapes that touch where it starts would forbid every motion (none of the RV80's do).
-        let m = crate::memory::Margins::default();
-        let pad = if monitor.makers_shapes { 0.0 } else { m.padding_mm / 1e3 };
-        let (pads, stop) = (2.0 * pad, m.stop_mm / 1e3);
         for &[i, j] in &matrix.checked {
-            let near = Self::nearest(&placed[i], &placed[j], range);
+            let pads = 2.0 * monitor.default_own_padding(i, j);
+            let (a, b) = monitor.sides(&placed, i, j);
+            let near = Self::nearest(a, b, range);
             if near.is_none_or(|(d, ..)| d - pads > stop) {
                 monitor.self_pairs.push((i, j, near.map(|(d, ..)| d)));
             }
@@ -294,7 +225,10 @@ impl Monitor {
             obstacles,
             self_pairs: self.self_pairs.clone(),
             never_pairs: self.never_pairs.clone(),
-            makers_shapes: self.makers_shapes,
+            makers: self.makers,
+            unpadded: self.unpadded.clone(),
+            gripper_only: self.gripper_only.clone(),
+            gripper_from: self.gripper_from,
             padding: m.padding_mm / 1e3,
             influence: m.influence_mm / 1e3,
             stop: m.stop_mm / 1e3,
@@ -347,13 +281,38 @@ impl Monitor {
         }
     }
 
-    /// The padding of each of two of the arm's own bodies, metres: the cell's, no more than the
-    /// default; none on the maker's shapes.
-    pub(super) fn own_padding(&self) -> f64 {
-        if self.makers_shapes {
-            return 0.0;
-        }
-        self.padding.min(crate::memory::Margins::default().padding_mm / 1e3)
+    /// The padding of each of two of the arm's own bodies, `i` and `j`, metres: the cell's, no
+    /// more than the default; none between two of the maker's shapes.
+    pub(super) fn own_padding(&self, i: usize, j: usize) -> f64 {
+        self.default_own_padding(i, j).min(self.padding)
+    }
+
+    /// The shapes of bodies `i` and `j` placed in `placed` that are checked against each other:
+    /// all of both, but our gripper alone of link 6 against a body in [`Self::gripper_only`].
+    pub(super) fn sides<'a>(
+        &self,
+        placed: &'a [Placed],
+        i: usize,
+        j: usize,
+    ) -> (&'a [Shape], &'a [Shape]) {
+        let side = |k: usize, other: usize| {
+            let all = placed.get(k).map_or(&[][..], Vec::as_slice);
+            if k == 6 && self.gripper_only.contains(&other) {
+                &all[self.gripper_from.min(all.len())..]
+            } else {
+                all
+            }
+        };
+        (side(i, j), side(j, i))
+    }
+
+    /// As [`Self::own_padding`] at the default margins (which pairs are checked is decided
+    /// with them).
+    pub(super) fn default_own_padding(&self, i: usize, j: usize) -> f64 {
+        let both = self.makers.get(i).copied().unwrap_or(false)
+            && self.makers.get(j).copied().unwrap_or(false);
+        let near_at_home = self.unpadded.contains(&[i.min(j), i.max(j)]);
+        if both || near_at_home { 0.0 } else { crate::memory::Margins::default().padding_mm / 1e3 }
     }
 
     /// The nearest pair between two sets of placed shapes within `range` (raw, unpadded):
@@ -392,8 +351,11 @@ impl Monitor {
 
 mod reach;
 mod self_pairs;
+mod shapes;
 mod tick;
+
 pub use self_pairs::{SAMPLES, SEED, SelfCollisionMatrix, fingerprint};
+use shapes::{obstacle_shapes, piece_shape, pose, vector};
 pub use tick::Scratch;
 
 #[cfg(test)]

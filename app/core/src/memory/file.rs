@@ -18,8 +18,10 @@ use thiserror::Error;
 
 use super::{Element, MAX_ELEMENTS, Obstacle, SpaceMemory, Table, TableKind};
 
+mod arm;
 mod obstacles;
 
+use arm::ArmForm;
 use obstacles::{MarginsForm, ObstacleForm};
 
 /// The `format` field of a memory file.
@@ -78,17 +80,6 @@ struct FileForm {
     arm: Option<ArmForm>,
 }
 
-/// The arm a memory was made with: its name and its geometry's hash, in hexadecimal.
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ArmForm {
-    name: String,
-    geometry: String,
-}
-
-/// The longest arm name a memory file may give.
-const MAX_ARM_NAME: usize = 200;
-
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct PointForm {
@@ -101,32 +92,6 @@ struct PointForm {
 struct TrihedronForm {
     n: usize,
     quaternion_wxyz: [f64; 4],
-}
-
-/// The arm a file says its memory was made with, checked: a name, a hash, from version 3.
-fn made_on(
-    arm: &ArmForm,
-    version: u32,
-    text: &str,
-    path: Option<&Path>,
-) -> Result<crate::robot::ArmIdentity, FileError> {
-    let geometry = u64::from_str_radix(&arm.geometry, 16).ok().filter(|_| version >= 3);
-    let named = !arm.name.trim().is_empty()
-        && arm.name.chars().count() <= MAX_ARM_NAME
-        && !arm.name.chars().any(char::is_control);
-    match geometry {
-        Some(geometry) if named => {
-            Ok(crate::robot::ArmIdentity { name: arm.name.clone(), geometry })
-        }
-        _ => Err(FileError::Invalid {
-            path: path.map(Path::to_path_buf),
-            line: line_of(text, "\"arm\"").unwrap_or(0),
-            reason: format!(
-                "the arm must have a name (up to {MAX_ARM_NAME} characters) and its geometry's \
-                 hash in hexadecimal (from version 3)"
-            ),
-        }),
-    }
 }
 
 /// The memory as the text of its file.
@@ -149,10 +114,7 @@ pub fn to_json(memory: &SpaceMemory) -> String {
         mp: points(&memory.mp),
         tp: trihedra(&memory.tp),
         ob: Some(memory.ob.iter().map(|(n, o)| ObstacleForm::from_obstacle(n, o)).collect()),
-        arm: memory
-            .made_on
-            .as_ref()
-            .map(|a| ArmForm { name: a.name.clone(), geometry: format!("{:016x}", a.geometry) }),
+        arm: memory.made_on.as_ref().map(ArmForm::from),
     };
     // Serialising plain numbers and strings cannot fail.
     let mut text = serde_json::to_string_pretty(&form).unwrap_or_default();
@@ -200,7 +162,7 @@ pub fn from_json(text: &str, path: Option<&Path>) -> Result<SpaceMemory, FileErr
     let form: FileForm =
         serde_json::from_str(text).map_err(|e| invalid(e.line(), json_reason(&e)))?;
     let mut memory = SpaceMemory::empty();
-    memory.made_on = form.arm.as_ref().map(|a| made_on(a, form.version, text, path)).transpose()?;
+    memory.made_on = arm::made_on(form.arm.as_ref(), form.version, text, path)?;
     let at = |table: TableKind, n: usize| line_of_element(text, table, n);
     load_table(&mut memory.ma, form.ma.iter().map(point), &at)?;
     load_table(&mut memory.ta, form.ta.iter().map(trihedron), &at)?;

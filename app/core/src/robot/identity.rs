@@ -5,8 +5,6 @@
 //! places, so the node says which arm it drives and a console on another refuses to be its
 //! console.
 
-use std::fmt::Write as _;
-
 use super::{ArmModel, Joints};
 
 /// An arm's name and the hash of its geometry.
@@ -19,11 +17,25 @@ pub struct ArmIdentity {
     pub geometry: u64,
 }
 
+/// The longest arm name an identity keeps, characters.
+pub const MAX_NAME: usize = 200;
+
 impl ArmIdentity {
-    /// The identity of `model`.
+    /// The identity of `model`, its name made fit to show ([`ArmIdentity::fit_name`]).
     #[must_use]
     pub fn of(model: &ArmModel) -> Self {
-        Self { name: model.name.clone(), geometry: fnv1a(&geometry_text(model)) }
+        let shown: String =
+            model.name.chars().map(|c| if unfit(c) { ' ' } else { c }).take(MAX_NAME).collect();
+        let name = if shown.trim().is_empty() { "an unnamed arm".to_owned() } else { shown };
+        Self { name, geometry: fnv1a(&geometry_text(model)) }
+    }
+
+    /// Whether `name` is one to show an operator: not blank, at most [`MAX_NAME`] characters,
+    /// no control or formatting character (a line break, a terminal's escape, a bidirectional
+    /// override). What a node or a file says is refused otherwise.
+    #[must_use]
+    pub fn fit_name(name: &str) -> bool {
+        !name.trim().is_empty() && name.chars().count() <= MAX_NAME && !name.chars().any(unfit)
     }
 
     /// Whether `other` is the same arm: the same geometry (the name is for people; two files
@@ -41,11 +53,8 @@ impl ArmIdentity {
     pub fn against(&self, ours: &Self) -> String {
         if self.name == ours.name {
             format!(
-                "{} of another geometry than this console's {} (hash {:08x}, not {:08x})",
-                self.name,
-                ours.name,
-                self.geometry >> 32,
-                ours.geometry >> 32
+                "{} of another geometry than this console's {} (geometry {:016x}, not {:016x})",
+                self.name, ours.name, self.geometry, ours.geometry
             )
         } else {
             format!("{}, and this console is on {}", self.name, ours.name)
@@ -58,40 +67,55 @@ impl ArmIdentity {
 fn geometry_text(model: &ArmModel) -> String {
     let pose = model.forward(&Joints::zeros());
     let mut out = String::new();
+    let mut put = |values: &[(f64, i32)]| {
+        let words: Vec<String> = values.iter().map(|&(v, d)| fixed(v, d)).collect();
+        out.push_str(&words.join(" "));
+        out.push(';');
+    };
     for (j, joint) in model.joints.iter().enumerate() {
         let o = pose.joint_origin(j) * 1000.0;
         let a = pose.joint_axis(j);
-        let _ = write!(
-            out,
-            "{:.2} {:.2} {:.2} {:.6} {:.6} {:.6} {:.3} {:.3} {:.3};",
-            o.x,
-            o.y,
-            o.z,
-            a.x,
-            a.y,
-            a.z,
-            joint.min_rad.to_degrees(),
-            joint.max_rad.to_degrees(),
-            joint.max_speed_rad_s.to_degrees()
-        );
+        put(&[
+            (o.x, 2),
+            (o.y, 2),
+            (o.z, 2),
+            (a.x, 6),
+            (a.y, 6),
+            (a.z, 6),
+            (joint.min_rad.to_degrees(), 3),
+            (joint.max_rad.to_degrees(), 3),
+            (joint.max_speed_rad_s.to_degrees(), 3),
+        ]);
     }
     let f = &model.link6_from_flange;
     let t = f.translation.vector * 1000.0;
+    // q and −q are one rotation: the one with w ≥ 0.
     let r = f.rotation.coords;
-    let _ = write!(
-        out,
-        "{:.2} {:.2} {:.2} {:.6} {:.6} {:.6} {:.6};",
-        t.x, t.y, t.z, r.x, r.y, r.z, r.w
-    );
+    let r = if r.w < 0.0 { -r } else { r };
+    put(&[(t.x, 2), (t.y, 2), (t.z, 2), (r.x, 6), (r.y, 6), (r.z, 6), (r.w, 6)]);
     let g = model.gripper_centre_in_ra * 1000.0;
-    let _ = write!(out, "{:.2} {:.2} {:.2}", g.x, g.y, g.z);
-    // "-0.00" and "0.00" are one number.
-    out.replace("-0.00 ", "0.00 ").replace("-0.000000 ", "0.000000 ")
+    put(&[(g.x, 2), (g.y, 2), (g.z, 2)]);
+    out
+}
+
+/// A control character, or one of Unicode's format characters that reorder or hide text.
+fn unfit(c: char) -> bool {
+    c.is_control()
+        || matches!(c, '\u{200b}'..='\u{200f}' | '\u{202a}'..='\u{202e}' | '\u{2060}'..='\u{206f}' | '\u{feff}')
+}
+
+/// `v` rounded to `decimals`, as text, a negative zero written as zero (two machines whose
+/// libraries differ in the last bit near zero give the same text).
+fn fixed(v: f64, decimals: i32) -> String {
+    let scale = 10f64.powi(decimals);
+    let rounded = (v * scale).round() / scale + 0.0;
+    #[allow(clippy::cast_sign_loss)] // a small positive count of decimals
+    let d = decimals as usize;
+    format!("{rounded:.d$}")
 }
 
 /// FNV-1a, 64 bits: a stable hash (the standard library's is not stable between releases).
-#[must_use]
-pub fn fnv1a(text: &str) -> u64 {
+fn fnv1a(text: &str) -> u64 {
     text.bytes()
         .fold(0xcbf2_9ce4_8422_2325_u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
 }
@@ -123,5 +147,19 @@ mod tests {
         assert_eq!(kuka.against(&a), "kuka_kr16_2, and this console is on RV80 (proxy geometry)");
         let other = ArmIdentity::of(&moved);
         assert!(other.against(&a).contains("of another geometry than this console's RV80"));
+        // A sign lost near zero, or the flange's quaternion written as −q, is the same arm.
+        let mut flipped = rv80();
+        flipped.link6_from_flange.rotation =
+            nalgebra::Unit::new_unchecked(-flipped.link6_from_flange.rotation.into_inner());
+        flipped.gripper_centre_in_ra.x = -0.0;
+        assert!(a.same_arm(&ArmIdentity::of(&flipped)));
+        assert_eq!(fixed(-1e-9, 2), "0.00");
+        // A name unfit to show is made fit; a node's or a file's is refused.
+        let mut odd = rv80();
+        odd.name = "arm\u{1b}[2J\u{202e}x".to_owned();
+        let shown = ArmIdentity::of(&odd).name;
+        assert!(ArmIdentity::fit_name(&shown), "{shown:?}");
+        assert!(!ArmIdentity::fit_name("two\nlines") && !ArmIdentity::fit_name(" "));
+        assert!(!ArmIdentity::fit_name(&"x".repeat(MAX_NAME + 1)));
     }
 }

@@ -28,7 +28,8 @@ impl RemoteLink {
             cell_version: inbox.node_cell_version,
             insecure: inbox.insecure,
             bytes_received: inbox.bytes,
-            other_arm: inbox.other_arm.clone(),
+            other_arm: inbox.other_arm(),
+            refused: inbox.refusal(),
         }
     }
 

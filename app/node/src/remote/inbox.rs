@@ -16,8 +16,11 @@ use crate::wire::{ConsoleId, FromNode, LeaseState};
 pub(super) struct Inbox {
     /// The arm this console is on.
     pub(super) arm: ArmIdentity,
-    /// The node's arm, when a state said it drives another: nothing of that node is taken in.
-    pub(super) other_arm: Option<ArmIdentity>,
+    /// What the node's last state said of its arm: until it says this console's, nothing of the
+    /// node is taken in and nothing but a STOP is sent.
+    pub(super) node_arm: NodeArm,
+    /// A refused node's state said this console holds control: it is handed back.
+    pub(super) hand_back_due: bool,
     pub(super) latest: Snapshot,
     pub(super) events: VecDeque<Event>,
     pub(super) run: Option<u64>,
@@ -49,7 +52,8 @@ impl Inbox {
     pub(super) fn new(arm: ArmIdentity, initial: &Snapshot) -> Self {
         Self {
             arm,
-            other_arm: None,
+            node_arm: NodeArm::Unheard,
+            hand_back_due: false,
             latest: *initial,
             events: VecDeque::new(),
             run: None,
@@ -73,14 +77,22 @@ impl Inbox {
     }
 
     pub(super) fn on_message(&mut self, me: &ConsoleId, message: FromNode) {
-        // A node on another arm: its pose, lease, memory and cell mean other places to this
-        // console's model; none is taken in, and the console is told.
-        if let FromNode::State { arm, .. } = &message
-            && !arm.same_arm(&self.arm)
-        {
-            self.other_arm = Some(arm.clone());
-        }
-        if self.other_arm.is_some() {
+        if let FromNode::State { arm, run, snapshot, lease, .. } = &message {
+            if !arm.as_ref().is_some_and(|a| a.same_arm(&self.arm)) {
+                // Another arm, or a node that does not say: its pose, memory and cell mean other
+                // places to this console's model, and none is taken in. It is heard all the same
+                // (a STOP's confirmation and its words stay right), and control is handed back
+                // should this console hold it.
+                self.node_arm = arm.clone().map_or(NodeArm::Unsaid, NodeArm::Other);
+                self.heard = Some(Instant::now());
+                self.run = Some(*run);
+                self.latest.stop_seq = snapshot.stop_seq;
+                self.hand_back_due = lease.holder.as_ref() == Some(me);
+                return;
+            }
+            self.node_arm = NodeArm::Ours;
+        } else if !self.arm_is_ours() {
+            // Nothing from a node not yet heard to drive this console's arm.
             return;
         }
         match message {
@@ -148,9 +160,104 @@ impl Inbox {
     }
 }
 
+/// What a node's state said of its arm.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub(super) enum NodeArm {
+    /// No state yet.
+    Unheard,
+    /// This console's arm.
+    Ours,
+    /// Another arm.
+    Other(ArmIdentity),
+    /// Nothing: a node of an older release.
+    Unsaid,
+}
+
+impl Inbox {
+    /// Why this node is not this console's, in words, when it is not.
+    pub(super) fn refusal(&self) -> Option<String> {
+        match &self.node_arm {
+            NodeArm::Unsaid => Some(
+                "the node is of an older release: it does not say which arm it drives".to_owned(),
+            ),
+            NodeArm::Other(theirs) => {
+                Some(format!("the node drives {}", theirs.against(&self.arm)))
+            }
+            NodeArm::Unheard | NodeArm::Ours => None,
+        }
+    }
+
+    /// A state said the node drives this console's arm.
+    pub(super) fn arm_is_ours(&self) -> bool {
+        self.node_arm == NodeArm::Ours
+    }
+
+    /// The node's arm, when it drives another.
+    pub(super) fn other_arm(&self) -> Option<ArmIdentity> {
+        match &self.node_arm {
+            NodeArm::Other(theirs) => Some(theirs.clone()),
+            _ => None,
+        }
+    }
+}
+
 pub(super) fn push_bounded<T>(queue: &mut VecDeque<T>, item: T) {
     if queue.len() == KEPT {
         queue.pop_front();
     }
     queue.push_back(item);
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+
+    use teleassist_core::control::execution::SimulatedArm;
+    use teleassist_core::control::runtime::{Controller, ControllerConfig};
+    use teleassist_core::robot::ArmModel;
+
+    use super::*;
+
+    fn state(arm: Option<ArmIdentity>, holder: Option<ConsoleId>, initial: &Snapshot) -> FromNode {
+        FromNode::State {
+            run: 7,
+            arm,
+            snapshot: *initial,
+            events: Vec::new(),
+            lease: LeaseState { holder, generation: 1 },
+            memory_version: 0,
+            cell_version: 1,
+            insecure: false,
+        }
+    }
+
+    #[test]
+    fn nothing_of_a_node_is_taken_in_until_it_says_it_drives_this_arm() {
+        let model = ArmModel::rv80().unwrap();
+        let arm = SimulatedArm::new(&model, model.home);
+        let initial =
+            Controller::new(model.clone(), ControllerConfig::default(), arm).unwrap().snapshot();
+        let me = ConsoleId { user: "alice".into(), session: "1".into() };
+        let ours = ArmIdentity::of(&model);
+        let mut inbox = Inbox::new(ours.clone(), &initial);
+        // A cell before any state: not taken.
+        let cell = FromNode::Cell { version: 1, cell: CellModel::floor_only() };
+        inbox.on_message(&me, cell.clone());
+        assert!(inbox.cell.is_none() && !inbox.arm_is_ours());
+        // A node of an older release, then one on another arm that says this console holds
+        // control: refused, heard, and control to be handed back.
+        inbox.on_message(&me, state(None, None, &initial));
+        assert!(inbox.refusal().unwrap().contains("older release"));
+        let theirs = ArmIdentity { name: "kuka_kr16_2".into(), geometry: 1 };
+        inbox.on_message(&me, state(Some(theirs), Some(me.clone()), &initial));
+        assert!(inbox.hand_back_due && inbox.heard.is_some() && inbox.states == 0);
+        assert!(inbox.refusal().unwrap().starts_with("the node drives kuka_kr16_2"));
+        inbox.on_message(&me, cell.clone());
+        assert!(inbox.cell.is_none());
+        // Its own arm: taken in from then on.
+        inbox.on_message(&me, state(Some(ours), None, &initial));
+        assert!(inbox.arm_is_ours() && inbox.refusal().is_none() && inbox.states == 1);
+        inbox.on_message(&me, cell);
+        assert!(inbox.cell.is_some());
+    }
 }

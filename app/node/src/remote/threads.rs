@@ -11,7 +11,7 @@ use zenoh::Wait as _;
 use zenoh::qos::{CongestionControl, Priority};
 
 use super::{ALIVE_SECS, HEARTBEAT_SECS, MEMORY_RETRY, PING_SECS, Shared};
-use crate::wire::ToNode;
+use crate::wire::{LeaseAsk, ToNode, encode_to_node};
 
 /// Sends what waits in the outbox: the lines in order, then the newest memory.
 pub(super) fn bulk_loop(shared: &Arc<Shared>) {
@@ -50,6 +50,11 @@ pub(super) fn link_loop(shared: &Arc<Shared>) {
         let alive = shared.alive.lock().is_ok_and(|t| t.elapsed().as_secs_f64() < ALIVE_SECS);
         if alive {
             let _ = shared.put_droppable(&ToNode::Heartbeat);
+        }
+        // Control held on a node this console is refused (it restarted on another arm) goes
+        // back at once, not by the node's watch stopping the arm.
+        if std::mem::take(&mut shared.inbox().hand_back_due) {
+            let _ = shared.urgent.put(encode_to_node(&ToNode::Lease(LeaseAsk::HandBack))).wait();
         }
         if last_ping.is_none_or(|t| t.elapsed().as_secs_f64() >= PING_SECS) {
             let sent = Instant::now();

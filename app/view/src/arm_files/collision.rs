@@ -1,12 +1,14 @@
 //! The arm's collision shapes from its URDF's `<collision>` elements, for the work cell: a mesh
 //! file (read as the visual ones are, bounded alike) becomes the convex hull of its vertices in
-//! its body's frame ([`bounded_hull`]: a dense one coarsened, never shrunk), a box, a cylinder or
+//! its body's frame ([`bounded_hull`]: its repeated vertices merged, a dense one coarsened, never
+//! shrunk), a box, a cylinder or
 //! a sphere stays itself, a capsule is a cylinder and two spheres. A hull holds every concavity
 //! of its mesh: the cell may stop the arm a little earlier than the link's surface needs, never
 //! later. ROS-Industrial's collision meshes are hulls already.
 
 use nalgebra::{Point3, Vector3};
-use teleassist_core::robot::collision::{ArmCollision, Solid, bounded_hull};
+use teleassist_core::cell::mesh::bounded_hull;
+use teleassist_core::robot::collision::{ArmCollision, Solid};
 use teleassist_core::robot::urdf::packages::PackagePaths;
 use teleassist_core::robot::urdf::visuals::{VisualShape, collisions};
 
@@ -77,11 +79,9 @@ pub fn from_urdf(
                     .iter()
                     .map(|p| at * Point3::new(f64::from(p.x), f64::from(p.y), f64::from(p.z)))
                     .collect();
-                let hull = bounded_hull(&points).filter(|h| encloses(h)).ok_or_else(|| {
-                    ArmFilesError::File {
-                        link: c.link.clone(),
-                        why: "its collision mesh encloses no volume".to_owned(),
-                    }
+                let hull = bounded_hull(&points).map_err(|why| ArmFilesError::File {
+                    link: c.link.clone(),
+                    why: format!("{}: {why}", mesh_name(&c.shape)),
                 })?;
                 body.push(Solid::Hull(hull));
                 meshes += 1;
@@ -95,8 +95,10 @@ pub fn from_urdf(
     Ok(Some(out))
 }
 
-/// Whether the points span a volume (in millimetres, as the cell's meshes are judged).
-fn encloses(points: &[Point3<f64>]) -> bool {
-    let mm: Vec<Vector3<f64>> = points.iter().map(|p| p.coords * 1e3).collect();
-    teleassist_core::cell::mesh::encloses_volume(&mm)
+/// The mesh file an element names, for messages.
+fn mesh_name(shape: &VisualShape) -> &str {
+    match shape {
+        VisualShape::Mesh { filename, .. } => filename,
+        _ => "its shape",
+    }
 }

@@ -129,10 +129,13 @@ impl Monitor {
         seed: u64,
     ) -> SelfCollisionMatrix {
         let m = Margins::default();
-        let pad = if self.makers_shapes { 0.0 } else { m.padding_mm / 1e3 };
-        let within = m.stop_mm / 1e3 + 2.0 * pad;
         let pairs: Vec<[usize; 2]> =
             (0..BODIES).flat_map(|i| (i + 2..BODIES).map(move |j| [i, j])).collect();
+        let within_of: Vec<f64> = pairs
+            .iter()
+            .map(|&[i, j]| m.stop_mm / 1e3 + 2.0 * self.default_own_padding(i, j))
+            .collect();
+        let within = within_of.iter().copied().fold(0.0, f64::max);
         let mut hits = vec![0_u32; pairs.len()];
         let mut rng = SplitMix(seed);
         let mut placed = Vec::new();
@@ -143,8 +146,9 @@ impl Monitor {
             });
             self.place_bodies(&model.forward(&q), &mut placed);
             for (k, [i, j]) in pairs.iter().enumerate() {
-                if Self::nearest(&placed[*i], &placed[*j], within).is_some_and(|(d, ..)| d < within)
-                {
+                let within = within_of[k];
+                let (a, b) = self.sides(&placed, *i, *j);
+                if Self::nearest(a, b, within).is_some_and(|(d, ..)| d < within) {
                     hits[k] += 1;
                 }
             }
@@ -175,7 +179,7 @@ impl Monitor {
     pub fn self_distance(&self, model: &ArmModel, q: &Joints, i: usize, j: usize) -> Option<f64> {
         let mut placed = Vec::new();
         self.place_bodies(&model.forward(q), &mut placed);
-        let (a, b) = (placed.get(i)?, placed.get(j)?);
+        let (a, b) = self.sides(&placed, i, j);
         Self::nearest(a, b, 1.0).map(|(d, ..)| d)
     }
 

@@ -5,7 +5,9 @@
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
 use super::*;
-use crate::memory::Margins;
+use crate::cell::body::Piece;
+use crate::cell::model::CellObstacle;
+use crate::memory::{Margins, ObstacleShape};
 
 const MM: f64 = 1e-4; // 0.1 mm, in metres
 

@@ -101,16 +101,19 @@ impl Monitor {
                 );
             }
         }
-        let own_pads = 2.0 * self.own_padding();
         for &(i, j, home) in &self.self_pairs {
-            let near = Self::nearest(&placed[j], &placed[i], reach + own_pads);
+            let own_pads = 2.0 * self.own_padding(i, j);
+            let (b, a) = self.sides(placed, i, j);
+            let near = Self::nearest(a, b, reach + own_pads);
             push(j, Other::Body(i), near, own_pads, home.unwrap_or(f64::INFINITY));
         }
         // The pairs the arm's reach never brings near: only should they come within the stop
         // distance all the same (the bounding spheres rule nearly all of them out at once).
-        let within = own_stop(self.stop) + own_pads;
         for &(i, j) in &self.never_pairs {
-            let near = Self::nearest(&placed[j], &placed[i], within).filter(|(d, ..)| *d <= within);
+            let own_pads = 2.0 * self.own_padding(i, j);
+            let within = own_stop(self.stop) + own_pads;
+            let (b, a) = self.sides(placed, i, j);
+            let near = Self::nearest(a, b, within).filter(|(d, ..)| *d <= within);
             push(j, Other::Body(i), near, own_pads, f64::INFINITY);
         }
         if !placed[HELD].is_empty() {
@@ -131,10 +134,10 @@ impl Monitor {
     pub fn self_pieces_within(&self, reach: f64, scratch: &Scratch, out: &mut Vec<Proximity>) {
         out.clear();
         let reach = reach.max(self.influence);
-        let pads = 2.0 * self.own_padding();
         let placed = &scratch.placed;
         for &(i, j, _) in &self.self_pairs {
-            let (Some(body), Some(other)) = (placed.get(j), placed.get(i)) else { continue };
+            let pads = 2.0 * self.own_padding(i, j);
+            let (other, body) = self.sides(placed, i, j);
             // Body j's pieces against body i, then body i's against body j (turned round, so
             // that each reads as body j's pair with body i).
             for (k, turned) in

@@ -41,6 +41,11 @@ pub enum MessageError {
         crate::cell::model::MAX_OBSTACLES
     )]
     InvalidCell,
+    /// A name that is not one to show an operator (blank, too long, a control character).
+    #[error(
+        "a name in the message is not one to show (blank, over 200 characters, or with a control character)"
+    )]
+    UnfitName,
 }
 
 /// Whether every number of a snapshot is finite (what the page shows and the session reads).

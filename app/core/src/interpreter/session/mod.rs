@@ -114,8 +114,10 @@ impl<P: ControllerPort> Session<P> {
             usual_margins: None,
         };
         session.ik = IkSolver::new(&session.model).ok();
-        // A memory saved from this session says which arm it was made with.
-        session.memory.made_on = Some(crate::robot::ArmIdentity::of(&session.model));
+        // A memory saved from this session says which arm it was made with (one that says
+        // another keeps it).
+        let arm = crate::robot::ArmIdentity::of(&session.model);
+        session.memory.made_on.get_or_insert(arm);
         session.send_tool();
         session.cell_changed();
         session

@@ -83,10 +83,11 @@ impl<P: ControllerPort> Session<P> {
 
     /// Replaces the whole memory (New, Open, CHARGE): the remembered pairs of COINCI and the
     /// rotation centre are forgotten, the active OT point and the work cell go to the controller.
-    /// It is this session's arm's from now on (a file saved from it says so); whether it was made
-    /// with another is for [`SpaceMemory::other_arm_warning`] to say first.
+    /// One that names no arm it was made with is this session's arm's from now on (a file saved
+    /// from it says so); one that names another keeps it, and warns at each load
+    /// ([`SpaceMemory::other_arm_warning`]) until its points are taught again on this arm.
     pub fn replace_memory(&mut self, mut memory: SpaceMemory) {
-        memory.made_on = Some(ArmIdentity::of(&self.model));
+        memory.made_on.get_or_insert_with(|| ArmIdentity::of(&self.model));
         self.memory = memory;
         // Its margins are its own: nothing to put back over them.
         self.usual_margins = None;

@@ -62,6 +62,10 @@ fn the_arm_a_memory_was_made_with_goes_round_and_a_bad_one_is_refused() {
     assert!(from_json(&early, None).unwrap_err().to_string().contains("from version 3"));
     let unnamed = text.replace("\"kuka_kr16_2\"", "\" \"");
     assert!(from_json(&unnamed, None).unwrap_err().to_string().contains("must have a name"));
-    let not_hex = text.replace("000000000000feed", "feed me");
-    assert!(from_json(&not_hex, None).is_err());
+    let escaped = text.replace("\"kuka_kr16_2\"", "\"kuka\\u001b[2J\"");
+    assert!(from_json(&escaped, None).is_err(), "a terminal's escape in the name");
+    for hash in ["feed me", "+00000000000feed", "feed"] {
+        let bad = text.replace("000000000000feed", hash);
+        assert!(from_json(&bad, None).is_err(), "{hash}");
+    }
 }
