@@ -101,6 +101,15 @@ fn file_open_arm_puts_the_workstation_on_another_arm_and_back_losing_nothing() {
     let _ = h.get_by_label("Open arm…");
     h.key_press(egui::Key::Escape);
     type_command(&mut h, "DEFIPT AB CO 1500 0 900");
+    // The KR 16's memory of an earlier release, kept under the key of then: found.
+    let arm = teleassist::cli::NamedArm::load(Some(&kr16), &[])
+        .and_then(teleassist::cli::NamedArm::guarded)
+        .unwrap();
+    let earlier = teleassist::console::memory_store::earlier_memory_key(&arm.model).unwrap();
+    assert_ne!(earlier, teleassist::console::memory_store::memory_key(&arm.model));
+    let mut kept = teleassist::memory::SpaceMemory::new(arm.model.gripper_centre_in_ra * 1e3);
+    kept.points_mut(true).add(Vector3::new(900.0, 100.0, 800.0)).unwrap();
+    eframe::Storage::set_string(&mut storage, &earlier, teleassist::memory::file::to_json(&kept));
     let name = h.state_mut().open_arm_file(&kr16, Some(&mut storage)).unwrap();
     assert_eq!(name, "kuka_kr16_2");
     wait(&mut h, 0.3);
@@ -108,7 +117,7 @@ fn file_open_arm_puts_the_workstation_on_another_arm_and_back_losing_nothing() {
     assert!(said(&h, "the arm is now kuka_kr16_2"), "{lines:?}");
     assert!(lines.iter().any(|l| l.starts_with("> DEFIPT AB CO 1500 0 900")), "the lines stay");
     assert!(workstation_support::said_in_status(&h, "Joints · kuka_kr16_2"));
-    assert_eq!(h.state().memory().points(true).len(), 1, "the KR 16's own memory: O alone");
+    assert_eq!(h.state().memory().points(true).len(), 2, "the KR 16's own memory: O and its point");
     type_command(&mut h, "ARTIC 20 -70 80 30 60 40 V 50");
     wait(&mut h, 4.0);
     assert!(said(&h, "ARTIC: done in"), "{:?}", h.state().console_lines());

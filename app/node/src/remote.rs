@@ -374,9 +374,15 @@ impl Drop for RemotePort {
         // The bulk thread ends after what it is sending: a congested link does not hold up
         // the console that lets it go.
         drop(self.bulk_thread.take());
-        // Control handed back rather than left to time out.
-        if self.shared.inbox().lease.holder.as_ref() == Some(&self.shared.me) {
-            let _ = self.shared.put_urgent(&ToNode::Lease(LeaseAsk::HandBack));
+        // Control handed back rather than left to time out (on a node refused since, too: the
+        // hand-back is the one thing but a STOP it is sent).
+        let (holds, due) = {
+            let inbox = self.shared.inbox();
+            (inbox.lease.holder.as_ref() == Some(&self.shared.me), inbox.hand_back_due)
+        };
+        if holds || due {
+            let _ =
+                self.shared.urgent.put(encode_to_node(&ToNode::Lease(LeaseAsk::HandBack))).wait();
         }
     }
 }

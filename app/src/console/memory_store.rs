@@ -19,15 +19,36 @@ pub fn memory_key(model: &ArmModel) -> String {
     if model.is_shipped() {
         return MEMORY_KEY.to_owned();
     }
-    let name: String = model
-        .name
-        .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
-        .collect();
+    let name = key_name(model);
     // The geometry's hash, as consoles and memory files name the arm (not the shapes: a change
     // in how they are read keeps the memory where it was).
     let hash = ArmIdentity::of(model).geometry;
     format!("{MEMORY_KEY}:arm:{name}:{hash:016x}")
+}
+
+/// The key an arm's memory was kept under before its key came from its identity (the hash of
+/// the text its self-collision matrix is keyed by, its shapes the generated ones); `None` for
+/// the shipped arm, whose key never changed. Read when the new key holds nothing: nothing stored
+/// is lost.
+#[must_use]
+pub fn earlier_memory_key(model: &ArmModel) -> Option<String> {
+    if model.is_shipped() {
+        return None;
+    }
+    let name = key_name(model);
+    let mut generated = model.clone();
+    generated.collision = None;
+    let hash = crate::robot::fnv1a(&crate::cell::proximity::fingerprint(&generated));
+    Some(format!("{MEMORY_KEY}:arm:{name}:{hash:016x}"))
+}
+
+/// The arm's name as a storage key's part.
+fn key_name(model: &ArmModel) -> String {
+    model
+        .name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '_' })
+        .collect()
 }
 
 /// What the start found in the storage.

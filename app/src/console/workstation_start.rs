@@ -199,7 +199,11 @@ pub(super) fn start_memory(
     let mut unreadable = None;
     let key = memory_store::memory_key(model);
     let shipped = key == memory_store::MEMORY_KEY;
-    let (memory, origin) = match memory_store::read(storage, &key) {
+    let mut stored = memory_store::read(storage, &key);
+    if let (Stored::Nothing, Some(earlier)) = (&stored, memory_store::earlier_memory_key(model)) {
+        stored = memory_store::read(storage, &earlier);
+    }
+    let (memory, origin) = match stored {
         Stored::Memory(m) => (*m, "the memory of the last session".to_owned()),
         Stored::Unreadable { text, why } => {
             unreadable = Some(text);

@@ -177,7 +177,9 @@ impl Monitor {
         let stop = crate::memory::Margins::default().stop_mm / 1e3;
         let default_pads = 2.0 * crate::memory::Margins::default().padding_mm / 1e3;
         if monitor.gripper_from > 0 {
-            for i in (0..5).filter(|&i| monitor.makers[i]) {
+            // The wrist roll body (4), whose fork holds link 5 and so the flange beside it: the
+            // bodies before it that are near the flange at home are judged as any other pair.
+            for i in [4].into_iter().filter(|&i| monitor.makers[i]) {
                 let flange = &placed[6][..monitor.gripper_from.min(placed[6].len())];
                 let near = Self::nearest(&placed[i], flange, range);
                 if near.is_some_and(|(d, ..)| d <= stop + default_pads) {

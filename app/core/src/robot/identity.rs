@@ -89,9 +89,11 @@ fn geometry_text(model: &ArmModel) -> String {
     }
     let f = &model.link6_from_flange;
     let t = f.translation.vector * 1000.0;
-    // q and −q are one rotation: the one with w ≥ 0.
+    // q and −q are one rotation: the one whose first component not zero once rounded (w, then
+    // x, y, z) is positive.
     let r = f.rotation.coords;
-    let r = if r.w < 0.0 { -r } else { r };
+    let first = [r.w, r.x, r.y, r.z].into_iter().find(|v| fixed(*v, 6) != fixed(0.0, 6));
+    let r = if first.is_some_and(|v| v < 0.0) { -r } else { r };
     put(&[(t.x, 2), (t.y, 2), (t.z, 2), (r.x, 6), (r.y, 6), (r.z, 6), (r.w, 6)]);
     let g = model.gripper_centre_in_ra * 1000.0;
     put(&[(g.x, 2), (g.y, 2), (g.z, 2)]);
@@ -101,7 +103,15 @@ fn geometry_text(model: &ArmModel) -> String {
 /// A control character, or one of Unicode's format characters that reorder or hide text.
 fn unfit(c: char) -> bool {
     c.is_control()
-        || matches!(c, '\u{200b}'..='\u{200f}' | '\u{202a}'..='\u{202e}' | '\u{2060}'..='\u{206f}' | '\u{feff}')
+        || matches!(
+            c,
+            '\u{061c}'
+                | '\u{180e}'
+                | '\u{200b}'..='\u{200f}'
+                | '\u{2028}'..='\u{202e}'
+                | '\u{2060}'..='\u{206f}'
+                | '\u{feff}'
+        )
 }
 
 /// `v` rounded to `decimals`, as text, a negative zero written as zero (two machines whose
@@ -115,7 +125,8 @@ fn fixed(v: f64, decimals: i32) -> String {
 }
 
 /// FNV-1a, 64 bits: a stable hash (the standard library's is not stable between releases).
-fn fnv1a(text: &str) -> u64 {
+#[must_use]
+pub fn fnv1a(text: &str) -> u64 {
     text.bytes()
         .fold(0xcbf2_9ce4_8422_2325_u64, |h, b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
 }
@@ -160,6 +171,17 @@ mod tests {
         let shown = ArmIdentity::of(&odd).name;
         assert!(ArmIdentity::fit_name(&shown), "{shown:?}");
         assert!(!ArmIdentity::fit_name("two\nlines") && !ArmIdentity::fit_name(" "));
+        assert!(!ArmIdentity::fit_name("a\u{2028}b"), "a line separator");
+        // A half turn about x (w = 0 up to rounding): q and −q alike.
+        let mut half = rv80();
+        half.link6_from_flange.rotation = nalgebra::UnitQuaternion::from_quaternion(
+            nalgebra::Quaternion::new(1e-17, 1.0, 0.0, 0.0),
+        );
+        let mut other_sign = half.clone();
+        other_sign.link6_from_flange.rotation = nalgebra::UnitQuaternion::from_quaternion(
+            nalgebra::Quaternion::new(1e-17, -1.0, 0.0, 0.0),
+        );
+        assert!(ArmIdentity::of(&half).same_arm(&ArmIdentity::of(&other_sign)));
         assert!(!ArmIdentity::fit_name(&"x".repeat(MAX_NAME + 1)));
     }
 }

@@ -21,7 +21,7 @@ pub mod urdf;
 
 pub use error::RobotError;
 pub use forward::ArmPose;
-pub use identity::ArmIdentity;
+pub use identity::{ArmIdentity, fnv1a};
 pub use inverse::{IkError, IkSolution, IkSolutions, IkSolver};
 pub use model::{ArmModel, ArmParts, Joint, Joints, MotionLimits, ServoModel, isometry_xyz_rpy};
 pub use singularity::{Singularity, SingularityReport};

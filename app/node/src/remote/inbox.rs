@@ -88,6 +88,7 @@ impl Inbox {
                 self.run = Some(*run);
                 self.latest.stop_seq = snapshot.stop_seq;
                 self.hand_back_due = lease.holder.as_ref() == Some(me);
+                self.lease = lease.clone();
                 return;
             }
             self.node_arm = NodeArm::Ours;

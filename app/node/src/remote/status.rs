@@ -10,7 +10,7 @@ use crate::wire::{ConsoleId, LeaseState};
 pub struct LinkStatus {
     /// Who this console is.
     pub me: ConsoleId,
-    /// A state came within [`NODE_SILENT_SECS`].
+    /// A state came within the node's silence (`NODE_SILENT_SECS`, half a second).
     pub connected: bool,
     /// The last round trip measured, seconds.
     pub round_trip_secs: Option<f64>,

@@ -39,7 +39,8 @@ pub struct SelfCollisionMatrix {
     pub samples: u32,
     /// The sampling's seed.
     pub seed: u64,
-    /// Nearer than this (unpadded), metres, counts as in collision in a sample.
+    /// Nearer than this (unpadded), metres, counts as in collision in a sample: the largest of
+    /// the pairs' (a pair of the maker's shapes has no padding in it).
     pub within_m: f64,
     /// Pairs checked every tick.
     pub checked: Vec<[usize; 2]>,
@@ -188,7 +189,13 @@ impl Monitor {
     pub(super) fn self_collision(&self, model: &ArmModel) -> SelfCollisionMatrix {
         static SHIPPED: OnceLock<Option<SelfCollisionMatrix>> = OnceLock::new();
         static SAMPLED: OnceLock<Mutex<Vec<SelfCollisionMatrix>>> = OnceLock::new();
-        let print = fingerprint(model);
+        // What the home pose decided of the sides and paddings is part of the key (nothing for
+        // an arm of generated shapes: the shipped matrix's key is unchanged).
+        let mut print = fingerprint(model);
+        if !self.unpadded.is_empty() || !self.gripper_only.is_empty() {
+            let _ =
+                write!(print, ";unpadded {:?};gripper only {:?}", self.unpadded, self.gripper_only);
+        }
         let shipped = SHIPPED.get_or_init(|| serde_json::from_str(RV80).ok());
         if let Some(shipped) = shipped.as_ref().filter(|m| m.fingerprint == print) {
             return shipped.clone();

@@ -84,8 +84,8 @@ impl<P: ControllerPort> Session<P> {
     /// Replaces the whole memory (New, Open, CHARGE): the remembered pairs of COINCI and the
     /// rotation centre are forgotten, the active OT point and the work cell go to the controller.
     /// One that names no arm it was made with is this session's arm's from now on (a file saved
-    /// from it says so); one that names another keeps it, and warns at each load
-    /// ([`SpaceMemory::other_arm_warning`]) until its points are taught again on this arm.
+    /// from it says so); one that names another keeps it, saved or not, and warns at each load
+    /// ([`SpaceMemory::other_arm_warning`]): where its points were taught is not forgotten.
     pub fn replace_memory(&mut self, mut memory: SpaceMemory) {
         memory.made_on.get_or_insert_with(|| ArmIdentity::of(&self.model));
         self.memory = memory;
