@@ -290,9 +290,14 @@ fn a_console_on_another_arm_is_never_the_nodes_console_and_one_on_its_arm_drives
     let ep = endpoint();
     let trace = dir.join("node.csv");
     let robot = file.to_str().unwrap();
-    let _node =
+    let node =
         serve(&dir, "node", &ep, "kr16", &["--robot", robot, "--trace", trace.to_str().unwrap()]);
 
+    assert!(
+        node.log_text().contains("the cell guards it with the 7 collision elements of its URDF"),
+        "{}",
+        node.log_text()
+    );
     // A console on the RV80: it hears the node drives another arm, takes nothing of it in,
     // and sends it nothing but a STOP.
     let (mut rv80_port, rv80_link) = console(&ep, "kr16", "rv80", None).unwrap();

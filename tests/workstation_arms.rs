@@ -115,6 +115,7 @@ fn file_open_arm_puts_the_workstation_on_another_arm_and_back_losing_nothing() {
     wait(&mut h, 0.3);
     let lines = h.state().console_lines();
     assert!(said(&h, "the arm is now kuka_kr16_2"), "{lines:?}");
+    assert!(said(&h, "the cell guards it with the 7 collision elements of its URDF"), "{lines:?}");
     assert!(lines.iter().any(|l| l.starts_with("> DEFIPT AB CO 1500 0 900")), "the lines stay");
     assert!(workstation_support::said_in_status(&h, "Joints · kuka_kr16_2"));
     assert_eq!(h.state().memory().points(true).len(), 2, "the KR 16's own memory: O and its point");

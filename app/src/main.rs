@@ -99,6 +99,7 @@ fn workstation(arm: Option<&ArmArgs>, args: &[String]) -> ExitCode {
             }
         }
     };
+    let guards = teleassist::cell::body::guarded_with(&model);
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1280.0, 800.0])
@@ -113,6 +114,7 @@ fn workstation(arm: Option<&ArmArgs>, args: &[String]) -> ExitCode {
             Ok(mut w) => {
                 if told {
                     w.say(&format!("the arm is drawn with {looks}"));
+                    w.say(&format!("the cell guards it with {guards}"));
                 }
                 if let Some(form) = &connect
                     && let Err(e) = w.connect(form)

@@ -141,6 +141,8 @@ pub(super) fn run(
 ) -> anyhow::Result<u8> {
     let keys = CellKeys::new(&args.cell).map_err(|e| UsageError(format!("--cell: {e}")))?;
     let (cell, memory_json) = node_cell(args, model, log)?;
+    let guards = crate::cell::body::guarded_with(model);
+    writeln!(log, "the arm, {}: the cell guards it with {guards}", model.name)?;
     let operators = operators(args)?;
     let mut trace_file = match &args.trace {
         Some(path) => {

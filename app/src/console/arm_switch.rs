@@ -60,6 +60,8 @@ impl Workstation {
             format!("the arm is now {name} (from {}), drawn with {looks}", path.display()),
             false,
         );
+        let guards = crate::cell::body::guarded_with(&self.model);
+        self.console.say(format!("the cell guards it with {guards}"), false);
         self.console.say(format!("memory of space: {origin}"), false);
         Ok(name)
     }

@@ -214,6 +214,16 @@ pub fn makers_bodies(model: &ArmModel) -> [bool; BODIES] {
     out
 }
 
+/// What the cell guards the arm with, in words: its URDF's collision elements (and our gripper),
+/// or the shapes generated from its geometry.
+#[must_use]
+pub fn guarded_with(model: &ArmModel) -> String {
+    match &model.collision {
+        Some(c) => format!("{}, and the gripper's generated shape", c.source),
+        None => "the shapes generated from its geometry".to_owned(),
+    }
+}
+
 /// How many of link 6's pieces are the maker's (its URDF's collision elements): [`pieces`] puts
 /// them first, our gripper after.
 #[must_use]
