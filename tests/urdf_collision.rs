@@ -3,9 +3,11 @@
 //! collision meshes themselves, read here from their STL files by a reader of the test's own and
 //! measured as triangle meshes (parry's distance to a triangle mesh: not our hulls, not our
 //! pieces, not our monitor): on the KUKA KR 210 L150 as ROS-Industrial publishes it, a box set
-//! 60 mm off the upper arm's side is seen at that distance (the generated shapes put it some
-//! 200 mm away), and a full-speed turn of J1 toward a box beside the forearm stops the real
-//! forearm short of the stop distance, read from the encoder trace.
+//! 60 mm off the upper arm's side is seen at that distance (the generated shapes saw it
+//! nowhere within their range), and a full-speed turn of J1 toward a box beside the forearm stops the real
+//! forearm short of the stop distance, read from the encoder trace. The same through a node
+//! served on the KR 210, the box put in by the operator 0.3 s into the motion while a second
+//! session of the same user asks for a motion of its own, read from the node's trace.
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests: a failure is a test failure
 #![allow(clippy::cast_possible_truncation)] // metres, to parry's f32
 
@@ -262,4 +264,68 @@ fn the_gripper_against_the_wrist_stays_checked_on_the_kukas() {
         );
         assert!(nearest >= 0.019, "{arm}: {:.1} mm", nearest * 1e3);
     }
+}
+
+#[test]
+fn a_box_put_beside_a_kuka_nodes_forearm_mid_motion_is_never_reached() {
+    use std::time::Duration;
+    use teleassist::control::runtime::ControllerPort as _;
+    use teleassist_node::LeaseAsk;
+    use teleassist_tests::network_support::{
+        KeepAlive, console_on, free_port, serve, test_dir, trace_rows, wait_until,
+    };
+    // A node on the KR 210 as an operator would serve it; a console holds control and turns J1
+    // at full speed; 0.3 s in, the operator puts a box beside the forearm in the way. Meanwhile
+    // a second session of the same user, holding nothing, asks for a motion of its own.
+    let model = kr210();
+    let meshes = meshes();
+    let file =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(KR210).join("urdf/kr210l150.urdf");
+    let dir = test_dir("kr210-box");
+    let ep = format!("tcp/127.0.0.1:{}", free_port());
+    let trace = dir.join("node.csv");
+    let robot = file.to_str().unwrap();
+    let args = ["--robot", robot, "--trace", trace.to_str().unwrap()];
+    let _node = serve(&dir, "node", &ep, "kr210", &args);
+    let (mut port, link) = console_on(&model, &ep, "kr210", "alice", None).unwrap();
+    let _alive = KeepAlive::new(&link);
+    let (mut other, other_link) = console_on(&model, &ep, "kr210", "alice", None).unwrap();
+    let _other_alive = KeepAlive::new(&other_link);
+    link.ask(LeaseAsk::Take).unwrap();
+    assert!(wait_until(5.0, || link.status().holds()));
+    let mut goal = model.home;
+    goal[0] = -90f64.to_radians();
+    let motion = Motion::Joints(JointGoal { q: goal, speed_fraction: 1.0 });
+    port.send(Request::Motion { id: 1, motion }).unwrap();
+    let mut away = model.home;
+    away[0] = 60f64.to_radians();
+    let theirs = Motion::Joints(JointGoal { q: away, speed_fraction: 1.0 });
+    other.send(Request::Motion { id: 2, motion: theirs }).unwrap();
+    std::thread::sleep(Duration::from_millis(300));
+    let (centre, size) = ([0.707, -0.707, 1.95], [0.2, 0.2, 0.6]);
+    port.set_cell(a_box(centre, size)).unwrap();
+    assert!(wait_until(3.0, || link.status().cell_version >= 2), "the node took the box");
+    std::thread::sleep(Duration::from_secs(4));
+    let rows = trace_rows(&trace);
+    assert!(rows.len() > 100, "the node's trace");
+    let q_of = |q: &[f64; 6]| Joints::from_iterator(q.iter().map(|d| d.to_radians()));
+    let (nearest, link_near) = rows
+        .iter()
+        .map(|(_, q)| mesh_distance(&model, &meshes, &q_of(q), centre, size))
+        .fold((f64::INFINITY, 0), |a, b| if b.0 < a.0 { b } else { a });
+    let last = rows.last().unwrap().1;
+    let m = Margins::default();
+    let floor = (m.stop_mm + m.padding_mm) / 1e3;
+    println!(
+        "KR 210 node, box put beside the forearm mid-motion: the real link {link_near} came to \
+         {:.1} mm of it; J1 at {:.1}°",
+        nearest * 1e3,
+        last[0]
+    );
+    assert!(
+        last[0] < -10.0,
+        "the holder's motion ran (J1 at {:.1}°), not the other session's",
+        last[0]
+    );
+    assert!(nearest >= floor - 0.002, "the real arm came {:.1} mm near", nearest * 1e3);
 }
