@@ -159,7 +159,7 @@ fn paths_through_the_column_are_refused_and_clear_ones_admitted() {
     use teleassist::control::runtime::Motion;
     use teleassist::control::strategy::{CoincideGoal, JointGoal};
     let model = rv80();
-    let ik = teleassist::robot::IkSolver::new(&model).unwrap();
+    let ik = teleassist::robot::IkSolver::new(&model);
     let c = cell(vec![floor(), column(1.08, 0.3)]);
     let monitor = Monitor::new(&model, &c);
     let home = model.home;
@@ -193,7 +193,7 @@ fn a_joint_move_folding_the_arm_onto_its_base_is_refused() {
     use teleassist::control::runtime::Motion;
     use teleassist::control::strategy::JointGoal;
     let model = rv80();
-    let ik = teleassist::robot::IkSolver::new(&model).unwrap();
+    let ik = teleassist::robot::IkSolver::new(&model);
     // No floor: the arm against itself alone (with the floor, the wrist meets it first).
     let monitor = Monitor::new(&model, &cell(vec![]));
     let deg = f64::to_radians;
@@ -287,7 +287,7 @@ fn a_path_through_what_the_arm_cannot_reach_is_refused_not_passed() {
     use teleassist::control::runtime::Motion;
     use teleassist::robot::{ArmModel, IkSolver};
     let model = rv80();
-    let ik = IkSolver::new(&model).unwrap();
+    let ik = IkSolver::new(&model);
     let rotation = model.forward(&model.home).rotation();
     let at = |x: f64| nalgebra::Point3::new(x, 0.2, 0.8);
     let ra = ArmModel::ra_for_point(&at(0.7), &rotation, &model.gripper_centre_in_ra);

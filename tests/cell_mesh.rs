@@ -37,7 +37,7 @@ fn hull_of_all_refuses(cell: &CellModel, target: nalgebra::Point3<f64>) -> bool 
             *pieces = vec![pieces.concat()];
         }
     }
-    let ik = teleassist::robot::IkSolver::new(&model).unwrap();
+    let ik = teleassist::robot::IkSolver::new(&model);
     let goal = Motion::Coincide(CoincideGoal {
         point_in_ra: model.gripper_centre_in_ra,
         target,

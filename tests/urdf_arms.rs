@@ -9,7 +9,7 @@
 use nalgebra::{Isometry3, Matrix6, Translation3, UnitQuaternion, Vector3, Vector6};
 use rand::rngs::StdRng;
 use rand::{RngExt, SeedableRng};
-use teleassist::robot::{ArmModel, Joints, urdf};
+use teleassist::robot::{ArmModel, IkMethod, IkSolver, Joints, urdf};
 use teleassist_tests::{run_lines, rv80, script_session_for};
 
 /// A URDF of ours (`tests/urdf/NAME`) or, with a folder, one fetched from rtb-data
@@ -113,7 +113,14 @@ fn coinci_stays_straight(model: &ArmModel, file: &str, start: &str) {
 
 fn check(file: &str, names: &[&str], start: &str) {
     let text = text(file);
+    check_with(file, start, |q| reference(&text, names, q));
+}
+
+/// As [`check`], with the flange's pose from `theirs` (an independent reading of the arm).
+fn check_with(file: &str, start: &str, theirs: impl Fn(&Joints) -> Isometry3<f64>) {
+    let text = text(file);
     let model = urdf::from_urdf(&text, &rv80()).unwrap_or_else(|e| panic!("{file}: {e}"));
+    assert!(IkSolver::new(&model).solve(&model.world_from_ra(&model.home)).is_ok());
     coinci_stays_straight(&model, file, start);
     let mut rng = StdRng::seed_from_u64(24);
     let mut solved = 0;
@@ -124,7 +131,7 @@ fn check(file: &str, names: &[&str], start: &str) {
             lo + (hi - lo) * rng.random::<f64>()
         });
         let ours = model.forward(&q).world_from_flange;
-        let theirs = reference(&text, names, &q);
+        let theirs = theirs(&q);
         let gap = (ours.translation.vector - theirs.translation.vector).norm();
         let turn = ours.rotation.angle_to(&theirs.rotation);
         assert!(gap < 1e-9 && turn < 1e-9, "{file} at {q:?}: {gap} m, {turn} rad from the URDF");
@@ -205,14 +212,90 @@ fn the_abb_irb140_loads_moves_as_its_urdf_and_inverts() {
     check("abb_irb140.urdf", &names, "ARTIC 0 20 -10 0 60 0");
 }
 
+/// The UR5e's flange (`tool0`) from Universal Robots' published Denavit–Hartenberg table, in
+/// ur_description's `base_link` (half a turn about z from the DH base).
+fn ur5e_dh(q: &Joints) -> Isometry3<f64> {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    let a = [0.0, -0.425, -0.3922, 0.0, 0.0, 0.0];
+    let d = [0.1625, 0.0, 0.0, 0.1333, 0.0997, 0.0996];
+    let alpha = [FRAC_PI_2, 0.0, 0.0, FRAC_PI_2, -FRAC_PI_2, 0.0];
+    let mut pose = Isometry3::rotation(Vector3::z() * PI);
+    for i in 0..6 {
+        pose = pose
+            * Isometry3::rotation(Vector3::z() * q[i])
+            * Isometry3::translation(a[i], 0.0, d[i])
+            * Isometry3::rotation(Vector3::x() * alpha[i]);
+    }
+    pose
+}
+
 #[test]
-fn a_wrist_whose_axes_do_not_meet_is_named() {
+fn the_ur5e_moves_as_its_published_dh_and_inverts_in_closed_form() {
+    // Axes 2, 3 and 4 parallel, the wrist offset: eight branches, and every joint but the elbow
+    // on two turns.
+    let model = urdf::from_urdf(&text("ur5e.urdf"), &rv80()).unwrap();
+    assert!(!model.spherical_wrist);
+    let solver = IkSolver::new(&model);
+    assert_eq!(solver.method(), IkMethod::OffsetWrist);
+    let q = Joints::from([0.4, -1.2, 1.5, -0.8, 1.1, 0.3]);
+    let solutions = solver.solve(&model.world_from_ra(&q)).unwrap();
+    assert!(solutions.is_every_solution());
+    let mut branches: Vec<Joints> = Vec::new();
+    for s in solutions.as_slice() {
+        let wrapped = s.q.map(|v| (v + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU));
+        if !branches.iter().any(|b| (b - wrapped).amax() < 1e-6) {
+            branches.push(wrapped);
+        }
+    }
+    println!("ur5e: {} solutions, {} branches", solutions.as_slice().len(), branches.len());
+    assert_eq!(branches.len(), 8, "{branches:?}");
+    assert_eq!(solutions.as_slice().len(), 8 * 32, "two turns of five joints in each branch");
+    check_with("ur5e.urdf", "ARTIC 0 -100 100 -90 -90 0", ur5e_dh);
+}
+
+#[test]
+fn an_arm_without_a_closed_form_is_searched_and_says_so() {
     // rtb-data's `irb140.urdf` is not the IRB 140's dimensions: its joint 6 sits 20 mm off joint
-    // 5's axis. No wrist point, said so (the solvers of other wrists are the rest of issue 24).
-    let err = urdf::from_urdf(&text("abb_irb140_description/urdf/irb140.urdf"), &rv80())
-        .unwrap_err()
-        .to_string();
-    assert!(err.contains("do not meet"), "{err}");
+    // 5's axis, so its wrist is not spherical and no closed form applies. A numerical search from
+    // several starts finds solutions, each landing on the pose, and says it may have missed some;
+    // from a nearby start it finds the pose's own joints; a COINCI, inverted whole, stays straight.
+    let file = "abb_irb140_description/urdf/irb140.urdf";
+    let text = text(file);
+    let model = urdf::from_urdf(&text, &rv80()).unwrap();
+    assert!(!model.spherical_wrist);
+    let solver = IkSolver::new(&model);
+    assert_eq!(solver.method(), IkMethod::Search);
+    coinci_stays_straight(&model, file, "ARTIC 0 20 -10 0 60 0");
+    let names = ["joint_1", "joint_2", "joint_3", "joint_4", "joint_5", "joint_6", "joint_6-tool0"];
+    let mut rng = StdRng::seed_from_u64(24);
+    let (mut solved, mut most) = (0, 0);
+    for _ in 0..20 {
+        let q = Joints::from_fn(|i, _| {
+            let j = &model.joints[i];
+            let (lo, hi) = (j.min_rad.max(-3.0), j.max_rad.min(3.0));
+            lo + (hi - lo) * rng.random::<f64>()
+        });
+        let ours = model.forward(&q).world_from_flange;
+        let theirs = reference(&text, &names, &q);
+        assert!((ours.translation.vector - theirs.translation.vector).norm() < 1e-9);
+        assert!(ours.rotation.angle_to(&theirs.rotation) < 1e-9);
+        let pose = model.forward(&q).world_from_ra;
+        let near = q.map(|v| v + 0.05);
+        let found = solver.nearest(&pose, &near).unwrap();
+        assert!((found.q - q).amax() < 1e-6, "from nearby: {found:?} for {q:?}");
+        let Ok(solutions) = solver.solve(&pose) else { continue };
+        assert!(!solutions.is_every_solution());
+        solved += 1;
+        most = most.max(solutions.as_slice().len());
+        for s in solutions.as_slice() {
+            let at = model.forward(&s.q).world_from_ra;
+            assert!((at.translation.vector - pose.translation.vector).norm() < 1e-9);
+            assert!(at.rotation.angle_to(&pose.rotation) < 1e-9);
+            assert_eq!(model.joint_outside_limits(&s.q), None);
+        }
+    }
+    println!("{file}: {solved} of 20 poses solved by the search, at most {most} solutions");
+    assert!(solved >= 18, "{solved} of 20");
 }
 
 #[test]

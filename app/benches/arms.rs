@@ -64,7 +64,7 @@ fn inverse_kinematics(c: &mut Criterion) {
         let configurations = random_configurations(&model, TARGETS, 3.0);
         let targets: Vec<Isometry3<f64>> =
             configurations.iter().map(|q| model.world_from_ra(q)).collect();
-        let solver = IkSolver::new(&model).unwrap();
+        let solver = IkSolver::new(&model);
         let mut i = 0;
         c.bench_function(&format!("{name}: closed-form IK (all solutions)"), |b| {
             b.iter(|| {

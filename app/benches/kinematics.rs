@@ -117,7 +117,7 @@ fn inverse_kinematics(c: &mut Criterion) {
         configurations.iter().map(|q| model.world_from_ra(q)).collect();
     let targets_link6: Vec<k::Isometry3<f64>> =
         configurations.iter().map(|q| to_k(&model.forward(q).world_from_link[5])).collect();
-    let solver = IkSolver::new(&model).unwrap();
+    let solver = IkSolver::new(&model);
     let mut i = 0;
     c.bench_function("closed-form IK (all solutions)", |b| {
         b.iter(|| {

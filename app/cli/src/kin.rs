@@ -7,7 +7,7 @@ use nalgebra::{Point3, Vector3};
 
 use super::{PoseJson, finite};
 use crate::memory::angles::Angles1;
-use crate::robot::{ArmModel, IkError, Joints};
+use crate::robot::{ArmModel, Joints};
 
 #[derive(Debug, Subcommand)]
 pub(super) enum Kin {
@@ -46,8 +46,16 @@ pub(super) fn run(kin: &Kin, model: &ArmModel, out: &mut dyn Write) -> anyhow::R
             };
             let tool: Vector3<f64> = model.gripper_centre_in_ra;
             let ra = ArmModel::ra_for_point(&point, &angles.to_rotation(), &tool);
-            match model.inverse(&ra) {
+            let solver = crate::robot::IkSolver::new(model);
+            match solver.solve(&ra) {
                 Ok(solutions) => {
+                    if !solutions.is_every_solution() {
+                        eprintln!(
+                            "note: {} has no closed form: these are the solutions a {}",
+                            model.name,
+                            solver.method().words()
+                        );
+                    }
                     // One solution a line: a JSON list that reads and diffs well.
                     let mut lines = Vec::new();
                     for s in solutions.as_slice() {
@@ -57,12 +65,11 @@ pub(super) fn run(kin: &Kin, model: &ArmModel, out: &mut dyn Write) -> anyhow::R
                     writeln!(out, "[\n  {}\n]", lines.join(",\n  "))?;
                     Ok(0)
                 }
-                Err(e @ (IkError::OutOfReach { .. } | IkError::JointLimit { .. })) => {
+                Err(e) => {
                     // The empty list is the answer on stdout; the reason goes to stderr.
                     writeln!(out, "[]")?;
                     Err(anyhow::anyhow!("no solution within the joint limits: {e}"))
                 }
-                Err(e @ IkError::Unsupported(_)) => Err(e.into()),
             }
         }
     }

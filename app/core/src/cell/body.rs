@@ -10,6 +10,8 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, Point3, Vector3};
 
+mod skeleton;
+
 use crate::robot::collision::Solid;
 use crate::robot::{ArmModel, Joints};
 
@@ -112,6 +114,9 @@ fn rod(a: Point3<f64>, b: Point3<f64>, radius: f64) -> Piece {
 /// The pieces of each body (base, links 1–6) in the world, the arm at q = 0.
 #[must_use]
 pub fn pieces_at_zero(model: &ArmModel) -> [Vec<Piece>; BODIES] {
+    if !model.spherical_wrist {
+        return skeleton::pieces_at_zero(model);
+    }
     let pose = model.forward(&Joints::zeros());
     let o: Vec<Point3<f64>> = (0..6).map(|i| pose.joint_origin(i)).collect();
     let e: Vec<Vector3<f64>> =
@@ -180,9 +185,21 @@ pub fn pieces_at_zero(model: &ArmModel) -> [Vec<Piece>; BODIES] {
     world[5].push(rod(p, neck, 0.065));
     // Link 6: the flange, the gripper body and two fingers reaching the gripper centre.
     world[6].push(rod(neck, flange, 0.055));
-    world[6].push(rod(flange, flange + tool_z * 0.03, 0.09));
-    let side = e[4];
-    world[6].push(Piece::Block {
+    gripper(&mut world[6], flange, tool_z, e[4], centre);
+    world
+}
+
+/// Our gripper on the flange: its body and two fingers reaching the gripper centre, opening
+/// along `side`.
+fn gripper(
+    body: &mut Vec<Piece>,
+    flange: Point3<f64>,
+    tool_z: Vector3<f64>,
+    side: Vector3<f64>,
+    centre: Point3<f64>,
+) {
+    body.push(rod(flange, flange + tool_z * 0.03, 0.09));
+    body.push(Piece::Block {
         centre: flange + tool_z * 0.06,
         half: Vector3::new(0.11, 0.035, 0.03),
         z: tool_z,
@@ -191,14 +208,13 @@ pub fn pieces_at_zero(model: &ArmModel) -> [Vec<Piece>; BODIES] {
     for s in [-1.0, 1.0] {
         let base = flange + tool_z * 0.09 + side * (0.07 * s);
         let tip = centre + side * (0.05 * s);
-        world[6].push(Piece::Block {
+        body.push(Piece::Block {
             centre: base + (tip - base) / 2.0,
             half: Vector3::new(0.012, 0.03, ((centre - base).dot(&tool_z) / 2.0).max(0.01)),
             z: tool_z,
             x: side,
         });
     }
-    world
 }
 
 /// Which bodies are the maker's shapes alone: given by the arm's URDF's collision elements, and

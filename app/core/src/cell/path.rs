@@ -76,7 +76,7 @@ fn samples(
                 let point = from + (goal.target - from) * t;
                 let rotation = pose.rotation().slerp(&goal.rotation, t);
                 let ra = ArmModel::ra_for_point(&point, &rotation, &goal.point_in_ra);
-                q = ik.solve(&ra).ok().and_then(|s| s.nearest_to(&q)).ok_or(t)?.q;
+                q = ik.nearest(&ra, &q).ok_or(t)?.q;
                 out.push(q);
             }
             Ok(Some(out))

@@ -33,10 +33,4 @@ pub enum RobotError {
         /// How many were found.
         found: usize,
     },
-    /// Axes 4, 5 and 6 do not meet in one point: there is no wrist point P.
-    #[error("axes 4, 5 and 6 do not meet in a point: they pass {gap_mm:.3} mm apart")]
-    NoWristPoint {
-        /// The largest distance of an axis from their best common point, in mm.
-        gap_mm: f64,
-    },
 }

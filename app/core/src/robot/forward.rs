@@ -16,6 +16,8 @@ pub struct ArmPose {
     pub world_from_ra: Isometry3<f64>,
     /// Each joint's axis direction in R0.
     pub axes: [Vector3<f64>; 6],
+    /// Whether axes 4, 5 and 6 meet at P (the arm's, see [`ArmModel::spherical_wrist`]).
+    pub spherical_wrist: bool,
 }
 
 impl ArmPose {
@@ -70,7 +72,8 @@ impl ArmModel {
         let wrist = frame * self.wrist_in_link6;
         let world_from_ra =
             Isometry3::from_parts(Translation3::from(wrist.coords), world_from_flange.rotation);
-        ArmPose { world_from_link, world_from_flange, world_from_ra, axes }
+        let spherical_wrist = self.spherical_wrist;
+        ArmPose { world_from_link, world_from_flange, world_from_ra, axes, spherical_wrist }
     }
 
     /// The pose of R_A in R0.

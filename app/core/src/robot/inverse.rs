@@ -1,21 +1,28 @@
-//! Closed-form inverse kinematics of the spherical-wrist arm: every solution that lies within the
-//! joint limits: up to eight branches (shoulder front/back × elbow up/down × wrist flip), each with
-//! its whole-turn aliases q + 2πk in the joints whose range spans more than a turn ([`turns`]).
+//! Inverse kinematics: every solution that lies within the joint limits, each with its whole-turn
+//! aliases q + 2πk in the joints whose range spans more than a turn ([`turns`]), by the method the
+//! arm's geometry allows ([`solver`]): this file's closed form for the spherical wrist, the UR's
+//! closed form for its offset wrist ([`offset_wrist`]), a numerical search for any other chain
+//! ([`search`]).
 //!
-//! Written on the product-of-exponentials form of the chain at q = 0, so it holds for any arm of
-//! the RV80's class loaded from a URDF, not only for its DH table. The wrist point moves by the
-//! first three joints alone, P(q) = L₁(q₁)·L₂(q₂)·L₃(q₃)·P₀ (Lᵢ the rotation about axis i), and
-//! when axes 2 and 3 are parallel and perpendicular to axis 1 that splits into: the height along
-//! and the distance from axis 1 (which q₁ does not change) fix the in-plane target of a planar
-//! two-link problem for q₂, q₃; q₁ then turns that point onto the target. The wrist angles come from
-//! the Paden–Kahan subproblems 2 and 1.
+//! The spherical wrist's closed form gives up to eight branches (shoulder front/back × elbow
+//! up/down × wrist flip). It is written on the product-of-exponentials form of the chain at q = 0,
+//! so it holds for any arm of the RV80's class loaded from a URDF, not only for its DH table. The
+//! wrist point moves by the first three joints alone, P(q) = L₁(q₁)·L₂(q₂)·L₃(q₃)·P₀ (Lᵢ the
+//! rotation about axis i), and when axes 2 and 3 are parallel and perpendicular to axis 1 that
+//! splits into: the height along and the distance from axis 1 (which q₁ does not change) fix the
+//! in-plane target of a planar two-link problem for q₂, q₃; q₁ then turns that point onto the
+//! target. The wrist angles come from the Paden–Kahan subproblems 2 and 1.
 
 use nalgebra::{Isometry3, Point3, Rotation3, Unit, UnitQuaternion, Vector2, Vector3};
 use thiserror::Error;
 
 mod arm;
+mod offset_wrist;
+mod search;
+mod solver;
 
 use arm::{Arm, Arms, angle_2d, axis_rotation, perpendicular, same_branch, wrap};
+pub use solver::{IkMethod, IkSolver};
 
 use super::subproblems::{TwoAngles, angle_about};
 use super::turns::{Aliases, Miss, joint_fits};
@@ -26,17 +33,6 @@ use super::{ArmModel, Joints};
 const AXIS_TOLERANCE: f64 = 1e-9;
 /// Two solutions closer than this (radians, every joint, modulo whole turns) are the same branch.
 const SAME_SOLUTION: f64 = 1e-9;
-
-/// Why the closed-form solver does not apply to an arm.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Error, serde::Serialize, serde::Deserialize)]
-pub enum UnsupportedAxes {
-    /// Axes 2 and 3 are not parallel.
-    #[error("axes 2 and 3 are not parallel")]
-    NotParallel,
-    /// Axes 1 and 2 are not perpendicular.
-    #[error("axes 1 and 2 are not perpendicular")]
-    NotPerpendicular,
-}
 
 /// Why a pose has no inverse-kinematics solution within the joint limits.
 #[derive(Debug, Clone, Copy, PartialEq, Error, serde::Serialize, serde::Deserialize)]
@@ -61,9 +57,14 @@ pub enum IkError {
         /// Its upper limit, degrees.
         max_deg: f64,
     },
-    /// The arm is not of the class the closed form covers.
-    #[error("closed-form IK needs axes 2 and 3 parallel and perpendicular to axis 1 ({0})")]
-    Unsupported(UnsupportedAxes),
+    /// A numerical search (an arm without a closed form) converged from none of its starts.
+    #[error(
+        "a numerical search from {starts} starts found no solution (the pose may be out of reach)"
+    )]
+    NotFound {
+        /// How many starts it tried.
+        starts: usize,
+    },
 }
 
 /// One inverse-kinematics solution.
@@ -78,6 +79,9 @@ pub struct IkSolution {
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct IkSolutions {
     items: Vec<IkSolution>,
+    /// Whether these are known to be every solution (a closed form), not only those a numerical
+    /// search found.
+    every: bool,
 }
 
 impl IkSolutions {
@@ -85,6 +89,13 @@ impl IkSolutions {
     #[must_use]
     pub fn as_slice(&self) -> &[IkSolution] {
         &self.items
+    }
+
+    /// Whether the list is known to hold every solution: false when a numerical search made it,
+    /// which may have missed some.
+    #[must_use]
+    pub fn is_every_solution(&self) -> bool {
+        self.every
     }
 
     /// The solution nearest to `q` (largest joint difference), if any: with the aliases listed,
@@ -99,17 +110,16 @@ impl IkSolutions {
     }
 }
 
-/// The zero-configuration geometry the closed form works on, computed once per arm.
+/// The zero-configuration geometry the spherical wrist's closed form works on, computed once per
+/// arm.
 #[derive(Debug, Clone)]
-pub struct IkSolver {
+pub(super) struct SphericalWrist {
     /// Axis directions at q = 0, in R0.
     omega: [Unit<Vector3<f64>>; 6],
     /// A point on each of the first three axes at q = 0.
     origin: [Point3<f64>; 3],
     /// The wrist point at q = 0.
     p0: Point3<f64>,
-    /// e = ω₁ × ω₂: with ω₁ it spans the plane of the two-link problem.
-    e: Vector3<f64>,
     /// Distance of the two-link plane from axis 1, along ω₂ (the lateral offset).
     lateral_m: f64,
     /// The component of (o₂ − o₁) along ω₁ and along e.
@@ -131,20 +141,20 @@ pub struct IkSolver {
     wrist: TwoAngles,
 }
 
-impl IkSolver {
-    /// Prepares the closed form for an arm.
-    ///
-    /// # Errors
-    /// [`IkError::Unsupported`] when axes 2 and 3 are not parallel, or not perpendicular to axis 1.
-    pub fn new(model: &ArmModel) -> Result<Self, IkError> {
+impl SphericalWrist {
+    /// Prepares the closed form for an arm, or `None` when it is not of the class: a spherical
+    /// wrist, axes 2 and 3 parallel and perpendicular to axis 1.
+    pub(super) fn new(model: &ArmModel) -> Option<Self> {
+        if !model.spherical_wrist {
+            return None;
+        }
         let zero = model.forward(&Joints::zeros());
         let omega: [Unit<Vector3<f64>>; 6] =
             std::array::from_fn(|i| Unit::new_normalize(zero.joint_axis(i)));
-        if omega[1].cross(&omega[2]).norm() > AXIS_TOLERANCE {
-            return Err(IkError::Unsupported(UnsupportedAxes::NotParallel));
-        }
-        if omega[0].dot(&omega[1]).abs() > AXIS_TOLERANCE {
-            return Err(IkError::Unsupported(UnsupportedAxes::NotPerpendicular));
+        if omega[1].cross(&omega[2]).norm() > AXIS_TOLERANCE
+            || omega[0].dot(&omega[1]).abs() > AXIS_TOLERANCE
+        {
+            return None;
         }
         let origin: [Point3<f64>; 3] = std::array::from_fn(|i| zero.joint_origin(i));
         let p0 = zero.wrist();
@@ -154,11 +164,10 @@ impl IkSolver {
         let in_plane = |v: Vector3<f64>| Vector2::new(e.dot(&v), z1.dot(&v));
         let (link_a, link_b) = (in_plane(origin[2] - origin[1]), in_plane(p0 - origin[2]));
         let r0 = zero.rotation();
-        Ok(Self {
+        Some(Self {
             omega,
             origin,
             p0,
-            e,
             lateral_m: z2.dot(&d) + z2.dot(&(p0 - origin[1])),
             o2_height_m: z1.dot(&d),
             o2_along_e_m: e.dot(&d),
@@ -181,7 +190,7 @@ impl IkSolver {
     /// [`IkError::OutOfReach`] when the wrist point cannot be reached, [`IkError::JointLimit`]
     /// when every solution leaves some joint's limits: the branch that misses by least (its worst
     /// joint, at its nearest turn) is named.
-    pub fn solve(&self, world_from_ra: &Isometry3<f64>) -> Result<IkSolutions, IkError> {
+    pub(super) fn solve(&self, world_from_ra: &Isometry3<f64>) -> Result<IkSolutions, IkError> {
         let target_p = Point3::from(world_from_ra.translation.vector);
         let mut arms = self.position_solutions(&target_p)?;
         let r_t = (world_from_ra.rotation * self.r0_inv).to_rotation_matrix();
@@ -206,7 +215,7 @@ impl IkSolver {
         let lazy = arms.as_slice().iter().enumerate().all(|(k, a)| {
             !fits[k] || arms.as_slice().iter().enumerate().all(|(m, b)| fits[m] || !near(a, b))
         });
-        let mut found = IkSolutions { items: Vec::with_capacity(16) };
+        let mut found = IkSolutions { items: Vec::with_capacity(16), every: true };
         if lazy {
             self.solve_arms(&arms, &r_t, Some(&fits), &mut found);
             if !found.items.is_empty() {
@@ -233,7 +242,7 @@ impl IkSolver {
         for arm in &mut arms.items[..arms.len] {
             self.complete(arm, &rel);
         }
-        let mut found = IkSolutions { items: Vec::new() };
+        let mut found = IkSolutions { items: Vec::new(), every: true };
         match (self.solve_arms(&arms, &r_t, None, &mut found), found.items.len()) {
             (Some((_, err)), 0) => Err(err),
             _ => Ok(found),
@@ -349,34 +358,6 @@ impl IkSolver {
         let x = o2 + arm.r2 * ((o3 + arm.r3 * (self.p0 - o3)) - o2);
         arm.q1 = angle_about(&self.omega[0], &(x - self.origin[0]), rel).unwrap_or(0.0);
         arm.ready = true;
-    }
-
-    /// The unit vector e = ω₁ × ω₂ of the two-link plane.
-    #[must_use]
-    pub fn plane_axis(&self) -> Vector3<f64> {
-        self.e
-    }
-}
-
-impl ArmModel {
-    /// Every IK solution within limits for R_A at `world_from_ra`.
-    ///
-    /// # Errors
-    /// As [`IkSolver::new`] and [`IkSolver::solve`].
-    pub fn inverse(&self, world_from_ra: &Isometry3<f64>) -> Result<IkSolutions, IkError> {
-        IkSolver::new(self)?.solve(world_from_ra)
-    }
-
-    /// The pose of R_A that puts a point of the end effector (`point_in_ra`) at `point` with
-    /// R_A's rotation `rotation`.
-    #[must_use]
-    pub fn ra_for_point(
-        point: &Point3<f64>,
-        rotation: &UnitQuaternion<f64>,
-        point_in_ra: &Vector3<f64>,
-    ) -> Isometry3<f64> {
-        let wrist = point - rotation * point_in_ra;
-        Isometry3::from_parts(wrist.coords.into(), *rotation)
     }
 }
 

@@ -1,6 +1,7 @@
-//! The arm model: a serial chain of six revolute joints whose last three axes meet at the wrist
-//! point P, its forward kinematics, geometric Jacobian, closed-form inverse kinematics and
-//! singularity measures.
+//! The arm model: a serial chain of six revolute joints and its wrist point P ([`wrist`]), its
+//! forward kinematics, geometric Jacobian, inverse kinematics (closed forms for the spherical
+//! wrist and the UR's offset wrist, a numerical search for any other chain) and singularity
+//! measures.
 //!
 //! The model is general over any such arm: the RV80 of `assets/rv80.toml` is read through its
 //! Denavit–Hartenberg table ([`data`]), any other arm from a URDF ([`urdf`]). Inside, everything is
@@ -10,6 +11,7 @@ pub mod collision;
 pub mod data;
 mod error;
 pub mod forward;
+pub mod home;
 mod identity;
 pub mod inverse;
 pub mod jacobian;
@@ -18,10 +20,11 @@ pub mod singularity;
 mod subproblems;
 mod turns;
 pub mod urdf;
+mod wrist;
 
 pub use error::RobotError;
 pub use forward::ArmPose;
 pub use identity::{ArmIdentity, fnv1a};
-pub use inverse::{IkError, IkSolution, IkSolutions, IkSolver};
+pub use inverse::{IkError, IkMethod, IkSolution, IkSolutions, IkSolver};
 pub use model::{ArmModel, ArmParts, Joint, Joints, MotionLimits, ServoModel, isometry_xyz_rpy};
 pub use singularity::{Singularity, SingularityReport};

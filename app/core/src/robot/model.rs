@@ -1,6 +1,7 @@
 //! The arm as a serial chain: each joint a fixed transform from the previous link and a rotation
 //! axis, as in URDF, plus the joint limits and speeds, the simulated servo model and the Cartesian
-//! motion limits that belong to the robot's data.
+//! motion limits that belong to the robot's data. Where the wrist point P lies is found by
+//! [`super::wrist`].
 
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3, Vector6};
 
@@ -52,7 +53,9 @@ pub struct MotionLimits {
     pub turn_accel_rad_s2: f64,
 }
 
-/// A six-axis arm whose last three axes meet at the wrist point P.
+/// A six-axis arm of revolute joints in series, with its wrist point P: where its last three axes
+/// meet (a spherical wrist), else where axes 5 and 6 meet (a UR's offset wrist), else the point of
+/// axis 6 nearest axis 5.
 #[derive(Debug, Clone)]
 pub struct ArmModel {
     /// Display name, e.g. "RV80 (proxy geometry)".
@@ -63,6 +66,9 @@ pub struct ArmModel {
     pub link6_from_flange: Isometry3<f64>,
     /// The wrist point P in the last link's frame.
     pub wrist_in_link6: Point3<f64>,
+    /// Whether axes 4, 5 and 6 meet at P (the paper's decoupled inversion and the closed form of
+    /// the spherical wrist hold).
+    pub spherical_wrist: bool,
     /// The gripper centre (MP01) in R_A, metres.
     pub gripper_centre_in_ra: Vector3<f64>,
     /// The home pose, radians.
@@ -94,16 +100,12 @@ pub struct ArmParts {
     pub motion: MotionLimits,
 }
 
-/// Largest distance (m) allowed between the wrist axes and their common point.
-const WRIST_TOLERANCE_M: f64 = 1e-6;
-
 impl ArmModel {
     /// Builds the model, checking its numbers and finding the wrist point P.
     ///
     /// # Errors
     /// [`RobotError::JointCount`] unless there are six joints, [`RobotError::BadValue`] for an
-    /// empty or inverted joint range or a non-positive speed, [`RobotError::NoWristPoint`] when
-    /// axes 4, 5 and 6 do not meet.
+    /// empty or inverted joint range or a non-positive speed.
     pub fn new(parts: ArmParts) -> Result<Self, RobotError> {
         let ArmParts { name, joints, link6_from_flange, gripper_centre_in_ra, home, servo, motion } =
             parts;
@@ -149,13 +151,16 @@ impl ArmModel {
             joints,
             link6_from_flange,
             wrist_in_link6: Point3::origin(),
+            spherical_wrist: true,
             gripper_centre_in_ra,
             home,
             servo,
             motion,
             collision: None,
         };
-        model.wrist_in_link6 = model.find_wrist_point()?;
+        let wrist = super::wrist::find(&model)?;
+        model.wrist_in_link6 = wrist.in_link6;
+        model.spherical_wrist = wrist.spherical;
         Ok(model)
     }
 
@@ -181,37 +186,6 @@ impl ArmModel {
     #[must_use]
     pub fn joint_outside_limits(&self, q: &Joints) -> Option<usize> {
         (0..6).find(|&i| !(self.joints[i].min_rad..=self.joints[i].max_rad).contains(&q[i]))
-    }
-
-    /// Finds P: the point nearest to the three wrist axes at q = 0 (least squares), refused when
-    /// an axis passes farther than a micrometre from it.
-    fn find_wrist_point(&self) -> Result<Point3<f64>, RobotError> {
-        let pose = self.forward(&Joints::zeros());
-        let lines: Vec<(Point3<f64>, Vector3<f64>)> =
-            (3..6).map(|i| (pose.joint_origin(i), pose.joint_axis(i))).collect();
-        // Minimise Σ |(I − u uᵀ)(x − p)|²: Σ (I − u uᵀ) x = Σ (I − u uᵀ) p.
-        let mut a = nalgebra::Matrix3::zeros();
-        let mut b = Vector3::zeros();
-        for (p, u) in &lines {
-            let m = nalgebra::Matrix3::identity() - u * u.transpose();
-            a += m;
-            b += m * p.coords;
-        }
-        let no_point = RobotError::NoWristPoint { gap_mm: f64::INFINITY };
-        let x = a.try_inverse().ok_or(no_point)? * b;
-        let gap = lines
-            .iter()
-            .map(|(p, u)| {
-                let d = x - p.coords;
-                (d - u * u.dot(&d)).norm()
-            })
-            .fold(0.0, f64::max);
-        // A NaN gap (non-finite geometry) is no wrist point either.
-        if gap.is_nan() || gap > WRIST_TOLERANCE_M {
-            return Err(RobotError::NoWristPoint { gap_mm: gap * 1000.0 });
-        }
-        let world_from_link6 = pose.world_from_link[5];
-        Ok(world_from_link6.inverse_transform_point(&Point3::from(x)))
     }
 }
 

@@ -1,9 +1,11 @@
-//! Singularity measures of the spherical-wrist arm: how near the pose is to each of its three
-//! singular families, in units an operator reads (millimetres and degrees).
+//! Singularity measures of the arm: how near the pose is to each of its three singular families,
+//! in units an operator reads (millimetres and degrees).
 //!
-//! - shoulder: the wrist point P on axis 1 (joint 1 no longer moves P);
-//! - elbow: the arm stretched or folded (P, axis 2 and axis 3 in one plane line);
-//! - wrist: axes 4 and 6 aligned (joint 5 at 0°).
+//! - shoulder: the wrist point P on the cylinder about axis 1 whose radius is the arm's lateral
+//!   offset (on axis 1 itself when there is none): joint 1 no longer moves P sideways;
+//! - elbow: the arm stretched or folded (axis 2, axis 3 and the forearm's end in one plane line:
+//!   P on a spherical wrist, axis 4 on a UR's, whose axes 2, 3 and 4 are parallel);
+//! - wrist: axes 4 and 6 aligned (joint 5 at 0° on both wrists).
 
 use nalgebra::Vector3;
 
@@ -36,7 +38,7 @@ impl Singularity {
 /// Distances to the three singular families, and the nearest one within its warning threshold.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SingularityReport {
-    /// Distance of P from axis 1, mm.
+    /// Distance of P from axis 1, less the lateral offset, mm.
     pub shoulder_mm: f64,
     /// Angle by which the arm is short of stretched or folded, degrees.
     pub elbow_deg: f64,
@@ -60,12 +62,17 @@ impl ArmPose {
         let p = self.wrist();
         let z1 = self.joint_axis(0);
         let rel = p - self.joint_origin(0);
-        let shoulder_mm = (rel - z1 * z1.dot(&rel)).norm() * 1e3;
+        // The lateral offset: P's component along axis 2, which joints 2 and up do not change
+        // when axis 2 is perpendicular to axis 1 (every arm this names).
+        let lateral = self.joint_axis(1).dot(&rel).abs();
+        let shoulder_mm = ((rel - z1 * z1.dot(&rel)).norm() - lateral).abs() * 1e3;
 
         let z3 = self.joint_axis(2);
         let flat = |v: Vector3<f64>| v - z3 * z3.dot(&v);
         let upper = flat(self.joint_origin(2) - self.joint_origin(1));
-        let fore = flat(p - self.joint_origin(2));
+        let parallel_4 = self.joint_axis(3).cross(&z3).norm() < 1e-9;
+        let end = if !self.spherical_wrist && parallel_4 { self.joint_origin(3) } else { p };
+        let fore = flat(end - self.joint_origin(2));
         let elbow_deg = from_line_deg(&upper, &fore);
         let wrist_deg = from_line_deg(&self.joint_axis(3), &self.joint_axis(5));
 

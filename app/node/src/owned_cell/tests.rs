@@ -118,7 +118,7 @@ fn the_margins_keep_the_nodes_floor() {
 
 /// The joints with the gripper centre at `point_mm`, the tool pointing down.
 fn reaching(model: &ArmModel, point_mm: [f64; 3]) -> Joints {
-    let ik = IkSolver::new(model).unwrap();
+    let ik = IkSolver::new(model);
     let down = UnitQuaternion::from_euler_angles(std::f64::consts::PI, 0.0, 0.0);
     let target = nalgebra::Point3::from(Vector3::from(point_mm) / 1e3);
     let ra = ArmModel::ra_for_point(&target, &down, &model.gripper_centre_in_ra);

@@ -7,6 +7,9 @@
 //! shortfall × PA: there the arm block is solved again with the angular velocity the wrist does
 //! give (a few rounds of a contracting fixed point), so that the guided point keeps its velocity
 //! and only the turn falls short (position first).
+//!
+//! An arm whose wrist is not spherical has no such split: it is inverted whole
+//! ([`super::whole_inversion`]).
 
 use nalgebra::{Matrix3, Point3, Vector3};
 
@@ -20,6 +23,9 @@ pub struct Inversion {
     pub arm: Damping,
     /// Damping of the wrist block (singular values dimensionless: sines of the axes' angles).
     pub wrist: Damping,
+    /// Damping of the whole 6×6 inversion of an arm without a spherical wrist (singular values in
+    /// metres per radian).
+    pub whole: Damping,
 }
 
 impl Default for Inversion {
@@ -27,6 +33,7 @@ impl Default for Inversion {
         Self {
             arm: Damping { threshold: 0.05, max_lambda: 0.05 },
             wrist: Damping { threshold: 0.10, max_lambda: 0.10 },
+            whole: Damping { threshold: 0.05, max_lambda: 0.05 },
         }
     }
 }
@@ -38,7 +45,7 @@ const WRIST_ROUNDS: usize = 30;
 const WRIST_SETTLED: f64 = 1e-9;
 
 /// Joint rates for the twist (`v_a` of point `a`, `omega`) at the pose; also whether either block
-/// was damped.
+/// was damped (on an arm without a spherical wrist, the whole inversion's).
 #[must_use]
 pub fn decoupled_rates(
     pose: &ArmPose,
@@ -47,6 +54,9 @@ pub fn decoupled_rates(
     omega: &Vector3<f64>,
     inversion: &Inversion,
 ) -> (Joints, bool) {
+    if !pose.spherical_wrist {
+        return super::whole_inversion::whole_rates(pose, a, v_a, omega, &inversion.whole);
+    }
     let p = pose.wrist();
     let arm = Matrix3::from_fn(|r, c| pose.joint_axis(c).cross(&(p - pose.joint_origin(c)))[r]);
     let wrist = Matrix3::from_fn(|r, c| pose.joint_axis(c + 3)[r]);

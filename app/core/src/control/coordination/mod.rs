@@ -13,6 +13,7 @@ mod limits;
 mod reference;
 mod setpoint;
 mod twist_step;
+mod whole_inversion;
 
 pub use damping::{Damping, damped_solve, smallest_singular_value};
 pub use inversion::{Inversion, block_conditioning, decoupled_rates};

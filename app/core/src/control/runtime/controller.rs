@@ -101,7 +101,7 @@ impl<H: JointHardware> Controller<H> {
             Snapshot::at_rest(&pose, reading.position, tool_in_ra, config.execution_period_secs);
         let cell = cell_guard::CellGuard::floor_only(&model);
         Ok(Self {
-            ik: IkSolver::new(&model).ok(),
+            ik: Some(IkSolver::new(&model)),
             servo: JointServo::new(&model),
             model,
             config,

@@ -113,7 +113,7 @@ impl<P: ControllerPort> Session<P> {
             monitor: None,
             usual_margins: None,
         };
-        session.ik = IkSolver::new(&session.model).ok();
+        session.ik = Some(IkSolver::new(&session.model));
         // A memory saved from this session says which arm it was made with (one that says
         // another keeps it).
         let arm = crate::robot::ArmIdentity::of(&session.model);

@@ -31,7 +31,7 @@ fn range(
     limit: f64,
     pose_at: impl Fn(f64) -> nalgebra::Isometry3<f64>,
 ) -> (f64, f64) {
-    let Ok(solver) = IkSolver::new(model) else { return (0.0, 0.0) };
+    let solver = IkSolver::new(model);
     let mut ends = [0.0; 2];
     for (k, sign) in [-1.0, 1.0].into_iter().enumerate() {
         let mut previous = *q;
@@ -39,8 +39,7 @@ fn range(
         let mut s = step;
         while s <= limit + 1e-12 {
             // The alias nearest to the previous configuration: the same branch, on the same turns.
-            let next =
-                solver.solve(&pose_at(sign * s)).ok().and_then(|sols| sols.nearest_to(&previous));
+            let next = solver.nearest(&pose_at(sign * s), &previous);
             match next {
                 Some(sol) if (sol.q - previous).amax() < BRANCH_JUMP_RAD => {
                     previous = sol.q;
@@ -135,7 +134,7 @@ mod tests {
         // Wrapped to (−180°, 180°], the branch was lost after 35 mm.
         assert!(below < -1.0 && above > 0.4, "{below} … {above} m");
         let end = ArmModel::ra_for_point(&(start + Vector3::y() * above), &pose.rotation(), &tool);
-        let sols = IkSolver::new(&model).unwrap().solve(&end).unwrap();
+        let sols = IkSolver::new(&model).solve(&end).unwrap();
         assert!(sols.as_slice().iter().any(|s| s.q[3] > 190f64.to_radians()), "{sols:?}");
     }
 }

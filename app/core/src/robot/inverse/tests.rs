@@ -60,7 +60,7 @@ fn the_shortcut_gives_what_solving_every_arm_gives() {
     // miss), every tenth with the wrist singular (q5 = 0): the same solutions in the same order,
     // or the same error, bit for bit.
     let model = rv80();
-    let solver = IkSolver::new(&model).unwrap();
+    let solver = SphericalWrist::new(&model).unwrap();
     let mut seed = 0x2545_f491_4f6c_dd1d_u64;
     let mut unit = || {
         seed ^= seed << 13;

@@ -10,12 +10,13 @@ use crate::robot::{ArmModel, Joints, RobotError};
 /// Loads an arm from URDF text: the chain of revolute joints from the root link, six of them
 /// (fixed joints along it folded in, side branches of fixed joints left out); the flange is
 /// `tool0` (else `flange`) after the sixth, else link 6's frame. What a URDF does not carry (servo model,
-/// Cartesian limits, home pose, gripper centre) comes from `defaults`.
+/// Cartesian limits, gripper centre) comes from `defaults`; so does the home pose, where it suits
+/// the arm ([`crate::robot::home`]).
 ///
 /// # Errors
 /// [`RobotError::UrdfParse`] for XML that is not a URDF, [`RobotError::UrdfChain`] when the
 /// joints do not form one serial chain of six revolute joints, and the errors of
-/// [`ArmModel::new`] (among them [`RobotError::NoWristPoint`]).
+/// [`ArmModel::new`].
 pub fn from_urdf(text: &str, defaults: &ArmModel) -> Result<ArmModel, RobotError> {
     let robot =
         urdf_rs::read_from_string(text).map_err(|e| RobotError::UrdfParse(e.to_string()))?;
@@ -90,7 +91,7 @@ pub fn from_urdf(text: &str, defaults: &ArmModel) -> Result<ArmModel, RobotError
     let servo: ServoModel = defaults.servo;
     let motion: MotionLimits = defaults.motion;
     let home = clamp_home(&defaults.home, &joints);
-    ArmModel::new(ArmParts {
+    let mut model = ArmModel::new(ArmParts {
         name: robot.name.clone(),
         joints,
         link6_from_flange: flange,
@@ -98,7 +99,9 @@ pub fn from_urdf(text: &str, defaults: &ArmModel) -> Result<ArmModel, RobotError
         home,
         servo,
         motion,
-    })
+    })?;
+    model.home = crate::robot::home::ready_pose(&model, &home);
+    Ok(model)
 }
 
 /// The default home pose, each joint brought inside the loaded arm's limits (a six-joint chain is
@@ -137,7 +140,7 @@ mod tests {
     }
 
     #[test]
-    fn a_wrist_whose_axes_miss_each_other_is_refused() {
+    fn a_wrist_whose_axes_miss_each_other_loads_as_an_offset_wrist() {
         let model = ArmModel::rv80().unwrap();
         let text = to_urdf(&model);
         // Shift joint 6 sideways by 5 mm: axis 6 no longer passes through P.
@@ -145,8 +148,13 @@ mod tests {
         let origin = joint6 + text[joint6..].find("xyz=\"").unwrap() + 5;
         let mut bad = text.clone();
         bad.replace_range(origin..=origin, "0.005");
-        let err = from_urdf(&bad, &model).unwrap_err().to_string();
-        assert!(err.contains("do not meet"), "{err}");
+        let loaded = from_urdf(&bad, &model).unwrap();
+        assert!(model.spherical_wrist && !loaded.spherical_wrist);
+        // P is on axis 6, nearest axis 5.
+        let pose = loaded.forward(&loaded.home);
+        let (o6, u6) = (pose.joint_origin(5), pose.joint_axis(5));
+        let d = pose.wrist() - o6;
+        assert!((d - u6 * u6.dot(&d)).norm() < 1e-12);
     }
 
     #[test]
