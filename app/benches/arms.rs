@@ -1,7 +1,8 @@
 //! Benchmarks of the arms people have (issue 24; `cargo bench -p teleassist --bench arms`, after
 //! `bash .ci/arms`): the time to load each real arm as `--robot` loads it (its URDF and every mesh
-//! it names, read, placed, simplified), and the closed-form IK with every solution on each, side
-//! by side with the `k` crate's iterative solver on the same URDF and targets; and the cell's
+//! it names, read, placed, simplified), and the IK with every solution on each (the closed forms;
+//! the numerical search on rtb-data's IRB 140, whose wrist is offset), side by side with the `k`
+//! crate's iterative solver on the same URDF and targets; and the cell's
 //! distances one tick on each KUKA with its URDF's collision hulls, side by side with the shapes
 //! generated for the RV80 that guarded it before. Results in BENCHMARKS.md.
 #![allow(clippy::unwrap_used, clippy::expect_used, missing_docs)] // a benchmark: failures abort it
@@ -13,7 +14,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use k::InverseKinematicsSolver;
 use nalgebra::Isometry3;
 use teleassist::cli::NamedArm;
-use teleassist::robot::IkSolver;
+use teleassist::robot::{IkMethod, IkSolver};
 
 mod peer;
 
@@ -23,12 +24,14 @@ const TARGETS: usize = 200;
 
 /// The arms: a short name, the URDF (under `target/arms/rtbdata/xacro/`, or `tests/urdf/`), and
 /// the joint that ends the chain in `k`.
-const ARMS: [(&str, &str, &str); 5] = [
+const ARMS: [(&str, &str, &str); 7] = [
     ("KR 6 R900 sixx", "kuka_description/kuka_kr6/urdf/kr6r900sixx.urdf", "joint_a6"),
     ("KR 16-2", "kuka_description/kuka_kr16/urdf/kr16_2.urdf", "joint_a6"),
     ("KR 120 R2500 pro", "kuka_description/kuka_kr120/urdf/kr120r2500pro.urdf", "joint_a6"),
     ("KR 210 L150", "kuka_description/kuka_kr210/urdf/kr210l150.urdf", "joint_a6"),
     ("IRB 140", "abb_irb140.urdf", "joint_6"),
+    ("UR5e", "ur5e.urdf", "wrist_3_joint"),
+    ("IRB 140 of rtb-data (wrist offset)", "abb_irb140_description/urdf/irb140.urdf", "joint_6"),
 ];
 
 fn path(file: &str) -> PathBuf {
@@ -65,8 +68,12 @@ fn inverse_kinematics(c: &mut Criterion) {
         let targets: Vec<Isometry3<f64>> =
             configurations.iter().map(|q| model.world_from_ra(q)).collect();
         let solver = IkSolver::new(&model);
+        let how = match solver.method() {
+            IkMethod::Search => "numerical search IK (32 starts)",
+            IkMethod::SphericalWrist | IkMethod::OffsetWrist => "closed-form IK (all solutions)",
+        };
         let mut i = 0;
-        c.bench_function(&format!("{name}: closed-form IK (all solutions)"), |b| {
+        c.bench_function(&format!("{name}: {how}"), |b| {
             b.iter(|| {
                 i = (i + 1) % TARGETS;
                 solver.solve(black_box(&targets[i]))
@@ -93,7 +100,7 @@ fn inverse_kinematics(c: &mut Criterion) {
         #[allow(clippy::cast_precision_loss)] // a few thousand
         let average = listed as f64 / TARGETS as f64;
         println!(
-            "{name}: IK success on {TARGETS} targets: closed form {ours} ({average:.1} solutions \
+            "{name}: IK success on {TARGETS} targets: ours {ours} ({average:.1} solutions \
              a target, aliases included), k {theirs}"
         );
     }

@@ -51,7 +51,7 @@ pub(super) fn run(kin: &Kin, model: &ArmModel, out: &mut dyn Write) -> anyhow::R
                 Ok(solutions) => {
                     if !solutions.is_every_solution() {
                         eprintln!(
-                            "note: {} has no closed form: these are the solutions a {}",
+                            "note: {} has no closed form: these are the solutions found by a {}",
                             model.name,
                             solver.method().words()
                         );

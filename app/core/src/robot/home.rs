@@ -19,7 +19,7 @@ struct Fit {
     lowest_m: f64,
     /// Whether no singularity is near.
     regular: bool,
-    /// Whether the gripper points down (its centre below P by most of its offset).
+    /// Whether the gripper points down (its centre below P by its offset, within 10°).
     pointing_down: bool,
 }
 
@@ -42,7 +42,7 @@ impl Fit {
         Some(Self {
             lowest_m: lowest,
             regular: pose.singularities().near.is_none(),
-            pointing_down: offset > 0.0 && drop > 0.7 * offset,
+            pointing_down: offset > 0.0 && drop > offset * 10f64.to_radians().cos(),
         })
     }
 

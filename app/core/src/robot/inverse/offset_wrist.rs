@@ -141,9 +141,10 @@ impl OffsetWrist {
             let undo1 = Rotation3::from_axis_angle(&self.omega[0], -q1);
             let target6 = undo1 * axis6;
             let m = undo1 * r_t;
-            let c = (self.n.dot(&target6) / self.q5_amplitude).clamp(-1.0, 1.0);
             let p_turned = self.o1 + undo1 * rel;
-            for q5 in [wrap(self.q5_phase + c.acos()), wrap(self.q5_phase - c.acos())] {
+            // No q₅ turns axis 6 that far from n (only where axes 5 and 6 are not perpendicular).
+            let Some(spread5) = self.q5_spread(&target6) else { continue };
+            for q5 in [wrap(self.q5_phase + spread5), wrap(self.q5_phase - spread5)] {
                 let r5 = Rotation3::from_axis_angle(&self.omega[4], q5);
                 let theta = angle_about(&self.n, &(r5 * self.u6), &target6)
                     .or_else(|| angle_about(&self.n, &(r5 * self.probe), &(m * self.probe)))
@@ -204,6 +205,22 @@ impl OffsetWrist {
     }
 }
 
+impl OffsetWrist {
+    /// The x of R cos x = n·a (R the amplitude of q₅'s equation, a the target's axis 6 with q₁
+    /// undone), from the sine of a's angle to n (|n × a|) rather than from the arc cosine of the
+    /// cosine: near the wrist singularity (a along n) the arc cosine loses half the digits, and
+    /// q₅ would be 10⁻⁸ rad off.
+    fn q5_spread(&self, a: &Vector3<f64>) -> Option<f64> {
+        let (c, s) = (self.n.dot(a), self.n.cross(a).norm());
+        let r = self.q5_amplitude;
+        // R² − c² = R² − 1 + s² for a unit a; R is 1 when axis 6 is perpendicular to axis 5.
+        let excess = r * r - 1.0;
+        let excess = if excess.abs() < 1e-12 { 0.0 } else { excess };
+        let sine_sq = excess + s * s;
+        (sine_sq > -1e-9).then(|| sine_sq.max(0.0).sqrt().atan2(c))
+    }
+}
+
 /// The distance of `point` from the line through `on` along the unit `u`.
 fn off_line(point: &Point3<f64>, on: &Point3<f64>, u: &Vector3<f64>) -> f64 {
     let d = point - on;
@@ -226,4 +243,89 @@ fn meeting_point(
     let t = (c * u1.dot(&w) - u2.dot(&w)) / denom;
     let at = o2 + u2 * t;
     (off_line(&at, o1, u1) <= MEET_TOLERANCE_M).then_some(at)
+}
+
+#[cfg(test)]
+mod tests {
+    use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+    use nalgebra::{Isometry3, Translation3, Unit, Vector3};
+
+    use super::*;
+    use crate::robot::model::{ArmParts, Joint, isometry_xyz_rpy};
+
+    /// A UR5e in ur_description's frames (the test file `tests/urdf/ur5e.urdf`, here in code).
+    fn ur5e() -> ArmModel {
+        let rv80 = ArmModel::rv80().unwrap();
+        let origins = [
+            ([0.0, 0.0, 0.1625], [0.0, 0.0, PI]),
+            ([0.0, 0.0, 0.0], [FRAC_PI_2, 0.0, 0.0]),
+            ([-0.425, 0.0, 0.0], [0.0, 0.0, 0.0]),
+            ([-0.3922, 0.0, 0.1333], [0.0, 0.0, 0.0]),
+            ([0.0, -0.0997, 0.0], [FRAC_PI_2, 0.0, 0.0]),
+            ([0.0, 0.0996, 0.0], [FRAC_PI_2, PI, PI]),
+        ];
+        let joints = origins
+            .iter()
+            .enumerate()
+            .map(|(i, (xyz, rpy))| Joint {
+                name: format!("j{}", i + 1),
+                origin: isometry_xyz_rpy(*xyz, *rpy),
+                axis: Unit::new_normalize(Vector3::z()),
+                min_rad: if i == 2 { -PI } else { -TAU },
+                max_rad: if i == 2 { PI } else { TAU },
+                max_speed_rad_s: PI,
+            })
+            .collect();
+        ArmModel::new(ArmParts {
+            name: "ur5e".to_owned(),
+            joints,
+            link6_from_flange: Isometry3::from_parts(
+                Translation3::identity(),
+                nalgebra::UnitQuaternion::from_euler_angles(0.0, -FRAC_PI_2, -FRAC_PI_2),
+            ),
+            gripper_centre_in_ra: rv80.gripper_centre_in_ra,
+            home: Joints::from([0.0, -FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2, 0.0]),
+            servo: rv80.servo,
+            motion: rv80.motion,
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn a_wrist_singular_pose_still_lands_on_its_target() {
+        // q5 = 0: axis 6 parallel to axes 2, 3 and 4; θ and q6 share one turn, q6 taken as 0.
+        let model = ur5e();
+        let solver = OffsetWrist::new(&model).unwrap();
+        let q = Joints::from([0.3, -1.0, 1.2, -0.7, 0.0, 0.4]);
+        let target = model.world_from_ra(&q);
+        let solutions = solver.solve(&target).unwrap();
+        assert!(!solutions.as_slice().is_empty());
+        for s in solutions.as_slice() {
+            let at = model.world_from_ra(&s.q);
+            assert!((at.translation.vector - target.translation.vector).norm() < 1e-9, "{s:?}");
+            assert!(at.rotation.angle_to(&target.rotation) < 1e-9, "{s:?}");
+        }
+    }
+
+    #[test]
+    fn a_target_beyond_reach_is_named_by_its_distance() {
+        let model = ur5e();
+        let solver = OffsetWrist::new(&model).unwrap();
+        let far = Isometry3::translation(2.0, 0.0, 0.3);
+        match solver.solve(&far) {
+            Err(IkError::OutOfReach { by_mm }) => assert!(by_mm > 500.0, "{by_mm}"),
+            other => panic!("{other:?}"),
+        }
+        // On axis 1: inside the shoulder's offset cylinder, where no q1 puts P.
+        match solver.solve(&Isometry3::translation(0.0, 0.0, 0.6)) {
+            Err(IkError::OutOfReach { by_mm }) => assert!((by_mm - 133.3).abs() < 0.1, "{by_mm}"),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_spherical_wrist_is_not_taken_for_an_offset_one() {
+        assert!(OffsetWrist::new(&ArmModel::rv80().unwrap()).is_none());
+    }
 }
