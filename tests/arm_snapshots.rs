@@ -57,3 +57,10 @@ fn the_kuka_kr210_l150_is_drawn_with_its_own_meshes() {
 fn an_arm_without_meshes_is_drawn_with_the_shapes_of_its_geometry() {
     check("urdf/abb_irb140.urdf", "ARTIC 30 20 -20 0 60 0", "irb140");
 }
+
+#[test]
+fn a_ur5e_is_drawn_with_pieces_along_its_chain() {
+    // No meshes, an offset wrist: the generated pieces follow the chain (a housing on each axis,
+    // tubes along it and across), sized by the arm.
+    check("urdf/ur5e.urdf", "ARTIC 30 -70 100 -120 -90 0", "ur5e");
+}

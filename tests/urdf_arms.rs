@@ -320,3 +320,50 @@ fn two_chains_of_moving_joints_are_refused_naming_them() {
     let err = urdf::from_urdf(&endless, &rv80()).unwrap_err().to_string();
     assert!(err.contains("continuous") && err.contains("no limits"), "{err}");
 }
+
+#[test]
+fn each_arm_starts_at_a_home_that_suits_it() {
+    // The RV80's home where it suits the arm; else a ready pose clear of the base, the gripper
+    // down: the UR5e would lie along the floor, the KR 6, 16-2 and 120 would start 2 to 5° short
+    // of a stretched elbow. At home no pair of the cell is within its stop distance.
+    let deg = |q: [f64; 6]| Joints::from(q).map(f64::to_radians);
+    let kuka = "kuka_description";
+    for (file, home) in [
+        (format!("{kuka}/kuka_kr6/urdf/kr6r900sixx.urdf"), [0.0, -45.0, 45.0, 0.0, 90.0, 0.0]),
+        (format!("{kuka}/kuka_kr16/urdf/kr16_2.urdf"), [0.0, -45.0, 45.0, 0.0, 90.0, 0.0]),
+        (format!("{kuka}/kuka_kr120/urdf/kr120r2500pro.urdf"), [0.0, -45.0, 45.0, 0.0, 90.0, 0.0]),
+        (format!("{kuka}/kuka_kr210/urdf/kr210l150.urdf"), [0.0, 0.0, 0.0, 0.0, 90.0, 0.0]),
+        ("abb_irb140.urdf".to_owned(), [0.0, 0.0, 0.0, 0.0, 90.0, 0.0]),
+        ("ur5e.urdf".to_owned(), [0.0, -90.0, 90.0, 90.0, 90.0, 0.0]),
+    ] {
+        let model = urdf::from_urdf(&text(&file), &rv80()).unwrap();
+        assert!((model.home - deg(home)).amax() < 1e-9, "{file}: {:?}", model.home);
+        let report = model.forward(&model.home).singularities();
+        assert_eq!(report.near, None, "{file}: {report:?}");
+        let mut s = script_session_for(model.clone());
+        let to = format!(
+            "ARTIC {} {} {} {} {} {} V 20",
+            home[0] + 5.0,
+            home[1],
+            home[2],
+            home[3],
+            home[4],
+            home[5]
+        );
+        run_lines(&mut s, &[&to]);
+    }
+}
+
+#[test]
+fn the_controllers_check_of_a_searched_arm_is_bounded_and_finds_what_the_search_finds() {
+    let model = urdf::from_urdf(&text("abb_irb140_description/urdf/irb140.urdf"), &rv80()).unwrap();
+    let solver = IkSolver::new(&model);
+    let q = Joints::from([0.4, 0.3, -0.2, 0.5, 0.8, -0.3]);
+    let pose = model.world_from_ra(&q);
+    assert!(solver.reachable(&pose, &model.home).is_ok());
+    let far = Isometry3::translation(10.0, 0.0, 1.0);
+    let err = solver.reachable(&far, &model.home).unwrap_err().to_string();
+    assert!(err.contains("found no solution"), "{err}");
+    let nan = Isometry3::translation(f64::NAN, 0.0, 1.0);
+    assert!(solver.reachable(&nan, &model.home).unwrap_err().to_string().contains("not finite"));
+}

@@ -100,6 +100,7 @@ fn workstation(arm: Option<&ArmArgs>, args: &[String]) -> ExitCode {
         }
     };
     let guards = teleassist::cell::body::guarded_with(&model);
+    let solved = teleassist::robot::IkSolver::new(&model).method().words();
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1280.0, 800.0])
@@ -115,6 +116,7 @@ fn workstation(arm: Option<&ArmArgs>, args: &[String]) -> ExitCode {
                 if told {
                     w.say(&format!("the arm is drawn with {looks}"));
                     w.say(&format!("the cell guards it with {guards}"));
+                    w.say(&format!("its inverse kinematics: {solved}"));
                 }
                 if let Some(form) = &connect
                     && let Err(e) = w.connect(form)

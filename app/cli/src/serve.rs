@@ -143,6 +143,8 @@ pub(super) fn run(
     let (cell, memory_json) = node_cell(args, model, log)?;
     let guards = crate::cell::body::guarded_with(model);
     writeln!(log, "the arm, {}: the cell guards it with {guards}", model.name)?;
+    let solved = crate::robot::IkSolver::new(model).method().words();
+    writeln!(log, "its inverse kinematics: {solved}")?;
     let operators = operators(args)?;
     let mut trace_file = match &args.trace {
         Some(path) => {

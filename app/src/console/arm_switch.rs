@@ -62,6 +62,8 @@ impl Workstation {
         );
         let guards = crate::cell::body::guarded_with(&self.model);
         self.console.say(format!("the cell guards it with {guards}"), false);
+        let solved = crate::robot::IkSolver::new(&self.model).method().words();
+        self.console.say(format!("its inverse kinematics: {solved}"), false);
         self.console.say(format!("memory of space: {origin}"), false);
         Ok(name)
     }

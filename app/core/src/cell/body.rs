@@ -1,6 +1,7 @@
 //! The arm's body: simple, recognisable pieces (pedestal, turret, shoulder, upper arm, forearm,
 //! wrist, flange, gripper and its fingers) laid out from the arm's own geometry at q = 0, each
-//! piece spanning the joints it joins, for any arm of the class. The same pieces are what the 3D
+//! piece spanning the joints it joins, for any arm with a spherical wrist (the pieces of any other
+//! are laid along its chain: `skeleton`). The same pieces are what the 3D
 //! view draws (crate `teleassist-view` makes its meshes from them) and what the controller keeps
 //! away from the obstacles and from each other: what the operator sees is what is checked. An
 //! arm whose URDF gives collision elements is checked with those ([`pieces`]), the gripper on

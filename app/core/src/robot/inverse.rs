@@ -57,6 +57,12 @@ pub enum IkError {
         /// Its upper limit, degrees.
         max_deg: f64,
     },
+    /// The pose asked is not finite numbers.
+    #[error("the pose asked is not finite numbers")]
+    NotFinite,
+    /// No wrist angles turn the gripper to the attitude asked, from any shoulder solution.
+    #[error("the gripper cannot be turned to that attitude there")]
+    Attitude,
     /// A numerical search (an arm without a closed form) converged from none of its starts.
     #[error(
         "a numerical search from {starts} starts found no solution (the pose may be out of reach)"

@@ -1,8 +1,8 @@
 //! Singularity measures of the arm: how near the pose is to each of its three singular families,
 //! in units an operator reads (millimetres and degrees).
 //!
-//! - shoulder: the wrist point P on the cylinder about axis 1 whose radius is the arm's lateral
-//!   offset (on axis 1 itself when there is none): joint 1 no longer moves P sideways;
+//! - shoulder: the wrist point P in the plane of axis 1 and axis 2's normal that its lateral offset
+//!   sets (on axis 1 itself when there is none): joint 1 no longer moves P sideways;
 //! - elbow: the arm stretched or folded (axis 2, axis 3 and the forearm's end in one plane line:
 //!   P on a spherical wrist, axis 4 on a UR's, whose axes 2, 3 and 4 are parallel);
 //! - wrist: axes 4 and 6 aligned (joint 5 at 0° on both wrists).
@@ -15,7 +15,7 @@ use super::ArmPose;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Singularity {
-    /// P on axis 1.
+    /// P on axis 1 (in the plane of axis 1 that the lateral offset sets).
     Shoulder,
     /// Arm stretched or folded.
     Elbow,
@@ -38,7 +38,8 @@ impl Singularity {
 /// Distances to the three singular families, and the nearest one within its warning threshold.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SingularityReport {
-    /// Distance of P from axis 1, less the lateral offset, mm.
+    /// Distance of P from the shoulder's singular plane (from axis 1 on an arm without a lateral
+    /// offset), mm.
     pub shoulder_mm: f64,
     /// Angle by which the arm is short of stretched or folded, degrees.
     pub elbow_deg: f64,
@@ -65,7 +66,9 @@ impl ArmPose {
         // The lateral offset: P's component along axis 2, which joints 2 and up do not change
         // when axis 2 is perpendicular to axis 1 (every arm this names).
         let lateral = self.joint_axis(1).dot(&rel).abs();
-        let shoulder_mm = ((rel - z1 * z1.dot(&rel)).norm() - lateral).abs() * 1e3;
+        // The distance of P, across axis 1, from the plane where joint 1's two solutions meet.
+        let radial_sq = (rel - z1 * z1.dot(&rel)).norm_squared();
+        let shoulder_mm = (radial_sq - lateral * lateral).max(0.0).sqrt() * 1e3;
 
         let z3 = self.joint_axis(2);
         let flat = |v: Vector3<f64>| v - z3 * z3.dot(&v);

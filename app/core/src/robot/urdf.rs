@@ -1,6 +1,5 @@
 //! URDF in and out: the URDF generated from the robot data file (`assets/rv80.urdf`), and any
-//! other arm of the same architecture loaded from a URDF (six revolute joints in series from the
-//! root, the last three axes meeting in a point).
+//! other arm loaded from a URDF (six revolute joints in series from the root).
 
 use std::fmt::Write as _;
 

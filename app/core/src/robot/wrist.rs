@@ -11,8 +11,9 @@ use super::{ArmModel, Joints, RobotError};
 
 /// Largest distance (m) allowed between the wrist axes and their common point.
 const WRIST_TOLERANCE_M: f64 = 1e-6;
-/// Below this sine two axes count as parallel.
-const PARALLEL: f64 = 1e-9;
+/// Below this 1 − cos² of their angle (a milliradian), two axes count as parallel: nearer, their
+/// nearest points would lie kilometres out.
+const PARALLEL: f64 = 1e-6;
 
 /// The wrist point found, and whether the last three axes meet there.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -86,7 +87,7 @@ fn nearest_on_second(
 ) -> Option<Point3<f64>> {
     let c = u1.dot(u2);
     let denom = 1.0 - c * c;
-    if denom < PARALLEL * PARALLEL {
+    if denom < PARALLEL {
         return None;
     }
     let w = o2 - o1;

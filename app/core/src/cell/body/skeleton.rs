@@ -1,9 +1,12 @@
 //! The generated pieces of an arm whose wrist is not spherical (a UR, any other chain), where the
 //! RV80's layout (a forearm tube along axis 4 into a wrist at P) does not apply. Each link is laid
 //! along its chain: a housing on its own joint's axis, a tube along that axis to where it passes
-//! nearest the next axis, and a tube across to the next axis (to the nearest point of it, from the
-//! link's start, where the two are parallel). Their girth follows the arm's size: a UR5e's upper
-//! arm is a third of the RV80's. Our gripper on the flange keeps its own size.
+//! nearest the next axis, and a tube across to the next axis. Where the two axes are parallel (a
+//! UR's upper arm and forearm), the chain does not say where along them the real link sits (a
+//! UR5e's upper arm is 138 mm out along axis 2 from where its DH table puts it): the piece is a
+//! slab that spans the whole width the chain takes along that axis, with the tube's girth on each
+//! side. Their girth follows the arm's size: a UR5e's upper arm is a third of the RV80's. Our
+//! gripper on the flange keeps its own size.
 
 use nalgebra::{Point3, Vector3};
 
@@ -18,8 +21,9 @@ const TUBE_M: f64 = 0.11;
 const HOUSING_M: f64 = 0.15;
 const HOUSING_WIDTH_M: f64 = 0.24;
 const PEDESTAL_M: f64 = 0.2;
-/// Below two axes' cross product's length, parallel.
-const PARALLEL: f64 = 1e-9;
+/// Below this 1 − cos² of their angle (a milliradian), two axes count as parallel: nearer, their
+/// nearest points would lie kilometres out.
+const PARALLEL: f64 = 1e-6;
 
 /// The point of line a (through `oa`, unit `ua`) nearest line b; where they are parallel, the foot
 /// of `from` on line a.
@@ -39,6 +43,29 @@ fn nearest_on(
     // x(t) = oa + t ua nearest line b: t = (ua·w − c (ub·w)) / (1 − c²).
     let t = (ua.dot(&w) - c * ub.dot(&w)) / denom;
     oa + ua * t
+}
+
+/// A link between two parallel axes (along `u`), from `a` on the first to `b` on the second: a
+/// slab `girth` thick, as wide along `u` as every point of the `chain`, and `girth` more.
+fn slab(
+    chain: &[Point3<f64>],
+    a: Point3<f64>,
+    b: Point3<f64>,
+    u: Vector3<f64>,
+    girth: f64,
+) -> Piece {
+    let (low, high) = chain
+        .iter()
+        .map(|x| u.dot(&x.coords))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), s| (l.min(s), h.max(s)));
+    let middle = a + (b - a) / 2.0;
+    let shift = f64::midpoint(low, high) - u.dot(&middle.coords);
+    Piece::Block {
+        centre: middle + u * shift,
+        half: Vector3::new((high - low) / 2.0 + girth, girth, (b - a).norm() / 2.0 + girth),
+        z: b - a,
+        x: u,
+    }
 }
 
 /// The pieces of each body (base, links 1–6) in the world, the arm at q = 0.
@@ -62,21 +89,34 @@ pub(super) fn pieces_at_zero(model: &ArmModel) -> [Vec<Piece>; BODIES] {
     let shoulder = nearest_on(&o[0], &e[0], &o[1], &e[1], &o[0]);
     let top = foot + (shoulder - foot) * 0.5;
     world[0].push(rod(foot, top, PEDESTAL_M * scale));
-    // Links 1 to 5: each from where the last one reached its axis.
+    // Links 1 to 5: each from where the last one reached its axis (start, along its axis, across
+    // to the next one).
+    let mut legs = [(top, top, top); 5];
     let mut start = top;
-    for k in 1..6 {
+    for (k, leg) in legs.iter_mut().enumerate().map(|(i, l)| (i + 1, l)) {
         let (axis_o, axis_u) = (o[k - 1], e[k - 1]);
         let along = nearest_on(&axis_o, &axis_u, &o[k], &e[k], &start);
         let across = nearest_on(&o[k], &e[k], &axis_o, &axis_u, &along);
+        *leg = (start, along, across);
+        start = across;
+    }
+    let chain: Vec<Point3<f64>> =
+        legs.iter().flat_map(|(s, a, c)| [*s, *a, *c]).chain([p, flange]).collect();
+    for (k, &(start, along, across)) in legs.iter().enumerate().map(|(i, l)| (i + 1, l)) {
+        let axis_u = e[k - 1];
         let body = &mut world[k];
         body.push(housing(start, axis_u, hub, width));
         if (along - start).norm() > 1e-6 {
             body.push(rod(start, along, tube));
         }
-        if (across - along).norm() > 1e-6 {
+        if (across - along).norm() <= 1e-6 {
+            continue;
+        }
+        if 1.0 - axis_u.dot(&e[k]).powi(2) < PARALLEL {
+            body.push(slab(&chain, along, across, axis_u, tube));
+        } else {
             body.push(rod(along, across, tube));
         }
-        start = across;
     }
     // Link 6: the last housing to the flange (the link's own piece, first), then our gripper.
     world[5].push(housing(start, e[5], hub, width));

@@ -35,7 +35,15 @@ pub fn whole_rates(
         omega.y * TURN_LENGTH_M,
         omega.z * TURN_LENGTH_M,
     );
-    let sigma = j.singular_values().min();
+    // A non-finite Jacobian or twist (a fault upstream) gives rates that are not numbers, which the
+    // controller latches as a fault: nalgebra's SVD does not end on NaNs, so none is tried.
+    if !j.iter().chain(b.iter()).all(|v| v.is_finite()) {
+        return (Joints::repeat(f64::NAN), true);
+    }
+    let Some(svd) = nalgebra::SVD::try_new(j, false, false, f64::EPSILON, 200) else {
+        return (Joints::repeat(f64::NAN), true);
+    };
+    let sigma = svd.singular_values.min();
     if sigma >= damping.threshold
         && let Some(x) = j.lu().solve(&b)
     {
@@ -78,5 +86,16 @@ mod tests {
         let (rates, damped) = whole_rates(&pose, &a, &Vector3::zeros(), &w, &damping);
         assert!(damped);
         assert!(rates.iter().all(|r| r.is_finite()) && rates.amax() < 100.0, "{rates}");
+    }
+
+    #[test]
+    fn a_twist_that_is_not_numbers_gives_rates_that_are_not_either() {
+        let model = ArmModel::rv80().unwrap();
+        let pose = model.forward(&model.home);
+        let a = pose.point_in_world(&model.gripper_centre_in_ra);
+        let damping = Damping { threshold: 0.05, max_lambda: 0.05 };
+        let v = Vector3::new(f64::NAN, 0.0, 0.0);
+        let (rates, _) = whole_rates(&pose, &a, &v, &Vector3::zeros(), &damping);
+        assert!(rates.iter().all(|r| r.is_nan()), "{rates}");
     }
 }

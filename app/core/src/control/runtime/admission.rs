@@ -6,8 +6,14 @@
 use super::{InvalidPart, Motion, Refusal};
 use crate::robot::{ArmModel, IkSolver};
 
-/// Checks a motion before it starts.
-pub fn admit(model: &ArmModel, ik: Option<&IkSolver>, motion: &Motion) -> Result<(), Refusal> {
+/// Checks a motion before it starts, the arm's joints at `from` (where a numerical search, on an
+/// arm without a closed form, starts first: its check is bounded, see [`IkSolver::reachable`]).
+pub fn admit(
+    model: &ArmModel,
+    ik: Option<&IkSolver>,
+    motion: &Motion,
+    from: &crate::robot::Joints,
+) -> Result<(), Refusal> {
     match motion {
         Motion::Coincide(goal) => {
             check_speed(goal.speed_fraction)?;
@@ -19,7 +25,7 @@ pub fn admit(model: &ArmModel, ik: Option<&IkSolver>, motion: &Motion) -> Result
             }
             if let Some(ik) = ik {
                 let ra = ArmModel::ra_for_point(&goal.target, &goal.rotation, &goal.point_in_ra);
-                ik.solve(&ra).map_err(Refusal::Unreachable)?;
+                ik.reachable(&ra, from).map_err(Refusal::Unreachable)?;
             }
             Ok(())
         }

@@ -251,7 +251,7 @@ impl<P: ControllerPort> Session<P> {
         } else if s.stopped {
             Some(Refusal::Stopped)
         } else {
-            admit(&self.model, self.ik.as_ref(), motion).err()
+            admit(&self.model, self.ik.as_ref(), motion, &s.joints_reference).err()
         };
         if let Some(r) = refusal {
             return Err(spot.error(command, r.to_string()));

@@ -1,6 +1,7 @@
-//! The reachable range of a coordination in mode P, computed, not guessed: the closed-form IK
-//! is sampled along the line (or about the axis), following the arm's present configuration
-//! branch, until no solution within the joint limits continues it.
+//! The reachable range of a coordination in mode P, computed, not guessed: the arm's IK (its
+//! closed form, or the numerical search from the previous sample) is sampled along the line (or
+//! about the axis), following the arm's present configuration branch, until no solution within
+//! the joint limits continues it.
 //!
 //! Each sample takes the solution nearest to the previous one, among every solution the IK lists,
 //! whole-turn aliases included: a joint whose range spans more than a turn (J4, J6 on the RV80) is

@@ -200,7 +200,10 @@ impl OffsetWrist {
         }
         match nearest_miss {
             Some((_, err)) => Err(err),
-            None => Err(IkError::OutOfReach { by_mm: least_excess * 1e3 }),
+            None if least_excess.is_finite() => {
+                Err(IkError::OutOfReach { by_mm: least_excess * 1e3 })
+            }
+            None => Err(IkError::Attitude),
         }
     }
 }

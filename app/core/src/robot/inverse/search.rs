@@ -13,12 +13,17 @@ use crate::robot::{ArmModel, Joints};
 
 /// The starts of a full search.
 const STARTS: usize = 32;
+/// The descents of a bounded one (the controller's check before a motion).
+const QUICK_STARTS: usize = 6;
 /// At most this many steps from one start.
 const STEPS: usize = 80;
 /// A solution puts P within this (m) and R_A within this (rad) of the target.
 const CONVERGED: f64 = 1e-10;
 /// The Halton sequence's bases, one a joint.
 const PRIMES: [u32; 6] = [2, 3, 5, 7, 11, 13];
+/// The damping never falls below this (metres a radian): near a singular iterate, JᵀJ + λ²I stays
+/// well conditioned.
+const LEAST_DAMPING: f64 = 1e-6;
 /// No step moves a joint by more than this, radians.
 const LONGEST_STEP: f64 = 0.5;
 
@@ -37,7 +42,9 @@ impl Search {
         // Within one turn about zero: the aliases are added from the limits afterwards.
         let span = |i: usize| {
             let (lo, hi) = limits[i];
-            (lo.max(-std::f64::consts::PI), hi.min(std::f64::consts::PI))
+            let (a, b) = (lo.max(-std::f64::consts::PI), hi.min(std::f64::consts::PI));
+            // A range wholly beyond ±π: its own.
+            if a < b { (a, b) } else { (lo, hi) }
         };
         let mut starts = vec![
             model.home,
@@ -84,6 +91,24 @@ impl Search {
         }
     }
 
+    /// Whether a solution within the limits is found from `from`, then from the first few starts
+    /// (at most [`QUICK_STARTS`] descents in all).
+    pub(super) fn reach(&self, target: &Isometry3<f64>, from: &Joints) -> Result<(), IkError> {
+        let mut nearest_miss: Option<Miss> = None;
+        for start in std::iter::once(from).chain(&self.starts).take(QUICK_STARTS) {
+            let Some(q) = self.descend(target, start) else { continue };
+            match Aliases::within(&q.map(wrap), &self.limits) {
+                Ok(_) => return Ok(()),
+                Err((excess, err)) => {
+                    if nearest_miss.is_none_or(|(best, _)| excess < best) {
+                        nearest_miss = Some((excess, err));
+                    }
+                }
+            }
+        }
+        Err(nearest_miss.map_or(IkError::NotFound { starts: QUICK_STARTS }, |(_, err)| err))
+    }
+
     /// The solution reached from `q` itself, if within the limits.
     pub(super) fn from(&self, target: &Isometry3<f64>, q: &Joints) -> Option<IkSolution> {
         let found = self.descend(target, q)?;
@@ -106,7 +131,15 @@ impl Search {
             let j = pose.jacobian_at(&pose.wrist());
             let jt = j.transpose();
             let normal = jt * j + Matrix6::identity() * (lambda * lambda);
-            let step = normal.cholesky()?.solve(&(jt * error));
+            let Some(factor) = normal.cholesky() else {
+                // Singular at this damping: damp more.
+                lambda *= 4.0;
+                if lambda > 1e3 {
+                    return None;
+                }
+                continue;
+            };
+            let step = factor.solve(&(jt * error));
             let longest = step.amax();
             let step = if longest > LONGEST_STEP { step * (LONGEST_STEP / longest) } else { step };
             let trial = q + step;
@@ -114,7 +147,7 @@ impl Search {
             let trial_cost = trial_error.norm_squared();
             if trial_cost.is_finite() && trial_cost < cost {
                 (q, error, cost) = (trial, trial_error, trial_cost);
-                lambda = (lambda / 3.0).max(1e-9);
+                lambda = (lambda / 3.0).max(LEAST_DAMPING);
             } else {
                 lambda *= 4.0;
                 if lambda > 1e3 {

@@ -10,6 +10,10 @@ use super::search::Search;
 use super::{IkError, IkSolution, IkSolutions, SphericalWrist};
 use crate::robot::{ArmModel, Joints};
 
+/// A search's solution from a joint vector is taken as the nearest when no joint moved farther
+/// than this, radians (the search may otherwise have crossed to another branch).
+pub const NEAR_RAD: f64 = 0.5;
+
 /// How an arm's inverse kinematics is solved.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum IkMethod {
@@ -81,7 +85,7 @@ impl IkSolver {
     /// [`IkError::NotFound`] when the search converged from no start.
     pub fn solve(&self, world_from_ra: &Isometry3<f64>) -> Result<IkSolutions, IkError> {
         if !pose_is_finite(world_from_ra) {
-            return Err(IkError::OutOfReach { by_mm: f64::INFINITY });
+            return Err(IkError::NotFinite);
         }
         match &self.method {
             Method::Spherical(closed) => closed.solve(world_from_ra),
@@ -91,7 +95,8 @@ impl IkSolver {
     }
 
     /// The solution within the limits nearest to `q` (largest joint difference): the one a motion
-    /// from `q` follows. For the search, found from `q` itself first.
+    /// from `q` follows. For the search, the one found from `q` itself when it lies within
+    /// [`NEAR_RAD`] of it in every joint, else the nearest of the full search's.
     #[must_use]
     pub fn nearest(&self, world_from_ra: &Isometry3<f64>, q: &Joints) -> Option<IkSolution> {
         if !pose_is_finite(world_from_ra) {
@@ -99,10 +104,27 @@ impl IkSolver {
         }
         if let Method::Search(search) = &self.method
             && let Some(found) = search.from(world_from_ra, q)
+            && (found.q - q).amax() <= NEAR_RAD
         {
             return Some(found);
         }
         self.solve(world_from_ra).ok()?.nearest_to(q)
+    }
+
+    /// Whether some solution within the limits reaches `world_from_ra`: for the closed forms,
+    /// [`Self::solve`]; for the search, a bounded one (from `from`, then from a few of its starts),
+    /// cheap enough for the controller to ask before each motion.
+    ///
+    /// # Errors
+    /// As [`Self::solve`].
+    pub fn reachable(&self, world_from_ra: &Isometry3<f64>, from: &Joints) -> Result<(), IkError> {
+        if !pose_is_finite(world_from_ra) {
+            return Err(IkError::NotFinite);
+        }
+        match &self.method {
+            Method::Search(search) => search.reach(world_from_ra, from),
+            Method::Spherical(_) | Method::Offset(_) => self.solve(world_from_ra).map(|_| ()),
+        }
     }
 }
 

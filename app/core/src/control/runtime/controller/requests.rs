@@ -72,7 +72,8 @@ impl<H: JointHardware> Controller<H> {
         if self.snapshot.stopped {
             return self.refuse(id, Refusal::Stopped);
         }
-        if let Err(refusal) = admit(&self.model, self.ik.as_ref(), motion) {
+        let from = self.coordination.reference();
+        if let Err(refusal) = admit(&self.model, self.ik.as_ref(), motion, &from) {
             return self.refuse(id, refusal);
         }
         let motion = &at_most_fine(motion, &self.cell().margins);
