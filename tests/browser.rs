@@ -253,7 +253,7 @@ fn a_stick_held_down_onto_the_crate_stops_short_of_it(
 
 /// The cell's protective stop, taken in the worker: the stop distance raised past the crate's
 /// pair (90 mm padded under the fingertips) stops the arm, naming the crate, in the page's
-/// console; REPRISE and the margins put back resume.
+/// console; the margins put back and REPRISE resume.
 fn worker_takes_the_cells_stop(page: &mut Page, at: (f64, f64)) {
     page.type_line("MARGES 200 120", at);
     let stopped = page.wait_for("the worker's cell stop", 10, |s| {
@@ -266,8 +266,10 @@ fn worker_takes_the_cells_stop(page: &mut Page, at: (f64, f64)) {
             })
     });
     eprintln!("the worker's stop: {}", stopped["motion_state"]);
-    page.type_line("REPRISE", at);
+    // The margins put back first: a REPRISE still inside the stop distance of 120 mm is taken
+    // again by the next tick's check, whichever line the page sends first.
     page.type_line("MARGES 150 20", at);
+    page.type_line("REPRISE", at);
     page.wait_for("the arm resumed", 10, |s| {
         s["motion_state"].as_str().is_some_and(|m| !m.starts_with("stopped"))
     });

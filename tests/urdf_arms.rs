@@ -367,3 +367,37 @@ fn the_controllers_check_of_a_searched_arm_is_bounded_and_finds_what_the_search_
     let nan = Isometry3::translation(f64::NAN, 0.0, 1.0);
     assert!(solver.reachable(&nan, &model.home).unwrap_err().to_string().contains("not finite"));
 }
+
+#[test]
+fn a_ur5e_coinci_out_of_its_wrist_singularity_keeps_its_line() {
+    // From q5 = 4° (within the 5.7° where the turn is damped), a COINCI whose held attitude swings
+    // joints 4 and 6 by some 100° as joint 1 turns: the whole inversion damps the turn, never the
+    // guided point, which keeps its line. (At V 30 a wrist joint reaches 172°/s of its 180°/s and
+    // the measured point leaves the line by 4 mm: not yet held, README says so.)
+    use teleassist::control::runtime::ControllerPort as _;
+    let model = urdf::from_urdf(&text("ur5e.urdf"), &rv80()).unwrap();
+    let mut s = script_session_for(model.clone());
+    run_lines(&mut s, &["ARTIC 10 -100 100 -90 4 0 V 50"]);
+    let since = s.port().latest().time_secs;
+    let from = s.port().latest().tool;
+    // Sideways: joint 1 turns by some 20°, joint 5 opens to 22°.
+    let to = from + Vector3::new(0.0, 0.2, 0.0);
+    let point = format!("DEFIPT AB CO {:.3} {:.3} {:.3}", to.x * 1e3, to.y * 1e3, to.z * 1e3);
+    run_lines(&mut s, &[&point, "COINCI MP 01 MA 01 V 10"]);
+    let line = (to - from).normalize();
+    let (mut worst, mut least_q5) = (0.0_f64, f64::INFINITY);
+    for t in s.port().trace().iter().filter(|t| t.time_secs >= since) {
+        let d = t.tool - from;
+        worst = worst.max((d - line * d.dot(&line)).norm());
+        least_q5 = least_q5.min(t.joints[4].abs());
+    }
+    println!(
+        "ur5e: COINCI 200 mm out of the wrist singularity: |q5| from {:.3}°, {:.3} mm off the line \
+         at worst",
+        least_q5.to_degrees(),
+        worst * 1e3
+    );
+    assert!(least_q5 < 5f64.to_radians(), "the wrist did not start within its damped band");
+    assert!(worst < 1e-3, "the COINCI left its line by {:.2} mm", worst * 1e3);
+    assert!((s.port().latest().tool - to).norm() < 5e-4);
+}

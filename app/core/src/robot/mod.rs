@@ -18,6 +18,8 @@ pub mod jacobian;
 mod model;
 pub mod singularity;
 mod subproblems;
+#[cfg(test)]
+pub(crate) mod test_arms;
 mod turns;
 pub mod urdf;
 mod wrist;

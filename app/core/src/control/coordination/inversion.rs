@@ -19,13 +19,12 @@ use crate::robot::{ArmPose, Joints};
 /// The damping of the two blocks.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Inversion {
-    /// Damping of the arm block (singular values in metres per radian).
+    /// Damping of the arm block (singular values in metres per radian); on an arm without a
+    /// spherical wrist, of the whole inversion's linear rows.
     pub arm: Damping,
-    /// Damping of the wrist block (singular values dimensionless: sines of the axes' angles).
+    /// Damping of the wrist block (singular values dimensionless: sines of the axes' angles); on
+    /// an arm without a spherical wrist, of the angular rows in what the linear ones leave free.
     pub wrist: Damping,
-    /// Damping of the whole 6×6 inversion of an arm without a spherical wrist (singular values in
-    /// metres per radian).
-    pub whole: Damping,
 }
 
 impl Default for Inversion {
@@ -33,7 +32,6 @@ impl Default for Inversion {
         Self {
             arm: Damping { threshold: 0.05, max_lambda: 0.05 },
             wrist: Damping { threshold: 0.10, max_lambda: 0.10 },
-            whole: Damping { threshold: 0.05, max_lambda: 0.05 },
         }
     }
 }
@@ -55,7 +53,7 @@ pub fn decoupled_rates(
     inversion: &Inversion,
 ) -> (Joints, bool) {
     if !pose.spherical_wrist {
-        return super::whole_inversion::whole_rates(pose, a, v_a, omega, &inversion.whole);
+        return super::whole_inversion::whole_rates(pose, a, v_a, omega, inversion);
     }
     let p = pose.wrist();
     let arm = Matrix3::from_fn(|r, c| pose.joint_axis(c).cross(&(p - pose.joint_origin(c)))[r]);

@@ -1,91 +1,107 @@
-//! The inversion of an arm whose wrist is not spherical (a UR, any other chain): the 6×6 Jacobian
-//! at the guided point A solved at once, damped as its smallest singular value falls (the same
-//! variable damping as the paper's blocks). The angular rows are weighed by a length, so that the
-//! singular values read in metres per radian as the arm block's do.
+//! The inversion of an arm whose wrist is not spherical (a UR, any other chain), where the
+//! paper's split into an arm block and a wrist block does not hold: the 6×6 Jacobian at the guided
+//! point A, inverted with the same priority the decoupled form keeps, position first. The linear
+//! rows are solved first (damped as the arm block is, as their smallest singular value falls),
+//! the angular rows then in what the first leaves free (damped as the wrist block is):
+//!
+//! θ̇₁ = J_v^# V*_A,   θ̇ = θ̇₁ + (J_ω N)^# (Ω* − J_ω θ̇₁),   N = I − J_v^# J_v,
+//!
+//! with M^# = Mᵀ(MMᵀ + λ²I)⁻¹. Near a singularity the turn falls short, and the guided point keeps
+//! its velocity.
 
-use nalgebra::{Matrix6, Point3, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6, Matrix6x3, Point3, SMatrix, Vector3};
 
-use super::damping::Damping;
+use super::damping::{Damping, smallest_singular_value};
+use super::inversion::Inversion;
 use crate::robot::{ArmPose, Joints};
 
-/// The length (m) that weighs a turn against a displacement.
-const TURN_LENGTH_M: f64 = 0.5;
+type Rows3 = SMatrix<f64, 3, 6>;
+
+/// M^# = Mᵀ(MMᵀ + λ²I)⁻¹ for a 3×6 M, λ from its smallest singular value as `damping` says; and
+/// whether it was damped.
+fn damped_pseudo_inverse(m: &Rows3, damping: &Damping) -> (Matrix6x3<f64>, bool) {
+    let square = m * m.transpose();
+    // The smallest eigenvalue of the symmetric MMᵀ is its smallest singular value, σ(M)².
+    let sigma = smallest_singular_value(&square).max(0.0).sqrt();
+    let damped = sigma < damping.threshold;
+    let lambda_sq = if damped {
+        let ratio = (sigma / damping.threshold).min(1.0);
+        (damping.max_lambda.powi(2) * (1.0 - ratio * ratio)).max(1e-12)
+    } else {
+        0.0
+    };
+    let inverse = (square + Matrix3::identity() * lambda_sq)
+        .try_inverse()
+        .or_else(|| (square + Matrix3::identity() * 1e-12).try_inverse())
+        .unwrap_or_else(Matrix3::zeros);
+    (m.transpose() * inverse, damped)
+}
 
 /// Joint rates for the twist (`v_a` of point `a`, `omega`) at the pose, and whether they were
-/// damped.
+/// damped; rates that are not numbers when the pose or the twist is not (the controller latches
+/// that as a fault).
 #[must_use]
 pub fn whole_rates(
     pose: &ArmPose,
     a: &Point3<f64>,
     v_a: &Vector3<f64>,
     omega: &Vector3<f64>,
-    damping: &Damping,
+    inversion: &Inversion,
 ) -> (Joints, bool) {
-    let mut j = pose.jacobian_at(a);
-    for r in 3..6 {
-        for c in 0..6 {
-            j[(r, c)] *= TURN_LENGTH_M;
-        }
-    }
-    let b = Vector6::new(
-        v_a.x,
-        v_a.y,
-        v_a.z,
-        omega.x * TURN_LENGTH_M,
-        omega.y * TURN_LENGTH_M,
-        omega.z * TURN_LENGTH_M,
-    );
-    // A non-finite Jacobian or twist (a fault upstream) gives rates that are not numbers, which the
-    // controller latches as a fault: nalgebra's SVD does not end on NaNs, so none is tried.
-    if !j.iter().chain(b.iter()).all(|v| v.is_finite()) {
+    let j = pose.jacobian_at(a);
+    if !j.iter().chain(v_a.iter()).chain(omega.iter()).all(|v| v.is_finite()) {
         return (Joints::repeat(f64::NAN), true);
     }
-    let Some(svd) = nalgebra::SVD::try_new(j, false, false, f64::EPSILON, 200) else {
-        return (Joints::repeat(f64::NAN), true);
-    };
-    let sigma = svd.singular_values.min();
-    if sigma >= damping.threshold
-        && let Some(x) = j.lu().solve(&b)
-    {
-        return (x, false);
-    }
-    let ratio = (sigma / damping.threshold).clamp(0.0, 1.0);
-    let lambda_sq = damping.max_lambda.powi(2) * (1.0 - ratio * ratio);
-    let jt = j.transpose();
-    let normal = jt * j + Matrix6::identity() * lambda_sq.max(1e-12);
-    let x = normal.cholesky().map_or_else(Joints::zeros, |c| c.solve(&(jt * b)));
-    (x, true)
+    let linear: Rows3 = j.fixed_view::<3, 6>(0, 0).into_owned();
+    let angular: Rows3 = j.fixed_view::<3, 6>(3, 0).into_owned();
+    let (linear_inverse, linear_damped) = damped_pseudo_inverse(&linear, &inversion.arm);
+    let first = linear_inverse * v_a;
+    let free = Matrix6::identity() - linear_inverse * linear;
+    let (turn_inverse, turn_damped) = damped_pseudo_inverse(&(angular * free), &inversion.wrist);
+    let rates = first + free * (turn_inverse * (omega - angular * first));
+    (rates, linear_damped || turn_damped)
 }
 
 #[cfg(test)]
 mod tests {
+    use nalgebra::Vector6;
+
     use super::*;
-    use crate::robot::ArmModel;
+    use crate::robot::{ArmModel, test_arms};
 
     #[test]
     fn away_from_singularity_the_twist_is_given_exactly() {
-        let model = ArmModel::rv80().unwrap();
-        let pose = model.forward(&model.home);
-        let a = pose.point_in_world(&model.gripper_centre_in_ra);
-        let (v, w) = (Vector3::new(0.1, -0.05, 0.2), Vector3::new(0.0, 0.3, -0.1));
-        let damping = Damping { threshold: 0.05, max_lambda: 0.05 };
-        let (rates, damped) = whole_rates(&pose, &a, &v, &w, &damping);
-        assert!(!damped);
-        let twist = pose.jacobian_at(&a) * rates;
-        assert!((twist - Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z)).norm() < 1e-9, "{twist}");
+        for model in [ArmModel::rv80().unwrap(), test_arms::ur5e()] {
+            let pose = model.forward(&model.home);
+            let a = pose.point_in_world(&model.gripper_centre_in_ra);
+            let (v, w) = (Vector3::new(0.1, -0.05, 0.2), Vector3::new(0.0, 0.3, -0.1));
+            let (rates, damped) = whole_rates(&pose, &a, &v, &w, &Inversion::default());
+            assert!(!damped, "{}", model.name);
+            let twist = pose.jacobian_at(&a) * rates;
+            let asked = Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z);
+            assert!((twist - asked).norm() < 1e-9, "{}: {twist}", model.name);
+        }
     }
 
     #[test]
-    fn at_a_singularity_the_rates_stay_bounded() {
-        let model = ArmModel::rv80().unwrap();
-        // q5 = 0: axes 4 and 6 aligned.
-        let pose = model.forward(&nalgebra::Vector6::zeros());
+    fn near_the_wrist_singularity_the_guided_point_keeps_its_velocity() {
+        // A UR5e with q5 at 2°: axes 4 and 6 nearly aligned. A turn the wrist cannot give at
+        // once, the gripper centre held still: it stays still, and the arm turns toward it.
+        let model = test_arms::ur5e();
+        let mut q = model.home;
+        q[4] = 2f64.to_radians();
+        let pose = model.forward(&q);
         let a = pose.point_in_world(&model.gripper_centre_in_ra);
-        let damping = Damping { threshold: 0.05, max_lambda: 0.05 };
-        let w = Vector3::new(1.0, 1.0, 1.0);
-        let (rates, damped) = whole_rates(&pose, &a, &Vector3::zeros(), &w, &damping);
+        let omega = Vector3::new(0.3, 1.0, 0.2);
+        let (rates, damped) =
+            whole_rates(&pose, &a, &Vector3::zeros(), &omega, &Inversion::default());
         assert!(damped);
-        assert!(rates.iter().all(|r| r.is_finite()) && rates.amax() < 100.0, "{rates}");
+        assert!(rates.iter().all(|r| r.is_finite()) && rates.amax() < 50.0, "{rates}");
+        let v = pose.jacobian_at(&a) * rates;
+        let point_speed = Vector3::new(v[0], v[1], v[2]).norm();
+        let turn = Vector3::new(v[3], v[4], v[5]);
+        assert!(point_speed < 1e-6, "the centre moves at {point_speed} m/s");
+        assert!(turn.dot(&omega) > 0.5 * omega.norm_squared(), "it hardly turns: {turn}");
     }
 
     #[test]
@@ -93,9 +109,8 @@ mod tests {
         let model = ArmModel::rv80().unwrap();
         let pose = model.forward(&model.home);
         let a = pose.point_in_world(&model.gripper_centre_in_ra);
-        let damping = Damping { threshold: 0.05, max_lambda: 0.05 };
         let v = Vector3::new(f64::NAN, 0.0, 0.0);
-        let (rates, _) = whole_rates(&pose, &a, &v, &Vector3::zeros(), &damping);
+        let (rates, _) = whole_rates(&pose, &a, &v, &Vector3::zeros(), &Inversion::default());
         assert!(rates.iter().all(|r| r.is_nan()), "{rates}");
     }
 }

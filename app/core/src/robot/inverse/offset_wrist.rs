@@ -250,49 +250,12 @@ fn meeting_point(
 
 #[cfg(test)]
 mod tests {
-    use std::f64::consts::{FRAC_PI_2, PI, TAU};
-
-    use nalgebra::{Isometry3, Translation3, Unit, Vector3};
+    use nalgebra::Isometry3;
 
     use super::*;
-    use crate::robot::model::{ArmParts, Joint, isometry_xyz_rpy};
 
-    /// A UR5e in ur_description's frames (the test file `tests/urdf/ur5e.urdf`, here in code).
     fn ur5e() -> ArmModel {
-        let rv80 = ArmModel::rv80().unwrap();
-        let origins = [
-            ([0.0, 0.0, 0.1625], [0.0, 0.0, PI]),
-            ([0.0, 0.0, 0.0], [FRAC_PI_2, 0.0, 0.0]),
-            ([-0.425, 0.0, 0.0], [0.0, 0.0, 0.0]),
-            ([-0.3922, 0.0, 0.1333], [0.0, 0.0, 0.0]),
-            ([0.0, -0.0997, 0.0], [FRAC_PI_2, 0.0, 0.0]),
-            ([0.0, 0.0996, 0.0], [FRAC_PI_2, PI, PI]),
-        ];
-        let joints = origins
-            .iter()
-            .enumerate()
-            .map(|(i, (xyz, rpy))| Joint {
-                name: format!("j{}", i + 1),
-                origin: isometry_xyz_rpy(*xyz, *rpy),
-                axis: Unit::new_normalize(Vector3::z()),
-                min_rad: if i == 2 { -PI } else { -TAU },
-                max_rad: if i == 2 { PI } else { TAU },
-                max_speed_rad_s: PI,
-            })
-            .collect();
-        ArmModel::new(ArmParts {
-            name: "ur5e".to_owned(),
-            joints,
-            link6_from_flange: Isometry3::from_parts(
-                Translation3::identity(),
-                nalgebra::UnitQuaternion::from_euler_angles(0.0, -FRAC_PI_2, -FRAC_PI_2),
-            ),
-            gripper_centre_in_ra: rv80.gripper_centre_in_ra,
-            home: Joints::from([0.0, -FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2, 0.0]),
-            servo: rv80.servo,
-            motion: rv80.motion,
-        })
-        .unwrap()
+        crate::robot::test_arms::ur5e()
     }
 
     #[test]
