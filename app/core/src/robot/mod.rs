@@ -22,7 +22,7 @@ mod subproblems;
 pub(crate) mod test_arms;
 mod turns;
 pub mod urdf;
-mod wrist;
+pub(crate) mod wrist;
 
 pub use error::RobotError;
 pub use forward::ArmPose;

@@ -78,8 +78,8 @@ fn common_point(lines: &[(Point3<f64>, Vector3<f64>); 3]) -> Option<Point3<f64>>
 }
 
 /// The point of the second line (through `o2`, unit `u2`) nearest the first, unless the two are
-/// parallel.
-fn nearest_on_second(
+/// parallel (within a milliradian).
+pub(crate) fn nearest_on_second(
     o1: &Point3<f64>,
     u1: &Vector3<f64>,
     o2: &Point3<f64>,

@@ -21,12 +21,12 @@ const TUBE_M: f64 = 0.11;
 const HOUSING_M: f64 = 0.15;
 const HOUSING_WIDTH_M: f64 = 0.24;
 const PEDESTAL_M: f64 = 0.2;
-/// Below this 1 − cos² of their angle (a milliradian), two axes count as parallel: nearer, their
-/// nearest points would lie kilometres out.
+/// Below this 1 − cos² of their angle (a milliradian), two axes count as parallel (as
+/// `robot::wrist` counts them): nearer, their nearest points would lie kilometres out.
 const PARALLEL: f64 = 1e-6;
 
-/// The point of line a (through `oa`, unit `ua`) nearest line b; where they are parallel, the foot
-/// of `from` on line a.
+/// The point of line a (through `oa`, unit `ua`) nearest line b; where they are parallel (within a
+/// milliradian), the foot of `from` on line a.
 fn nearest_on(
     oa: &Point3<f64>,
     ua: &Vector3<f64>,
@@ -34,15 +34,8 @@ fn nearest_on(
     ub: &Vector3<f64>,
     from: &Point3<f64>,
 ) -> Point3<f64> {
-    let c = ua.dot(ub);
-    let denom = 1.0 - c * c;
-    if denom < PARALLEL {
-        return oa + ua * ua.dot(&(from - oa));
-    }
-    let w = ob - oa;
-    // x(t) = oa + t ua nearest line b: t = (ua·w − c (ub·w)) / (1 − c²).
-    let t = (ua.dot(&w) - c * ub.dot(&w)) / denom;
-    oa + ua * t
+    crate::robot::wrist::nearest_on_second(ob, ub, oa, ua)
+        .unwrap_or_else(|| oa + ua * ua.dot(&(from - oa)))
 }
 
 /// A link between two parallel axes (along `u`), from `a` on the first to `b` on the second: a

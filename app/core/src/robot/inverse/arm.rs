@@ -1,10 +1,13 @@
 //! The pieces of the closed form's arithmetic: an arm solution (q₁, q₂, q₃) and what it carries
 //! so that each angle's sine and cosine is computed once, the rotation about an axis from them
-//! (bit for bit nalgebra's), and the angle helpers.
+//! (bit for bit nalgebra's), the angle helpers, and the gathering of a branch's aliases that the
+//! offset wrist's closed form and the search share.
 
 use nalgebra::{Matrix3, Rotation3, Unit, Vector2, Vector3};
 
 use crate::robot::Joints;
+use crate::robot::inverse::IkSolution;
+use crate::robot::turns::{Aliases, Miss};
 
 use super::SAME_SOLUTION;
 
@@ -85,6 +88,30 @@ pub(super) fn angle_2d(v: &Vector2<f64>) -> f64 {
 /// Whether two joint vectors are the same modulo whole turns of each joint.
 pub(super) fn same_branch(a: &Joints, b: &Joints) -> bool {
     a.iter().zip(b.iter()).all(|(x, y)| wrap(x - y).abs() < SAME_SOLUTION)
+}
+
+/// Adds the aliases of a new branch `raw` within `limits` to `out`, or, when none fits, keeps its
+/// miss in `nearest_miss` if it misses by less than the one kept; a branch already in `branches`
+/// (modulo whole turns) is skipped, a new one added there.
+pub(super) fn gather(
+    raw: &Joints,
+    limits: &[(f64, f64); 6],
+    branches: &mut Vec<Joints>,
+    out: &mut Vec<IkSolution>,
+    nearest_miss: &mut Option<Miss>,
+) {
+    if branches.iter().any(|known| same_branch(known, raw)) {
+        return;
+    }
+    branches.push(*raw);
+    match Aliases::within(raw, limits) {
+        Ok(aliases) => aliases.push_into(out),
+        Err((excess, err)) => {
+            if nearest_miss.is_none_or(|(best, _)| excess < best) {
+                *nearest_miss = Some((excess, err));
+            }
+        }
+    }
 }
 
 /// Wraps an angle into (−π, π].

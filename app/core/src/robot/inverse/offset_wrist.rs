@@ -14,10 +14,10 @@
 
 use nalgebra::{Isometry3, Point3, Rotation3, Unit, Vector2, Vector3};
 
-use super::arm::{angle_2d, perpendicular, same_branch, wrap};
+use super::arm::{angle_2d, gather, perpendicular, wrap};
 use super::{AXIS_TOLERANCE, IkError, IkSolutions};
 use crate::robot::subproblems::angle_about;
-use crate::robot::turns::{Aliases, Miss};
+use crate::robot::turns::Miss;
 use crate::robot::{ArmModel, Joints};
 
 /// Two axes farther apart than this (m) do not meet.
@@ -180,18 +180,8 @@ impl OffsetWrist {
                         q5,
                         wrap(q6),
                     ]);
-                    if branches.iter().any(|known| same_branch(known, &raw)) {
-                        continue;
-                    }
-                    branches.push(raw);
-                    match Aliases::within(&raw, &self.limits) {
-                        Ok(aliases) => aliases.push_into(&mut found.items),
-                        Err((excess, err)) => {
-                            if nearest_miss.is_none_or(|(best, _)| excess < best) {
-                                nearest_miss = Some((excess, err));
-                            }
-                        }
-                    }
+                    let (branches, out) = (&mut branches, &mut found.items);
+                    gather(&raw, &self.limits, branches, out, &mut nearest_miss);
                 }
             }
         }
@@ -237,14 +227,7 @@ fn meeting_point(
     o2: &Point3<f64>,
     u2: &Vector3<f64>,
 ) -> Option<Point3<f64>> {
-    let c = u1.dot(u2);
-    let denom = 1.0 - c * c;
-    if denom < AXIS_TOLERANCE {
-        return None;
-    }
-    let w = o2 - o1;
-    let t = (c * u1.dot(&w) - u2.dot(&w)) / denom;
-    let at = o2 + u2 * t;
+    let at = crate::robot::wrist::nearest_on_second(o1, u1, o2, u2)?;
     (off_line(&at, o1, u1) <= MEET_TOLERANCE_M).then_some(at)
 }
 

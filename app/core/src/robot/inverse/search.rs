@@ -6,7 +6,7 @@
 
 use nalgebra::{Isometry3, Matrix6, Vector6};
 
-use super::arm::{same_branch, wrap};
+use super::arm::{gather, wrap};
 use super::{IkError, IkSolution, IkSolutions};
 use crate::robot::turns::{Aliases, Miss};
 use crate::robot::{ArmModel, Joints};
@@ -71,18 +71,7 @@ impl Search {
         for start in &self.starts {
             let Some(q) = self.descend(target, start) else { continue };
             let raw = q.map(wrap);
-            if branches.iter().any(|known| same_branch(known, &raw)) {
-                continue;
-            }
-            branches.push(raw);
-            match Aliases::within(&raw, &self.limits) {
-                Ok(aliases) => aliases.push_into(&mut found.items),
-                Err((excess, err)) => {
-                    if nearest_miss.is_none_or(|(best, _)| excess < best) {
-                        nearest_miss = Some((excess, err));
-                    }
-                }
-            }
+            gather(&raw, &self.limits, &mut branches, &mut found.items, &mut nearest_miss);
         }
         match (found.items.is_empty(), nearest_miss) {
             (false, _) => Ok(found),
