@@ -94,7 +94,7 @@ fn each_arm_starts_at_a_home_that_suits_it() {
         (format!("{kuka}/kuka_kr120/urdf/kr120r2500pro.urdf"), [0.0, -45.0, 45.0, 0.0, 90.0, 0.0]),
         (format!("{kuka}/kuka_kr210/urdf/kr210l150.urdf"), [0.0, 0.0, 0.0, 0.0, 90.0, 0.0]),
         ("abb_irb140.urdf".to_owned(), [0.0, 0.0, 0.0, 0.0, 90.0, 0.0]),
-        ("ur5e.urdf".to_owned(), [0.0, -90.0, 90.0, 90.0, 90.0, 0.0]),
+        ("ur5e.urdf".to_owned(), [0.0, -90.0, -90.0, -90.0, 90.0, 0.0]),
     ] {
         let model = urdf::from_urdf(&text(&file), &rv80()).unwrap();
         assert!((model.home - deg(home)).amax() < 1e-9, "{file}: {:?}", model.home);

@@ -147,3 +147,19 @@ fn a_ur5e_coinci_out_of_its_wrist_singularity_keeps_its_line() {
     assert!(worst < 1e-3, "the COINCI left its line by {:.2} mm", worst * 1e3);
     assert!((s.port().latest().tool - to).norm() < 5e-4);
 }
+
+#[test]
+fn a_ur5e_guarded_with_generated_shapes_checks_its_forearm_and_upper_arm_against_its_gripper() {
+    // The pieces laid along a UR's chain: the upper arm's slab (the shoulder's offset, 138 mm on
+    // a UR5e, is not in the chain) must not reach the wrist, nor the home fold the wrist back
+    // beside the forearm: either would take the pair out of the check, as touching at home.
+    use teleassist::cell::CellModel;
+    use teleassist::cell::proximity::Monitor;
+    let model = urdf::from_urdf(&text("ur5e.urdf"), &rv80()).unwrap();
+    let monitor = Monitor::new(&model, &CellModel::with_floor(vec![]));
+    let pairs: Vec<(usize, usize)> = monitor.checked_self_pairs().collect();
+    println!("ur5e: its own pairs checked: {pairs:?}");
+    for pair in [(2, 6), (3, 6), (2, 5), (1, 6)] {
+        assert!(pairs.contains(&pair), "{pair:?} is not checked: {pairs:?}");
+    }
+}

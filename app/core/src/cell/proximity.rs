@@ -215,6 +215,11 @@ impl Monitor {
         monitor
     }
 
+    /// The pairs of the arm's own bodies it checks (body numbers: 0 the base, 1 to 6 the links).
+    pub fn checked_self_pairs(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        self.self_pairs.iter().map(|&(i, j, _)| (i, j))
+    }
+
     /// The monitor of another cell for the same arm: the arm's shapes and the pairs it checks
     /// against itself are kept (they depend on the arm alone), the obstacles and margins replaced.
     #[must_use]

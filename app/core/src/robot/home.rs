@@ -1,6 +1,7 @@
 //! The home pose of an arm loaded from a URDF, which carries none. The robot data's home (the
 //! RV80's) is kept when it suits the arm: joints 3 to 6, P and the gripper centre well above the
-//! base, no singularity near. Where it does not (a UR at that pose lies stretched along the floor),
+//! base, no singularity near, the wrist standing out beyond the forearm rather than folded back
+//! beside it. Where it does not (a UR at that pose lies stretched along the floor),
 //! the ready pose nearest to it that does, the gripper pointing down where one can: joints 2 to 5
 //! tried on a grid of quarter and eighth turns within their limits, joints 1 and 6 kept.
 
@@ -19,6 +20,9 @@ struct Fit {
     lowest_m: f64,
     /// Whether no singularity is near.
     regular: bool,
+    /// Whether the wrist stands out beyond the forearm (P no nearer the elbow than axis 4's
+    /// point), not folded back beside it.
+    unfolded: bool,
     /// Whether the gripper points down (its centre below P by its offset, within 10°).
     pointing_down: bool,
 }
@@ -39,15 +43,19 @@ impl Fit {
             - base;
         let drop = pose.wrist().z - tool.z;
         let offset = model.gripper_centre_in_ra.norm();
+        let elbow = pose.joint_origin(2);
+        let unfolded =
+            (pose.wrist() - elbow).norm() + 1e-6 >= (pose.joint_origin(3) - elbow).norm();
         Some(Self {
             lowest_m: lowest,
             regular: pose.singularities().near.is_none(),
+            unfolded,
             pointing_down: offset > 0.0 && drop > offset * 10f64.to_radians().cos(),
         })
     }
 
     fn suits(&self) -> bool {
-        self.regular && self.lowest_m >= CLEAR_OF_BASE_M
+        self.regular && self.unfolded && self.lowest_m >= CLEAR_OF_BASE_M
     }
 }
 

@@ -9,7 +9,7 @@ use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use super::model::{ArmParts, Joint, isometry_xyz_rpy};
 use super::{ArmModel, Joints};
 
-/// A UR5e at its ready pose (0, −90°, 90°, 90°, 90°, 0).
+/// A UR5e at a ready pose (0, −90°, 90°, 90°, 90°, 0).
 #[must_use]
 pub fn ur5e() -> ArmModel {
     let Ok(rv80) = ArmModel::rv80() else { unreachable!("the shipped robot data loads") };

@@ -2,10 +2,10 @@
 //! RV80's layout (a forearm tube along axis 4 into a wrist at P) does not apply. Each link is laid
 //! along its chain: a housing on its own joint's axis, a tube along that axis to where it passes
 //! nearest the next axis, and a tube across to the next axis. Where the two axes are parallel (a
-//! UR's upper arm and forearm), the chain does not say where along them the real link sits (a
-//! UR5e's upper arm is 138 mm out along axis 2 from where its DH table puts it): the piece is a
-//! slab that spans the whole width the chain takes along that axis, with the tube's girth on each
-//! side. Their girth follows the arm's size: a UR5e's upper arm is a third of the RV80's. Our
+//! UR's upper arm), the chain does not say where along them the real link sits (a UR5e's upper arm
+//! is 138 mm out along axis 2 from where its DH table puts it): the first such link is a slab that
+//! spans the width the links take along that axis, with the tube's girth on each side; the next
+//! (the forearm, back near the chain) a tube. Their girth follows the arm's size: a UR5e's upper arm is a third of the RV80's. Our
 //! gripper on the flange keeps its own size.
 
 use nalgebra::{Point3, Vector3};
@@ -39,7 +39,7 @@ fn nearest_on(
 }
 
 /// A link between two parallel axes (along `u`), from `a` on the first to `b` on the second: a
-/// slab `girth` thick, as wide along `u` as every point of the `chain`, and `girth` more.
+/// slab `girth` thick, as wide along `u` as every point of the links' `chain`, and `girth` more.
 fn slab(
     chain: &[Point3<f64>],
     a: Point3<f64>,
@@ -93,8 +93,10 @@ pub(super) fn pieces_at_zero(model: &ArmModel) -> [Vec<Piece>; BODIES] {
         *leg = (start, along, across);
         start = across;
     }
-    let chain: Vec<Point3<f64>> =
-        legs.iter().flat_map(|(s, a, c)| [*s, *a, *c]).chain([p, flange]).collect();
+    // The width the chain takes along parallel axes: where its links run, not where the wrist
+    // and the flange stand out from it (a slab out to them would touch the wrist at home and take
+    // the forearm's pairs with the wrist and the gripper out of the check).
+    let chain: Vec<Point3<f64>> = legs.iter().flat_map(|(s, a, c)| [*s, *a, *c]).collect();
     for (k, &(start, along, across)) in legs.iter().enumerate().map(|(i, l)| (i + 1, l)) {
         let axis_u = e[k - 1];
         let body = &mut world[k];
@@ -105,7 +107,13 @@ pub(super) fn pieces_at_zero(model: &ArmModel) -> [Vec<Piece>; BODIES] {
         if (across - along).norm() <= 1e-6 {
             continue;
         }
-        if 1.0 - axis_u.dot(&e[k]).powi(2) < PARALLEL {
+        // The first link between parallel axes (a UR's upper arm) carries the shoulder's offset
+        // along them (138 mm on a UR5e), which the chain does not show: a slab over the chain's
+        // width. The next (its forearm) sits back near the chain (7 mm): a tube, so that the wrist
+        // folded back beside it is not taken for touching it.
+        let parallel = 1.0 - axis_u.dot(&e[k]).powi(2) < PARALLEL;
+        let first_parallel = parallel && (k < 2 || 1.0 - e[k - 2].dot(&axis_u).powi(2) >= PARALLEL);
+        if first_parallel {
             body.push(slab(&chain, along, across, axis_u, tube));
         } else {
             body.push(rod(along, across, tube));

@@ -1,11 +1,11 @@
-//! Damped least squares for the 3×3 blocks of the decoupled inversion (the whole 6×6 one damps the
-//! same way, [`super::whole_inversion`]), with the damping switched
+//! Damped least squares for the 3×3 blocks of the decoupled inversion (the whole inversion's two
+//! 3×6 stages are damped by the same law, [`super::whole_inversion`]), with the damping switched
 //! on progressively as the block's smallest singular value falls below a threshold (Nakamura &
 //! Hanafusa's variable damping): exact solves away from singularity, bounded rates near it.
 
 use nalgebra::{Matrix3, Vector3};
 
-/// When and how much to damp one 3×3 block (or the whole 6×6 inversion).
+/// When and how much to damp one 3×3 block (or one stage of the whole inversion).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Damping {
     /// Below this smallest singular value the damping starts.

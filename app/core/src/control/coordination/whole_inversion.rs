@@ -6,8 +6,10 @@
 //!
 //! θ̇₁ = J_v^# V*_A,   θ̇ = θ̇₁ + (J_ω N)^# (Ω* − J_ω θ̇₁),   N = I − J_v^# J_v,
 //!
-//! with M^# = Mᵀ(MMᵀ + λ²I)⁻¹. Near a singularity the turn falls short, and the guided point keeps
-//! its velocity.
+//! with M^# = Mᵀ(MMᵀ + λ²I)⁻¹. Near a wrist singularity the turn falls short, and the guided point
+//! keeps its velocity. Near a stretched elbow it does not hold back: the linear rows stay well
+//! conditioned there (the wrist can swing the tool's point along the arm), so the point keeps its
+//! velocity by turning the tool, unasked (README, "Not yet").
 
 use nalgebra::{Matrix3, Matrix6, Matrix6x3, Point3, SMatrix, Vector3};
 
@@ -30,10 +32,11 @@ fn damped_pseudo_inverse(m: &Rows3, damping: &Damping) -> (Matrix6x3<f64>, bool)
     } else {
         0.0
     };
+    // Damped or not, MMᵀ + λ²I has no eigenvalue under min(λ²max, ε²): it inverts. Were it not
+    // to, no rates (not numbers, a latched fault) rather than zero ones that would drop the task.
     let inverse = (square + Matrix3::identity() * lambda_sq)
         .try_inverse()
-        .or_else(|| (square + Matrix3::identity() * 1e-12).try_inverse())
-        .unwrap_or_else(Matrix3::zeros);
+        .unwrap_or_else(|| Matrix3::repeat(f64::NAN));
     (m.transpose() * inverse, damped)
 }
 
