@@ -110,6 +110,24 @@ fn the_controllers_check_of_a_searched_arm_is_bounded_and_finds_what_the_search_
     let far = Isometry3::translation(10.0, 0.0, 1.0);
     let err = solver.reachable(&far, &model.home).unwrap_err().to_string();
     assert!(err.contains("found no solution"), "{err}");
+    // Reachable poses from random joints: how many the bounded check admits.
+    let mut rng = StdRng::seed_from_u64(7);
+    let mut random = || {
+        Joints::from_fn(|i, _| {
+            let j = &model.joints[i];
+            let (lo, hi) = (j.min_rad.max(-3.0), j.max_rad.min(3.0));
+            lo + (hi - lo) * rng.random::<f64>()
+        })
+    };
+    let tries = 100;
+    let admitted = (0..tries)
+        .filter(|_| {
+            let target = model.world_from_ra(&random());
+            solver.reachable(&target, &random()).is_ok()
+        })
+        .count();
+    println!("the bounded check admits {admitted} of {tries} reachable poses from random joints");
+    assert!(admitted >= 95, "{admitted} of {tries}");
     let nan = Isometry3::translation(f64::NAN, 0.0, 1.0);
     assert!(solver.reachable(&nan, &model.home).unwrap_err().to_string().contains("not finite"));
 }

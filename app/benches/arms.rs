@@ -93,6 +93,17 @@ fn inverse_kinematics(c: &mut Criterion) {
                 let _ = k_solver.solve(&arm, black_box(&link6[i]));
             });
         });
+        if solver.method() == IkMethod::Search {
+            // The controller's check before a motion, at its worst: a target out of reach, every
+            // descent run to its end.
+            let far = Isometry3::translation(10.0, 0.0, 1.0);
+            c.bench_function(
+                &format!("{name}: the controller's bounded check, out of reach"),
+                |b| {
+                    b.iter(|| solver.reachable(black_box(&far), &model.home));
+                },
+            );
+        }
         let ours = targets.iter().filter(|t| solver.solve(t).is_ok()).count();
         let theirs = k_successes(&arm, &k_solver, &home, &link6);
         let listed: usize =
