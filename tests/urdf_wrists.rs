@@ -134,10 +134,10 @@ fn the_controllers_check_of_a_searched_arm_is_bounded_and_finds_what_the_search_
 
 #[test]
 fn a_ur5e_coinci_out_of_its_wrist_singularity_keeps_its_line() {
-    // From q5 = 4° (within the 5.7° where the turn is damped), a COINCI whose held attitude swings
-    // joints 4 and 6 by some 100° as joint 1 turns: the whole inversion damps the turn, never the
-    // guided point, which keeps its line. (At V 30 a wrist joint reaches 172°/s of its 180°/s and
-    // the measured point leaves the line by 4 mm: not yet held, README says so.)
+    // From q5 = 4° (within the 5.7° where the turn is damped), a COINCI at V 30 whose held
+    // attitude swings joints 4 and 6 by some 100° as joint 1 turns: the whole inversion damps the
+    // turn, never the guided point, and slows the displacement whose turn it cannot undo, so the
+    // point keeps its line (before that slowing, 4.0 mm off it, the wrist at 172°/s).
     use teleassist::control::runtime::ControllerPort as _;
     let model = urdf::from_urdf(&text("ur5e.urdf"), &rv80()).unwrap();
     let mut s = script_session_for(model.clone());
@@ -147,7 +147,7 @@ fn a_ur5e_coinci_out_of_its_wrist_singularity_keeps_its_line() {
     // Sideways: joint 1 turns by some 20°, joint 5 opens to 22°.
     let to = from + Vector3::new(0.0, 0.2, 0.0);
     let point = format!("DEFIPT AB CO {:.3} {:.3} {:.3}", to.x * 1e3, to.y * 1e3, to.z * 1e3);
-    run_lines(&mut s, &[&point, "COINCI MP 01 MA 01 V 10"]);
+    run_lines(&mut s, &[&point, "COINCI MP 01 MA 01 V 30"]);
     let line = (to - from).normalize();
     let (mut worst, mut least_q5) = (0.0_f64, f64::INFINITY);
     for t in s.port().trace().iter().filter(|t| t.time_secs >= since) {

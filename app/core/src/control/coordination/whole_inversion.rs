@@ -7,9 +7,10 @@
 //! θ̇₁ = J_v^# V*_A,   θ̇ = θ̇₁ + (J_ω N)^# (Ω* − J_ω θ̇₁),   N = I − J_v^# J_v,
 //!
 //! with M^# = Mᵀ(MMᵀ + λ²I)⁻¹. Near a wrist singularity the turn falls short, and the guided point
-//! keeps its velocity. Near a stretched elbow it does not hold back: the linear rows stay well
-//! conditioned there (the wrist can swing the tool's point along the arm), so the point keeps its
-//! velocity by turning the tool, unasked (README, "Not yet").
+//! keeps its velocity. Near a stretched elbow the linear rows stay well conditioned (the wrist can
+//! swing the tool's point along the arm), and position first would keep the point's velocity by
+//! turning the tool, unasked: the part of the displacement's rates whose turn the second stage
+//! cannot undo is slowed, in its own direction, so that the point falls short on its line.
 
 use nalgebra::{Matrix3, Matrix6, Matrix6x3, Point3, SMatrix, Vector3};
 
@@ -61,9 +62,20 @@ pub fn whole_rates(
     let first = linear_inverse * v_a;
     let free = Matrix6::identity() - linear_inverse * linear;
     let (turn_inverse, turn_damped) = damped_pseudo_inverse(&(angular * free), &inversion.wrist);
-    let rates = first + free * (turn_inverse * (omega - angular * first));
-    (rates, linear_damped || turn_damped)
+    let cancel = free * turn_inverse;
+    // The rates the displacement asks, with the turn stage undoing the turn they make: what of
+    // that turn it cannot undo (a stretched elbow, where the point follows only by turning the
+    // tool) slows the displacement, in its own direction, until that turn is within
+    // [`UNASKED_TURN`]. The point then falls short, on its line, rather than the tool turning.
+    let moving = first - cancel * (angular * first);
+    let unasked = (angular * moving).norm();
+    let slowed = if unasked > UNASKED_TURN { UNASKED_TURN / unasked } else { 1.0 };
+    let rates = moving * slowed + cancel * omega;
+    (rates, linear_damped || turn_damped || slowed < 1.0)
 }
+
+/// The most the displacement may turn the tool unasked, rad/s.
+const UNASKED_TURN: f64 = 0.02;
 
 #[cfg(test)]
 mod tests {
@@ -105,6 +117,25 @@ mod tests {
         let turn = Vector3::new(v[3], v[4], v[5]);
         assert!(point_speed < 1e-6, "the centre moves at {point_speed} m/s");
         assert!(turn.dot(&omega) > 0.5 * omega.norm_squared(), "it hardly turns: {turn}");
+    }
+
+    #[test]
+    fn at_a_stretched_elbow_the_point_falls_short_rather_than_the_tool_turning() {
+        // A UR5e with its elbow stretched, the gripper centre asked along the arm at 0.25 m/s,
+        // the attitude held: the point can only follow by turning the tool about axis 2.
+        let model = test_arms::ur5e();
+        let q = Joints::from([0.0, -0.5, 0.0, -1.0, 1.2, 0.3]);
+        let pose = model.forward(&q);
+        let a = pose.point_in_world(&model.gripper_centre_in_ra);
+        let along = (pose.joint_origin(3) - pose.joint_origin(1)).normalize() * 0.25;
+        let (rates, damped) =
+            whole_rates(&pose, &a, &along, &Vector3::zeros(), &Inversion::default());
+        assert!(damped);
+        let twist = pose.jacobian_at(&a) * rates;
+        let turn = Vector3::new(twist[3], twist[4], twist[5]).norm();
+        let speed = Vector3::new(twist[0], twist[1], twist[2]).norm();
+        println!("stretched elbow: the tool turns at {turn:.4} rad/s, the point at {speed:.4} m/s");
+        assert!(turn < 0.05, "the tool turns at {turn} rad/s, unasked (the point at {speed} m/s)");
     }
 
     #[test]
