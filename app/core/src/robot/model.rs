@@ -111,9 +111,7 @@ impl ArmModel {
             parts;
         let found = joints.len();
         let joints: [Joint; 6] = joints.try_into().map_err(|_| RobotError::JointCount { found })?;
-        let iso_finite = |iso: &Isometry3<f64>| {
-            iso.translation.vector.iter().chain(iso.rotation.coords.iter()).all(|v| v.is_finite())
-        };
+        let iso_finite = isometry_is_finite;
         for joint in &joints {
             if !iso_finite(&joint.origin) || !joint.axis.iter().all(|v| v.is_finite()) {
                 return Err(RobotError::BadValue {
@@ -195,6 +193,12 @@ fn check(what: &str, expected: &'static str, value: f64) -> Result<(), RobotErro
     } else {
         Err(RobotError::BadValue { what: what.to_owned(), expected, value })
     }
+}
+
+/// Whether every number of a rigid transform is finite.
+#[must_use]
+pub fn isometry_is_finite(iso: &Isometry3<f64>) -> bool {
+    iso.translation.vector.iter().chain(iso.rotation.coords.iter()).all(|v| v.is_finite())
 }
 
 /// The rigid transform of a translation (metres) and roll-pitch-yaw angles (radians, URDF's

@@ -10,7 +10,7 @@ use crate::robot::{ArmModel, IkSolver};
 /// arm without a closed form, starts first: its check is bounded, see [`IkSolver::reachable`]).
 pub fn admit(
     model: &ArmModel,
-    ik: Option<&IkSolver>,
+    ik: &IkSolver,
     motion: &Motion,
     from: &crate::robot::Joints,
 ) -> Result<(), Refusal> {
@@ -23,10 +23,8 @@ pub fn admit(
             if !finite {
                 return Err(Refusal::Invalid(InvalidPart::Target));
             }
-            if let Some(ik) = ik {
-                let ra = ArmModel::ra_for_point(&goal.target, &goal.rotation, &goal.point_in_ra);
-                ik.reachable(&ra, from).map_err(Refusal::Unreachable)?;
-            }
+            let ra = ArmModel::ra_for_point(&goal.target, &goal.rotation, &goal.point_in_ra);
+            ik.reachable(&ra, from).map_err(Refusal::Unreachable)?;
             Ok(())
         }
         Motion::Sticks(g) => {

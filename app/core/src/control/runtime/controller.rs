@@ -44,7 +44,7 @@ pub struct Controller<H: JointHardware> {
     model: ArmModel,
     config: ControllerConfig,
     ticks_per_strategy: u64,
-    ik: Option<IkSolver>,
+    ik: IkSolver,
     hardware: H,
     coordination: Coordination,
     servo: JointServo,
@@ -101,7 +101,7 @@ impl<H: JointHardware> Controller<H> {
             Snapshot::at_rest(&pose, reading.position, tool_in_ra, config.execution_period_secs);
         let cell = cell_guard::CellGuard::floor_only(&model);
         Ok(Self {
-            ik: Some(IkSolver::new(&model)),
+            ik: IkSolver::new(&model),
             servo: JointServo::new(&model),
             model,
             config,

@@ -70,7 +70,7 @@ pub struct Session<P: ControllerPort> {
     next_id: u64,
     pending: Option<Pending>,
     /// The admission's solver (the same check the controller makes).
-    ik: Option<IkSolver>,
+    ik: IkSolver,
     /// Commands sent, waiting for their events.
     sent: Vec<events::Sent>,
     /// How the last automatic motions ended (a script reads them).
@@ -91,6 +91,7 @@ pub struct Session<P: ControllerPort> {
 impl<P: ControllerPort> Session<P> {
     /// A session over `port` with `memory`; tells the controller the active OT point.
     pub fn new(model: ArmModel, memory: SpaceMemory, port: P, waiting: Waiting) -> Self {
+        let ik = IkSolver::new(&model);
         let mut session = Self {
             model,
             memory,
@@ -104,7 +105,7 @@ impl<P: ControllerPort> Session<P> {
             sticks_id: None,
             next_id: 1,
             pending: None,
-            ik: None,
+            ik,
             sent: Vec::new(),
             outcomes: Vec::new(),
             notices: Vec::new(),
@@ -113,7 +114,6 @@ impl<P: ControllerPort> Session<P> {
             monitor: None,
             usual_margins: None,
         };
-        session.ik = Some(IkSolver::new(&session.model));
         // A memory saved from this session says which arm it was made with (one that says
         // another keeps it).
         let arm = crate::robot::ArmIdentity::of(&session.model);

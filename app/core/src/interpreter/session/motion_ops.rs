@@ -251,16 +251,16 @@ impl<P: ControllerPort> Session<P> {
         } else if s.stopped {
             Some(Refusal::Stopped)
         } else {
-            admit(&self.model, self.ik.as_ref(), motion, &s.joints_reference).err()
+            admit(&self.model, &self.ik, motion, &s.joints_reference).err()
         };
         if let Some(r) = refusal {
             return Err(spot.error(command, r.to_string()));
         }
         // The work cell: a path that would come within the stop distance is refused.
-        let (Some(monitor), Some(ik)) = (self.monitor.as_ref(), self.ik.as_ref()) else {
+        let Some(monitor) = self.monitor.as_ref() else {
             return Ok(());
         };
-        match check_path(monitor, &self.model, ik, &s.joints_reference, motion) {
+        match check_path(monitor, &self.model, &self.ik, &s.joints_reference, motion) {
             Ok(()) => Ok(()),
             Err(PathRefusal::Clash(c)) => {
                 let words = proximity_words(&c.near, |n| self.obstacle_label(n));

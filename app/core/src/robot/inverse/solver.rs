@@ -8,6 +8,7 @@ use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use super::offset_wrist::OffsetWrist;
 use super::search::Search;
 use super::{IkError, IkSolution, IkSolutions, SphericalWrist};
+use crate::robot::model::isometry_is_finite;
 use crate::robot::{ArmModel, Joints};
 
 /// A search's solution from a joint vector is taken as the nearest when no joint moved farther
@@ -84,7 +85,7 @@ impl IkSolver {
     /// when every solution leaves some joint's limits (the nearest miss named),
     /// [`IkError::NotFound`] when the search converged from no start.
     pub fn solve(&self, world_from_ra: &Isometry3<f64>) -> Result<IkSolutions, IkError> {
-        if !pose_is_finite(world_from_ra) {
+        if !isometry_is_finite(world_from_ra) {
             return Err(IkError::NotFinite);
         }
         match &self.method {
@@ -99,7 +100,7 @@ impl IkSolver {
     /// [`NEAR_RAD`] of it in every joint, else the nearest of the full search's.
     #[must_use]
     pub fn nearest(&self, world_from_ra: &Isometry3<f64>, q: &Joints) -> Option<IkSolution> {
-        if !pose_is_finite(world_from_ra) {
+        if !isometry_is_finite(world_from_ra) {
             return None;
         }
         if let Method::Search(search) = &self.method
@@ -118,7 +119,7 @@ impl IkSolver {
     /// # Errors
     /// As [`Self::solve`].
     pub fn reachable(&self, world_from_ra: &Isometry3<f64>, from: &Joints) -> Result<(), IkError> {
-        if !pose_is_finite(world_from_ra) {
+        if !isometry_is_finite(world_from_ra) {
             return Err(IkError::NotFinite);
         }
         match &self.method {
@@ -126,10 +127,6 @@ impl IkSolver {
             Method::Spherical(_) | Method::Offset(_) => self.solve(world_from_ra).map(|_| ()),
         }
     }
-}
-
-fn pose_is_finite(pose: &Isometry3<f64>) -> bool {
-    pose.translation.vector.iter().chain(pose.rotation.coords.iter()).all(|v| v.is_finite())
 }
 
 impl ArmModel {

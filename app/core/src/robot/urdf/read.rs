@@ -4,7 +4,7 @@
 
 use nalgebra::{Unit, Vector3};
 
-use crate::robot::model::{ArmParts, Joint, MotionLimits, ServoModel};
+use crate::robot::model::{ArmParts, Joint, MotionLimits, ServoModel, isometry_is_finite};
 use crate::robot::{ArmModel, Joints, RobotError};
 
 /// Loads an arm from URDF text: the chain of revolute joints from the root link, six of them
@@ -51,7 +51,7 @@ pub fn from_urdf(text: &str, defaults: &ArmModel) -> Result<ArmModel, RobotError
     let mut joints = Vec::with_capacity(6);
     for (joint, origin) in chain.joints {
         let axis = Vector3::from(*joint.axis.xyz);
-        if !axis.iter().all(|v| v.is_finite()) || !finite_pose(&origin) {
+        if !axis.iter().all(|v| v.is_finite()) || !isometry_is_finite(&origin) {
             return Err(chain_error(format!(
                 "joint {} has an origin or an axis that is not finite numbers",
                 joint.name
@@ -85,7 +85,7 @@ pub fn from_urdf(text: &str, defaults: &ArmModel) -> Result<ArmModel, RobotError
         });
     }
     let flange = chain.flange;
-    if !finite_pose(&flange) {
+    if !isometry_is_finite(&flange) {
         return Err(chain_error("the flange's origin is not finite numbers".to_owned()));
     }
     let servo: ServoModel = defaults.servo;
@@ -111,11 +111,6 @@ fn clamp_home(home: &Joints, joints: &[Joint]) -> Joints {
         Some(j) if j.min_rad <= j.max_rad => home[i].clamp(j.min_rad, j.max_rad),
         _ => home[i],
     })
-}
-
-/// Whether every number of `pose` is finite.
-fn finite_pose(pose: &nalgebra::Isometry3<f64>) -> bool {
-    pose.translation.vector.iter().chain(pose.rotation.coords.iter()).all(|v| v.is_finite())
 }
 
 fn chain_error(reason: String) -> RobotError {

@@ -73,7 +73,7 @@ impl<H: JointHardware> Controller<H> {
             return self.refuse(id, Refusal::Stopped);
         }
         let from = self.coordination.reference();
-        if let Err(refusal) = admit(&self.model, self.ik.as_ref(), motion, &from) {
+        if let Err(refusal) = admit(&self.model, &self.ik, motion, &from) {
             return self.refuse(id, refusal);
         }
         let motion = &at_most_fine(motion, &self.cell().margins);
