@@ -181,3 +181,71 @@ fn a_ur5e_guarded_with_generated_shapes_checks_its_forearm_and_upper_arm_against
         assert!(pairs.contains(&pair), "{pair:?} is not checked: {pairs:?}");
     }
 }
+
+#[test]
+fn a_flood_of_unreachable_coincis_on_a_searched_arm_leaves_the_arm_still_and_the_loop_ticking() {
+    // The lease holder's worst: 200 COINCIs out of reach, sent at once to the controller in its
+    // real-time thread, on an arm whose check before a motion is a numerical search. Each is
+    // refused, the arm stays where it is (the encoder trace), no fault; a reachable one after
+    // them still starts and moves the arm.
+    use std::time::{Duration, Instant};
+    use teleassist::control::execution::SimulatedArm;
+    use teleassist::control::runtime::{
+        Clock, Controller, ControllerConfig, ControllerPort as _, ControllerThread, Event, Motion,
+        Refusal, Request,
+    };
+    use teleassist_tests::coincide;
+    let model = urdf::from_urdf(&text("abb_irb140_description/urdf/irb140.urdf"), &rv80()).unwrap();
+    let arm = SimulatedArm::new(&model, model.home);
+    let controller = Controller::new(model.clone(), ControllerConfig::default(), arm).unwrap();
+    let mut thread = ControllerThread::spawn(controller, Clock::RealTime, 1 << 16).unwrap();
+    let home = model.forward(&model.home);
+    let rotation = home.rotation();
+    let far = coincide(&model, nalgebra::Point3::new(10.0, 0.0, 1.0), rotation, 1.0);
+    for id in 1..=200 {
+        thread.send(Request::Motion { id, motion: Motion::Coincide(far.clone()) }).unwrap();
+    }
+    let near_point = home.point_in_world(&model.gripper_centre_in_ra) + Vector3::new(0.0, 0.1, 0.0);
+    let near = coincide(&model, near_point, rotation, 0.5);
+    thread.send(Request::Motion { id: 201, motion: Motion::Coincide(near) }).unwrap();
+    let (mut refused, mut started) = (0, false);
+    let deadline = Instant::now() + Duration::from_secs(20);
+    while !started && Instant::now() < deadline {
+        match thread.poll_event() {
+            Some(Event::Refused(_, Refusal::Unreachable(_))) => refused += 1,
+            Some(Event::Started(201)) => started = true,
+            Some(_) => {}
+            None => std::thread::sleep(Duration::from_millis(2)),
+        }
+    }
+    std::thread::sleep(Duration::from_millis(500));
+    let latest = thread.latest();
+    let trace = thread.drain_trace();
+    thread.shutdown();
+    println!(
+        "flood: {refused} of 200 refused as out of reach, the reachable one started: {started}; \
+         {} overruns, step at most {:.0} µs",
+        latest.timing.overruns, latest.timing.max_step_us
+    );
+    assert_eq!(refused, 200);
+    assert!(started, "the reachable COINCI after the flood never started");
+    assert_eq!(latest.fault, None);
+    // The arm started at home, went only toward the reachable point, never toward the others.
+    let start = home.point_in_world(&model.gripper_centre_in_ra);
+    assert!(trace.first().is_some_and(|t| (t.joints - model.home).amax() < 1e-3));
+    let farthest = trace.iter().map(|t| (t.tool - start).norm()).fold(0.0, f64::max);
+    let off_way = trace
+        .iter()
+        .map(|t| {
+            let d = t.tool - start;
+            (d - Vector3::y() * d.y).norm()
+        })
+        .fold(0.0, f64::max);
+    println!(
+        "the tool went {:.1} mm from home, {:.2} mm off its way",
+        farthest * 1e3,
+        off_way * 1e3
+    );
+    assert!(farthest > 0.01, "the arm never moved toward the reachable point");
+    assert!(farthest < 0.105 && off_way < 0.005, "the arm went elsewhere");
+}

@@ -62,6 +62,10 @@ pub(super) fn next_deadline(deadline: Instant, now: Instant, period: Duration) -
     (deadline + Duration::from_nanos(on_grid), u64::try_from(missed).unwrap_or(u64::MAX))
 }
 
+/// At most this many requests are taken between two ticks (800 a second at 5 ms): four motion
+/// checks of a searched arm, some 1.5 ms at their worst.
+const REQUESTS_PER_PERIOD: usize = 4;
+
 impl<H: JointHardware> Worker<H> {
     pub(super) fn run(mut self, clock: Clock) {
         let period = Duration::from_secs_f64(self.controller.config().execution_period_secs);
@@ -78,6 +82,7 @@ impl<H: JointHardware> Worker<H> {
                 if clock == Clock::Simulated && credit == 0 { period } else { Duration::ZERO };
             let mut next =
                 if wait.is_zero() { self.try_next() } else { self.requests.recv_timeout(wait) };
+            let mut taken = 0;
             loop {
                 if self.take_out_of_band(clock).is_err() {
                     return self.after_panic();
@@ -96,8 +101,15 @@ impl<H: JointHardware> Worker<H> {
                         if self.guarded(|c| c.handle_as(generation, &request)).is_err() {
                             return self.after_panic();
                         }
+                        taken += 1;
                     }
                     Err(RecvTimeoutError::Timeout) => break,
+                }
+                // A burst waits for the next periods: the tick is not held back by it (a
+                // motion's check can take a third of a millisecond on a searched arm), and no
+                // period's events overflow the controller's buffer of them.
+                if taken >= REQUESTS_PER_PERIOD {
+                    break;
                 }
                 next = self.try_next();
             }
