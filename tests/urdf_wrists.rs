@@ -203,7 +203,7 @@ fn a_flood_of_unreachable_coincis_on_a_searched_arm_leaves_the_arm_still_and_the
     let rotation = home.rotation();
     let far = coincide(&model, nalgebra::Point3::new(10.0, 0.0, 1.0), rotation, 1.0);
     for id in 1..=200 {
-        thread.send(Request::Motion { id, motion: Motion::Coincide(far.clone()) }).unwrap();
+        thread.send(Request::Motion { id, motion: Motion::Coincide(far) }).unwrap();
     }
     let near_point = home.point_in_world(&model.gripper_centre_in_ra) + Vector3::new(0.0, 0.1, 0.0);
     let near = coincide(&model, near_point, rotation, 0.5);
